@@ -1,0 +1,19 @@
+# flowstyle-cli: the command-line front end (core only).
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(flowstyle-cli ${CLI_SOURCES})
+target_link_libraries(flowstyle-cli PRIVATE flowstyle_core)
+
+if(FLOWSTYLE_GUI)
+  # Dear ImGui's GLFW and OpenGL3 backends ship as sources in libimgui-dev.
+  add_library(imgui_backends STATIC
+    ${IMGUI_BACKENDS_DIR}/imgui_impl_glfw.cpp
+    ${IMGUI_BACKENDS_DIR}/imgui_impl_opengl3.cpp)
+  target_include_directories(imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/include/imgui/backends)
+  target_link_libraries(imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW3 OpenGL::GL ${CMAKE_DL_LIBS})
+  target_compile_options(imgui_backends PRIVATE -w)
+
+  file(GLOB GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
+  add_executable(flowstyle ${GUI_SOURCES})
+  target_link_libraries(flowstyle PRIVATE flowstyle_render flowstyle_core imgui_backends)
+  target_compile_definitions(flowstyle PRIVATE FLOWSTYLE_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
+endif()

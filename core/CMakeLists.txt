@@ -1,0 +1,33 @@
+# flowstyle_core: everything but the front ends, one static library per room so the
+# dependency direction is enforced by the linker:
+#   common <- motion <- rig <- features <- train
+#   common <- flow <- train;  style <- flow, features
+# No GL, GLFW or ImGui anywhere in here.
+function(flowstyle_module name)
+  file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(SOURCES)
+    add_library(fs_${name} STATIC ${SOURCES})
+    target_include_directories(fs_${name} PUBLIC ${CMAKE_SOURCE_DIR})
+    target_link_libraries(fs_${name} PUBLIC ${ARGN})
+  else()   # header-only so far
+    add_library(fs_${name} INTERFACE)
+    target_include_directories(fs_${name} INTERFACE ${CMAKE_SOURCE_DIR})
+    target_link_libraries(fs_${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
+
+flowstyle_module(common Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+flowstyle_module(motion fs_common)
+flowstyle_module(rig fs_motion)
+flowstyle_module(features fs_rig)
+flowstyle_module(flow fs_common)
+flowstyle_module(train fs_flow fs_features)
+
+# style/ joins once it has sources.
+file(GLOB STYLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/style/*.cpp)
+add_library(flowstyle_core INTERFACE)
+target_link_libraries(flowstyle_core INTERFACE fs_train fs_features fs_rig fs_motion fs_flow fs_common)
+if(STYLE_SOURCES)
+  flowstyle_module(style fs_flow fs_features)
+  target_link_libraries(flowstyle_core INTERFACE fs_style)
+endif()

@@ -1,0 +1,88 @@
+// The stylized-motion flow: K steps of (ActNorm, LU invertible linear, affine coupling)
+// with a Transformer (or MLP) conditioner, standard normal base. Exact log-likelihood,
+// exact inverse, autoregressive synthesis.
+//
+// Shapes (row-major, batch first, all standardized feature units):
+//   pose x_t (63), control c_t (3), context tau = config.context (10).
+//   A WindowBatch is B windows of N consecutive frames; frames tau..N-1 are predicted,
+//   each conditioned on x_{t-tau..t-1} and c_{t-tau..t}. compact/baseline training uses
+//   N = tau + 1 (one predicted frame per sample); wen2021 uses N = 32 (22 predicted frames,
+//   causal attention over them).
+// Parameter names are the peer's state_dict names (../shared/bench/peer_torch/model.py),
+// so golden sets and peer checkpoints load by name.
+#pragma once
+
+#include "core/common/error.h"
+#include "core/flow/flow_config.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fs {
+class ThreadPool;
+}
+
+namespace fs::flow {
+
+struct Parameter {
+    std::string name;                 // e.g. "steps.3.coupling.T.head.weight"
+    std::vector<int64_t> shape;       // as the peer stores it (Linear weight: out x in)
+    std::vector<float> value;
+    std::vector<float> grad;          // same size as value; empty for buffers (trainable == false)
+    bool trainable = true;
+};
+
+struct WindowBatch {
+    int batch = 0;                    // B windows
+    int frames = 0;                   // N frames per window (> tau)
+    const float* poses = nullptr;     // B x N x 63
+    const float* controls = nullptr;  // B x N x 3
+};
+
+class FlowModel {
+public:
+    static Result<FlowModel> create(const FlowConfig& config, uint64_t seed);
+    FlowModel(FlowModel&&) noexcept;
+    FlowModel& operator=(FlowModel&&) noexcept;
+    ~FlowModel();
+
+    const FlowConfig& config() const;
+    int64_t num_trainable() const;
+
+    // Stable order; pointers stay valid for the model's lifetime. After writing values
+    // (optimiser step, loading a file) call parameters_changed() so derived weights
+    // (LU products, inverses) are rebuilt.
+    std::vector<Parameter*> parameters();
+    Parameter* find(const std::string& name);
+    void parameters_changed();
+    void zero_grad();
+
+    // ActNorm data-dependent initialisation on this batch (zero mean, unit variance per
+    // channel at every step's input). Marks the model initialised.
+    void data_init(const WindowBatch& batch);
+    bool initialized() const;
+
+    // Mean over all predicted frames of -log p(x_t | context), nats per frame. With
+    // accumulate_grad, adds d(mean)/d(parameter) into each Parameter::grad.
+    double nll(const WindowBatch& batch, bool accumulate_grad);
+
+    // One clip of N frames -> z ((N - tau) x 63) and log p per predicted frame (N - tau);
+    // wen2021 runs the clip as one causal sequence with the window band.
+    void encode(const float* poses, const float* controls, int frames, float* z, float* log_p) const;
+
+    // Autoregressive: T latents, tau initial poses, (tau + T) controls ->
+    // (tau + T) poses (the first tau are init_poses). wen2021 keeps a key/value cache.
+    void synthesize(const float* z, int T, const float* init_poses, const float* controls, float* poses_out) const;
+
+    // Threads used by the batched kernels (deterministic for a given count).
+    void set_thread_pool(ThreadPool* pool);
+
+private:
+    struct Impl;
+    explicit FlowModel(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fs::flow

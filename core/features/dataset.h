@@ -11,6 +11,7 @@
 #include "core/features/pose_features.h"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,13 +19,19 @@ namespace fs {
 
 struct ClipLabel {
     std::string dataset;   // "dataset-1", or empty when unlabeled
-    std::string content;   // "walk", ...
-    std::string style;     // "elderly", ...
+    std::string content;   // "walk", "walk-turn-left", ... (hyphens, never underscores)
+    std::string style;     // "elderly", "not-confident", ...
     std::string id;        // "001"
     bool labeled() const { return !style.empty(); }
 };
 
+// From the file name only: "dataset-N_{content}_{style}_{id}.bvh" (any case of .bvh), four
+// '_'-separated fields, content/style of [A-Za-z0-9-], id of [A-Za-z0-9]. When a styles list
+// "dataset-N.styles.txt" (lines "dataset-N_style") sits in the file's folder or one of its
+// two parents, the style must be on it. Anything else is unlabeled (all fields empty).
 ClipLabel parse_label(const std::string& path);
+
+constexpr float kStdFloor = 1e-5f;   // standard deviations below this (constant channels) are floored
 
 struct Standardization {
     std::vector<float> pose_mean, pose_std;         // 63 each
@@ -34,35 +41,71 @@ struct Standardization {
 struct Dataset {
     std::vector<std::string> paths;     // per clip
     std::vector<ClipLabel> labels;      // per clip
-    std::vector<int64_t> clip_starts;   // per clip: first row in poses/controls
+    std::vector<int64_t> clip_starts;   // per clip: first row in poses/controls (strictly increasing, first 0)
     std::vector<uint8_t> split;         // per clip: 0 train, 1 test
     std::vector<float> poses;           // total_frames x 63, standardized
     std::vector<float> controls;        // total_frames x 3, standardized
     Standardization stats;              // of the training split
-    std::vector<std::string> skipped;   // files that failed to load, with the reason
+    std::vector<std::string> skipped;   // "path: reason" for files that were left out
 
     int64_t num_frames() const { return static_cast<int64_t>(controls.size() / kControlDim); }
     int num_clips() const { return static_cast<int>(clip_starts.size()); }
     int64_t clip_end(int clip) const { return clip + 1 < num_clips() ? clip_starts[clip + 1] : num_frames(); }
 };
 
+// Loads one file as canonical motion. The default (an empty function) is read_bvh +
+// to_canonical; tests and tools may substitute their own.
+using ClipLoader = std::function<Result<CanonicalMotion>(const std::string& path)>;
+
 struct DatasetOptions {
     double test_fraction = 0.1;   // of the clips, chosen by a hash of the file name (reproducible)
-    int min_frames = 32;          // shorter clips are skipped
+    int min_frames = 32;          // shorter clips (at 30 fps) are skipped
+    int threads = 2;              // loader threads; results keep the sorted file order
+    ClipLoader loader;            // empty: read_bvh + to_canonical
 };
 
-// Recursively lists *.bvh / *.BVH under each path (a path may also be a file), sorted.
+// Recursively lists *.bvh / *.BVH under each path (a path may also be a file, taken as
+// given whatever its extension), sorted, duplicates removed. A missing path is an error.
 Result<std::vector<std::string>> find_bvh_files(const std::vector<std::string>& paths);
 
+// The split of one clip from its file name (the last path component) alone: a 64-bit hash
+// mapped to [0, 1), test when below `test_fraction`. build_dataset applies this and then,
+// only if the split came out one-sided, moves one clip so that with >= 2 clips there is at
+// least one training clip and (for test_fraction > 0) at least one test clip: the lowest-hash
+// clip becomes test, or the highest-hash clip becomes train.
+double split_hash(const std::string& path);
+bool is_test_clip(const std::string& path, double test_fraction);
+
+// `paths` are files or folders (searched with find_bvh_files). Clips that fail to load,
+// are shorter than options.min_frames or give non-finite features are skipped and listed
+// in Dataset::skipped. Fails only when a path is missing or no clip is left.
 Result<Dataset> build_dataset(const std::vector<std::string>& paths, const DatasetOptions& options = {});
 
-// Windows of `length` frames, overlap `overlap`, inside clips: (clip, first frame) pairs.
+// Per-channel mean and population standard deviation (floored at kStdFloor) of the raw
+// frames of the training clips (split == 0). `poses` is frames x 63, `controls` frames x 3.
+Standardization compute_standardization(const std::vector<float>& poses, const std::vector<float>& controls,
+                                        const std::vector<int64_t>& clip_starts, const std::vector<uint8_t>& split);
+// In place, `frames` rows: x <- (x - mean) / std, and back.
+void standardize(const Standardization& stats, float* poses, float* controls, int64_t frames);
+void destandardize(const Standardization& stats, float* poses, float* controls, int64_t frames);
+
+// Windows of `length` frames, consecutive windows sharing `overlap` frames (stride
+// length - overlap), inside clips; a clip's tail shorter than a stride is not covered.
+// `start` is the absolute first row in Dataset::poses/controls. Empty when length < 1 or
+// overlap is not in [0, length).
 struct Window { int clip; int64_t start; };
 std::vector<Window> slice_windows(const Dataset& data, int length = 32, int overlap = 8);
 
-// poses.npy, controls.npy, pose_mean.npy, pose_std.npy, control_mean.npy, control_std.npy,
-// clip_starts.npy, split.npy (and labels.json) into `dir` (created if missing).
+// poses.npy (N,63) f4, controls.npy (N,3) f4 (both standardized), pose_mean.npy (63,),
+// pose_std.npy (63,), control_mean.npy (3,), control_std.npy (3,) f4, clip_starts.npy (M,) i8,
+// split.npy (M,) u1 and labels.json ({"fps", "clips": [{path, dataset, content, style, id,
+// frames, split}], "skipped": [...]}) into `dir` (created if missing). Every file is written
+// atomically.
 Status export_npy(const Dataset& data, const std::string& dir);
+// Reads an export back. Only poses, controls and clip_starts are required (train.py's
+// minimum): without split.npy every 10th clip (index % 10 == 9) is test, or the last when
+// there are fewer than 10 (train.py's rule); without the statistics files mean 0 / std 1;
+// without labels.json paths are empty and clips unlabeled.
 Result<Dataset> import_npy(const std::string& dir);
 
 }  // namespace fs

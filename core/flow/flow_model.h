@@ -26,6 +26,9 @@ class ThreadPool;
 
 namespace fs::flow {
 
+template <class T>
+class BasicFlowModel;
+
 struct Parameter {
     std::string name;                 // e.g. "steps.3.coupling.T.head.weight"
     std::vector<int64_t> shape;       // as the peer stores it (Linear weight: out x in)
@@ -78,6 +81,11 @@ public:
 
     // Threads used by the batched kernels (deterministic for a given count).
     void set_thread_pool(ThreadPool* pool);
+
+    // The implementation (basic_flow_model.h): batched forward_rows / inverse_rows,
+    // flops_per_frame, synthesize_uncached, the store budget.
+    BasicFlowModel<float>& basic();
+    const BasicFlowModel<float>& basic() const;
 
 private:
     struct Impl;

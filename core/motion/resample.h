@@ -5,9 +5,17 @@
 
 #include "core/motion/motion.h"
 
+#include <Eigen/Geometry>
+
 namespace fs {
 
+// A frame-rate conversion to target_fps (frames per second, > 0). An empty motion or a
+// bad rate returns the input unchanged.
 Motion resample(const Skeleton& skeleton, const Motion& motion, double target_fps);
+
+// Files print frame times rounded ("0.016667"): a rate within 1e-4 (relative) of a whole
+// number is that number (59.9988 -> 60); other rates are returned as they are.
+double nominal_fps(double fps);
 
 // Euler angles (degrees) in the given rotation-channel order that reproduce q; used by the
 // resampler and by retargeting. `order` lists the 3 rotation axes in channel order.

@@ -4,6 +4,9 @@
 // MotionBuilder/HumanIK) and by topology (left/right limbs, spine chains of any length
 // resampled to Spine/Chest). An explicit JSON mapping file overrides:
 //   { "Hips": "pelvis", "Spine": "spine_01", ... }   canonical name -> source joint name
+// (or the same object under a top-level "mapping" key; a null value marks a canonical
+// joint as absent, so it is synthesized or reported missing). Overrides apply on top of
+// the automatic mapping.
 // Unmapped source joints (fingers, props) are listed, never dropped from the source clip.
 #pragma once
 
@@ -23,9 +26,22 @@ struct JointMapping {
     std::array<int, kCanonicalJoints> source{};     // source joint index per canonical joint, -1 if missing
     std::vector<std::string> missing;               // canonical names with no source joint
     std::vector<std::string> unmapped;              // source joint names not used (End Sites excluded)
+    // Missing joints to_canonical places from their neighbours instead (Spine, Chest, Neck,
+    // Shoulder_*, Toes_*: interpolated along the chain, toes ahead of the foot).
+    std::vector<std::string> synthesized;
+    // Missing joints the model cannot do without (Hips, Head, arms, legs); to_canonical
+    // refuses a clip while this is not empty.
+    std::vector<std::string> required_missing;
+    std::vector<std::string> notes;                 // human-readable report: overrides, synthesized joints, guesses
 
     bool complete() const { return missing.empty(); }
+    bool usable() const { return required_missing.empty(); }
 };
+
+// Canonical joints that cannot be synthesized from their neighbours.
+bool canonical_joint_required(int canonical_joint);
+// Index of a canonical joint name ("Hips", "UpperArm_L", ...) or -1.
+int canonical_joint_index(const std::string& name);
 
 using MappingOverride = std::map<std::string, std::string>;   // canonical name -> source joint name
 

@@ -1,0 +1,47 @@
+// flowstyle-cli fk FILE.bvh --out P.npy
+// World positions of every joint (End Sites excluded), file order, file units, every
+// frame at the file's frame rate: float32 (frames, joints, 3).
+#include "app/cli/command.h"
+
+#include "core/common/npy.h"
+#include "core/motion/bvh.h"
+#include "core/motion/forward_kinematics.h"
+
+#include <cstdio>
+
+namespace fs::cli {
+namespace {
+
+int run_fk(const std::vector<std::string>& argv) {
+    Args args(argv);
+    std::string out = args.value("out");
+    if (!args.error.empty()) return fail(args.error);
+    std::vector<std::string> pos = args.positional();
+    if (pos.size() != 1 || out.empty()) return fail("usage: flowstyle-cli fk FILE.bvh --out P.npy", 2);
+    auto clip = read_bvh(pos[0]);
+    if (!clip) return fail(clip.error().str());
+    for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
+
+    const Skeleton& sk = clip->skeleton;
+    std::vector<int> kept;
+    for (size_t i = 0; i < sk.joints.size(); ++i)
+        if (!sk.joints[i].is_end_site) kept.push_back(static_cast<int>(i));
+    const int frames = clip->motion.num_frames;
+    std::vector<float> data(static_cast<size_t>(frames) * kept.size() * 3);
+    WorldPose pose;
+    size_t k = 0;
+    for (int f = 0; f < frames; ++f) {
+        forward_kinematics(sk, clip->motion.frame(f), pose);
+        for (int j : kept)
+            for (int a = 0; a < 3; ++a) data[k++] = static_cast<float>(pose.positions[static_cast<size_t>(j)][a]);
+    }
+    Status s = write_npy(out, {frames, static_cast<int64_t>(kept.size()), 3}, data.data());
+    if (!s) return fail(s.error().str());
+    return 0;
+}
+
+Register reg({"fk", "FILE.bvh --out P.npy",
+              "world positions of every joint (End Sites excluded), float32 (frames, joints, 3), file units", run_fk});
+
+}  // namespace
+}  // namespace fs::cli

@@ -1,0 +1,121 @@
+// flowstyle-cli info FILE.bvh [--json] [--mapping MAP.json]
+// What a BVH file holds and how flowstyle reads it: joints, frames, fps, channels, the
+// detected rig and joint mapping (canonical -> source), missing and unmapped joints, up
+// axis and unit scale.
+#include "app/cli/command.h"
+
+#include "core/motion/bvh.h"
+#include "core/motion/resample.h"
+#include "core/rig/joint_mapping.h"
+#include "core/rig/units_axes.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+namespace fs::cli {
+namespace {
+
+std::string joined(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s.empty() ? "none" : s;
+}
+
+int run_info(const std::vector<std::string>& argv) {
+    Args args(argv);
+    const bool json = args.flag("json");
+    const std::string mapping_path = args.value("mapping");
+    if (!args.error.empty()) return fail(args.error);
+    const std::vector<std::string> pos = args.positional();
+    if (pos.size() != 1) return fail("usage: flowstyle-cli info FILE.bvh [--json] [--mapping MAP.json]", 2);
+
+    auto clip = read_bvh(pos[0]);
+    if (!clip) return fail(clip.error().str());
+    for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
+
+    MappingOverride override_map;
+    if (!mapping_path.empty()) {
+        auto o = read_mapping_file(mapping_path);
+        if (!o) return fail(o.error().str());
+        override_map = std::move(o.value());
+    }
+    auto mapping = map_joints(clip->skeleton, mapping_path.empty() ? nullptr : &override_map);
+    if (!mapping) return fail((mapping_path.empty() ? pos[0] : mapping_path) + ": " + mapping.error().str());
+    const JointMapping& m = *mapping;
+    const UnitsAxes u = detect_units_axes(clip->skeleton, clip->motion, m);
+    const Skeleton& sk = clip->skeleton;
+    const Motion& mo = clip->motion;
+    const double fps = nominal_fps(mo.fps());
+    const double duration = mo.num_frames * mo.frame_time;
+
+    if (json) {
+        nlohmann::ordered_json j;
+        j["file"] = pos[0];
+        j["joints"] = sk.num_joints_without_end_sites();
+        j["end_sites"] = static_cast<int>(sk.joints.size()) - sk.num_joints_without_end_sites();
+        j["frames"] = mo.num_frames;
+        j["fps"] = fps;
+        j["frame_time"] = mo.frame_time;
+        j["duration"] = duration;
+        j["channels"] = sk.num_channels;
+        j["rig"] = m.rig;
+        nlohmann::ordered_json map = nlohmann::ordered_json::object();
+        for (int c = 0; c < kCanonicalJoints; ++c) {
+            const int s = m.source[static_cast<size_t>(c)];
+            map[kCanonicalJointNames[static_cast<size_t>(c)]] = s < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(sk.joints[static_cast<size_t>(s)].name);
+        }
+        j["mapping"] = map;
+        j["complete"] = m.complete();
+        j["usable"] = m.usable();
+        j["missing"] = m.missing;
+        j["required_missing"] = m.required_missing;
+        j["synthesized"] = m.synthesized;
+        j["unmapped"] = m.unmapped;
+        j["notes"] = m.notes;
+        j["up_axis"] = up_axis_name(u);
+        j["metres_per_unit"] = u.metres_per_unit;
+        j["unit"] = u.unit;
+        j["height_m"] = u.height_m;
+        nlohmann::ordered_json names = nlohmann::ordered_json::array();
+        for (const auto& jt : sk.joints) {
+            if (jt.is_end_site) continue;
+            nlohmann::ordered_json e;
+            e["name"] = jt.name;
+            e["parent"] = jt.parent < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(sk.joints[static_cast<size_t>(jt.parent)].name);
+            std::string ch;
+            for (auto c : jt.channels) ch += (ch.empty() ? "" : " ") + std::string(channel_name(c));
+            e["channels"] = ch;
+            names.push_back(e);
+        }
+        j["joint_list"] = names;
+        j["warnings"] = clip->warnings;
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+
+    std::printf("file:      %s\n", pos[0].c_str());
+    std::printf("joints:    %d (+%d End Sites), %d channels\n", sk.num_joints_without_end_sites(),
+                static_cast<int>(sk.joints.size()) - sk.num_joints_without_end_sites(), sk.num_channels);
+    std::printf("frames:    %d at %g fps (frame time %g s), %.3f s\n", mo.num_frames, fps, mo.frame_time, duration);
+    std::printf("rig:       %s\n", m.rig.c_str());
+    std::printf("up axis:   %s\n", up_axis_name(u).c_str());
+    std::printf("units:     %s (%g metres per unit), character ~%.2f m tall\n", u.unit.c_str(), u.metres_per_unit, u.height_m);
+    std::printf("mapping:\n");
+    for (int c = 0; c < kCanonicalJoints; ++c) {
+        const int s = m.source[static_cast<size_t>(c)];
+        std::printf("  %-11s <- %s\n", kCanonicalJointNames[static_cast<size_t>(c)], s < 0 ? "(missing)" : sk.joints[static_cast<size_t>(s)].name.c_str());
+    }
+    std::printf("missing:   %s\n", joined(m.missing).c_str());
+    if (!m.usable()) std::printf("           the model cannot do without: %s (name them with --mapping)\n", joined(m.required_missing).c_str());
+    std::printf("unmapped:  %s\n", joined(m.unmapped).c_str());
+    for (const auto& n : m.notes) std::printf("note:      %s\n", n.c_str());
+    return 0;
+}
+
+Register reg({"info", "FILE.bvh [--json] [--mapping MAP.json]",
+              "joints, frames, fps, channels, detected rig and joint mapping, missing/unmapped joints, up axis, unit scale", run_info});
+
+}  // namespace
+}  // namespace fs::cli

@@ -1,0 +1,34 @@
+// AppState: everything the editor's panels read and change, owned by main() on the UI
+// thread. Viewports own their GL targets and cameras; this owns clips and choices.
+#pragma once
+
+#include "app/gui/clip_slot.h"
+#include "app/gui/file_browser.h"
+#include "app/gui/timeline.h"
+#include "app/gui/viewport.h"
+
+#include <array>
+#include <deque>
+#include <string>
+
+namespace fs::gui {
+
+enum SlotIndex : int { kStyleSlot = 0, kContentSlot = 1, kNumSlots = 2 };
+
+struct AppState {
+    std::array<ClipSlot, kNumSlots> slots{ClipSlot("Style"), ClipSlot("Content")};
+    std::array<std::array<char, 1024>, kNumSlots> path_edit{};   // the panel's path fields
+    Timeline timeline;
+    FileBrowser browser;
+    std::array<char, 1024> browser_edit{};
+    int browser_target = kContentSlot;   // which slot the browser loads into
+    ViewSettings view;
+    bool link_cameras = false;
+    std::deque<std::string> pending_errors;   // shown one by one in the error modal
+    std::string shown_error;                  // the one in the modal now
+    bool quit = false;
+
+    void request(int slot, const std::string& path);
+};
+
+}  // namespace fs::gui

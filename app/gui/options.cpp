@@ -1,0 +1,65 @@
+#include "app/gui/options.h"
+
+#include <charconv>
+
+namespace fs::gui {
+
+namespace {
+bool parse_int(const std::string& s, int& out, int lo, int hi) {
+    int v = 0;
+    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || p != s.data() + s.size() || v < lo || v > hi) return false;
+    out = v;
+    return true;
+}
+}  // namespace
+
+const char* usage() {
+    return "usage: flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]\n"
+           "                 [--size WxH] [--dump-state OUT.json] [--samples N]\n"
+           "  --style, --content  clips to open (default: the sample clips in assets/clips)\n"
+           "  --screenshot        after loading, run N frames (--frames, default 30), save the window, exit\n"
+           "  --size              window size in pixels (default 1600x900)\n"
+           "  --dump-state        write the UI state as JSON on exit\n"
+           "  --samples           MSAA samples per viewport (default 4, 1 = off)\n";
+}
+
+Result<Options> parse_options(const std::vector<std::string>& args) {
+    Options o;
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        auto value = [&](const char* what) -> Result<std::string> {
+            if (i + 1 >= args.size()) return make_error(a + ": expected " + what);
+            return args[++i];
+        };
+        if (a == "--help" || a == "-h") {
+            o.help = true;
+        } else if (a == "--style" || a == "--content" || a == "--screenshot" || a == "--dump-state") {
+            auto v = value("a path");
+            if (!v) return v.error();
+            (a == "--style" ? o.style_path : a == "--content" ? o.content_path
+                              : a == "--screenshot"         ? o.screenshot_path
+                                                            : o.dump_state_path) = *v;
+        } else if (a == "--frames") {
+            auto v = value("a frame count");
+            if (!v) return v.error();
+            if (!parse_int(*v, o.frames, 1, 1000000)) return make_error("--frames: expected a count >= 1, found '" + *v + "'");
+        } else if (a == "--samples") {
+            auto v = value("a sample count");
+            if (!v) return v.error();
+            if (!parse_int(*v, o.samples, 1, 16)) return make_error("--samples: expected 1..16, found '" + *v + "'");
+        } else if (a == "--size") {
+            auto v = value("WxH");
+            if (!v) return v.error();
+            const size_t x = v->find('x');
+            if (x == std::string::npos || !parse_int(v->substr(0, x), o.width, 320, 16384) ||
+                !parse_int(v->substr(x + 1), o.height, 240, 16384))
+                return make_error("--size: expected WxH with W >= 320 and H >= 240, found '" + *v + "'");
+        } else {
+            return make_error("unknown option '" + a + "'");
+        }
+    }
+    return o;
+}
+
+}  // namespace fs::gui

@@ -1,0 +1,31 @@
+// Command line of the editor:
+//   flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]
+//             [--size WxH] [--dump-state OUT.json] [--samples N]
+// --screenshot runs N frames (default 30) once every requested clip has finished loading,
+// saves the whole window to OUT.png and exits 0. --dump-state writes the UI state (clips,
+// errors, timeline) as JSON on exit, for tests.
+#pragma once
+
+#include "core/common/error.h"
+
+#include <string>
+#include <vector>
+
+namespace fs::gui {
+
+struct Options {
+    std::string style_path;
+    std::string content_path;
+    std::string screenshot_path;
+    std::string dump_state_path;
+    int frames = 30;
+    int width = 1600;
+    int height = 900;
+    int samples = 4;
+    bool help = false;
+};
+
+Result<Options> parse_options(const std::vector<std::string>& args);
+const char* usage();
+
+}  // namespace fs::gui

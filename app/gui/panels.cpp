@@ -1,0 +1,339 @@
+#include "app/gui/panels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+namespace fs::gui {
+
+namespace {
+
+const ImVec4 kErrorColor(1.0f, 0.45f, 0.40f, 1.0f);
+const ImVec4 kWarnColor(0.98f, 0.78f, 0.35f, 1.0f);
+const ImVec4 kOkColor(0.50f, 0.85f, 0.55f, 1.0f);
+
+constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
+                                         ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+void copy_to(std::array<char, 1024>& buf, const std::string& s) {
+    const size_t n = std::min(s.size(), buf.size() - 1);
+    std::memcpy(buf.data(), s.data(), n);
+    buf[n] = '\0';
+}
+
+const char* unit_name(double metres_per_unit) {
+    struct U { double m; const char* name; };
+    static const U units[] = {{1.0, "metres"}, {0.01, "centimetres"}, {0.001, "millimetres"},
+                              {0.0254, "inches"}, {0.3048, "feet"}, {0.1, "decimetres"}};
+    for (const U& u : units)
+        if (std::abs(metres_per_unit / u.m - 1.0) < 0.02) return u.name;
+    return "custom";
+}
+
+void row(const char* label, const char* fmt, ...) IM_FMTARGS(2);
+void row(const char* label, const char* fmt, ...) {
+    ImGui::TableNextRow();
+    ImGui::TableSetColumnIndex(0);
+    ImGui::TextDisabled("%s", label);
+    ImGui::TableSetColumnIndex(1);
+    va_list args;
+    va_start(args, fmt);
+    ImGui::TextWrappedV(fmt, args);
+    va_end(args);
+}
+
+std::string join(const std::vector<std::string>& v, size_t max_items) {
+    std::string s;
+    for (size_t i = 0; i < v.size() && i < max_items; ++i) s += (i ? ", " : "") + v[i];
+    if (v.size() > max_items) s += ", ... (" + std::to_string(v.size() - max_items) + " more)";
+    return s;
+}
+
+void clip_info(const LoadedClip& c) {
+    if (!ImGui::BeginTable("info", 2, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) return;
+    ImGui::TableSetupColumn("k", ImGuiTableColumnFlags_WidthFixed, 92.0f);
+    ImGui::TableSetupColumn("v", ImGuiTableColumnFlags_WidthStretch);
+    row("Name", "%s", c.name.c_str());
+    row("Frames", "%d @ %.4g fps (%.2f s)", c.source_frames, c.source_fps,
+        c.source_frames > 1 ? (c.source_frames - 1) / c.source_fps : 0.0);
+    row("Skeleton", "%d joints, %d channels", c.source_joints, c.source_channels);
+    row("Rig", "%s", c.mapping.rig.c_str());
+    ImGui::TableNextRow();
+    ImGui::TableSetColumnIndex(0);
+    ImGui::TextDisabled("Mapping");
+    ImGui::TableSetColumnIndex(1);
+    if (c.mapping.complete()) {
+        ImGui::TextColored(kOkColor, "complete (21/21)");
+    } else {
+        ImGui::PushStyleColor(ImGuiCol_Text, kWarnColor);
+        ImGui::TextWrapped("%d/21, missing: %s", kCanonicalJoints - static_cast<int>(c.mapping.missing.size()),
+                           join(c.mapping.missing, 8).c_str());
+        ImGui::PopStyleColor();
+    }
+    ImGui::TableNextRow();
+    ImGui::TableSetColumnIndex(0);
+    ImGui::TextDisabled("Unmapped");
+    ImGui::TableSetColumnIndex(1);
+    if (c.mapping.unmapped.empty()) {
+        ImGui::TextUnformatted("none");
+    } else {
+        ImGui::Text("%zu joints kept", c.mapping.unmapped.size());
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", join(c.mapping.unmapped, 40).c_str());
+    }
+    row("Up axis", "%s", c.units.up == UpAxis::Y ? "Y" : "Z");
+    row("Units", "%s (%.4g m/unit)", unit_name(c.units.metres_per_unit), c.units.metres_per_unit);
+    if (c.canonical) {
+        row("Shown as", "canonical, %d frames @ %.0f fps", c.display.num_frames, c.display.fps);
+    } else {
+        ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(0);
+        ImGui::TextDisabled("Shown as");
+        ImGui::TableSetColumnIndex(1);
+        ImGui::PushStyleColor(ImGuiCol_Text, kWarnColor);
+        ImGui::TextWrapped("raw FK (%s)", c.canonical_error.c_str());
+        ImGui::PopStyleColor();
+    }
+    for (const std::string& w : c.warnings) {
+        ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(0);
+        ImGui::TextDisabled("Warning");
+        ImGui::TableSetColumnIndex(1);
+        ImGui::PushStyleColor(ImGuiCol_Text, kWarnColor);
+        ImGui::TextWrapped("%s", w.c_str());
+        ImGui::PopStyleColor();
+    }
+    row("Load time", "%.0f ms", c.load_seconds * 1000.0);
+    ImGui::EndTable();
+}
+
+void slot_section(AppState& app, int index) {
+    ClipSlot& slot = app.slots[static_cast<size_t>(index)];
+    ImGui::PushID(index);
+    const std::string header = slot.label() + " clip";
+    if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::SetNextItemWidth(-64.0f);
+        const bool enter = ImGui::InputTextWithHint("##path", "path/to/clip.bvh", app.path_edit[static_cast<size_t>(index)].data(),
+                                                    app.path_edit[static_cast<size_t>(index)].size(),
+                                                    ImGuiInputTextFlags_EnterReturnsTrue);
+        ImGui::SameLine();
+        if ((ImGui::Button("Open", ImVec2(-1, 0)) || enter) && app.path_edit[static_cast<size_t>(index)][0] != '\0')
+            app.request(index, app.path_edit[static_cast<size_t>(index)].data());
+
+        if (const LoadJob* job = slot.job()) {
+            const char spinner[] = "|/-\\";
+            ImGui::TextColored(kWarnColor, "%c Loading %s (%.1f s)", spinner[static_cast<int>(ImGui::GetTime() * 8) % 4],
+                               job->path().c_str(), job->elapsed_s());
+        }
+        if (!slot.error().empty()) {
+            ImGui::PushStyleColor(ImGuiCol_Text, kErrorColor);
+            ImGui::TextWrapped("%s", slot.error().c_str());
+            ImGui::PopStyleColor();
+        }
+        if (const LoadedClip* c = slot.clip()) {
+            clip_info(*c);
+        } else if (!slot.loading()) {
+            ImGui::TextDisabled("No clip. Type a path, pick one below, or drop a .bvh on the window.");
+        }
+        ImGui::Spacing();
+    }
+    ImGui::PopID();
+}
+
+void browser_section(AppState& app) {
+    FileBrowser& b = app.browser;
+    if (!ImGui::CollapsingHeader("Browse", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    if (ImGui::Button("Up")) {
+        b.up();
+        copy_to(app.browser_edit, b.folder);
+    }
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(-1.0f);
+    if (ImGui::InputText("##folder", app.browser_edit.data(), app.browser_edit.size(), ImGuiInputTextFlags_EnterReturnsTrue)) {
+        b.open(app.browser_edit.data());
+        copy_to(app.browser_edit, b.folder);
+    }
+    ImGui::TextDisabled("Load into");
+    ImGui::SameLine();
+    ImGui::RadioButton("style", &app.browser_target, kStyleSlot);
+    ImGui::SameLine();
+    ImGui::RadioButton("content", &app.browser_target, kContentSlot);
+    ImGui::SameLine();
+    ImGui::TextDisabled("(double-click)");
+    if (!b.error.empty()) ImGui::TextColored(kErrorColor, "%s", b.error.c_str());
+
+    const float h = std::max(ImGui::GetContentRegionAvail().y - 4.0f, 120.0f);
+    if (ImGui::BeginChild("files", ImVec2(0, h), true)) {
+        std::string open_dir;
+        ImGuiListClipper clipper;
+        clipper.Begin(static_cast<int>(b.entries.size()));
+        while (clipper.Step()) {
+            for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
+                const FileBrowser::Entry& e = b.entries[static_cast<size_t>(i)];
+                char label[600];
+                if (e.is_dir)
+                    std::snprintf(label, sizeof(label), "[dir]  %s##%d", e.name.c_str(), i);
+                else
+                    std::snprintf(label, sizeof(label), "%s##%d", e.name.c_str(), i);
+                if (ImGui::Selectable(label, b.selected == i, ImGuiSelectableFlags_AllowDoubleClick)) {
+                    b.selected = i;
+                    if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+                        if (e.is_dir)
+                            open_dir = b.path_of(e);
+                        else
+                            app.request(app.browser_target, b.path_of(e));
+                    }
+                }
+                if (!e.is_dir) {
+                    ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - 64.0f);
+                    ImGui::TextDisabled("%7.1f MB", static_cast<double>(e.size) / 1.0e6);
+                }
+            }
+        }
+        if (b.entries.empty() && b.error.empty()) ImGui::TextDisabled("No .bvh files here.");
+        if (!open_dir.empty()) {
+            b.open(open_dir);
+            copy_to(app.browser_edit, b.folder);
+        }
+    }
+    ImGui::EndChild();
+}
+
+}  // namespace
+
+void AppState::request(int slot, const std::string& path) {
+    slots[static_cast<size_t>(slot)].request(path);
+    copy_to(path_edit[static_cast<size_t>(slot)], path);
+}
+
+float draw_main_menu(AppState& app, bool& reset_cameras) {
+    float height = 0.0f;
+    if (ImGui::BeginMainMenuBar()) {
+        if (ImGui::BeginMenu("File")) {
+            for (int i = 0; i < kNumSlots; ++i) {
+                const LoadedClip* c = app.slots[static_cast<size_t>(i)].clip();
+                const std::string label = "Reload " + app.slots[static_cast<size_t>(i)].label();
+                if (ImGui::MenuItem(label.c_str(), nullptr, false, c != nullptr)) app.request(i, c->path);
+            }
+            ImGui::Separator();
+            if (ImGui::MenuItem("Quit", "Ctrl+Q")) app.quit = true;
+            ImGui::EndMenu();
+        }
+        if (ImGui::BeginMenu("View")) {
+            ImGui::MenuItem("Floor shadows", nullptr, &app.view.shadows);
+            ImGui::MenuItem("World axes", nullptr, &app.view.axes);
+            ImGui::MenuItem("Link cameras", nullptr, &app.link_cameras);
+            if (ImGui::MenuItem("Reset cameras")) reset_cameras = true;
+            ImGui::EndMenu();
+        }
+        if (ImGui::BeginMenu("Help")) {
+            ImGui::TextUnformatted("Viewports: left drag orbit, right/middle drag pan, wheel zoom,\n"
+                                   "double-click reframe. Timeline: Space play/pause, Left/Right step,\n"
+                                   "Home/End jump. Drop .bvh files on a viewport to load them.");
+            ImGui::EndMenu();
+        }
+        ImGui::SameLine(ImGui::GetWindowWidth() - 260.0f);
+        ImGui::TextDisabled("flowstyle 0.1  |  %.0f fps", static_cast<double>(ImGui::GetIO().Framerate));
+        height = ImGui::GetWindowSize().y;
+        ImGui::EndMainMenuBar();
+    }
+    return height;
+}
+
+void draw_clip_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
+    ImGui::SetNextWindowPos(pos);
+    ImGui::SetNextWindowSize(size);
+    ImGui::Begin("Clips", nullptr, kPanelFlags);
+    slot_section(app, kStyleSlot);
+    slot_section(app, kContentSlot);
+    browser_section(app);
+    ImGui::End();
+}
+
+void draw_timeline(AppState& app, const ImVec2& pos, const ImVec2& size) {
+    Timeline& t = app.timeline;
+    ImGui::SetNextWindowPos(pos);
+    ImGui::SetNextWindowSize(size);
+    ImGui::Begin("Timeline", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar);
+    const bool empty = t.duration_s <= 0.0;
+    ImGui::BeginDisabled(empty);
+    if (ImGui::Button("|<")) t.seek_frame(0);
+    ImGui::SameLine();
+    if (ImGui::Button("<")) t.step(-1);
+    ImGui::SameLine();
+    if (ImGui::Button(t.playing ? "Pause" : "Play", ImVec2(64, 0))) {
+        if (!t.playing && !t.loop && t.frame() >= t.num_frames() - 1) t.seek_frame(0);
+        t.playing = !t.playing;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button(">")) t.step(1);
+    ImGui::SameLine();
+    if (ImGui::Button(">|")) t.seek_frame(t.num_frames() - 1);
+    ImGui::SameLine();
+    ImGui::Checkbox("Loop", &t.loop);
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(80.0f);
+    static const float speeds[] = {0.1f, 0.25f, 0.5f, 1.0f, 2.0f};
+    char speed_label[16];
+    std::snprintf(speed_label, sizeof(speed_label), "%gx", static_cast<double>(t.speed));
+    if (ImGui::BeginCombo("Speed", speed_label)) {
+        for (float s : speeds) {
+            char l[16];
+            std::snprintf(l, sizeof(l), "%gx", static_cast<double>(s));
+            if (ImGui::Selectable(l, s == t.speed)) t.speed = s;
+        }
+        ImGui::EndCombo();
+    }
+    ImGui::SameLine();
+    ImGui::Text("   frame %4d / %d    %6.2f s / %.2f s    %.0f fps", t.frame(), std::max(t.num_frames() - 1, 0), t.time_s,
+                t.duration_s, t.fps);
+
+    int f = t.frame();
+    ImGui::SetNextItemWidth(-1.0f);
+    if (ImGui::SliderInt("##scrub", &f, 0, std::max(t.num_frames() - 1, 0), "%d", ImGuiSliderFlags_AlwaysClamp))
+        t.seek_frame(f);
+    ImGui::EndDisabled();
+    if (empty) ImGui::TextDisabled("Load a clip to play it.");
+    ImGui::End();
+}
+
+void draw_error_modal(AppState& app) {
+    std::string& current = app.shown_error;
+    if (current.empty() && !app.pending_errors.empty()) {
+        current = app.pending_errors.front();
+        app.pending_errors.pop_front();
+        ImGui::OpenPopup("Could not load clip");
+    }
+    ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowSizeConstraints(ImVec2(420, 0), ImVec2(720, 400));
+    if (ImGui::BeginPopupModal("Could not load clip", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::PushTextWrapPos(680.0f);
+        ImGui::TextColored(kErrorColor, "%s", current.c_str());
+        ImGui::PopTextWrapPos();
+        ImGui::Spacing();
+        ImGui::TextDisabled("The clip shown before (if any) is kept.");
+        if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) ||
+            ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+            current.clear();
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+}
+
+void handle_shortcuts(AppState& app) {
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    Timeline& t = app.timeline;
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) t.playing = !t.playing;
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow))) t.step(-1);
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow))) t.step(1);
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home))) t.seek_frame(0);
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_End))) t.seek_frame(t.num_frames() - 1);
+    if (io.KeyCtrl && ImGui::IsKeyPressed('Q')) app.quit = true;
+}
+
+}  // namespace fs::gui

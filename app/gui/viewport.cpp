@@ -1,0 +1,169 @@
+#include "app/gui/viewport.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace fs::gui {
+
+namespace {
+
+const glm::vec3 kCentreColor(0.80f, 0.80f, 0.83f);
+const glm::vec3 kLeftColor(0.96f, 0.56f, 0.24f);    // warm: left limbs
+const glm::vec3 kRightColor(0.28f, 0.62f, 0.98f);   // cool: right limbs
+const glm::vec4 kBackground(0.105f, 0.110f, 0.122f, 1.0f);
+
+ImU32 to_u32(const glm::vec3& c, float a = 1.0f) { return ImGui::GetColorU32(ImVec4(c.r, c.g, c.b, a)); }
+
+void text_with_shadow(ImDrawList* dl, const ImVec2& p, ImU32 color, const char* text) {
+    dl->AddText(ImVec2(p.x + 1, p.y + 1), IM_COL32(0, 0, 0, 160), text);
+    dl->AddText(p, color, text);
+}
+
+}  // namespace
+
+void Viewport::frame_clip(const LoadedClip& clip, int frame) {
+    const DisplayMotion& d = clip.display;
+    if (d.num_frames <= 0) return;
+    const glm::vec3 root = d.root_position(std::clamp(frame, 0, d.num_frames - 1));
+    const float height = std::max(d.bounds_max.y - std::min(d.bounds_min.y, 0.0f), 0.5f);
+    camera.target = glm::vec3(root.x, 0.55f * height, root.z);
+    camera.distance = std::clamp(2.6f * height, 2.0f, 40.0f);
+    camera.pitch_deg = 10.0f;
+}
+
+bool Viewport::contains(const ImVec2& p) const {
+    return p.x >= image_min_.x && p.y >= image_min_.y && p.x < image_max_.x && p.y < image_max_.y;
+}
+
+void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip, int frame, const ViewSettings& view) {
+    camera_moved_ = false;
+    ImGui::SetNextWindowPos(pos);
+    ImGui::SetNextWindowSize(size);
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoScrollbar |
+                                   ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus;
+    ImGui::Begin(title_.c_str(), nullptr, flags);
+    ImGui::PopStyleVar();
+
+    // Toolbar row.
+    ImGui::SetCursorPos(ImVec2(ImGui::GetCursorPosX() + 6, ImGui::GetCursorPosY() + 3));
+    ImGui::BeginDisabled(clip == nullptr);
+    ImGui::Checkbox("Follow", &follow);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Frame") && clip) frame_clip(*clip, frame);
+    ImGui::EndDisabled();
+    if (clip) {
+        ImGui::SameLine();
+        ImGui::TextDisabled("%s", clip->display.source == DisplayMotion::Source::Canonical ? "canonical 21 joints"
+                                                                                            : "raw FK (rig not mapped)");
+    }
+    ImGui::SetCursorPosY(ImGui::GetCursorPosY() + 2);
+
+    const ImVec2 avail = ImGui::GetContentRegionAvail();
+    const int w = std::max(static_cast<int>(avail.x), 1), h = std::max(static_cast<int>(avail.y), 1);
+    if (Status st = target_.ensure(w, h, view.samples); !st) status_ = st.error().str();
+
+    image_min_ = ImGui::GetCursorScreenPos();
+    image_max_ = ImVec2(image_min_.x + static_cast<float>(w), image_min_.y + static_cast<float>(h));
+    ImGui::InvisibleButton("##view", ImVec2(static_cast<float>(w), static_cast<float>(h)),
+                           ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                               ImGuiButtonFlags_MouseButtonMiddle);
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(target_.texture())), image_min_, image_max_,
+                 ImVec2(0, 1), ImVec2(1, 0));
+
+    // Mouse: orbit, pan, zoom, reframe.
+    const ImGuiIO& io = ImGui::GetIO();
+    if (ImGui::IsItemActive()) {
+        const ImVec2 d = io.MouseDelta;
+        if (d.x != 0.0f || d.y != 0.0f) {
+            if (ImGui::IsMouseDown(ImGuiMouseButton_Right) || ImGui::IsMouseDown(ImGuiMouseButton_Middle) || io.KeyShift) {
+                camera.pan(d.x, d.y, static_cast<float>(h));
+                follow = false;   // a pan means "look over there": stop pulling back
+            } else {
+                camera.orbit(d.x, d.y);
+            }
+            camera_moved_ = true;
+        }
+    }
+    if (ImGui::IsItemHovered()) {
+        if (io.MouseWheel != 0.0f) {
+            camera.zoom(io.MouseWheel);
+            camera_moved_ = true;
+        }
+        if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && clip) {
+            frame_clip(*clip, frame);
+            follow = true;
+        }
+    }
+
+    // Overlay.
+    const float pad = 10.0f;
+    ImVec2 p(image_min_.x + pad, image_min_.y + pad);
+    if (clip) {
+        text_with_shadow(dl, p, IM_COL32(235, 235, 240, 255), clip->name.c_str());
+        p.y += ImGui::GetTextLineHeightWithSpacing();
+        char line[160];
+        std::snprintf(line, sizeof(line), "%s  |  %d frames @ %.0f fps  |  %s", clip->mapping.rig.c_str(),
+                      clip->display.num_frames, clip->display.fps,
+                      clip->mapping.complete() ? "mapping complete" : "mapping incomplete");
+        text_with_shadow(dl, p, IM_COL32(170, 172, 180, 255), line);
+        // Legend, top right.
+        const char* l = "L";
+        const char* r = "R";
+        const float x = image_max_.x - pad - 60.0f;
+        dl->AddCircleFilled(ImVec2(x + 5, image_min_.y + pad + 8), 5.0f, to_u32(kLeftColor));
+        text_with_shadow(dl, ImVec2(x + 14, image_min_.y + pad), IM_COL32(220, 220, 225, 255), l);
+        dl->AddCircleFilled(ImVec2(x + 35, image_min_.y + pad + 8), 5.0f, to_u32(kRightColor));
+        text_with_shadow(dl, ImVec2(x + 44, image_min_.y + pad), IM_COL32(220, 220, 225, 255), r);
+    } else {
+        const ImVec2 c((image_min_.x + image_max_.x) * 0.5f, (image_min_.y + image_max_.y) * 0.5f);
+        const ImVec2 ts = ImGui::CalcTextSize(placeholder_.c_str());
+        text_with_shadow(dl, ImVec2(c.x - ts.x * 0.5f, c.y - ts.y), IM_COL32(200, 200, 210, 255), placeholder_.c_str());
+        if (!note.empty()) {
+            const float wrap = std::max(static_cast<float>(w) - 40.0f, 60.0f);
+            const ImVec2 ns = ImGui::CalcTextSize(note.c_str(), nullptr, false, wrap);
+            dl->AddText(nullptr, 0.0f, ImVec2(c.x - ns.x * 0.5f, c.y + 6.0f), IM_COL32(140, 142, 150, 255), note.c_str(),
+                        nullptr, wrap);
+        }
+    }
+    if (!status_.empty())
+        text_with_shadow(dl, ImVec2(image_min_.x + pad, image_max_.y - pad - ImGui::GetTextLineHeight()),
+                         IM_COL32(255, 110, 100, 255), status_.c_str());
+    ImGui::End();
+}
+
+void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, const ViewSettings& view, float dt_s) {
+    if (target_.texture() == 0) return;
+    const DisplayMotion* d = clip && clip->display.num_frames > 0 ? &clip->display : nullptr;
+    const int f = d ? std::clamp(frame, 0, d->num_frames - 1) : 0;
+    if (d && follow) camera.follow(d->root_position(f), dt_s);
+
+    target_.bind();
+    glClearColor(kBackground.r, kBackground.g, kBackground.b, kBackground.a);
+    glClearStencil(0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    const float aspect = static_cast<float>(target_.width()) / static_cast<float>(std::max(target_.height(), 1));
+    const render::CameraMatrices cam = camera.matrices(aspect);
+    render::FloorGridStyle grid_style;
+    grid_style.axes = view.axes;
+    scene.grid.draw(cam, camera.target, grid_style);
+
+    if (d) {
+        colors_.resize(static_cast<size_t>(d->num_joints));
+        for (size_t j = 0; j < colors_.size(); ++j)
+            colors_[j] = d->sides[j] == Side::Left ? kLeftColor : d->sides[j] == Side::Right ? kRightColor : kCentreColor;
+        render::SkeletonPose pose;
+        pose.positions = d->frame(f);
+        pose.parents = d->parents;
+        pose.colors = colors_;
+        pose.joint_radii = d->radii;
+        render::SkeletonStyle style;
+        style.shadow = view.shadows;
+        scene.skeleton.draw(pose, cam, style);
+    }
+    target_.resolve();
+}
+
+}  // namespace fs::gui

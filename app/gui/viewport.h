@@ -1,0 +1,64 @@
+// Viewport: one 3D view in its own ImGui window: an offscreen RenderTarget shown with
+// ImGui::Image, an OrbitCamera driven by the mouse over it (left drag orbits, right or
+// middle drag pans, wheel zooms, double-click reframes), and a text overlay.
+//
+// Per frame, in this order: ui() lays the window out, sizes the target and records the
+// image; render() then draws the scene into the target (before ImGui renders the frame,
+// so the image shows this frame's pose).
+#pragma once
+
+#include "app/gui/clip_loader.h"
+#include "render/floor_grid.h"
+#include "render/orbit_camera.h"
+#include "render/render_target.h"
+#include "render/skeleton_renderer.h"
+
+#include <imgui.h>
+
+#include <string>
+#include <vector>
+
+namespace fs::gui {
+
+// GL resources every viewport shares.
+struct Scene {
+    render::FloorGrid grid;
+    render::SkeletonRenderer skeleton;
+};
+
+struct ViewSettings {
+    bool shadows = true;
+    bool axes = true;
+    int samples = 4;          // MSAA samples per viewport
+};
+
+class Viewport {
+public:
+    // `placeholder`: what the viewport says when it has nothing to draw.
+    Viewport(std::string title, std::string placeholder) : title_(std::move(title)), placeholder_(std::move(placeholder)) {}
+
+    void ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip, int frame, const ViewSettings& view);
+    void render(const Scene& scene, const LoadedClip* clip, int frame, const ViewSettings& view, float dt_s);
+
+    // Puts the camera on the clip: target on the hips at `frame`, distance from its height.
+    void frame_clip(const LoadedClip& clip, int frame);
+
+    const std::string& title() const { return title_; }
+    bool contains(const ImVec2& screen_pos) const;   // for drag and drop
+    bool camera_moved() const { return camera_moved_; }   // by the user, this frame
+
+    render::OrbitCamera camera;
+    bool follow = true;
+    std::string note;   // extra line under the placeholder (e.g. why the slot is empty)
+
+private:
+    std::string title_;
+    std::string placeholder_;
+    render::RenderTarget target_;
+    ImVec2 image_min_{0, 0}, image_max_{0, 0};
+    bool camera_moved_ = false;
+    std::string status_;   // last render error, shown in the overlay
+    std::vector<glm::vec3> colors_;
+};
+
+}  // namespace fs::gui

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Held-out NLL under the same wall-clock budget: flowstyle vs the PyTorch peer.
+#
+#   bench/quality_vs_peer.sh CONFIG MINUTES [DATA...]
+#
+# Exports features once (flowstyle-cli features), trains the peer (train.py --minutes) and
+# flowstyle (flowstyle-cli train --minutes) on the same export, one after the other with
+# the same thread count, and prints one JSON line per side plus the comparison. Held-out
+# figure for both: mean -log p / 63 over every held-out frame with 10 earlier frames, on
+# the export's split.npy, in standardized units.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+config=${1:?config}; minutes=${2:?minutes}; shift 2
+data=("$@"); ((${#data[@]})) || data=("$here/../shared/data/bandai")
+peer=${PEER_DIR:-$here/../shared/bench/peer_torch}
+bin=${BIN_DIR:-$here/build/bin}
+out=${OUT_DIR:-$here/bench/out/quality-$config}
+threads=${THREADS:-2}
+mkdir -p "$out"
+feats=$out/features
+[[ -f $feats/poses.npy ]] || "$bin/flowstyle-cli" features "${data[@]}" --out "$feats" >&2
+
+echo "# peer: train.py --config $config --minutes $minutes --threads $threads" >&2
+(cd "$peer" && /usr/bin/python3 train.py --data "$feats" --config "$config" --minutes "$minutes" \
+   --seed 0 --threads "$threads" --out "$out/peer.pt") | tee "$out/peer.jsonl" >&2
+peer_nll=$(grep '"final"' "$out/peer.jsonl" | sed -E 's/.*"test_nll_per_dim": ([-0-9.e]+).*/\1/')
+
+echo "# flowstyle: train --config $config --minutes $minutes --threads $threads" >&2
+"$bin/flowstyle-cli" train --data "$feats" --config "$config" --minutes "$minutes" --seed 0 \
+   --threads "$threads" --out "$out/flowstyle.fsm" --log "$out/flowstyle.csv" >&2
+ours=$("$bin/flowstyle-cli" nll --model "$out/flowstyle.fsm" --data "$feats" --json)
+echo "$ours" > "$out/flowstyle-nll.json"
+our_nll=$(sed -E 's/.*"nll_per_dim": ?([-0-9.e]+).*/\1/' <<<"$ours")
+
+printf '{"what":"quality","config":"%s","minutes":%s,"threads":%s,"peer_test_nll_per_dim":%s,"flowstyle_test_nll_per_dim":%s}\n' \
+  "$config" "$minutes" "$threads" "$peer_nll" "$our_nll"

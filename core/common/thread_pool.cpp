@@ -1,0 +1,84 @@
+#include "core/common/thread_pool.h"
+
+#include <algorithm>
+
+namespace fs {
+
+ThreadPool::ThreadPool(int threads) : threads_(std::max(1, threads)) {
+    for (int i = 1; i < threads_; ++i) workers_.emplace_back([this, i] { worker(i); });
+}
+
+ThreadPool::~ThreadPool() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : workers_) t.join();
+}
+
+std::pair<int64_t, int64_t> ThreadPool::chunk(int64_t n, int parts, int i) {
+    parts = std::max(1, parts);
+    const int64_t base = n / parts, rest = n % parts;
+    const int64_t begin = i * base + std::min<int64_t>(i, rest);
+    return {begin, begin + base + (i < rest ? 1 : 0)};
+}
+
+void ThreadPool::worker(int id) {
+    uint64_t seen = 0;
+    for (;;) {
+        const std::function<void(int)>* job;
+        int tasks;
+        {
+            std::unique_lock<std::mutex> lock(mutex_);
+            wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+            if (stop_) return;
+            seen = generation_;
+            job = job_;
+            tasks = tasks_;
+        }
+        for (int t = id; t < tasks; t += threads_) (*job)(t);
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (--pending_ == 0) done_.notify_one();
+        }
+    }
+}
+
+void ThreadPool::run(int tasks, const std::function<void(int)>& fn) {
+    if (tasks <= 0) return;
+    bool inline_only = threads_ == 1 || tasks == 1;
+    if (!inline_only) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (busy_) inline_only = true;   // nested call: run serially
+        else busy_ = true;
+    }
+    if (inline_only) {
+        for (int t = 0; t < tasks; ++t) fn(t);
+        return;
+    }
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        job_ = &fn;
+        tasks_ = tasks;
+        pending_ = threads_ - 1;
+        ++generation_;
+    }
+    wake_.notify_all();
+    for (int t = 0; t < tasks; t += threads_) fn(t);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [&] { return pending_ == 0; });
+    job_ = nullptr;
+    busy_ = false;
+}
+
+void ThreadPool::parallel_for(int64_t n, const std::function<void(int, int64_t, int64_t)>& fn) {
+    if (n <= 0) return;
+    const int parts = static_cast<int>(std::min<int64_t>(threads_, n));
+    run(parts, [&](int i) {
+        auto [b, e] = chunk(n, parts, i);
+        fn(i, b, e);
+    });
+}
+
+}  // namespace fs

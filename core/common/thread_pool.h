@@ -1,0 +1,55 @@
+// A small fixed-size thread pool: the caller plus (threads - 1) workers.
+//
+// Work is split deterministically: for a given thread count, chunk i of
+// parallel_for(n, ...) always covers the same range and always runs on the same thread
+// (chunk 0 on the caller). Results that are reduced in chunk order are therefore
+// bit-identical from run to run. Calls are not re-entrant: one parallel_for at a time
+// per pool (a nested call from inside a task runs inline, serially).
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace fs {
+
+class ThreadPool {
+public:
+    // threads >= 1 (values < 1 are treated as 1); 0 workers when threads == 1.
+    explicit ThreadPool(int threads);
+    ~ThreadPool();
+    ThreadPool(const ThreadPool&) = delete;
+    ThreadPool& operator=(const ThreadPool&) = delete;
+
+    int size() const { return threads_; }
+
+    // [begin, end) of chunk `i` when [0, n) is cut into `parts` near-equal contiguous chunks.
+    static std::pair<int64_t, int64_t> chunk(int64_t n, int parts, int i);
+
+    // Runs fn(task) for task in [0, tasks); task t runs on thread t % size() (caller = 0),
+    // tasks of one thread in increasing order. Returns when all are done.
+    void run(int tasks, const std::function<void(int task)>& fn);
+
+    // Cuts [0, n) into min(size(), n) chunks (see chunk()) and runs fn(i, begin, end) for each.
+    void parallel_for(int64_t n, const std::function<void(int chunk, int64_t begin, int64_t end)>& fn);
+
+private:
+    void worker(int id);
+
+    int threads_ = 1;
+    std::vector<std::thread> workers_;
+    std::mutex mutex_;
+    std::condition_variable wake_, done_;
+    const std::function<void(int)>* job_ = nullptr;
+    int tasks_ = 0;
+    uint64_t generation_ = 0;
+    int pending_ = 0;
+    bool stop_ = false;
+    bool busy_ = false;
+};
+
+}  // namespace fs

@@ -1,0 +1,115 @@
+#include "core/flow/flow_config.h"
+
+#include <fstream>
+#include <sstream>
+
+namespace fs::flow {
+
+nlohmann::json FlowConfig::to_json() const {
+    return {{"name", name},       {"conditioner", conditioner}, {"steps", steps},
+            {"context", context}, {"d_model", d_model},         {"heads", heads},
+            {"layers", layers},   {"d_ff", d_ff},               {"window", window},
+            {"batch", batch},     {"train_frames", train_frames}, {"lr", lr},
+            {"warmup_steps", warmup_steps}, {"clip_value", clip_value}, {"clip_norm", clip_norm}};
+}
+
+static FlowConfig defaults_for(const std::string& conditioner) {
+    FlowConfig c;
+    c.name = conditioner;
+    c.conditioner = conditioner;
+    if (conditioner == "wen2021") {
+        c.d_model = 694;   // [a' (31); cond (663)], no input projection
+        c.heads = 2;
+        c.layers = 2;
+        c.d_ff = 512;
+        c.window = 22;
+        c.batch = 100;
+        c.train_frames = 32;
+        c.lr = 1e-4;
+        c.warmup_steps = 1000;
+        c.clip_value = 5;
+        c.clip_norm = 100;
+    } else if (conditioner == "baseline") {
+        c.d_model = 0;     // unused: the MLP has no tokens
+        c.heads = 0;
+        c.layers = 2;      // hidden layers
+        c.d_ff = 512;      // hidden width
+    }
+    return c;
+}
+
+Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
+    if (!j.is_object()) return make_error("flow config: expected a JSON object");
+    std::string cond = "compact";
+    if (j.contains("conditioner")) {
+        if (!j["conditioner"].is_string()) return make_error("flow config: 'conditioner' must be a string");
+        cond = j["conditioner"].get<std::string>();
+    }
+    if (cond != "compact" && cond != "wen2021" && cond != "baseline")
+        return make_error("flow config: unknown conditioner '" + cond + "' (compact, wen2021, baseline)");
+    FlowConfig c = defaults_for(cond);
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        const std::string& k = it.key();
+        const auto& v = it.value();
+        auto need_int = [&](int& dst, int lo) -> Status {
+            if (!v.is_number_integer()) return make_error("flow config: '" + k + "' must be an integer");
+            const long long x = v.get<long long>();
+            if (x < lo || x > 1000000) return make_error("flow config: '" + k + "' out of range: " + std::to_string(x));
+            dst = static_cast<int>(x);
+            return ok_status();
+        };
+        auto need_num = [&](double& dst) -> Status {
+            if (!v.is_number()) return make_error("flow config: '" + k + "' must be a number");
+            dst = v.get<double>();
+            if (!(dst >= 0)) return make_error("flow config: '" + k + "' must be >= 0");
+            return ok_status();
+        };
+        Status st = ok_status();
+        if (k == "name") {
+            if (!v.is_string()) return make_error("flow config: 'name' must be a string");
+            c.name = v.get<std::string>();
+        } else if (k == "conditioner") {
+        } else if (k == "steps") st = need_int(c.steps, 1);
+        else if (k == "context") st = need_int(c.context, 1);
+        else if (k == "d_model") st = need_int(c.d_model, 0);
+        else if (k == "heads") st = need_int(c.heads, 0);
+        else if (k == "layers") st = need_int(c.layers, 1);
+        else if (k == "d_ff") st = need_int(c.d_ff, 1);
+        else if (k == "window") st = need_int(c.window, 1);
+        else if (k == "batch") st = need_int(c.batch, 1);
+        else if (k == "train_frames") st = need_int(c.train_frames, 2);
+        else if (k == "lr") st = need_num(c.lr);
+        else if (k == "warmup_steps") st = need_int(c.warmup_steps, 0);
+        else if (k == "clip_value") st = need_num(c.clip_value);
+        else if (k == "clip_norm") st = need_num(c.clip_norm);
+        else return make_error("flow config: unknown key '" + k + "'");
+        if (!st) return st.error();
+    }
+    // The pose/control layout (63 + 3, split 31/32) is fixed by the features.
+    if (c.context != 10) return make_error("flow config: context must be 10 (the feature layout fixes it)");
+    if (c.train_frames <= c.context) return make_error("flow config: train_frames must exceed context");
+    if (cond == "compact") {
+        if (c.d_model < 1 || c.heads < 1 || c.d_model % c.heads != 0)
+            return make_error("flow config: compact needs d_model divisible by heads");
+    } else if (cond == "wen2021") {
+        if (c.d_model != 694) return make_error("flow config: wen2021 has d_model 694 ([a' (31); cond (663)])");
+        if (c.heads < 1 || c.d_model % c.heads != 0) return make_error("flow config: wen2021 needs heads dividing 694");
+    }
+    return c;
+}
+
+Result<FlowConfig> FlowConfig::named(const std::string& name_or_path) {
+    if (name_or_path == "compact" || name_or_path == "wen2021" || name_or_path == "baseline")
+        return defaults_for(name_or_path);
+    std::ifstream in(name_or_path);
+    if (!in) return file_error(name_or_path, "cannot open flow config (not compact, wen2021, baseline or a readable file)");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+    if (j.is_discarded()) return file_error(name_or_path, "not valid JSON");
+    auto r = from_json(j);
+    if (!r) return file_error(name_or_path, r.error().message);
+    return r;
+}
+
+}  // namespace fs::flow

@@ -1,0 +1,304 @@
+#include "core/flow/model_file.h"
+
+#include "core/common/atomic_file.h"
+#include "core/rig/canonical_skeleton.h"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <unordered_set>
+
+namespace fs::flow {
+
+static_assert(std::endian::native == std::endian::little, "model files are little-endian");
+
+uint64_t fnv1a64(std::string_view bytes) {
+    uint64_t h = 14695981039346656037ull;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+void ByteWriter::str(std::string_view s) {
+    u32(static_cast<uint32_t>(s.size()));
+    raw(s.data(), s.size());
+}
+
+void ByteWriter::f32vec(const std::vector<float>& v) {
+    u32(static_cast<uint32_t>(v.size()));
+    raw(v.data(), v.size() * sizeof(float));
+}
+
+void ByteReader::fail(const std::string& why) {
+    if (ok_) what_ = why;
+    ok_ = false;
+}
+
+bool ByteReader::raw(void* p, size_t n, const char* what) {
+    if (!ok_ || n > left()) {
+        if (ok_)
+            fail(std::string("truncated: ") + what + " needs " + std::to_string(n) + " bytes at offset " +
+                 std::to_string(pos_) + ", " + std::to_string(left()) + " left");
+        std::memset(p, 0, n);
+        return false;
+    }
+    std::memcpy(p, b_.data() + pos_, n);
+    pos_ += n;
+    return true;
+}
+
+#define FS_READ_SCALAR(T, fn)          \
+    T ByteReader::fn(const char* what) { \
+        T v{};                           \
+        raw(&v, sizeof v, what);         \
+        return v;                        \
+    }
+FS_READ_SCALAR(uint8_t, u8)
+FS_READ_SCALAR(uint32_t, u32)
+FS_READ_SCALAR(int32_t, i32)
+FS_READ_SCALAR(uint64_t, u64)
+FS_READ_SCALAR(int64_t, i64)
+FS_READ_SCALAR(double, f64)
+#undef FS_READ_SCALAR
+
+std::string ByteReader::str(const char* what, size_t max_len) {
+    uint32_t n = u32(what);
+    if (!ok_) return {};
+    if (n > max_len || n > left()) {
+        fail(std::string(what) + ": length " + std::to_string(n) + " at offset " + std::to_string(pos_ - 4) +
+             " exceeds " + (n > max_len ? "the limit " + std::to_string(max_len) : "the " + std::to_string(left()) + " bytes left"));
+        return {};
+    }
+    std::string s(b_.substr(pos_, n));
+    pos_ += n;
+    return s;
+}
+
+std::vector<float> ByteReader::f32s(size_t count, const char* what) {
+    if (!ok_) return {};
+    if (count > left() / sizeof(float)) {
+        fail(std::string("truncated: ") + what + " needs " + std::to_string(count) + " floats at offset " +
+             std::to_string(pos_) + ", " + std::to_string(left()) + " bytes left");
+        return {};
+    }
+    std::vector<float> v(count);
+    raw(v.data(), count * sizeof(float), what);
+    return v;
+}
+
+std::vector<float> ByteReader::f32vec(const char* what, size_t max_count) {
+    uint32_t n = u32(what);
+    if (!ok_) return {};
+    if (n > max_count) {
+        fail(std::string(what) + ": " + std::to_string(n) + " values, at most " + std::to_string(max_count) + " expected");
+        return {};
+    }
+    return f32s(n, what);
+}
+
+SkeletonDesc SkeletonDesc::canonical() {
+    SkeletonDesc s;
+    for (int j = 0; j < kCanonicalJoints; ++j) {
+        s.names.emplace_back(kCanonicalJointNames[static_cast<size_t>(j)]);
+        s.parents.push_back(kCanonicalParents[static_cast<size_t>(j)]);
+    }
+    return s;
+}
+
+std::string encode_model_file(const ModelFileContents& c) {
+    ByteWriter w;
+    w.raw(kModelFileMagic, sizeof kModelFileMagic);
+    w.u32(kModelFileVersion);
+    w.str(c.config.dump());
+    w.f32vec(c.stats.pose_mean);
+    w.f32vec(c.stats.pose_std);
+    w.f32vec(c.stats.control_mean);
+    w.f32vec(c.stats.control_std);
+    w.u32(static_cast<uint32_t>(c.skeleton.names.size()));
+    for (size_t j = 0; j < c.skeleton.names.size(); ++j) {
+        w.str(c.skeleton.names[j]);
+        w.i32(j < c.skeleton.parents.size() ? c.skeleton.parents[j] : -1);
+    }
+    w.i64(c.meta.steps);
+    w.f64(c.meta.epochs);
+    w.f64(c.meta.heldout_nll_per_dim);
+    w.i64(c.meta.heldout_frames);
+    w.u64(c.meta.seed);
+    w.f64(c.meta.train_seconds);
+    w.str(c.meta.note);
+    w.u32(static_cast<uint32_t>(c.tensors.size()));
+    for (const auto& t : c.tensors) {
+        w.str(t.name);
+        w.u8(t.trainable ? 1 : 0);
+        w.u32(static_cast<uint32_t>(t.shape.size()));
+        for (int64_t d : t.shape) w.i64(d);
+        w.u64(t.value.size());
+        w.raw(t.value.data(), t.value.size() * sizeof(float));
+    }
+    w.u64(fnv1a64(w.bytes));
+    return std::move(w.bytes);
+}
+
+static std::string shape_str(const std::vector<int64_t>& s) {
+    std::string r = "[";
+    for (size_t i = 0; i < s.size(); ++i) r += (i ? ", " : "") + std::to_string(s[i]);
+    return r + "]";
+}
+
+Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::string& path) {
+    constexpr size_t kMin = sizeof kModelFileMagic + 4 + 8;
+    if (bytes.size() < sizeof kModelFileMagic || std::memcmp(bytes.data(), kModelFileMagic, sizeof kModelFileMagic) != 0)
+        return file_error(path, "not a flowstyle model file (the first 8 bytes are not \"FSMODEL\\0\")");
+    if (bytes.size() < kMin)
+        return file_error(path, "truncated model file: " + std::to_string(bytes.size()) + " bytes");
+    uint32_t version;
+    std::memcpy(&version, bytes.data() + sizeof kModelFileMagic, 4);
+    if (version != kModelFileVersion)
+        return file_error(path, "model file format version " + std::to_string(version) +
+                                    " is not supported (this build reads version " +
+                                    std::to_string(kModelFileVersion) + ")");
+    uint64_t stored;
+    std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+    std::string_view body = bytes.substr(0, bytes.size() - 8);
+    if (fnv1a64(body) != stored)
+        return file_error(path, "checksum mismatch: the model file is corrupted or truncated (" +
+                                    std::to_string(bytes.size()) + " bytes)");
+
+    ByteReader r(body.substr(sizeof kModelFileMagic + 4));
+    ModelFileContents c;
+    std::string cfg = r.str("configuration JSON");
+    if (r.ok()) {
+        c.config = nlohmann::json::parse(cfg, nullptr, /*allow_exceptions=*/false);
+        if (c.config.is_discarded() || !c.config.is_object())
+            return file_error(path, "the configuration JSON does not parse as an object");
+    }
+    c.stats.pose_mean = r.f32vec("pose_mean", 1u << 16);
+    c.stats.pose_std = r.f32vec("pose_std", 1u << 16);
+    c.stats.control_mean = r.f32vec("control_mean", 1u << 16);
+    c.stats.control_std = r.f32vec("control_std", 1u << 16);
+    uint32_t joints = r.u32("joint count");
+    if (r.ok() && joints > 1024) r.fail("joint count " + std::to_string(joints) + " is implausible");
+    for (uint32_t j = 0; r.ok() && j < joints; ++j) {
+        c.skeleton.names.push_back(r.str("joint name", 256));
+        c.skeleton.parents.push_back(r.i32("joint parent"));
+    }
+    c.meta.steps = r.i64("steps");
+    c.meta.epochs = r.f64("epochs");
+    c.meta.heldout_nll_per_dim = r.f64("held-out NLL");
+    c.meta.heldout_frames = r.i64("held-out frames");
+    c.meta.seed = r.u64("seed");
+    c.meta.train_seconds = r.f64("training seconds");
+    c.meta.note = r.str("note");
+    uint32_t count = r.u32("tensor count");
+    if (r.ok() && count > 1000000) r.fail("tensor count " + std::to_string(count) + " is implausible");
+    std::unordered_set<std::string> seen;
+    for (uint32_t i = 0; r.ok() && i < count; ++i) {
+        NamedTensor t;
+        t.name = r.str("tensor name", 1024);
+        t.trainable = r.u8("tensor flags") != 0;
+        uint32_t ndim = r.u32("tensor rank");
+        if (r.ok() && ndim > 8) r.fail("tensor '" + t.name + "' has rank " + std::to_string(ndim));
+        int64_t product = 1;
+        for (uint32_t d = 0; r.ok() && d < ndim; ++d) {
+            int64_t n = r.i64("tensor dimension");
+            if (r.ok() && (n < 0 || n > (int64_t{1} << 32) || (n > 0 && product > (int64_t{1} << 40) / n)))
+                r.fail("tensor '" + t.name + "' has an invalid dimension " + std::to_string(n));
+            t.shape.push_back(n);
+            product *= n;
+        }
+        uint64_t n = r.u64("tensor size");
+        if (r.ok() && n != static_cast<uint64_t>(product))
+            r.fail("tensor '" + t.name + "' of shape " + shape_str(t.shape) + " stores " + std::to_string(n) + " values");
+        t.value = r.f32s(static_cast<size_t>(n), "tensor values");
+        if (r.ok() && !seen.insert(t.name).second) r.fail("tensor '" + t.name + "' appears twice");
+        c.tensors.push_back(std::move(t));
+    }
+    if (r.ok() && r.left() != 0) r.fail(std::to_string(r.left()) + " unexpected bytes after the last tensor");
+    if (!r.ok()) return file_error(path, "malformed model file: " + r.what());
+    return c;
+}
+
+ModelFileContents contents_of(FlowModel& model, const FeatureStats& stats, const TrainingMeta& meta) {
+    ModelFileContents c;
+    c.config = model.config().to_json();
+    c.stats = stats;
+    c.skeleton = SkeletonDesc::canonical();
+    c.meta = meta;
+    for (Parameter* p : model.parameters())
+        c.tensors.push_back(NamedTensor{p->name, p->shape, p->trainable, p->value});
+    return c;
+}
+
+Status validate_stats(const FeatureStats& s, const std::string& path) {
+    struct Part { const char* name; const std::vector<float>* v; size_t n; bool positive; };
+    const Part parts[] = {{"pose_mean", &s.pose_mean, 63, false},
+                          {"pose_std", &s.pose_std, 63, true},
+                          {"control_mean", &s.control_mean, 3, false},
+                          {"control_std", &s.control_std, 3, true}};
+    for (const auto& p : parts) {
+        if (p.v->size() != p.n)
+            return file_error(path, std::string("feature statistics: ") + p.name + " has " +
+                                        std::to_string(p.v->size()) + " values, expected " + std::to_string(p.n));
+        for (size_t i = 0; i < p.n; ++i) {
+            float x = (*p.v)[i];
+            if (!std::isfinite(x) || (p.positive && !(x > 0)))
+                return file_error(path, std::string("feature statistics: ") + p.name + "[" + std::to_string(i) +
+                                            "] = " + std::to_string(x) + " is not " +
+                                            (p.positive ? "a positive finite number" : "finite"));
+        }
+    }
+    return ok_status();
+}
+
+Result<LoadedModel> model_from_contents(const ModelFileContents& c, const std::string& path) {
+    auto config = FlowConfig::from_json(c.config);
+    if (!config) return file_error(path, "model configuration: " + config.error().str());
+    if (auto st = validate_stats(c.stats, path); !st) return st.error();
+    SkeletonDesc canon = SkeletonDesc::canonical();
+    if (c.skeleton.names != canon.names || c.skeleton.parents != canon.parents)
+        return file_error(path, "the model's skeleton (" + std::to_string(c.skeleton.names.size()) +
+                                    " joints) is not the canonical 21-joint skeleton of this build");
+    auto model = FlowModel::create(*config, 0);
+    if (!model) return file_error(path, "cannot build the model the file describes: " + model.error().str());
+    std::unordered_set<std::string> filled;
+    for (const auto& t : c.tensors) {
+        Parameter* p = model->find(t.name);
+        if (!p)
+            return file_error(path, "tensor '" + t.name + "' is not a parameter of a '" + config->conditioner +
+                                        "' model with this configuration");
+        if (p->shape != t.shape)
+            return file_error(path, "tensor '" + t.name + "' has shape " + shape_str(t.shape) +
+                                        " but the configuration needs " + shape_str(p->shape));
+        if (p->value.size() != t.value.size())
+            return file_error(path, "tensor '" + t.name + "' has " + std::to_string(t.value.size()) +
+                                        " values, the model " + std::to_string(p->value.size()));
+        for (float v : t.value)
+            if (!std::isfinite(v)) return file_error(path, "tensor '" + t.name + "' holds a non-finite value");
+        p->value = t.value;
+        filled.insert(t.name);
+    }
+    for (Parameter* p : model->parameters())
+        if (!filled.count(p->name)) return file_error(path, "tensor '" + p->name + "' is missing from the model file");
+    model->parameters_changed();
+    return LoadedModel{std::move(*model), c.stats, c.meta};
+}
+
+Status save_model(const std::string& path, FlowModel& model, const FeatureStats& stats, const TrainingMeta& meta) {
+    if (auto st = validate_stats(stats, path); !st) return st.error();
+    for (Parameter* p : model.parameters())
+        for (float v : p->value)
+            if (!std::isfinite(v)) return file_error(path, "refusing to save: parameter '" + p->name + "' is not finite");
+    return write_file_atomic(path, encode_model_file(contents_of(model, stats, meta)));
+}
+
+Result<LoadedModel> load_model(const std::string& path) {
+    auto bytes = read_file(path);
+    if (!bytes) return bytes.error();
+    auto contents = decode_model_file(*bytes, path);
+    if (!contents) return contents.error();
+    return model_from_contents(*contents, path);
+}
+
+}  // namespace fs::flow

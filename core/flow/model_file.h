@@ -1,0 +1,149 @@
+// Model files (.fsm): a trained flow with everything needed to run it on new motion.
+//
+// Layout (little-endian; format version kModelFileVersion):
+//   char[8]  magic "FSMODEL\0"
+//   u32      format version
+//   str      configuration JSON (FlowConfig::to_json, compact dump)
+//   f32vec   pose_mean (63), pose_std (63), control_mean (3), control_std (3)
+//   u32      joints; per joint: str name, i32 parent        (core/rig/canonical_skeleton.h)
+//   meta     i64 steps, f64 epochs, f64 heldout_nll_per_dim (NaN = not measured),
+//            i64 heldout_frames, u64 seed, f64 train_seconds, str note
+//   u32      tensors; per tensor: str name, u8 trainable, u32 ndim, i64 dims[ndim],
+//            u64 count, f32 values[count]                  (FlowModel::parameters() order)
+//   u64      FNV-1a 64 of every byte before it
+// where str = u32 length + bytes, f32vec = u32 count + f32 values.
+//
+// Reading checks magic, version, checksum, then every length against the bytes left,
+// then the tensors against the shapes the configuration implies: a truncated, corrupted,
+// foreign or mismatched file is an Error, never a crash.
+//
+// No core/features types here (fs_flow must not depend on fs_features): the feature
+// standardization is plain float vectors (core/train converts).
+#pragma once
+
+#include "core/common/error.h"
+#include "core/flow/flow_model.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fs::flow {
+
+constexpr char kModelFileMagic[8] = {'F', 'S', 'M', 'O', 'D', 'E', 'L', '\0'};
+constexpr uint32_t kModelFileVersion = 1;
+
+// Per-channel standardization of the features the model was trained on:
+// standardized = (raw - mean) / std.
+struct FeatureStats {
+    std::vector<float> pose_mean, pose_std;         // 63 each
+    std::vector<float> control_mean, control_std;   // 3 each
+};
+
+struct TrainingMeta {
+    int64_t steps = 0;                 // optimiser steps taken
+    double epochs = 0;                 // steps / steps per epoch (core/train/trainer.h)
+    double heldout_nll_per_dim = std::numeric_limits<double>::quiet_NaN();  // nats / dim
+    int64_t heldout_frames = 0;        // frames that figure averages over
+    uint64_t seed = 0;
+    double train_seconds = 0;          // wall clock of the training loop(s)
+    std::string note;                  // free text (data, command line)
+};
+
+struct SkeletonDesc {
+    std::vector<std::string> names;    // canonical joint names
+    std::vector<int> parents;          // -1 for the root
+    static SkeletonDesc canonical();   // the 21-joint skeleton of core/rig
+};
+
+struct NamedTensor {
+    std::string name;
+    std::vector<int64_t> shape;
+    bool trainable = true;
+    std::vector<float> value;          // product(shape) values (1 for a 0-d tensor)
+};
+
+// Everything in a model file, before it is turned into a FlowModel.
+struct ModelFileContents {
+    nlohmann::json config;
+    FeatureStats stats;
+    SkeletonDesc skeleton;
+    TrainingMeta meta;
+    std::vector<NamedTensor> tensors;
+};
+
+std::string encode_model_file(const ModelFileContents& contents);
+// `path` only names the source in errors.
+Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::string& path);
+
+// Snapshot of a model's parameters (values, shapes, names, buffers included).
+ModelFileContents contents_of(FlowModel& model, const FeatureStats& stats, const TrainingMeta& meta);
+
+struct LoadedModel {
+    FlowModel model;
+    FeatureStats stats;
+    TrainingMeta meta;
+};
+
+// Builds the model the configuration describes and copies every tensor into it; each
+// tensor must exist in the model with the same shape, and every model parameter must be
+// in the file. The skeleton must be the canonical one.
+Result<LoadedModel> model_from_contents(const ModelFileContents& contents, const std::string& path);
+
+// Written atomically (fs::write_file_atomic).
+Status save_model(const std::string& path, FlowModel& model, const FeatureStats& stats,
+                  const TrainingMeta& meta);
+Result<LoadedModel> load_model(const std::string& path);
+
+// Checks sizes (63/63/3/3) and that every value is finite and every std > 0.
+Status validate_stats(const FeatureStats& stats, const std::string& path);
+
+// Little-endian byte writer / bounds-checked reader, shared with core/train/checkpoint.
+uint64_t fnv1a64(std::string_view bytes);
+
+class ByteWriter {
+public:
+    std::string bytes;
+    void raw(const void* p, size_t n) { bytes.append(static_cast<const char*>(p), n); }
+    void u8(uint8_t v) { raw(&v, 1); }
+    void u32(uint32_t v) { raw(&v, 4); }
+    void i32(int32_t v) { raw(&v, 4); }
+    void u64(uint64_t v) { raw(&v, 8); }
+    void i64(int64_t v) { raw(&v, 8); }
+    void f64(double v) { raw(&v, 8); }
+    void str(std::string_view s);
+    void f32vec(const std::vector<float>& v);
+};
+
+// Every read checks the bytes left; after the first failure ok() is false and all reads
+// return zeros, so a parser can read a whole record and check once.
+class ByteReader {
+public:
+    explicit ByteReader(std::string_view bytes) : b_(bytes) {}
+    bool ok() const { return ok_; }
+    size_t offset() const { return pos_; }
+    size_t left() const { return b_.size() - pos_; }
+    const std::string& what() const { return what_; }   // first failure
+    bool raw(void* p, size_t n, const char* what);
+    uint8_t u8(const char* what);
+    uint32_t u32(const char* what);
+    int32_t i32(const char* what);
+    uint64_t u64(const char* what);
+    int64_t i64(const char* what);
+    double f64(const char* what);
+    std::string str(const char* what, size_t max_len = 1u << 24);
+    std::vector<float> f32vec(const char* what, size_t max_count);
+    std::vector<float> f32s(size_t count, const char* what);
+    void fail(const std::string& why);
+private:
+    std::string_view b_;
+    size_t pos_ = 0;
+    bool ok_ = true;
+    std::string what_;
+};
+
+}  // namespace fs::flow

@@ -1,0 +1,296 @@
+// `wen2021` conditioner (Wen et al. 2021, the authors' TransformerModel): one token per
+// time step, token j = [a'_j (31); cond_j (663)] + PE(pos0 + j) (694 wide, no input
+// projection), post-LN encoder layers as torch.nn.TransformerEncoderLayer (ReLU FF, no
+// dropout) with banded causal attention (query j sees keys j-W < i <= j), and a
+// zero-initialised head 694 -> 64 on every token read interleaved: mu = out[0::2],
+// s = out[1::2]. Both encoder layers start equal (nn.TransformerEncoder deep-copies).
+//
+// Synthesis: cached_step() computes one new token per layer against key/value ring
+// buffers of the last W tokens, which equals the banded attention of the whole sequence.
+#pragma once
+
+#include "core/flow/conditioner.h"
+#include "core/flow/kernels.h"
+
+#include <cstring>
+
+namespace fs::flow {
+
+template <class T>
+class Wen2021Conditioner final : public Conditioner<T> {
+public:
+    static constexpr int kDM = kDA + kCond;   // 694
+
+    Wen2021Conditioner(ParamStore<T>& ps, const std::string& prefix, int heads, int layers, int d_ff, int window)
+        : H_(heads), L_(layers), F_(d_ff), W_(window) {
+        for (int l = 0; l < L_; ++l) {
+            const std::string b = prefix + "encoder.layers." + std::to_string(l) + ".";
+            Lyr y;
+            y.in_w = ps.add(b + "self_attn.in_proj_weight", {3 * kDM, kDM});
+            y.in_b = ps.add(b + "self_attn.in_proj_bias", {3 * kDM});
+            y.out_w = ps.add(b + "self_attn.out_proj.weight", {kDM, kDM});
+            y.out_b = ps.add(b + "self_attn.out_proj.bias", {kDM});
+            y.l1_w = ps.add(b + "linear1.weight", {F_, kDM});
+            y.l1_b = ps.add(b + "linear1.bias", {F_});
+            y.l2_w = ps.add(b + "linear2.weight", {kDM, F_});
+            y.l2_b = ps.add(b + "linear2.bias", {kDM});
+            y.n1_w = ps.add(b + "norm1.weight", {kDM});
+            y.n1_b = ps.add(b + "norm1.bias", {kDM});
+            y.n2_w = ps.add(b + "norm2.weight", {kDM});
+            y.n2_b = ps.add(b + "norm2.bias", {kDM});
+            lyr.push_back(y);
+        }
+        head_w = ps.add(prefix + "head.weight", {2 * kDB, kDM});
+        head_b = ps.add(prefix + "head.bias", {2 * kDB});
+        // PE divisors in float32, as the authors' PositionalEncoding computes them.
+        const float c = static_cast<float>(-std::log(10000.0) / kDM);
+        for (int i = 0; i < kDM; i += 2) div_.push_back(std::exp(static_cast<float>(i) * c));
+    }
+
+    int window() const { return W_; }
+    int layers() const { return L_; }
+
+    void init(Rng& rng, ParamStore<T>& ps) override {
+        // Layer 0 as torch.nn.TransformerEncoderLayer initialises it; the others copy it.
+        const Lyr& y = lyr[0];
+        const double xb = std::sqrt(6.0 / (kDM + 3 * kDM));   // xavier_uniform on (3d, d)
+        for (int64_t i = 0; i < ps.size(y.in_w); ++i) ps.val(y.in_w)[i] = T((2 * rng.uniform() - 1) * xb);
+        init_linear<T>(rng, ps.val(y.out_w), nullptr, kDM, kDM);   // out_proj bias stays 0
+        init_linear(rng, ps.val(y.l1_w), ps.val(y.l1_b), F_, kDM);
+        init_linear(rng, ps.val(y.l2_w), ps.val(y.l2_b), kDM, F_);
+        for (int64_t i = 0; i < kDM; ++i) ps.val(y.n1_w)[i] = ps.val(y.n2_w)[i] = T(1);
+        for (int l = 1; l < L_; ++l) {
+            const Lyr& z = lyr[static_cast<size_t>(l)];
+            const int src[] = {y.in_w, y.in_b, y.out_w, y.out_b, y.l1_w, y.l1_b, y.l2_w, y.l2_b, y.n1_w, y.n1_b, y.n2_w, y.n2_b};
+            const int dst[] = {z.in_w, z.in_b, z.out_w, z.out_b, z.l1_w, z.l1_b, z.l2_w, z.l2_b, z.n1_w, z.n1_b, z.n2_w, z.n2_b};
+            for (int i = 0; i < 12; ++i)
+                std::memcpy(ps.val(dst[i]), ps.val(src[i]), sizeof(T) * static_cast<size_t>(ps.size(src[i])));
+        }
+    }
+
+    // PE(p) row in float32 arithmetic, stored as T.
+    void pe_row(int64_t p, T* out) const {
+        const float pf = static_cast<float>(p);
+        for (int i = 0; i < kDM / 2; ++i) {
+            const float a = pf * div_[static_cast<size_t>(i)];
+            out[2 * i] = T(std::sin(a));
+            out[2 * i + 1] = T(std::cos(a));
+        }
+    }
+
+    size_t acts_size(const Rows<T>& r) const override { return layout(nullptr, r).c.used; }
+    size_t scratch_size(const Rows<T>& r) const override { return scratch_layout(nullptr, r.n).c.used; }
+
+    double flops_per_row(const Rows<T>& r) const override {
+        const double d = kDM, dh = double(kDM) / H_, Tn = double(std::max<int64_t>(1, r.len));
+        const double keys = std::min<double>(W_, (Tn + 1) / 2);   // mean keys per query (causal, banded)
+        return L_ * (2 * d * 3 * d + 2 * d * d + 2 * 2 * d * F_ + H_ * 2 * 2 * keys * dh) + 2 * d * 2 * kDB;
+    }
+
+    void forward(T* acts, const T* a, int64_t lda, const Rows<T>& r, T* mus, const ParamStore<T>& ps) const override {
+        using namespace k;
+        const int64_t n = r.n, d = kDM, dh = kDM / H_;
+        auto A = layout(acts, r);
+        for (int64_t i = 0; i < n; ++i) {
+            T* x = A.x0 + i * d;
+            pe_row(r.pos0 + i % r.len, x);
+            for (int c = 0; c < kDA; ++c) x[c] += a[i * lda + c];
+            const T* cd = r.cond + i * kCond;
+            for (int c = 0; c < kCond; ++c) x[kDA + c] += cd[c];
+        }
+        const T scale = T(1) / std::sqrt(T(dh));
+        const T* x = A.x0;
+        for (int l = 0; l < L_; ++l) {
+            const Lyr& y = lyr[static_cast<size_t>(l)];
+            const LActs& X = A.L[static_cast<size_t>(l)];
+            linear_forward(X.qkv, 3 * d, x, d, ps.val(y.in_w), ps.val(y.in_b), n, d, 3 * d);
+            band_attention_forward(X.o, d, X.P, X.qkv, 3 * d, X.qkv + d, X.qkv + 2 * d, 3 * d, r.nseq, r.len, H_, dh,
+                                   int64_t(W_), scale, A.att);
+            linear_forward(X.r1, d, X.o, d, ps.val(y.out_w), ps.val(y.out_b), n, d, d);
+            mat(X.r1, n, d, d) += cmat(x, n, d, d);
+            layernorm_forward(X.h1, d, X.m1, X.s1, X.r1, d, ps.val(y.n1_w), ps.val(y.n1_b), n, d);
+            linear_forward(X.f1, F_, X.h1, d, ps.val(y.l1_w), ps.val(y.l1_b), n, d, F_);
+            relu_forward(X.g, X.f1, n * F_);
+            linear_forward(X.r2, d, X.g, F_, ps.val(y.l2_w), ps.val(y.l2_b), n, F_, d);
+            mat(X.r2, n, d, d) += cmat(X.h1, n, d, d);
+            layernorm_forward(X.h2, d, X.m2, X.s2, X.r2, d, ps.val(y.n2_w), ps.val(y.n2_b), n, d);
+            x = X.h2;
+        }
+        linear_forward(A.out, 2 * kDB, x, d, ps.val(head_w), ps.val(head_b), n, d, 2 * kDB);
+        for (int64_t i = 0; i < n; ++i)
+            for (int c = 0; c < kDB; ++c) {
+                mus[i * 2 * kDB + c] = A.out[i * 2 * kDB + 2 * c];
+                mus[i * 2 * kDB + kDB + c] = A.out[i * 2 * kDB + 2 * c + 1];
+            }
+    }
+
+    void backward(T* acts, T* scratch, const T*, int64_t, const Rows<T>& r, const T* dmus, T* da, int64_t ldda, T* g,
+                  const ParamStore<T>& ps) const override {
+        using namespace k;
+        const int64_t n = r.n, d = kDM, dh = kDM / H_;
+        auto A = layout(acts, r);
+        auto S = scratch_layout(scratch, n);
+        const auto G = [&](int id) { return g + ps.offset[static_cast<size_t>(id)]; };
+        const T scale = T(1) / std::sqrt(T(dh));
+        for (int64_t i = 0; i < n; ++i)
+            for (int c = 0; c < kDB; ++c) {
+                S.dout[i * 2 * kDB + 2 * c] = dmus[i * 2 * kDB + c];
+                S.dout[i * 2 * kDB + 2 * c + 1] = dmus[i * 2 * kDB + kDB + c];
+            }
+        const T* xl = A.L.back().h2;
+        std::memset(S.dx, 0, sizeof(T) * static_cast<size_t>(n * d));
+        linear_backward(S.dx, d, G(head_w), G(head_b), S.dout, 2 * kDB, xl, d, ps.val(head_w), n, d, 2 * kDB);
+        for (int l = L_ - 1; l >= 0; --l) {
+            const Lyr& y = lyr[static_cast<size_t>(l)];
+            const LActs& X = A.L[static_cast<size_t>(l)];
+            const T* x = l == 0 ? A.x0 : A.L[static_cast<size_t>(l - 1)].h2;
+            // h2 = LN2(r2), r2 = h1 + l2(relu(l1(h1)))
+            std::memset(S.dr, 0, sizeof(T) * static_cast<size_t>(n * d));
+            layernorm_backward(S.dr, d, G(y.n2_w), G(y.n2_b), S.dx, d, X.r2, d, X.m2, X.s2, ps.val(y.n2_w), n, d);
+            std::memcpy(S.dh1, S.dr, sizeof(T) * static_cast<size_t>(n * d));
+            std::memset(S.dg, 0, sizeof(T) * static_cast<size_t>(n * F_));
+            linear_backward(S.dg, F_, G(y.l2_w), G(y.l2_b), S.dr, d, X.g, F_, ps.val(y.l2_w), n, F_, d);
+            std::memset(S.df1, 0, sizeof(T) * static_cast<size_t>(n * F_));
+            relu_backward(S.df1, S.dg, X.g, n * F_);
+            linear_backward(S.dh1, d, G(y.l1_w), G(y.l1_b), S.df1, F_, X.h1, d, ps.val(y.l1_w), n, d, F_);
+            // h1 = LN1(r1), r1 = x + out(attn(qkv(x)))
+            std::memset(S.dr, 0, sizeof(T) * static_cast<size_t>(n * d));
+            layernorm_backward(S.dr, d, G(y.n1_w), G(y.n1_b), S.dh1, d, X.r1, d, X.m1, X.s1, ps.val(y.n1_w), n, d);
+            std::memset(S.dob, 0, sizeof(T) * static_cast<size_t>(n * d));
+            linear_backward(S.dob, d, G(y.out_w), G(y.out_b), S.dr, d, X.o, d, ps.val(y.out_w), n, d, d);
+            std::memset(S.dqkv, 0, sizeof(T) * static_cast<size_t>(n * 3 * d));
+            band_attention_backward(S.dqkv, 3 * d, S.dqkv + d, S.dqkv + 2 * d, 3 * d, S.dob, d, X.P, X.qkv, 3 * d,
+                                    X.qkv + d, X.qkv + 2 * d, 3 * d, r.nseq, r.len, H_, dh, int64_t(W_), scale, S.att);
+            if (l > 0) {
+                std::memcpy(S.dx, S.dr, sizeof(T) * static_cast<size_t>(n * d));
+                linear_backward(S.dx, d, G(y.in_w), G(y.in_b), S.dqkv, 3 * d, x, d, ps.val(y.in_w), n, d, 3 * d);
+            } else {
+                // Only the a' columns of the first layer's input carry a gradient.
+                linear_backward<T>(nullptr, 0, G(y.in_w), G(y.in_b), S.dqkv, 3 * d, x, d, ps.val(y.in_w), n, d, 3 * d);
+                auto DA = mat(da, n, kDA, ldda);
+                DA += cmat(S.dr, n, kDA, d);
+                DA.noalias() += cmat(S.dqkv, n, 3 * d, 3 * d) * cmat(ps.val(y.in_w), 3 * d, kDA, d);
+            }
+        }
+    }
+
+    // ---- synthesis with a key/value cache ----------------------------------------------
+    // Cache of one coupling: per layer, K and V rings of W rows x 694.
+    size_t cache_size() const { return size_t(L_) * 2 * size_t(W_) * kDM; }
+    size_t step_scratch_size() const { return size_t(8) * kDM + 3 * kDM + size_t(F_) + size_t(2 * W_) + 64; }
+
+    // Token j (0-based position) of one sequence: a' (31), cond (663) -> mus (64), updating
+    // the rings (slot j % W).
+    void cached_step(T* cache, T* tmp, int64_t j, const T* a, const T* cond, T* mus, const ParamStore<T>& ps) const {
+        using namespace k;
+        const int64_t d = kDM, dh = kDM / H_;
+        T* x = tmp;
+        T* qkv = x + d;
+        T* o = qkv + 3 * d;
+        T* r1 = o + d;
+        T* h1 = r1 + d;
+        T* f1 = h1 + d;
+        T* r2 = f1 + F_;
+        T* sc = r2 + d;
+        T* out = sc + 2 * W_;
+        pe_row(j, x);
+        for (int c = 0; c < kDA; ++c) x[c] += a[c];
+        for (int c = 0; c < kCond; ++c) x[kDA + c] += cond[c];
+        const int64_t slot = j % W_, filled = std::min<int64_t>(j + 1, W_);
+        const T scale = T(1) / std::sqrt(T(dh));
+        for (int l = 0; l < L_; ++l) {
+            const Lyr& y = lyr[static_cast<size_t>(l)];
+            T* Kc = cache + size_t(l) * 2 * size_t(W_) * d;
+            T* Vc = Kc + size_t(W_) * d;
+            linear_forward(qkv, 3 * d, x, d, ps.val(y.in_w), ps.val(y.in_b), 1, d, 3 * d);
+            std::memcpy(Kc + slot * d, qkv + d, sizeof(T) * size_t(d));
+            std::memcpy(Vc + slot * d, qkv + 2 * d, sizeof(T) * size_t(d));
+            for (int h = 0; h < H_; ++h) {
+                auto Kh = cmat(Kc + h * dh, filled, dh, d);
+                auto Vh = cmat(Vc + h * dh, filled, dh, d);
+                auto q = cmat(qkv + h * dh, 1, dh, d);
+                auto s = mat(sc, 1, filled, filled);
+                s.noalias() = scale * (q * Kh.transpose());
+                softmax_rows(sc, 1, filled, filled);
+                mat(o + h * dh, 1, dh, d).noalias() = s * Vh;
+            }
+            linear_forward(r1, d, o, d, ps.val(y.out_w), ps.val(y.out_b), 1, d, d);
+            for (int64_t c = 0; c < d; ++c) r1[c] += x[c];
+            T m, rs;
+            layernorm_forward(h1, d, &m, &rs, r1, d, ps.val(y.n1_w), ps.val(y.n1_b), 1, d);
+            linear_forward(f1, F_, h1, d, ps.val(y.l1_w), ps.val(y.l1_b), 1, d, F_);
+            relu_forward(f1, f1, F_);
+            linear_forward(r2, d, f1, F_, ps.val(y.l2_w), ps.val(y.l2_b), 1, F_, d);
+            for (int64_t c = 0; c < d; ++c) r2[c] += h1[c];
+            layernorm_forward(x, d, &m, &rs, r2, d, ps.val(y.n2_w), ps.val(y.n2_b), 1, d);
+        }
+        linear_forward(out, 2 * kDB, x, d, ps.val(head_w), ps.val(head_b), 1, d, 2 * kDB);
+        for (int c = 0; c < kDB; ++c) {
+            mus[c] = out[2 * c];
+            mus[kDB + c] = out[2 * c + 1];
+        }
+    }
+
+private:
+    struct Lyr {
+        int in_w, in_b, out_w, out_b, l1_w, l1_b, l2_w, l2_b, n1_w, n1_b, n2_w, n2_b;
+    };
+    struct LActs {
+        T *qkv, *P, *o, *r1, *m1, *s1, *h1, *f1, *g, *r2, *m2, *s2, *h2;
+    };
+    struct Acts {
+        Carve<T> c;
+        T *x0, *out, *att;
+        std::vector<LActs> L;
+    };
+    struct Scratch {
+        Carve<T> c;
+        T *dout, *dx, *dr, *dh1, *dg, *df1, *dob, *dqkv, *att;
+    };
+    Acts layout(T* base, const Rows<T>& r) const {
+        const int64_t n = r.n, d = kDM;
+        Acts A{Carve<T>{base}, nullptr, nullptr, nullptr, {}};
+        A.x0 = A.c.take(n * d);
+        A.out = A.c.take(n * 2 * kDB);
+        A.att = A.c.take(int64_t(W_) * 2 * W_);
+        for (int l = 0; l < L_; ++l) {
+            LActs x;
+            x.qkv = A.c.take(n * 3 * d);
+            x.P = A.c.take(n * H_ * W_);
+            x.o = A.c.take(n * d);
+            x.r1 = A.c.take(n * d);
+            x.m1 = A.c.take(n);
+            x.s1 = A.c.take(n);
+            x.h1 = A.c.take(n * d);
+            x.f1 = A.c.take(n * F_);
+            x.g = A.c.take(n * F_);
+            x.r2 = A.c.take(n * d);
+            x.m2 = A.c.take(n);
+            x.s2 = A.c.take(n);
+            x.h2 = A.c.take(n * d);
+            A.L.push_back(x);
+        }
+        return A;
+    }
+    Scratch scratch_layout(T* base, int64_t n) const {
+        const int64_t d = kDM;
+        Scratch S{Carve<T>{base}, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+        S.dout = S.c.take(n * 2 * kDB);
+        S.dx = S.c.take(n * d);
+        S.dr = S.c.take(n * d);
+        S.dh1 = S.c.take(n * d);
+        S.dg = S.c.take(n * F_);
+        S.df1 = S.c.take(n * F_);
+        S.dob = S.c.take(n * d);
+        S.dqkv = S.c.take(n * 3 * d);
+        S.att = S.c.take(int64_t(4) * W_ * W_);
+        return S;
+    }
+
+    int H_, L_, F_, W_;
+    std::vector<Lyr> lyr;
+    int head_w, head_b;
+    std::vector<float> div_;
+};
+
+}  // namespace fs::flow

@@ -1,0 +1,98 @@
+// to_canonical: mapping -> units/axes -> resample the Motion to 30 fps -> FK -> the 21
+// canonical joints in metres, Y up; missing optional joints are synthesized.
+#include "core/rig/canonical_motion.h"
+
+#include "core/motion/forward_kinematics.h"
+#include "core/motion/resample.h"
+
+#include <cmath>
+
+namespace fs {
+
+namespace {
+
+// Where each spine-chain joint sits along Hips -> Head in the Bandai rig (bone-length
+// fraction); a missing one is placed between its nearest present neighbours by these.
+constexpr int kChain[] = {kHips, kSpine, kChest, kNeck, kHead};
+constexpr double kChainT[] = {0.0, 0.33, 0.52, 0.86, 1.0};
+constexpr double kShoulderT = 0.72;        // Shoulder along Chest -> UpperArm (Bandai)
+constexpr double kToeLengthPerLeg = 0.147; // toe joint ahead of the ankle / (hip-to-ankle length)
+constexpr double kToeDropPerLeg = 0.06;    // and below it
+
+}  // namespace
+
+Result<CanonicalMotion> to_canonical(const Clip& clip, const MappingOverride* override_map) {
+    const Skeleton& sk = clip.skeleton;
+    auto mapped = map_joints(sk, override_map);
+    if (!mapped) {
+        Error e = mapped.error();
+        if (e.file.empty()) e.file = clip.source;
+        return e;
+    }
+    CanonicalMotion out;
+    out.mapping = std::move(mapped.value());
+    const JointMapping& m = out.mapping;
+    if (!m.usable()) {
+        std::string names;
+        for (const auto& n : m.required_missing) names += (names.empty() ? "" : ", ") + n;
+        return file_error(clip.source, "cannot read this rig (" + m.rig + ") as the canonical skeleton: no joint found for " + names +
+                                           " (name them in a mapping file: {\"" + m.required_missing.front() + "\": \"<source joint>\"})");
+    }
+    if (clip.motion.num_frames <= 0) return file_error(clip.source, "the clip has no frames");
+    if (clip.motion.num_channels != sk.num_channels ||
+        clip.motion.values.size() != static_cast<size_t>(clip.motion.num_frames) * static_cast<size_t>(sk.num_channels))
+        return file_error(clip.source, "motion data does not match the skeleton's channel count");
+
+    out.units = detect_units_axes(sk, clip.motion, m);
+    out.source_fps = clip.motion.fps();
+    const bool same_rate = std::abs(clip.motion.fps() - kCanonicalFps) < 1e-4 * kCanonicalFps;   // "0.0333333" is 30 fps
+    const Motion resampled = same_rate ? Motion{} : resample(sk, clip.motion, kCanonicalFps);
+    const Motion& mo = same_rate ? clip.motion : resampled;
+
+    out.num_frames = mo.num_frames;
+    out.fps = kCanonicalFps;
+    out.positions.assign(static_cast<size_t>(mo.num_frames) * kCanonicalJoints, Eigen::Vector3d::Zero());
+    const auto src = [&](int c) { return m.source[static_cast<size_t>(c)]; };
+    const Eigen::Matrix3d R = out.units.to_internal;
+
+    // Toes missing: an offset in the foot's own frame, set up at frame 0 (ahead along the
+    // facing direction, a little down), then carried by the foot's rotation.
+    Eigen::Vector3d toe_local[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    WorldPose pose;
+    for (int f = 0; f < mo.num_frames; ++f) {
+        forward_kinematics(sk, mo.frame(f), pose);
+        Eigen::Vector3d* row = out.positions.data() + static_cast<size_t>(f) * kCanonicalJoints;
+        for (int c = 0; c < kCanonicalJoints; ++c)
+            if (src(c) >= 0) row[c] = out.units.to_metres_y_up(pose.positions[static_cast<size_t>(src(c))]);
+
+        for (size_t i = 1; i + 1 < std::size(kChain); ++i) {
+            if (src(kChain[i]) >= 0) continue;
+            size_t lo = i - 1, hi = i + 1;
+            while (lo > 0 && src(kChain[lo]) < 0) --lo;
+            while (hi + 1 < std::size(kChain) && src(kChain[hi]) < 0) ++hi;
+            const double t = (kChainT[i] - kChainT[lo]) / (kChainT[hi] - kChainT[lo]);
+            row[kChain[i]] = row[kChain[lo]] + t * (row[kChain[hi]] - row[kChain[lo]]);
+        }
+        for (auto [sh, ua] : {std::pair{kShoulderL, kUpperArmL}, std::pair{kShoulderR, kUpperArmR}})
+            if (src(sh) < 0) row[sh] = row[kChest] + kShoulderT * (row[ua] - row[kChest]);
+
+        const int toes[2] = {kToesL, kToesR}, feet[2] = {kFootL, kFootR}, uppers[2] = {kUpperLegL, kUpperLegR},
+                  lowers[2] = {kLowerLegL, kLowerLegR};
+        for (int s = 0; s < 2; ++s) {
+            if (src(toes[s]) >= 0) continue;
+            const Eigen::Matrix3d foot_rot = R * pose.rotations[static_cast<size_t>(src(feet[s]))].toRotationMatrix();
+            if (f == 0) {
+                const double leg = (row[uppers[s]] - row[lowers[s]]).norm() + (row[lowers[s]] - row[feet[s]]).norm();
+                const Eigen::Vector3d across = row[kUpperLegL] - row[kUpperLegR];
+                Eigen::Vector3d fwd(-across.z(), 0, across.x());   // across x up
+                fwd = fwd.norm() > 1e-9 ? fwd.normalized() : Eigen::Vector3d::UnitZ();
+                const Eigen::Vector3d off = leg * (kToeLengthPerLeg * fwd - kToeDropPerLeg * Eigen::Vector3d::UnitY());
+                toe_local[s] = foot_rot.transpose() * off;
+            }
+            row[toes[s]] = row[feet[s]] + foot_rot * toe_local[s];
+        }
+    }
+    return out;
+}
+
+}  // namespace fs

@@ -1,0 +1,115 @@
+#include "render/mesh.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace fs::render {
+
+MeshData make_sphere(int stacks, int slices) {
+    MeshData m;
+    const float pi = std::numbers::pi_v<float>;
+    for (int i = 0; i <= stacks; ++i) {
+        const float v = static_cast<float>(i) / stacks;
+        const float theta = v * pi;   // 0 at +Y
+        for (int j = 0; j <= slices; ++j) {
+            const float phi = 2.0f * pi * static_cast<float>(j) / slices;
+            const glm::vec3 p(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+            m.positions.push_back(p);
+            m.normals.push_back(p);
+        }
+    }
+    const uint32_t row = static_cast<uint32_t>(slices + 1);
+    for (uint32_t i = 0; i < static_cast<uint32_t>(stacks); ++i) {
+        for (uint32_t j = 0; j < static_cast<uint32_t>(slices); ++j) {
+            const uint32_t a = i * row + j, b = a + row;
+            m.indices.insert(m.indices.end(), {a, a + 1, b, b, a + 1, b + 1});
+        }
+    }
+    return m;
+}
+
+MeshData make_cylinder(int slices) {
+    MeshData m;
+    const float pi = std::numbers::pi_v<float>;
+    for (int j = 0; j <= slices; ++j) {
+        const float phi = 2.0f * pi * static_cast<float>(j) / slices;
+        const glm::vec3 n(std::cos(phi), 0.0f, std::sin(phi));
+        m.positions.push_back(n);
+        m.normals.push_back(n);
+        m.positions.push_back(n + glm::vec3(0, 1, 0));
+        m.normals.push_back(n);
+    }
+    for (uint32_t j = 0; j < static_cast<uint32_t>(slices); ++j) {
+        const uint32_t a = 2 * j;
+        m.indices.insert(m.indices.end(), {a, a + 1, a + 2, a + 2, a + 1, a + 3});
+    }
+    return m;
+}
+
+MeshData make_floor_quad() {
+    MeshData m;
+    m.positions = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
+    m.normals.assign(4, glm::vec3(0, 1, 0));
+    m.indices = {0, 2, 1, 0, 3, 2};
+    return m;
+}
+
+Mesh& Mesh::operator=(Mesh&& other) noexcept {
+    if (this != &other) {
+        release();
+        vao_ = other.vao_;
+        vbo_ = other.vbo_;
+        ibo_ = other.ibo_;
+        index_count_ = other.index_count_;
+        other.vao_ = other.vbo_ = other.ibo_ = 0;
+        other.index_count_ = 0;
+    }
+    return *this;
+}
+
+Mesh::~Mesh() { release(); }
+
+void Mesh::release() {
+    if (ibo_) glDeleteBuffers(1, &ibo_);
+    if (vbo_) glDeleteBuffers(1, &vbo_);
+    if (vao_) glDeleteVertexArrays(1, &vao_);
+    vao_ = vbo_ = ibo_ = 0;
+    index_count_ = 0;
+}
+
+void Mesh::upload(const MeshData& data) {
+    release();
+    // Interleaved position, normal.
+    std::vector<float> interleaved;
+    interleaved.reserve(data.positions.size() * 6);
+    for (size_t i = 0; i < data.positions.size(); ++i) {
+        const glm::vec3& p = data.positions[i];
+        const glm::vec3 n = i < data.normals.size() ? data.normals[i] : glm::vec3(0, 1, 0);
+        interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+    }
+    glGenVertexArrays(1, &vao_);
+    glBindVertexArray(vao_);
+    glGenBuffers(1, &vbo_);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(),
+                 GL_STATIC_DRAW);
+    glGenBuffers(1, &ibo_);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.indices.size() * sizeof(uint32_t)),
+                 data.indices.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glBindVertexArray(0);
+    index_count_ = static_cast<GLsizei>(data.indices.size());
+}
+
+void Mesh::draw() const {
+    if (!vao_) return;
+    glBindVertexArray(vao_);
+    glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+}
+
+}  // namespace fs::render

@@ -1,0 +1,48 @@
+// Mesh: an indexed triangle mesh on the GPU (VAO + vertex and index buffers), position and
+// normal per vertex at attribute locations 0 and 1. MeshData is the CPU side; the
+// generators build the unit primitives the skeleton renderer scales into place.
+#pragma once
+
+#include "render/gl.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace fs::render {
+
+struct MeshData {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;
+    std::vector<uint32_t> indices;   // triangles, counter-clockwise seen from outside
+};
+
+// Unit sphere at the origin.
+MeshData make_sphere(int stacks, int slices);
+// Open cylinder of radius 1 from y = 0 to y = 1 (the ends are covered by joint spheres).
+MeshData make_cylinder(int slices);
+// Square of side 2 in the XZ plane at y = 0, normal +Y.
+MeshData make_floor_quad();
+
+class Mesh {
+public:
+    Mesh() = default;
+    explicit Mesh(const MeshData& data) { upload(data); }
+    Mesh(Mesh&& other) noexcept { *this = std::move(other); }
+    Mesh& operator=(Mesh&& other) noexcept;
+    Mesh(const Mesh&) = delete;
+    Mesh& operator=(const Mesh&) = delete;
+    ~Mesh();
+
+    void upload(const MeshData& data);
+    void draw() const;   // glDrawElements with whatever program is bound
+    bool valid() const { return vao_ != 0; }
+
+private:
+    void release();
+    GLuint vao_ = 0, vbo_ = 0, ibo_ = 0;
+    GLsizei index_count_ = 0;
+};
+
+}  // namespace fs::render

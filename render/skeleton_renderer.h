@@ -1,0 +1,55 @@
+// SkeletonRenderer: draws one posed skeleton from world joint positions as shaded capsules
+// (a cylinder per bone, a sphere per joint) with a planar shadow on the floor y = 0.
+//
+// Input frame: metres, Y up, the internal frame of core/rig (to_canonical output or FK
+// scaled by UnitsAxes). The renderer knows nothing about rigs: joint i's bone runs from
+// parents[i] to i and takes joint i's colour; parents[i] = -1 draws no bone, a joint
+// radius of 0 draws no sphere (how the app hides a floor-level root or End Sites).
+// Expects the bound framebuffer to have depth and stencil (RenderTarget has both); the
+// stencil keeps overlapping shadow parts from darkening twice, so clear it per frame.
+#pragma once
+
+#include "core/common/error.h"
+#include "render/mesh.h"
+#include "render/orbit_camera.h"
+#include "render/shader_program.h"
+
+#include <glm/glm.hpp>
+
+#include <span>
+
+namespace fs::render {
+
+struct SkeletonPose {
+    std::span<const glm::vec3> positions;     // one per joint, metres, Y up
+    std::span<const int> parents;             // same length; parent index < joint index, or -1
+    std::span<const glm::vec3> colors;        // same length, RGB in [0, 1], display space
+    std::span<const float> joint_radii;       // empty: every joint uses SkeletonStyle::joint_radius
+};
+
+struct SkeletonStyle {
+    float bone_radius = 0.022f;               // metres; shrunk on short bones (fingers)
+    float joint_radius = 0.032f;              // metres
+    bool shadow = true;
+    float shadow_alpha = 0.42f;
+    glm::vec3 light_dir{0.30f, 1.0f, 0.22f};  // towards the key light; also casts the shadow
+    float opacity = 1.0f;                     // < 1 draws a ghost (blended, no depth write)
+};
+
+class SkeletonRenderer {
+public:
+    static Result<SkeletonRenderer> create();
+
+    // Joints with a non-finite position are skipped, with their bones.
+    void draw(const SkeletonPose& pose, const CameraMatrices& camera, const SkeletonStyle& style = {}) const;
+
+private:
+    enum class Pass { Shadow, Lit };
+    void draw_pass(const SkeletonPose& pose, const SkeletonStyle& style, Pass pass) const;
+
+    ShaderProgram program_;
+    Mesh sphere_;
+    Mesh cylinder_;
+};
+
+}  // namespace fs::render

@@ -1,0 +1,233 @@
+#!/usr/bin/env python3
+"""Writes the small rig fixtures of tests/rig (BVH files of rigs not in ../shared/data).
+
+Each rig is described in centimetres, Y up, facing +Z, the character's left at +X, in a
+T-pose; a short procedural walk (legs and arms swinging, root moving forward along the
+facing direction) drives it. Variants change units (scale), up axis (Z-up files express
+offsets, positions and rotation axes in Z-up coordinates), frame rate and channel order.
+Run from anywhere: python3 make_fixtures.py  (deterministic; output next to this file).
+"""
+import math
+import os
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def J(name, offset, children=(), kind=None):
+    return {"name": name, "offset": offset, "children": list(children), "kind": kind}
+
+
+def leg(side, names, hip_link=None, toe_end=None, x=9.0):
+    """names: (upper, lower, foot, toes or None)."""
+    s = 1 if side == "L" else -1
+    up, lo, ft, to = names
+    chain = []
+    if to:
+        toes = J(to, [0, -3.0, 12.0], [J(toe_end, [0, 0, 6.0])] if toe_end else [], kind="toes" + side)
+        chain = [toes]
+    foot = J(ft, [0, -41.0, 0], chain, kind="foot" + side)
+    lower = J(lo, [0, -42.0, 0], [foot], kind="knee" + side)
+    upper = J(up, [s * x, -6.0, 0] if not hip_link else [s * 3.0, -4.0, 0], [lower], kind="hip" + side)
+    if hip_link:
+        return J(hip_link, [s * (x - 3.0), -2.0, 0], [upper], kind="link")
+    return upper
+
+
+def fingers(side, prefix_fmt, fingers_list, n=3):
+    out = []
+    s = 1 if side == "L" else -1
+    for k, f in enumerate(fingers_list):
+        node = None
+        for i in range(n, 0, -1):
+            kids = [node] if node else []
+            node = J(prefix_fmt.format(f=f, i=i), [s * 3.0, 0, 0] if i > 1 else [s * 8.0, 0, 3.0 - 1.5 * k], kids, kind="finger")
+        out.append(node)
+    return out
+
+
+def arm(side, names, hand_children=(), clavicle=True, chest_y=14.0):
+    """names: (clavicle or None, upper, fore, hand)."""
+    s = 1 if side == "L" else -1
+    cl, up, fo, ha = names
+    hand = J(ha, [s * 25.0, 0, 0], list(hand_children), kind="hand" + side)
+    fore = J(fo, [s * 27.0, 0, 0], [hand], kind="elbow" + side)
+    upper = J(up, [s * 12.0, 0, 0] if cl else [s * 17.0, chest_y, 0], [fore], kind="shoulder" + side)
+    if cl:
+        return J(cl, [s * 5.0, chest_y, 0], [upper], kind="clavicle")
+    return upper
+
+
+def spine_chain(names, top_children_at, arms, neck_head, head_end=None):
+    """names: spine joints bottom to top (offsets share 45 cm); arms attach to names[top_children_at]."""
+    seg = 45.0 / (len(names) + 1)
+    head_kids = [J(head_end, [0, 12.0, 0])] if head_end else []
+    neck_name, head_name = neck_head
+    neck = J(neck_name, [0, seg if names else 45.0, 0], [J(head_name, [0, 10.0, 0], head_kids, kind="head")], kind="neck")
+    node = None
+    for i in range(len(names) - 1, -1, -1):
+        kids = ([node] if node else [neck]) + (arms if i == top_children_at else [])
+        node = J(names[i], [0, seg if i > 0 else 4.0, 0], kids, kind="spine")
+    return node
+
+
+def angles(kind, t, phase):
+    """Local rotation (rx, ry, rz) degrees for a joint kind at time t (internal Y-up axes)."""
+    w = 2 * math.pi * 1.0 * t
+    if kind is None:
+        return (0.0, 0.0, 0.0)
+    side = 1 if kind.endswith("L") else -1
+    ph = 0.0 if kind.endswith("L") else math.pi
+    if kind.startswith("hip"):
+        return (-25.0 * math.sin(w + ph), 0.0, 0.0)
+    if kind.startswith("knee"):
+        return (20.0 * (1 - math.cos(w + ph)), 0.0, 0.0)
+    if kind.startswith("foot"):
+        return (8.0 * math.sin(w + ph), 0.0, 0.0)
+    if kind.startswith("shoulder"):
+        return (20.0 * math.sin(w + ph + math.pi), 0.0, -side * 70.0)
+    if kind.startswith("elbow"):
+        return (0.0, side * (15.0 + 10.0 * math.sin(w + ph)), 0.0)
+    if kind == "finger":
+        return (0.0, 0.0, -side * 10.0 * (1 + math.sin(w + phase)))
+    if kind == "spine":
+        return (2.0, 3.0 * math.sin(w), 1.0 * math.sin(w))
+    if kind == "head":
+        return (-3.0, 5.0 * math.sin(w * 0.5), 0.0)
+    return (0.0, 0.0, 0.0)
+
+
+AXIS = {"X": 0, "Y": 1, "Z": 2}
+
+
+def write(path, root, fps, frames, units=0.01, z_up=False, rot_order="ZXY", root_order=None, all_pos=False, hips_y=99.0):
+    """units: metres per file unit (offsets are designed in cm)."""
+    scale = 0.01 / units
+    joints = []
+
+    def to_file(v):
+        x, y, z = v
+        return [x, -z, y] if z_up else [x, y, z]
+
+    def walk(node, depth, parent_end=False):
+        joints.append((node, depth))
+        for c in node["children"]:
+            walk(c, depth + 1)
+
+    walk(root, 0)
+    lines = ["HIERARCHY"]
+    channels = []   # per joint: list of channel names
+
+    def emit(node, depth):
+        ind = "\t" * depth
+        kw = "ROOT" if depth == 0 else "JOINT"
+        lines.append(f"{ind}{kw} {node['name']}")
+        lines.append(f"{ind}{{")
+        off = [scale * c for c in to_file(node["offset"])]
+        lines.append(f"{ind}\tOFFSET " + " ".join(f"{c:.6f}" for c in off))
+        order = (root_order or rot_order) if depth == 0 else rot_order
+        rot = [a + "rotation" for a in order]
+        ch = (["Xposition", "Yposition", "Zposition"] if depth == 0 or all_pos else []) + rot
+        node["_channels"] = ch
+        lines.append(f"{ind}\tCHANNELS {len(ch)} " + " ".join(ch))
+        for c in node["children"]:
+            emit(c, depth + 1)
+        if not node["children"]:
+            lines.append(f"{ind}\tEnd Site")
+            lines.append(f"{ind}\t{{")
+            lines.append(f"{ind}\t\tOFFSET " + " ".join(f"{scale * c:.6f}" for c in to_file([0, 3.0, 0] if node.get("kind") == "head" else [0, 0, 2.0])))
+            lines.append(f"{ind}\t}}")
+        lines.append(f"{ind}}}")
+
+    emit(root, 0)
+    lines.append("MOTION")
+    lines.append(f"Frames: {frames}")
+    lines.append(f"Frame Time: {1.0 / fps:.7f}")
+    for f in range(frames):
+        t = f / fps
+        row = []
+        for k, (node, depth) in enumerate(joints):
+            order = node["_channels"]
+            rx, ry, rz = angles(node.get("kind"), t, 0.3 * k)
+            if depth == 0:
+                rx, ry, rz = (1.5 * math.sin(4 * math.pi * t), 10.0 * math.sin(math.pi * t), 0.0)
+            # Internal rotation R = Rz(rz) Rx(rx) Ry(ry) expressed per axis; Z-up files turn
+            # internal axes (X, Y, Z) into file axes (X, Z, -Y).
+            vals = {"X": rx, "Y": ry, "Z": rz}
+            if z_up:
+                vals = {"X": rx, "Z": ry, "Y": -rz}
+            pos = [0.0, hips_y + 2.0 * math.cos(4 * math.pi * t), 100.0 * t] if depth == 0 else node["offset"]
+            pos = [scale * c for c in to_file(pos)]
+            for ch in order:
+                if ch.endswith("position"):
+                    row.append(pos[AXIS[ch[0]]])
+                else:
+                    row.append(vals[ch[0]])
+        lines.append(" ".join(f"{v:.6f}" for v in row))
+    with open(os.path.join(HERE, path), "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+
+
+def mixamo():
+    p = "mixamorig:"
+    names = lambda s: [p + n for n in s]
+    hand_l = fingers("L", p + "LeftHand{f}{i}", ["Thumb", "Index", "Middle", "Ring", "Pinky"])
+    hand_r = fingers("R", p + "RightHand{f}{i}", ["Thumb", "Index", "Middle", "Ring", "Pinky"])
+    arms = [arm("L", names(["LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand"]), hand_l),
+            arm("R", names(["RightShoulder", "RightArm", "RightForeArm", "RightHand"]), hand_r)]
+    spine = spine_chain(names(["Spine", "Spine1", "Spine2"]), 2, arms, (p + "Neck", p + "Head"), head_end=p + "HeadTop_End")
+    legs = [leg("L", names(["LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase"]), toe_end=p + "LeftToe_End"),
+            leg("R", names(["RightUpLeg", "RightLeg", "RightFoot", "RightToeBase"]), toe_end=p + "RightToe_End")]
+    return J(p + "Hips", [0, 0, 0], legs + [spine])
+
+
+def cmu31():
+    arms = [arm("L", ["LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand"],
+                [J("LeftFingerBase", [3.0, 0, 0], [J("LeftHandIndex1", [3.0, 0, 0], kind="finger")], kind="finger"), J("LThumb", [2.0, 0, 2.0], kind="finger")]),
+            arm("R", ["RightShoulder", "RightArm", "RightForeArm", "RightHand"],
+                [J("RightFingerBase", [-3.0, 0, 0], [J("RightHandIndex1", [-3.0, 0, 0], kind="finger")], kind="finger"), J("RThumb", [-2.0, 0, 2.0], kind="finger")])]
+    # LowerBack sits on the hips, as in the CMU conversions; Neck and Neck1 both present.
+    neck = J("Neck", [0, 8.0, 0], [J("Neck1", [0, 4.0, 0], [J("Head", [0, 8.0, 0], kind="head")], kind="neck")], kind="neck")
+    spine1 = J("Spine1", [0, 14.0, 0], [neck] + arms, kind="spine")
+    spine = J("Spine", [0, 16.0, 0], [spine1], kind="spine")
+    lower = J("LowerBack", [0, 0, 0], [spine], kind="spine")
+    legs = [leg("L", ["LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase"], hip_link="LHipJoint"),
+            leg("R", ["RightUpLeg", "RightLeg", "RightFoot", "RightToeBase"], hip_link="RHipJoint")]
+    return J("Hips", [0, 0, 0], legs + [lower])
+
+
+def hik():
+    hand_l = fingers("L", "LeftHand{f}{i}", ["Thumb", "Index", "Middle"], n=3)
+    hand_r = fingers("R", "RightHand{f}{i}", ["Thumb", "Index", "Middle"], n=3) + [J("RightHandProp", [0, -4.0, 6.0])]
+    arms = [arm("L", ["LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand"], hand_l),
+            arm("R", ["RightShoulder", "RightArm", "RightForeArm", "RightHand"], hand_r)]
+    # Four spine joints; the clavicles branch from Spine3.
+    spine = spine_chain(["Spine", "Spine1", "Spine2", "Spine3"], 3, arms, ("Neck", "Head"))
+    legs = [leg("L", ["LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase"]),
+            leg("R", ["RightUpLeg", "RightLeg", "RightFoot", "RightToeBase"])]
+    return J("Hips", [0, 0, 0], legs + [spine])
+
+
+def blender_zup():
+    arms = [arm("L", ["clavicle.L", "upperarm.L", "forearm.L", "hand.L"]),
+            arm("R", ["clavicle.R", "upperarm.R", "forearm.R", "hand.R"])]
+    spine = spine_chain(["spine", "spine.001"], 1, arms, ("neck", "head"))
+    legs = [leg("L", ["thigh.L", "calf.L", "foot.L", "toe.L"]), leg("R", ["thigh.R", "calf.R", "foot.R", "toe.R"])]
+    return J("pelvis", [0, 0, 0], legs + [spine])
+
+
+def kinect_one_spine():
+    # One spine joint, no clavicles, no toes; "Shoulder" is the upper arm, "Hip" the thigh.
+    arms = [arm("L", [None, "ShoulderLeft", "ElbowLeft", "WristLeft"], clavicle=False),
+            arm("R", [None, "ShoulderRight", "ElbowRight", "WristRight"], clavicle=False)]
+    neck = J("Neck", [0, 24.0, 0], [J("Head", [0, 12.0, 0], kind="head")], kind="neck")
+    spine = J("SpineMid", [0, 20.0, 0], [neck] + arms, kind="spine")
+    legs = [leg("L", ["HipLeft", "KneeLeft", "AnkleLeft", None]), leg("R", ["HipRight", "KneeRight", "AnkleRight", None])]
+    return J("SpineBase", [0, 0, 0], legs + [spine])
+
+
+if __name__ == "__main__":
+    write("mixamo_fingers.bvh", mixamo(), fps=30, frames=40)
+    write("cmu31_120fps.bvh", cmu31(), fps=120, frames=121, units=0.0254 / 0.45, rot_order="ZYX")
+    write("hik_4spine_inches_24fps.bvh", hik(), fps=24, frames=30, units=0.0254, rot_order="ZXY", root_order="ZXY")
+    write("blender_zup_metres_60fps.bvh", blender_zup(), fps=60, frames=60, units=1.0, z_up=True, rot_order="XYZ")
+    write("kinect_one_spine.bvh", kinect_one_spine(), fps=30, frames=30, rot_order="YXZ", all_pos=True)

@@ -1,0 +1,251 @@
+// Flow properties: exact inverse in float32, log-det = log|det J| of a numerical Jacobian,
+// wen2021's key/value cache = recomputation, encode(synthesize(z)) = z, ActNorm data init,
+// thread-count determinism, configurations as JSON.
+#include "core/common/thread_pool.h"
+#include "core/flow/basic_flow_model.h"
+#include "core/flow/flow_model.h"
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+
+using namespace fs;
+using namespace fs::flow;
+
+namespace {
+
+template <class T>
+std::vector<T> randn(std::mt19937_64& g, size_t n, double s = 1) {
+    std::normal_distribution<double> d(0, s);
+    std::vector<T> v(n);
+    for (auto& x : v) x = T(d(g));
+    return v;
+}
+template <class T>
+void randomize_heads(BasicFlowModel<T>& m, uint64_t seed, double s) {
+    std::mt19937_64 g(seed);
+    std::normal_distribution<double> d(0, s);
+    for (auto* p : m.parameters())
+        if (p->name.find("head.") != std::string::npos)
+            for (auto& v : p->value) v = T(d(g));
+    m.parameters_changed();
+}
+FlowConfig cfg(const std::string& name, int K, int window = 22) {
+    FlowConfig c = FlowConfig::named(name).value();
+    c.steps = K;
+    c.window = window;
+    return c;
+}
+bool sanitized() { return std::getenv("FLOWSTYLE_SANITIZED") != nullptr; }
+
+}  // namespace
+
+TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
+    for (std::string name : {"compact", "baseline", "wen2021"}) {
+        DYNAMIC_SECTION(name) {
+            const int K = name == "wen2021" ? (sanitized() ? 2 : 16) : 16;
+            auto m = BasicFlowModel<float>::create(cfg(name, K), 2).value();
+            std::mt19937_64 g(3);
+            const int B = name == "wen2021" ? 2 : 64, N = name == "wen2021" ? 32 : 11;
+            auto x = randn<float>(g, size_t(B) * N * kD, 1.5), c = randn<float>(g, size_t(B) * N * kDC);
+            BasicWindowBatch<float> b{B, N, x.data(), c.data()};
+            m.data_init(b);
+            randomize_heads(m, 4, name == "wen2021" ? 0.02 : 0.15);
+            auto x2 = randn<float>(g, x.size(), 1.0);
+            BasicWindowBatch<float> b2{B, N, x2.data(), c.data()};
+            const size_t rows = size_t(B) * (N - kTau);
+            std::vector<float> z(rows * kD), xi(rows * kD);
+            std::vector<double> ld(rows);
+            m.forward_rows(b2, z.data(), ld.data());
+            m.inverse_rows(b2, z.data(), xi.data());
+            double err = 0, zspread = 0;
+            for (size_t r = 0; r < rows; ++r)
+                for (int j = 0; j < kD; ++j) {
+                    const size_t w = r / size_t(N - kTau), t = kTau + r % size_t(N - kTau);
+                    err = std::max(err, double(std::abs(xi[r * kD + j] - x2[(w * N + t) * kD + j])));
+                    zspread = std::max(zspread, double(std::abs(z[r * kD + j] - x2[(w * N + t) * kD + j])));
+                }
+            WARN(name << " K=" << K << ": max |f^-1(f(x)) - x| " << err << " (max |z - x| " << zspread << ")");
+            CHECK(zspread > 0.1);   // the flow does something
+            CHECK(err < 1e-4);
+        }
+    }
+}
+
+TEST_CASE("log-det matches a numerical Jacobian (double)", "[flow][logdet]") {
+    for (std::string name : {"compact", "baseline", "wen2021"}) {
+        for (int K : {1, 3}) {
+            DYNAMIC_SECTION(name << " K=" << K) {
+                auto m = BasicFlowModel<double>::create(cfg(name, K, 2), 5).value();
+                std::mt19937_64 g(9);
+                const int Tn = name == "wen2021" ? 3 : 1, N = kTau + Tn;
+                auto x = randn<double>(g, size_t(4) * N * kD), c = randn<double>(g, size_t(4) * N * kDC);
+                m.data_init(BasicWindowBatch<double>{4, N, x.data(), c.data()});
+                randomize_heads(m, 6, name == "wen2021" ? 0.05 : 0.2);
+                BasicWindowBatch<double> b{1, N, x.data(), c.data()};
+                const int D = Tn * kD;
+                std::vector<double> z(size_t(D)), zp(size_t(D)), zm(size_t(D));
+                std::vector<double> ld(size_t(Tn)), tmp(size_t(Tn));
+                m.forward_rows(b, z.data(), ld.data());
+                Eigen::MatrixXd J(D, D);
+                const double eps = 1e-5;
+                for (int i = 0; i < D; ++i) {
+                    double& xi = x[size_t(kTau) * kD + size_t(i)];
+                    const double keep = xi;
+                    xi = keep + eps;
+                    m.forward_rows(b, zp.data(), tmp.data());
+                    xi = keep - eps;
+                    m.forward_rows(b, zm.data(), tmp.data());
+                    xi = keep;
+                    for (int o = 0; o < D; ++o) J(o, i) = (zp[size_t(o)] - zm[size_t(o)]) / (2 * eps);
+                }
+                // frame t depends only on frames <= t (block lower triangular); per-frame log-det
+                // is its diagonal block's
+                double total = 0;
+                for (int t = 0; t < Tn; ++t) {
+                    const double lj = std::log(std::abs(J.block(t * kD, t * kD, kD, kD).determinant()));
+                    INFO("frame " << t << ": numeric " << lj << ", flow " << ld[size_t(t)]);
+                    CHECK(std::abs(lj - ld[size_t(t)]) < 1e-6 * (1 + std::abs(lj)));
+                    total += ld[size_t(t)];
+                    for (int u = t + 1; u < Tn; ++u) CHECK(J.block(t * kD, u * kD, kD, kD).cwiseAbs().maxCoeff() < 1e-9);
+                }
+                CHECK(std::abs(std::log(std::abs(J.determinant())) - total) < 1e-6 * (1 + std::abs(total)));
+            }
+        }
+    }
+}
+
+TEST_CASE("wen2021 cached synthesis equals recomputation; encode(synthesize(z)) = z", "[flow][synth]") {
+    // double, K = 2, W = 5 over 14 frames so the rings wrap
+    auto m = BasicFlowModel<double>::create(cfg("wen2021", 2, 5), 7).value();
+    std::mt19937_64 g(12);
+    const int Tn = 14, N = kTau + Tn;
+    auto x = randn<double>(g, size_t(4) * N * kD), c = randn<double>(g, size_t(N) * kDC * 4);
+    m.data_init(BasicWindowBatch<double>{4, N, x.data(), c.data()});
+    randomize_heads(m, 8, 0.05);
+    auto z = randn<double>(g, size_t(Tn) * kD);
+    std::vector<double> a(size_t(N) * kD), bref(size_t(N) * kD), z2(size_t(Tn) * kD);
+    m.synthesize(z.data(), Tn, x.data(), c.data(), a.data());
+    m.synthesize_uncached(z.data(), Tn, x.data(), c.data(), bref.data());
+    double d = 0;
+    for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - bref[i]));
+    WARN("cached vs uncached synthesis: max diff " << d);
+    CHECK(d < 1e-10);
+    m.encode(a.data(), c.data(), N, z2.data(), nullptr);
+    double dz = 0;
+    for (size_t i = 0; i < z.size(); ++i) dz = std::max(dz, std::abs(z[i] - z2[i]));
+    CHECK(dz < 1e-10);
+}
+
+TEST_CASE("compact and baseline: encode(synthesize(z)) = z in float32", "[flow][synth]") {
+    for (std::string name : {"compact", "baseline"}) {
+        auto m = BasicFlowModel<float>::create(cfg(name, 16), 7).value();
+        std::mt19937_64 g(13);
+        const int Tn = 30, N = kTau + Tn;
+        auto x = randn<float>(g, size_t(N) * kD), c = randn<float>(g, size_t(N) * kDC);
+        m.data_init(BasicWindowBatch<float>{1, N, x.data(), c.data()});
+        randomize_heads(m, 8, 0.1f);
+        auto z = randn<float>(g, size_t(Tn) * kD);
+        std::vector<float> out(size_t(N) * kD), z2(size_t(Tn) * kD);
+        m.synthesize(z.data(), Tn, x.data(), c.data(), out.data());
+        m.encode(out.data(), c.data(), N, z2.data(), nullptr);
+        double dz = 0;
+        for (size_t i = 0; i < z.size(); ++i) dz = std::max(dz, double(std::abs(z[i] - z2[i])));
+        INFO(name);
+        CHECK(dz < 1e-3);
+    }
+}
+
+TEST_CASE("ActNorm data init gives zero mean, unit variance at step 0", "[flow]") {
+    auto m = BasicFlowModel<double>::create(cfg("compact", 2), 1).value();
+    std::mt19937_64 g(2);
+    const int B = 200, N = 11;
+    auto x = randn<double>(g, size_t(B) * N * kD, 3.0), c = randn<double>(g, size_t(B) * N * kDC);
+    for (auto& v : x) v += 0.7;
+    CHECK(!m.initialized());
+    m.data_init(BasicWindowBatch<double>{B, N, x.data(), c.data()});
+    CHECK(m.initialized());
+    const auto& b = m.find("steps.0.actnorm.b")->value;
+    const auto& lg = m.find("steps.0.actnorm.logs")->value;
+    for (int j = 0; j < kD; ++j) {
+        double mean = 0, var = 0;
+        for (int i = 0; i < B; ++i) mean += (x[(size_t(i) * N + kTau) * kD + j] + b[j]) * std::exp(lg[j]);
+        mean /= B;
+        for (int i = 0; i < B; ++i) {
+            const double y = (x[(size_t(i) * N + kTau) * kD + j] + b[j]) * std::exp(lg[j]) - mean;
+            var += y * y;
+        }
+        var /= B;
+        CHECK(std::abs(mean) < 1e-9);
+        CHECK(std::abs(var - 1) < 1e-4);
+    }
+}
+
+TEST_CASE("nll and gradients are deterministic for a thread count and agree across counts", "[flow][threads]") {
+    auto make = [] {
+        auto m = FlowModel::create(cfg("compact", 4), 3).value();
+        return m;
+    };
+    std::mt19937_64 g(5);
+    const int B = 37, N = 11;
+    auto x = randn<float>(g, size_t(B) * N * kD), c = randn<float>(g, size_t(B) * N * kDC);
+    WindowBatch b{B, N, x.data(), c.data()};
+    ThreadPool pool(2);
+    std::vector<float> g1, g2a, g2b;
+    double l1 = 0, l2a = 0, l2b = 0;
+    for (int run = 0; run < 3; ++run) {
+        auto m = make();
+        m.data_init(b);
+        if (run > 0) m.set_thread_pool(&pool);
+        m.zero_grad();
+        const double l = m.nll(b, true);
+        std::vector<float> gr;
+        for (auto* p : m.parameters()) gr.insert(gr.end(), p->grad.begin(), p->grad.end());
+        if (run == 0) { l1 = l; g1 = gr; }
+        if (run == 1) { l2a = l; g2a = gr; }
+        if (run == 2) { l2b = l; g2b = gr; }
+    }
+    CHECK(l2a == l2b);
+    CHECK(g2a == g2b);
+    CHECK(std::abs(l1 - l2a) < 1e-4 * std::abs(l1));
+    double d = 0, s = 0;
+    for (size_t i = 0; i < g1.size(); ++i) {
+        d = std::max(d, double(std::abs(g1[i] - g2a[i])));
+        s = std::max(s, double(std::abs(g1[i])));
+    }
+    CHECK(d < 1e-4 * s);
+}
+
+TEST_CASE("configurations are data: JSON round trip, named, errors", "[flow][config]") {
+    for (std::string n : {"compact", "wen2021", "baseline"}) {
+        auto c = FlowConfig::named(n);
+        REQUIRE(c.ok());
+        auto back = FlowConfig::from_json(c->to_json());
+        REQUIRE(back.ok());
+        CHECK(back->to_json() == c->to_json());
+    }
+    CHECK(FlowConfig::named("wen2021")->batch == 100);
+    CHECK(FlowConfig::named("wen2021")->train_frames == 32);
+    CHECK(FlowConfig::named("compact")->lr == 1e-3);
+    CHECK(!FlowConfig::from_json({{"conditioner", "lstm"}}).ok());
+    CHECK(!FlowConfig::from_json({{"steps", "many"}}).ok());
+    CHECK(!FlowConfig::from_json({{"bogus", 1}}).ok());
+    CHECK(!FlowConfig::named("/nonexistent/config.json").ok());
+    // parameter counts as the peer's
+    CHECK(FlowModel::create(*FlowConfig::named("compact"), 0)->num_trainable() == 1320944);
+}
+
+TEST_CASE("thread pool splits deterministically", "[common][threads]") {
+    ThreadPool pool(3);
+    std::vector<int> owner(100, -1);
+    pool.parallel_for(100, [&](int ci, int64_t b, int64_t e) {
+        for (int64_t i = b; i < e; ++i) owner[size_t(i)] = ci;
+    });
+    for (int i = 0; i < 100; ++i) {
+        const int expect = i < 34 ? 0 : (i < 67 ? 1 : 2);
+        CHECK(owner[size_t(i)] == expect);
+    }
+}

@@ -1,0 +1,232 @@
+// Every layer's backward pass against central finite differences in double precision,
+// then the whole flow's NLL gradient (K = 2) for all three conditioners.
+#include "core/flow/basic_flow_model.h"
+#include "core/flow/kernels.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+#include <random>
+#include <vector>
+
+using namespace fs::flow;
+using V = std::vector<double>;
+
+namespace {
+
+V randv(std::mt19937_64& g, size_t n, double s = 1.0) {
+    std::normal_distribution<double> d(0, s);
+    V v(n);
+    for (auto& x : v) x = d(g);
+    return v;
+}
+double dot(const V& a, const V& b) {
+    double s = 0;
+    for (size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+    return s;
+}
+
+// L = <R, f()>; checks dL/dx (analytic, in `grad`) against central differences on x.
+void check_grad(const char* what, V& x, const V& grad, const std::function<double()>& loss) {
+    const double eps = 1e-5;
+    double worst = 0, scale = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+        const double keep = x[i];
+        x[i] = keep + eps;
+        const double lp = loss();
+        x[i] = keep - eps;
+        const double lm = loss();
+        x[i] = keep;
+        const double num = (lp - lm) / (2 * eps);
+        worst = std::max(worst, std::abs(num - grad[i]));
+        scale = std::max(scale, std::abs(num));
+    }
+    INFO(what << ": max |analytic - numeric| " << worst << ", max |numeric| " << scale);
+    CHECK(scale > 0);
+    CHECK(worst <= 1e-6 * scale);
+}
+
+}  // namespace
+
+TEST_CASE("layer backward passes match finite differences", "[flow][grad]") {
+    std::mt19937_64 g(7);
+    SECTION("linear") {
+        const int N = 5, I = 7, O = 4;
+        V x = randv(g, N * I), W = randv(g, O * I), b = randv(g, O), R = randv(g, N * O), y(N * O);
+        auto loss = [&] { k::linear_forward(y.data(), O, x.data(), I, W.data(), b.data(), N, I, O); return dot(R, y); };
+        V dx(N * I, 0), dW(O * I, 0), db(O, 0);
+        k::linear_backward(dx.data(), I, dW.data(), db.data(), R.data(), O, x.data(), I, W.data(), N, I, O);
+        check_grad("linear dx", x, dx, loss);
+        check_grad("linear dW", W, dW, loss);
+        check_grad("linear db", b, db, loss);
+    }
+    SECTION("layernorm") {
+        const int N = 4, C = 9;
+        V x = randv(g, N * C), w = randv(g, C), b = randv(g, C), R = randv(g, N * C), y(N * C), m(N), r(N);
+        auto loss = [&] { k::layernorm_forward(y.data(), C, m.data(), r.data(), x.data(), C, w.data(), b.data(), N, C); return dot(R, y); };
+        loss();
+        V dx(N * C, 0), dw(C, 0), db(C, 0);
+        k::layernorm_backward(dx.data(), C, dw.data(), db.data(), R.data(), C, x.data(), C, m.data(), r.data(), w.data(), N, C);
+        check_grad("layernorm dx", x, dx, loss);
+        check_grad("layernorm dw", w, dw, loss);
+        check_grad("layernorm db", b, db, loss);
+    }
+    SECTION("gelu and relu") {
+        const int n = 40;
+        V x = randv(g, n, 2), R = randv(g, n), y(n);
+        auto lg = [&] { k::gelu_forward(y.data(), x.data(), n); return dot(R, y); };
+        V dx(n, 0);
+        k::gelu_backward(dx.data(), R.data(), x.data(), n);
+        check_grad("gelu", x, dx, lg);
+        for (auto& v : x) if (std::abs(v) < 1e-3) v = 0.5;   // away from the kink
+        auto lr = [&] { k::relu_forward(y.data(), x.data(), n); return dot(R, y); };
+        lr();
+        V dr(n, 0);
+        k::relu_backward(dr.data(), R.data(), y.data(), n);
+        check_grad("relu", x, dr, lr);
+    }
+    SECTION("softmax") {
+        const int rows = 3, cols = 6;
+        V x = randv(g, rows * cols), R = randv(g, rows * cols), p(rows * cols);
+        auto loss = [&] { p = x; k::softmax_rows(p.data(), rows, cols, cols); return dot(R, p); };
+        loss();
+        V d = R;
+        k::softmax_rows_backward(d.data(), p.data(), rows, cols, cols);
+        check_grad("softmax", x, d, loss);
+    }
+    SECTION("attention, full and query-only") {
+        for (int Tq : {5, 1}) {
+            const int S = 2, Tk = 5, H = 2, dh = 3, d = H * dh;
+            V q = randv(g, S * Tq * d), kk = randv(g, S * Tk * d), v = randv(g, S * Tk * d), R = randv(g, S * Tq * d);
+            V o(S * Tq * d), P(S * H * Tq * Tk), scr(Tq * Tk);
+            const double sc = 1 / std::sqrt(double(dh));
+            auto loss = [&] {
+                k::attention_forward(o.data(), d, P.data(), q.data(), d, kk.data(), v.data(), d, S, Tq, Tk, H, dh, sc);
+                return dot(R, o);
+            };
+            loss();
+            V dq(q.size(), 0), dk(kk.size(), 0), dv(v.size(), 0);
+            k::attention_backward(dq.data(), d, dk.data(), dv.data(), d, R.data(), d, P.data(), q.data(), d, kk.data(),
+                                  v.data(), d, S, Tq, Tk, H, dh, sc, scr.data());
+            check_grad("attention dq", q, dq, loss);
+            check_grad("attention dk", kk, dk, loss);
+            check_grad("attention dv", v, dv, loss);
+        }
+    }
+    SECTION("banded causal attention (mask)") {
+        for (int Tn : {4, 11}) {
+            const int S = 2, H = 2, dh = 3, d = H * dh, W = 4;
+            V q = randv(g, S * Tn * d), kk = randv(g, S * Tn * d), v = randv(g, S * Tn * d), R = randv(g, S * Tn * d);
+            V o(S * Tn * d), P(S * H * Tn * W), scr(4 * W * W);
+            const double sc = 1 / std::sqrt(double(dh));
+            auto loss = [&] {
+                k::band_attention_forward(o.data(), d, P.data(), q.data(), d, kk.data(), v.data(), d, S, Tn, H, dh, W, sc, scr.data());
+                return dot(R, o);
+            };
+            loss();
+            V dq(q.size(), 0), dk(kk.size(), 0), dv(v.size(), 0);
+            k::band_attention_backward(dq.data(), d, dk.data(), dv.data(), d, R.data(), d, P.data(), q.data(), d,
+                                       kk.data(), v.data(), d, S, Tn, H, dh, W, sc, scr.data());
+            check_grad("band attention dq", q, dq, loss);
+            check_grad("band attention dk", kk, dk, loss);
+            check_grad("band attention dv", v, dv, loss);
+            // the band: output row j does not depend on inputs outside j-W < i <= j
+            V o0 = o;
+            kk[(0 * Tn + 0) * d] += 1;   // key 0 of sequence 0
+            loss();
+            for (int j = W; j < Tn; ++j)
+                for (int c = 0; c < d; ++c) CHECK(o[(0 * Tn + j) * d + c] == o0[(0 * Tn + j) * d + c]);
+        }
+    }
+}
+
+namespace {
+
+FlowConfig small_config(const std::string& name, int K) {
+    FlowConfig c = FlowConfig::named(name).value();
+    c.steps = K;
+    if (name == "wen2021") c.window = 3;
+    if (name == "baseline") c.d_ff = 16;
+    return c;
+}
+
+// Random heads so the couplings (and the conditioner gradients) are not trivial.
+template <class T>
+void randomize_heads(BasicFlowModel<T>& m, uint64_t seed, double s = 0.05) {
+    std::mt19937_64 g(seed);
+    std::normal_distribution<double> d(0, s);
+    for (auto* p : m.parameters())
+        if (p->name.find("head.") != std::string::npos)
+            for (auto& v : p->value) v = T(d(g));
+    m.parameters_changed();
+}
+
+template <class T>
+std::vector<T> randn(std::mt19937_64& g, size_t n) {
+    std::normal_distribution<double> d(0, 1);
+    std::vector<T> v(n);
+    for (auto& x : v) x = T(d(g));
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("whole-flow NLL gradient matches finite differences (K = 2, double)", "[flow][grad]") {
+    for (std::string name : {"compact", "baseline", "wen2021"}) {
+        DYNAMIC_SECTION(name) {
+            auto m = BasicFlowModel<double>::create(small_config(name, 2), 3).value();
+            std::mt19937_64 g(11);
+            const int B = name == "wen2021" ? 2 : 3, N = name == "wen2021" ? 15 : 12;   // wen: 5 steps, W = 3
+            auto poses = randn<double>(g, size_t(B) * N * kD), ctl = randn<double>(g, size_t(B) * N * kDC);
+            BasicWindowBatch<double> b{B, N, poses.data(), ctl.data()};
+            m.data_init(b);
+            randomize_heads(m, 5, name == "wen2021" ? 0.02 : 0.1);
+            // analytic, both with stored activations and with per-step recomputation
+            m.zero_grad();
+            m.nll(b, true);
+            std::vector<std::vector<double>> grads;
+            for (auto* p : m.parameters()) grads.push_back(p->grad);
+            m.set_store_budget_bytes(0);
+            m.zero_grad();
+            m.nll(b, true);
+            size_t pi = 0;
+            double recompute_diff = 0;
+            for (auto* p : m.parameters()) {
+                for (size_t j = 0; j < p->grad.size(); ++j)
+                    recompute_diff = std::max(recompute_diff, std::abs(p->grad[j] - grads[pi][j]) / (1 + std::abs(grads[pi][j])));
+                ++pi;
+            }
+            CHECK(recompute_diff <= 1e-12);
+            // numeric, a few entries of every trainable tensor
+            std::mt19937_64 pick(1);
+            double worst = 0;
+            int checked = 0;
+            pi = 0;
+            for (auto* p : m.parameters()) {
+                const auto& gr = grads[pi++];
+                if (!p->trainable) continue;
+                const int samples = name == "wen2021" ? 1 : 3;
+                for (int s = 0; s < samples; ++s) {
+                    const size_t j = pick() % p->value.size();
+                    // 5-point central difference: truncation O(eps^4), rounding ~1e-10 here
+                    const double keep = p->value[j], eps = 1e-4;
+                    auto at = [&](double v) {
+                        p->value[j] = v;
+                        m.parameters_changed();
+                        return m.nll(b, false);
+                    };
+                    const double num = (-at(keep + 2 * eps) + 8 * at(keep + eps) - 8 * at(keep - eps) + at(keep - 2 * eps)) / (12 * eps);
+                    p->value[j] = keep;
+                    m.parameters_changed();
+                    const double err = std::abs(num - gr[j]) / (std::max(std::abs(num), std::abs(gr[j])) + 1e-3);
+                    INFO(p->name << "[" << j << "]: analytic " << gr[j] << ", numeric " << num);
+                    CHECK(err < 1e-6);
+                    worst = std::max(worst, err);
+                    ++checked;
+                }
+            }
+            WARN(name << ": " << checked << " gradient entries checked, worst relative error " << worst);
+        }
+    }
+}

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# GUI end to end: a malformed BVH and a missing file must not crash the editor. It exits
+# 0 after the screenshot, prints the error with file:line:col on stderr, shows it (the
+# dumped UI state has it in the slot and in the error modal) and still loads the good clip.
+# Usage: bash bad_clip.sh BIN_DIR SHARED_DIR SRC_DIR
+set -euo pipefail
+BIN_DIR=$1 SHARED_DIR=$2 SRC_DIR=$3
+if [ -z "${DISPLAY:-}" ]; then
+  exec xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$@"
+fi
+PY=$(command -v python3)
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+GOOD=$SRC_DIR/assets/clips/dataset-2_walk_normal_001.bvh
+
+# Line 4, after OFFSET: a word where a number must be.
+printf 'HIERARCHY\nROOT Hips\n{\n\tOFFSET 0.0 abc 0.0\n\tCHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\nFrames: 1\nFrame Time: 0.033333\n0 0 0\n' > "$TMP/broken.bvh"
+
+"$BIN_DIR/flowstyle" --style "$TMP/broken.bvh" --content "$GOOD" --size 1024x640 --frames 5 \
+  --screenshot "$TMP/shot.png" --dump-state "$TMP/state.json" 2> "$TMP/stderr.txt" || {
+  echo "flowstyle exited with $? on a malformed clip"; cat "$TMP/stderr.txt"; exit 1; }
+cat "$TMP/stderr.txt"
+grep -Eq "broken\.bvh:4:[0-9]+: " "$TMP/stderr.txt" || { echo "stderr lacks broken.bvh:4:COL: error"; exit 1; }
+"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1024 640
+
+"$PY" - "$TMP/state.json" <<'PYEOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+style, content = s["slots"]["style"], s["slots"]["content"]
+assert not style["loaded"] and "broken.bvh:4:" in style["error"], style
+assert s["error_modal"] and "broken.bvh:4:" in s["error_modal"][0], s["error_modal"]
+assert content["loaded"] and content["error"] == "", content
+print("state ok: style error:", style["error"])
+PYEOF
+
+# A file that does not exist, and one that is binary junk: both errors, exit 0.
+head -c 4096 /dev/urandom > "$TMP/junk.bvh"
+"$BIN_DIR/flowstyle" --style "$TMP/nope.bvh" --content "$TMP/junk.bvh" --size 800x600 --frames 3 \
+  --screenshot "$TMP/shot2.png" --dump-state "$TMP/state2.json" 2> "$TMP/stderr2.txt" || {
+  echo "flowstyle exited with $? on missing/junk clips"; cat "$TMP/stderr2.txt"; exit 1; }
+cat "$TMP/stderr2.txt"
+"$PY" - "$TMP/state2.json" <<'PYEOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+for key, name in (("style", "nope.bvh"), ("content", "junk.bvh")):
+    slot = s["slots"][key]
+    assert not slot["loaded"] and name in slot["error"], (key, slot)
+assert len(s["error_modal"]) == 2, s["error_modal"]
+print("state ok: missing and junk files reported")
+PYEOF
+echo "gui bad clip: ok"

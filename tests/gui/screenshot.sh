@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# GUI end to end: open two real clips, render 30 frames, save the window, check the PNG
+# (size, not blank, both skeletons drawn with left/right tints) and the dumped UI state.
+# Usage: bash screenshot.sh BIN_DIR SHARED_DIR SRC_DIR
+set -euo pipefail
+BIN_DIR=$1 SHARED_DIR=$2 SRC_DIR=$3
+if [ -z "${DISPLAY:-}" ]; then
+  exec xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$@"
+fi
+PY=$(command -v python3)
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+
+STYLE=$SRC_DIR/assets/clips/dataset-2_walk_elderly_001.bvh
+CONTENT=$SRC_DIR/assets/clips/dataset-2_walk_normal_001.bvh
+for f in "$STYLE" "$CONTENT"; do [ -f "$f" ] || { echo "missing sample clip $f"; exit 1; }; done
+
+"$BIN_DIR/flowstyle" --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 30 \
+  --screenshot "$TMP/shot.png" --dump-state "$TMP/state.json" 2> "$TMP/stderr.txt" || {
+  echo "flowstyle exited with $?"; cat "$TMP/stderr.txt"; exit 1; }
+cat "$TMP/stderr.txt"
+[ -s "$TMP/shot.png" ] || { echo "no screenshot written"; exit 1; }
+
+# Layout: clips panel is the left 24% (>= 300 px), then three equal viewports; the style
+# and content viewports are the first two.
+"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1200 700 --skeleton-in 0.26 0.50 0.51 0.75
+
+"$PY" - "$TMP/state.json" <<'PYEOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["window"] == {"width": 1200, "height": 700}, s["window"]
+for key in ("style", "content"):
+    slot = s["slots"][key]
+    assert slot["loaded"], (key, slot)
+    assert slot["error"] == "", (key, slot["error"])
+    assert slot["frames"] > 0 and slot["display_frames"] > 0, slot
+    assert slot["display"] in ("canonical", "raw_fk"), slot
+assert s["error_modal"] == [], s["error_modal"]
+assert s["timeline"]["duration_s"] > 0 and s["timeline"]["frame"] > 0, s["timeline"]
+assert s["result"]["available"] is False
+print("state ok:", {k: (v["name"], v["display"], v["display_frames"]) for k, v in s["slots"].items()})
+PYEOF
+echo "gui screenshot: ok"

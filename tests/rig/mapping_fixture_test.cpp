@@ -1,0 +1,295 @@
+// Joint mapping and units/axes on the hand-made rig fixtures (tests/data/rigs, written by
+// make_fixtures.py): rigs not in ../shared/data.
+#include "core/rig/canonical_motion.h"
+#include "rig_test_util.h"
+
+#include "core/common/atomic_file.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+
+using namespace fs;
+using rigtest::mapped;
+
+namespace {
+
+bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+void check_all(const Skeleton& sk, const JointMapping& m, const std::array<const char*, kCanonicalJoints>& want) {
+    for (int c = 0; c < kCanonicalJoints; ++c) {
+        INFO(kCanonicalJointNames[static_cast<size_t>(c)]);
+        CHECK(mapped(sk, m, c) == want[static_cast<size_t>(c)]);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("Mixamo: namespace stripped, fingers and HeadTop_End unmapped but kept", "[rig]") {
+    const Clip clip = rigtest::load(rigtest::fixture("mixamo_fingers.bvh"));
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(m->rig == "mixamo");
+    CHECK(m->complete());
+    check_all(clip.skeleton, *m, {"mixamorig:Hips", "mixamorig:Spine", "mixamorig:Spine2", "mixamorig:Neck", "mixamorig:Head",
+                                  "mixamorig:LeftShoulder", "mixamorig:LeftArm", "mixamorig:LeftForeArm", "mixamorig:LeftHand",
+                                  "mixamorig:RightShoulder", "mixamorig:RightArm", "mixamorig:RightForeArm", "mixamorig:RightHand",
+                                  "mixamorig:LeftUpLeg", "mixamorig:LeftLeg", "mixamorig:LeftFoot", "mixamorig:LeftToeBase",
+                                  "mixamorig:RightUpLeg", "mixamorig:RightLeg", "mixamorig:RightFoot", "mixamorig:RightToeBase"});
+    CHECK(contains(m->unmapped, "mixamorig:HeadTop_End"));
+    CHECK(contains(m->unmapped, "mixamorig:Spine1"));
+    CHECK(contains(m->unmapped, "mixamorig:LeftHandThumb1"));
+    CHECK(contains(m->unmapped, "mixamorig:RightHandPinky3"));
+    CHECK(contains(m->unmapped, "mixamorig:LeftToe_End"));
+    // 5 fingers x 3 x 2 hands + Spine1 + HeadTop_End + 2 toe ends.
+    CHECK(m->unmapped.size() == 34);
+    // Nothing is dropped: mapped + unmapped = every non-End-Site joint.
+    CHECK(m->unmapped.size() + kCanonicalJoints == static_cast<size_t>(clip.skeleton.num_joints_without_end_sites()));
+    const UnitsAxes u = detect_units_axes(clip.skeleton, clip.motion, *m);
+    CHECK(u.up == UpAxis::Y);
+    CHECK(u.metres_per_unit == Approx(0.01));
+}
+
+TEST_CASE("CMU 31-joint at 120 fps: hip links, LowerBack and Neck1 unmapped, CMU units", "[rig]") {
+    const Clip clip = rigtest::load(rigtest::fixture("cmu31_120fps.bvh"));
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(m->rig == "cmu31");
+    CHECK(m->complete());
+    check_all(clip.skeleton, *m, {"Hips", "Spine", "Spine1", "Neck", "Head",
+                                  "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand",
+                                  "RightShoulder", "RightArm", "RightForeArm", "RightHand",
+                                  "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase",
+                                  "RightUpLeg", "RightLeg", "RightFoot", "RightToeBase"});
+    for (const char* n : {"LHipJoint", "RHipJoint", "LowerBack", "Neck1", "LeftFingerBase", "LeftHandIndex1", "LThumb", "RThumb"})
+        CHECK(contains(m->unmapped, n));
+    CHECK(m->unmapped.size() == 10);
+    const UnitsAxes u = detect_units_axes(clip.skeleton, clip.motion, *m);
+    CHECK(u.up == UpAxis::Y);
+    CHECK(u.unit == "cmu");
+    CHECK(u.metres_per_unit == Approx(0.0254 / 0.45));
+
+    auto cm = to_canonical(clip);
+    REQUIRE(cm.ok());
+    CHECK(cm->source_fps == Approx(120.0).epsilon(1e-4));
+    CHECK(cm->num_frames == 30);   // 121 frames of 1/120 s -> round(121 / 4)
+}
+
+TEST_CASE("MotionBuilder/HumanIK, 4 spine joints, inches, 24 fps: Chest is where the clavicles branch", "[rig]") {
+    const Clip clip = rigtest::load(rigtest::fixture("hik_4spine_inches_24fps.bvh"));
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(m->rig == "hik");
+    CHECK(m->complete());
+    CHECK(mapped(clip.skeleton, *m, kSpine) == "Spine");
+    CHECK(mapped(clip.skeleton, *m, kChest) == "Spine3");
+    CHECK(mapped(clip.skeleton, *m, kNeck) == "Neck");
+    CHECK(mapped(clip.skeleton, *m, kUpperArmL) == "LeftArm");
+    CHECK(mapped(clip.skeleton, *m, kShoulderR) == "RightShoulder");
+    CHECK(contains(m->unmapped, "Spine1"));
+    CHECK(contains(m->unmapped, "Spine2"));
+    CHECK(contains(m->unmapped, "RightHandProp"));
+    const UnitsAxes u = detect_units_axes(clip.skeleton, clip.motion, *m);
+    CHECK(u.up == UpAxis::Y);
+    CHECK(u.unit == "inch");
+    CHECK(u.metres_per_unit == Approx(0.0254));
+    CHECK(u.height_m > 1.5);
+    CHECK(u.height_m < 1.95);
+
+    auto cm = to_canonical(clip);
+    REQUIRE(cm.ok());
+    CHECK(cm->num_frames == 38);   // 30 frames at 24 fps = 1.25 s -> 37.5 -> 38 at 30 fps
+}
+
+TEST_CASE("Blender-style Z-up file in metres, 60 fps: Z up, scale 1, lands Y up", "[rig]") {
+    const Clip clip = rigtest::load(rigtest::fixture("blender_zup_metres_60fps.bvh"));
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(m->rig == "custom");
+    CHECK(m->complete());
+    check_all(clip.skeleton, *m, {"pelvis", "spine", "spine.001", "neck", "head",
+                                  "clavicle.L", "upperarm.L", "forearm.L", "hand.L",
+                                  "clavicle.R", "upperarm.R", "forearm.R", "hand.R",
+                                  "thigh.L", "calf.L", "foot.L", "toe.L", "thigh.R", "calf.R", "foot.R", "toe.R"});
+    const UnitsAxes u = detect_units_axes(clip.skeleton, clip.motion, *m);
+    CHECK(u.up == UpAxis::Z);
+    CHECK(u.up_sign == 1);
+    CHECK(up_axis_name(u) == "Z");
+    CHECK(u.metres_per_unit == 1.0);
+    // File +Z (up) -> internal +Y; file -Y (Blender forward) -> internal +Z.
+    CHECK((u.to_internal * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitY()).norm() < 1e-12);
+    CHECK((u.to_internal * -Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
+    CHECK(std::abs(u.to_internal.determinant() - 1.0) < 1e-12);
+    const Eigen::Vector3d p(0.3, -0.2, 1.1);
+    CHECK((u.from_metres_y_up(u.to_metres_y_up(p)) - p).norm() < 1e-12);
+
+    auto cm = to_canonical(clip);
+    REQUIRE(cm.ok());
+    CHECK(cm->num_frames == 30);
+    for (int f = 0; f < cm->num_frames; ++f) {
+        CHECK(cm->at(f, kHead).y() > 1.3);                    // head up in +Y, metres
+        CHECK(cm->at(f, kFootL).y() < 0.35);   // the fixture walk lifts the foot up to ~0.3 m
+        CHECK(cm->at(f, kToesL).y() > -0.02);
+    }
+    // The walk is horizontal: the hips keep their height.
+    CHECK(std::abs(cm->at(cm->num_frames - 1, kHips).y() - cm->at(0, kHips).y()) < 0.05);
+}
+
+TEST_CASE("One spine joint, no clavicles, no toes (Kinect names): stand-ins synthesized", "[rig]") {
+    const Clip clip = rigtest::load(rigtest::fixture("kinect_one_spine.bvh"));
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(m->rig == "custom");
+    CHECK(m->usable());
+    CHECK_FALSE(m->complete());
+    CHECK(mapped(clip.skeleton, *m, kHips) == "SpineBase");
+    CHECK(mapped(clip.skeleton, *m, kChest) == "SpineMid");
+    CHECK(mapped(clip.skeleton, *m, kUpperArmL) == "ShoulderLeft");   // a Kinect "shoulder" is the upper arm
+    CHECK(mapped(clip.skeleton, *m, kLowerArmR) == "ElbowRight");
+    CHECK(mapped(clip.skeleton, *m, kHandL) == "WristLeft");
+    CHECK(mapped(clip.skeleton, *m, kUpperLegL) == "HipLeft");         // a sided hip with no thigh below is the thigh
+    CHECK(mapped(clip.skeleton, *m, kFootR) == "AnkleRight");
+    const std::vector<std::string> want_missing = {"Spine", "Shoulder_L", "Shoulder_R", "Toes_L", "Toes_R"};
+    CHECK(m->missing == want_missing);
+    CHECK(m->synthesized == want_missing);
+    CHECK(m->required_missing.empty());
+    CHECK(m->notes.size() == 5);
+
+    auto cm = to_canonical(clip);
+    REQUIRE(cm.ok());
+    for (int f = 0; f < cm->num_frames; ++f) {
+        // Spine between hips and chest; shoulders between chest and upper arms.
+        const Eigen::Vector3d hips = cm->at(f, kHips), chest = cm->at(f, kChest), spine = cm->at(f, kSpine);
+        CHECK((spine - hips).norm() + (chest - spine).norm() == Approx((chest - hips).norm()).epsilon(1e-9));
+        CHECK(spine.y() > hips.y());
+        CHECK(spine.y() < chest.y());
+        CHECK((cm->at(f, kShoulderL) - chest).norm() < (cm->at(f, kUpperArmL) - chest).norm());
+        // Toes: ahead of the foot (the walk goes +Z), below it, a toe's length away.
+        for (auto [toe, foot] : {std::pair{kToesL, kFootL}, std::pair{kToesR, kFootR}}) {
+            const Eigen::Vector3d d = cm->at(f, toe) - cm->at(f, foot);
+            CHECK(d.norm() > 0.08);
+            CHECK(d.norm() < 0.2);
+            CHECK(d.z() > 0.03);   // ahead, tilted with the foot
+        }
+    }
+}
+
+TEST_CASE("A rig without arms is refused, naming what is missing", "[rig]") {
+    Clip clip = rigtest::load(rigtest::fixture("kinect_one_spine.bvh"));
+    // Rename the arm joints to something unrecognisable.
+    for (auto& j : clip.skeleton.joints)
+        if (j.name.find("Elbow") != std::string::npos || j.name.find("Wrist") != std::string::npos ||
+            j.name.find("Shoulder") != std::string::npos)
+            j.name = "prop_" + std::to_string(&j - clip.skeleton.joints.data());
+    clip.source = "armless.bvh";
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK_FALSE(m->usable());
+    CHECK(m->rig == "unknown");
+    CHECK(contains(m->required_missing, "UpperArm_L"));
+    CHECK(contains(m->required_missing, "Hand_R"));
+    auto cm = to_canonical(clip);
+    REQUIRE_FALSE(cm.ok());
+    const std::string msg = cm.error().str();
+    CHECK(msg.find("armless.bvh") != std::string::npos);
+    CHECK(msg.find("UpperArm_L") != std::string::npos);
+    CHECK(msg.find("LowerArm_R") != std::string::npos);
+    CHECK(msg.find("Hand_L") != std::string::npos);
+}
+
+TEST_CASE("Name matching: separators, case, sides and synonyms", "[rig]") {
+    // A chain built in code with unusual but common spellings.
+    Skeleton sk;
+    auto add = [&](const std::string& name, int parent, Eigen::Vector3d off) {
+        Joint j;
+        j.name = name;
+        j.parent = parent;
+        j.offset = off;
+        sk.joints.push_back(j);
+        return static_cast<int>(sk.joints.size()) - 1;
+    };
+    const int root = add("Reference", -1, {0, 0, 0});
+    const int pelvis = add("Bip01_Pelvis", root, {0, 95, 0});
+    const int thl = add("Bip01_L_Thigh", pelvis, {9, -5, 0});
+    const int cal = add("Bip01_L_Calf", thl, {0, -42, 0});
+    const int ftl = add("Bip01_L_Foot", cal, {0, -41, 0});
+    add("Bip01_L_Toe0", ftl, {0, -4, 12});
+    const int thr = add("r_upperleg", pelvis, {-9, -5, 0});
+    const int shr = add("r_shin", thr, {0, -42, 0});
+    const int ankr = add("r_ankle", shr, {0, -41, 0});
+    add("R_Ball", ankr, {0, -4, 12});
+    const int sp = add("SPINE_LOWER", pelvis, {0, 10, 0});
+    const int ch = add("upper-chest", sp, {0, 20, 0});
+    const int nk = add("neck_01", ch, {0, 15, 0});
+    add("HEAD", nk, {0, 10, 0});
+    const int cl = add("LeftCollar", ch, {5, 12, 0});
+    const int ua = add("Left_UpperArm", cl, {12, 0, 0});
+    const int la = add("left_lower_arm", ua, {27, 0, 0});
+    add("LeftForeArmTwist", la, {10, 0, 0});
+    add("leftWrist", la, {25, 0, 0});
+    const int clr = add("RClavicle", ch, {-5, 12, 0});
+    const int uar = add("RHumerus", clr, {-12, 0, 0});
+    const int elr = add("RElbow", uar, {-27, 0, 0});
+    add("RHand", elr, {-25, 0, 0});
+    auto m = map_joints(sk);
+    REQUIRE(m.ok());
+    INFO("missing: " << m->missing.size());
+    CHECK(m->complete());
+    check_all(sk, *m, {"Bip01_Pelvis", "SPINE_LOWER", "upper-chest", "neck_01", "HEAD",
+                       "LeftCollar", "Left_UpperArm", "left_lower_arm", "leftWrist",
+                       "RClavicle", "RHumerus", "RElbow", "RHand",
+                       "Bip01_L_Thigh", "Bip01_L_Calf", "Bip01_L_Foot", "Bip01_L_Toe0",
+                       "r_upperleg", "r_shin", "r_ankle", "R_Ball"});
+    CHECK(m->unmapped == std::vector<std::string>{"Reference", "LeftForeArmTwist"});
+}
+
+TEST_CASE("Mapping file overrides the automatic mapping", "[rig]") {
+    const Clip clip = rigtest::load(rigtest::fixture("hik_4spine_inches_24fps.bvh"));
+    MappingOverride o{{"Chest", "Spine2"}, {"Spine", "Spine1"}, {"Toes_L", ""}};
+    auto m = map_joints(clip.skeleton, &o);
+    REQUIRE(m.ok());
+    CHECK(m->rig == "custom");
+    CHECK(mapped(clip.skeleton, *m, kChest) == "Spine2");
+    CHECK(mapped(clip.skeleton, *m, kSpine) == "Spine1");
+    CHECK(mapped(clip.skeleton, *m, kToesL) == "");
+    CHECK(m->missing == std::vector<std::string>{"Toes_L"});
+    CHECK(m->synthesized == std::vector<std::string>{"Toes_L"});
+    CHECK(contains(m->unmapped, "Spine3"));
+    CHECK(contains(m->unmapped, "LeftToeBase"));
+
+    MappingOverride bad{{"Chest", "NoSuchJoint"}};
+    auto e = map_joints(clip.skeleton, &bad);
+    REQUIRE_FALSE(e.ok());
+    CHECK(e.error().str().find("NoSuchJoint") != std::string::npos);
+    MappingOverride bad2{{"Torso", "Spine"}};
+    REQUIRE_FALSE(map_joints(clip.skeleton, &bad2).ok());
+}
+
+TEST_CASE("read_mapping_file: plain object, nested under mapping, errors", "[rig]") {
+    const auto dir = std::filesystem::temp_directory_path() / ("fs_rig_map_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    auto put = [&](const std::string& name, const std::string& text) {
+        const std::string p = (dir / name).string();
+        REQUIRE(fs::write_file_atomic(p, text).ok());
+        return p;
+    };
+    auto a = read_mapping_file(put("a.json", R"({"Hips": "pelvis", "Toes_L": null})"));
+    REQUIRE(a.ok());
+    CHECK(a->at("Hips") == "pelvis");
+    CHECK(a->at("Toes_L").empty());
+    auto b = read_mapping_file(put("b.json", R"({"rig": "mine", "mapping": {"Head": "skull"}})"));
+    REQUIRE(b.ok());
+    CHECK(b->size() == 1);
+    CHECK(b->at("Head") == "skull");
+    auto c = read_mapping_file(put("c.json", R"({"Hips": 3})"));
+    REQUIRE_FALSE(c.ok());
+    CHECK(c.error().str().find("c.json") != std::string::npos);
+    auto d = read_mapping_file(put("d.json", R"({"Hips": "x",)"));
+    REQUIRE_FALSE(d.ok());
+    CHECK(d.error().str().find("not valid JSON") != std::string::npos);
+    auto e = read_mapping_file(put("e.json", R"({"Elbow": "x"})"));
+    REQUIRE_FALSE(e.ok());
+    CHECK(e.error().str().find("Elbow") != std::string::npos);
+    REQUIRE_FALSE(read_mapping_file((dir / "absent.json").string()).ok());
+    std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,38 @@
+// Shared helpers of the rig tests: fixture paths, loading, mapping lookups.
+#pragma once
+
+#include "core/motion/bvh.h"
+#include "core/rig/joint_mapping.h"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+
+namespace rigtest {
+
+inline std::string fixture(const std::string& name) { return std::string(FLOWSTYLE_TEST_DATA) + "/rigs/" + name; }
+inline std::string shared_data() { return std::string(FLOWSTYLE_SHARED_DIR) + "/data"; }
+inline bool have_shared_data() { return std::filesystem::is_directory(shared_data() + "/bandai"); }
+
+inline fs::Clip load(const std::string& path) {
+    auto clip = fs::read_bvh(path);
+    INFO(path << ": " << (clip ? std::string("ok") : clip.error().str()));
+    REQUIRE(clip.ok());
+    return std::move(clip).value();
+}
+
+// Source joint name mapped to a canonical joint, "" when missing.
+inline std::string mapped(const fs::Skeleton& sk, const fs::JointMapping& m, int canonical) {
+    const int j = m.source[static_cast<size_t>(canonical)];
+    return j < 0 ? std::string() : sk.joints[static_cast<size_t>(j)].name;
+}
+
+inline std::string first_bandai() {
+    std::string best;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(shared_data() + "/bandai"))
+        if (e.path().extension() == ".bvh" && (best.empty() || e.path().string() < best)) best = e.path().string();
+    return best;
+}
+
+}  // namespace rigtest

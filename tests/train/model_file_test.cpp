@@ -1,0 +1,295 @@
+// Model files: round trip (bit-identical tensors, same configuration JSON, stats, meta) and
+// every kind of bad file (truncated, bit flip, wrong version, wrong magic, wrong shape,
+// missing / unknown tensors, bad stats, foreign skeleton): always an Error, never a crash.
+#include "core/common/atomic_file.h"
+#include "core/flow/model_file.h"
+#include "core/train/rng.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <unistd.h>
+
+using namespace fs::flow;
+namespace stdfs = std::filesystem;
+
+namespace {
+
+struct TempDir {
+    stdfs::path path;
+    TempDir() {
+        path = stdfs::temp_directory_path() / ("fs_model_file_test_" + std::to_string(::getpid()));
+        stdfs::create_directories(path);
+    }
+    ~TempDir() { stdfs::remove_all(path); }
+    std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+FlowConfig tiny_config() {
+    auto c = FlowConfig::from_json({{"conditioner", "compact"}, {"steps", 2}, {"d_model", 16}, {"heads", 2}, {"d_ff", 32}});
+    REQUIRE(c.ok());
+    return *c;
+}
+
+FeatureStats some_stats() {
+    FeatureStats s;
+    for (int i = 0; i < 63; ++i) s.pose_mean.push_back(0.01f * i), s.pose_std.push_back(0.5f + 0.01f * i);
+    s.control_mean = {1.f, -0.1f, 0.2f};
+    s.control_std = {0.3f, 0.4f, 0.5f};
+    return s;
+}
+
+// A model whose every tensor (buffers too) holds distinct non-default values.
+FlowModel perturbed_model(uint64_t seed) {
+    auto m = FlowModel::create(tiny_config(), seed);
+    REQUIRE(m.ok());
+    fs::train::Rng rng(seed);
+    for (Parameter* p : m->parameters()) {
+        if (!p->trainable) continue;
+        for (float& v : p->value) v += static_cast<float>(0.01 * (rng.uniform() - 0.5));
+    }
+    if (Parameter* init = m->find("initialized")) init->value.assign(init->value.size(), 1.0f);
+    m->parameters_changed();
+    return std::move(*m);
+}
+
+std::string model_bytes(FlowModel& m) {
+    TrainingMeta meta;
+    meta.steps = 1234;
+    meta.epochs = 5.5;
+    meta.heldout_nll_per_dim = -0.75;
+    meta.heldout_frames = 999;
+    meta.seed = 77;
+    meta.train_seconds = 61.5;
+    meta.note = "unit test";
+    return encode_model_file(contents_of(m, some_stats(), meta));
+}
+
+void reseal(std::string& bytes) {   // recompute the trailing checksum after an edit
+    const uint64_t h = fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8));
+    std::memcpy(&bytes[bytes.size() - 8], &h, 8);
+}
+
+std::string load_error(const std::string& bytes, const TempDir& dir, const std::string& name) {
+    const std::string path = dir.file(name);
+    REQUIRE(fs::write_file_atomic(path, bytes).ok());
+    auto r = load_model(path);
+    REQUIRE_FALSE(r.ok());
+    INFO(r.error().str());
+    CHECK(r.error().file == path);
+    return r.error().message;
+}
+
+}  // namespace
+
+TEST_CASE("model file round trip is bit-identical", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(3);
+    TrainingMeta meta;
+    meta.steps = 42;
+    meta.epochs = 1.25;
+    meta.heldout_nll_per_dim = -1.5;
+    meta.heldout_frames = 321;
+    meta.seed = 9;
+    meta.train_seconds = 12.5;
+    meta.note = "round trip";
+    const std::string path = dir.file("m.fsm");
+    REQUIRE(save_model(path, m, some_stats(), meta).ok());
+    auto loaded = load_model(path);
+    REQUIRE(loaded.ok());
+    CHECK(loaded->model.config().to_json() == m.config().to_json());
+    CHECK(loaded->model.initialized());
+    auto a = m.parameters();
+    auto b = loaded->model.parameters();
+    REQUIRE(a.size() == b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+        CHECK(a[i]->name == b[i]->name);
+        CHECK(a[i]->shape == b[i]->shape);
+        CHECK(a[i]->trainable == b[i]->trainable);
+        REQUIRE(a[i]->value.size() == b[i]->value.size());
+        CHECK(std::memcmp(a[i]->value.data(), b[i]->value.data(), a[i]->value.size() * sizeof(float)) == 0);
+    }
+    const FeatureStats s = some_stats();
+    CHECK(loaded->stats.pose_mean == s.pose_mean);
+    CHECK(loaded->stats.pose_std == s.pose_std);
+    CHECK(loaded->stats.control_mean == s.control_mean);
+    CHECK(loaded->stats.control_std == s.control_std);
+    CHECK(loaded->meta.steps == 42);
+    CHECK(loaded->meta.epochs == 1.25);
+    CHECK(loaded->meta.heldout_nll_per_dim == -1.5);
+    CHECK(loaded->meta.heldout_frames == 321);
+    CHECK(loaded->meta.seed == 9);
+    CHECK(loaded->meta.train_seconds == 12.5);
+    CHECK(loaded->meta.note == "round trip");
+
+    // The loaded model computes the same thing.
+    std::vector<float> poses(2 * 11 * 63), controls(2 * 11 * 3);
+    fs::train::Rng rng(5);
+    for (float& v : poses) v = static_cast<float>(rng.uniform() * 2 - 1);
+    for (float& v : controls) v = static_cast<float>(rng.uniform() * 2 - 1);
+    WindowBatch wb{2, 11, poses.data(), controls.data()};
+    CHECK(loaded->model.nll(wb, false) == m.nll(wb, false));
+
+    // Encoding the loaded model again gives the same bytes.
+    auto bytes = fs::read_file(path);
+    REQUIRE(bytes.ok());
+    CHECK(encode_model_file(contents_of(loaded->model, loaded->stats, loaded->meta)) == *bytes);
+
+    // The skeleton is the canonical one.
+    auto c = decode_model_file(*bytes, path);
+    REQUIRE(c.ok());
+    REQUIRE(c->skeleton.names.size() == 21);
+    CHECK(c->skeleton.names[0] == "Hips");
+    CHECK(c->skeleton.parents[0] == -1);
+    CHECK(c->skeleton.names[20] == "Toes_R");
+}
+
+TEST_CASE("a truncated model file is a clear error", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(4);
+    const std::string bytes = model_bytes(m);
+    for (size_t keep : {size_t(0), size_t(3), size_t(8), size_t(12), size_t(19), bytes.size() / 3, bytes.size() - 9,
+                        bytes.size() - 1}) {
+        INFO("kept " << keep << " of " << bytes.size() << " bytes");
+        const std::string msg = load_error(bytes.substr(0, keep), dir, "trunc.fsm");
+        CHECK((msg.find("truncated") != std::string::npos || msg.find("checksum") != std::string::npos ||
+               msg.find("not a flowstyle model") != std::string::npos));
+    }
+}
+
+TEST_CASE("a bit flip anywhere is detected", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(5);
+    const std::string bytes = model_bytes(m);
+    fs::train::Rng rng(11);
+    for (int k = 0; k < 40; ++k) {
+        std::string bad = bytes;
+        const size_t at = k == 0 ? bytes.size() / 2 : static_cast<size_t>(rng.below(bytes.size()));
+        bad[at] = static_cast<char>(bad[at] ^ (1 << rng.below(8)));
+        INFO("flipped a bit of byte " << at);
+        auto r = decode_model_file(bad, "flip.fsm");
+        CHECK_FALSE(r.ok());
+    }
+    const std::string msg = load_error([&] { std::string b = bytes; b[b.size() / 2] ^= 0x10; return b; }(), dir, "flip.fsm");
+    CHECK(msg.find("checksum mismatch") != std::string::npos);
+}
+
+TEST_CASE("wrong magic and wrong version are named", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(6);
+    std::string bytes = model_bytes(m);
+    std::string magic = bytes;
+    magic[0] = 'X';
+    CHECK(load_error(magic, dir, "magic.fsm").find("not a flowstyle model file") != std::string::npos);
+    CHECK(load_error("{\"json\": true}", dir, "json.fsm").find("not a flowstyle model file") != std::string::npos);
+
+    std::string version = bytes;
+    const uint32_t v2 = kModelFileVersion + 1;
+    std::memcpy(&version[8], &v2, 4);
+    reseal(version);
+    const std::string msg = load_error(version, dir, "version.fsm");
+    CHECK(msg.find("version 2 is not supported") != std::string::npos);
+}
+
+TEST_CASE("a tensor whose shape does not match the configuration is rejected", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(7);
+    ModelFileContents c = contents_of(m, some_stats(), {});
+    SECTION("wrong shape") {
+        NamedTensor* t = nullptr;
+        for (auto& x : c.tensors)
+            if (x.shape.size() == 1 && x.shape[0] == 63 && x.trainable) { t = &x; break; }
+        REQUIRE(t);
+        t->shape = {62};
+        t->value.resize(62);
+        const std::string msg = load_error(encode_model_file(c), dir, "shape.fsm");
+        CHECK(msg.find("has shape [62] but the configuration needs [63]") != std::string::npos);
+    }
+    SECTION("config of another size") {
+        c.config["d_model"] = 32;
+        c.config["heads"] = 4;
+        const std::string msg = load_error(encode_model_file(c), dir, "config.fsm");
+        CHECK(msg.find("but the configuration needs") != std::string::npos);
+    }
+    SECTION("missing tensor") {
+        const std::string name = c.tensors.back().name;
+        c.tensors.pop_back();
+        const std::string msg = load_error(encode_model_file(c), dir, "missing.fsm");
+        CHECK(msg.find("'" + name + "' is missing") != std::string::npos);
+    }
+    SECTION("unknown tensor") {
+        c.tensors.push_back({"steps.99.actnorm.b", {63}, true, std::vector<float>(63, 0.f)});
+        CHECK(load_error(encode_model_file(c), dir, "unknown.fsm").find("not a parameter") != std::string::npos);
+    }
+    SECTION("duplicate tensor") {
+        c.tensors.push_back(c.tensors.front());
+        CHECK(load_error(encode_model_file(c), dir, "dup.fsm").find("appears twice") != std::string::npos);
+    }
+    SECTION("size disagrees with shape") {
+        c.tensors.front().value.pop_back();
+        CHECK(load_error(encode_model_file(c), dir, "size.fsm").find("stores") != std::string::npos);
+    }
+    SECTION("non-finite value") {
+        c.tensors.front().value[0] = std::numeric_limits<float>::quiet_NaN();
+        CHECK(load_error(encode_model_file(c), dir, "nan.fsm").find("non-finite") != std::string::npos);
+    }
+    SECTION("unknown conditioner") {
+        c.config["conditioner"] = "lstm";
+        CHECK(load_error(encode_model_file(c), dir, "cond.fsm").find("unknown conditioner") != std::string::npos);
+    }
+    SECTION("bad statistics") {
+        c.stats.pose_std[5] = 0;
+        CHECK(load_error(encode_model_file(c), dir, "stats.fsm").find("pose_std[5]") != std::string::npos);
+        c.stats.pose_std.pop_back();
+        CHECK(load_error(encode_model_file(c), dir, "stats2.fsm").find("has 62 values") != std::string::npos);
+    }
+    SECTION("foreign skeleton") {
+        c.skeleton.parents[3] = 0;
+        CHECK(load_error(encode_model_file(c), dir, "skel.fsm").find("skeleton") != std::string::npos);
+    }
+}
+
+TEST_CASE("corrupted content behind a valid checksum never crashes the parser", "[model_file]") {
+    FlowModel m = perturbed_model(8);
+    const std::string bytes = model_bytes(m);
+    fs::train::Rng rng(99);
+    int rejected = 0;
+    const int trials = std::getenv("FLOWSTYLE_SANITIZED") ? 150 : 400;
+    for (int k = 0; k < trials; ++k) {
+        std::string bad = bytes;
+        // Corrupt the structured head (lengths, counts) most of the time.
+        const size_t span = rng.below(4) ? std::min<size_t>(bytes.size() - 8, 3000) : bytes.size() - 8;
+        for (int f = 0; f < 1 + static_cast<int>(rng.below(3)); ++f) {
+            const size_t at = 12 + static_cast<size_t>(rng.below(span - 12));
+            bad[at] = static_cast<char>(rng.below(256));
+        }
+        reseal(bad);
+        auto c = decode_model_file(bad, "fuzz.fsm");
+        if (!c) {
+            ++rejected;
+            continue;
+        }
+        auto r = model_from_contents(*c, "fuzz.fsm");   // ok or an error, never a crash
+        if (!r) ++rejected;
+    }
+    CHECK(rejected > 0);
+}
+
+TEST_CASE("a missing file is an error naming it", "[model_file]") {
+    auto r = load_model("/nonexistent/dir/model.fsm");
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().file == "/nonexistent/dir/model.fsm");
+}
+
+TEST_CASE("save_model refuses non-finite parameters", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(9);
+    m.parameters().front()->value[0] = std::numeric_limits<float>::infinity();
+    auto st = save_model(dir.file("inf.fsm"), m, some_stats(), {});
+    REQUIRE_FALSE(st.ok());
+    CHECK(st.error().message.find("not finite") != std::string::npos);
+    CHECK_FALSE(stdfs::exists(dir.file("inf.fsm")));
+}

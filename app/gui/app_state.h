@@ -19,6 +19,7 @@ struct AppState {
     std::array<ClipSlot, kNumSlots> slots{ClipSlot("Style"), ClipSlot("Content")};
     std::array<std::array<char, 1024>, kNumSlots> path_edit{};   // the panel's path fields
     Timeline timeline;
+    bool resume_after_scrub = false;
     FileBrowser browser;
     std::array<char, 1024> browser_edit{};
     int browser_target = kContentSlot;   // which slot the browser loads into

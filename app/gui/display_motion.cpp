@@ -30,7 +30,9 @@ bool has_side_token(const std::string& l, char side) {
     return false;
 }
 
-void update_bounds(DisplayMotion& d) {
+void finish(DisplayMotion& d) {
+    d.root_path.resize(static_cast<size_t>(d.num_frames));
+    for (int f = 0; f < d.num_frames; ++f) d.root_path[static_cast<size_t>(f)] = d.root_position(f);
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
     bool any = false;
     for (const glm::vec3& p : d.positions) {
@@ -62,6 +64,22 @@ Side joint_side(std::string_view name) {
     return Side::Centre;
 }
 
+glm::vec3 DisplayMotion::facing(int f) const {
+    if (num_frames <= 0) return {0, 0, 1};
+    f = std::clamp(f, 0, num_frames - 1);
+    if (left_hip >= 0 && right_hip >= 0) {
+        const std::span<const glm::vec3> p = frame(f);
+        const glm::vec3 left = p[static_cast<size_t>(left_hip)] - p[static_cast<size_t>(right_hip)];
+        // Y up, right-handed: forward = left x up.
+        const glm::vec3 fwd(-left.z, 0.0f, left.x);
+        if (glm::length(fwd) > 1e-4f) return glm::normalize(fwd);
+    }
+    const glm::vec3 travel = root_position(num_frames - 1) - root_position(0);
+    const glm::vec3 flat(travel.x, 0.0f, travel.z);
+    if (glm::length(flat) > 0.2f) return glm::normalize(flat);
+    return {0, 0, 1};
+}
+
 int DisplayMotion::frame_at(double time_s) const {
     if (num_frames <= 0) return 0;
     const double f = std::floor(time_s * fps + 1e-6);
@@ -87,10 +105,12 @@ DisplayMotion display_from_canonical(const CanonicalMotion& motion) {
         d.sides.push_back(joint_side(kCanonicalJointNames[static_cast<size_t>(j)]));
         d.radii.push_back(0.032f);
     }
+    d.left_hip = kUpperLegL;
+    d.right_hip = kUpperLegR;
     d.radii[kHead] = 0.085f;
     d.radii[kHips] = 0.045f;
     d.radii[kHandL] = d.radii[kHandR] = 0.036f;
-    update_bounds(d);
+    finish(d);
     return d;
 }
 
@@ -102,6 +122,8 @@ DisplayMotion display_from_fk(const Clip& clip, const JointMapping& mapping, con
     d.num_joints = static_cast<int>(sk.joints.size());
     d.fps = clip.motion.fps();
     d.root = mapping.source[kHips] >= 0 ? mapping.source[kHips] : 0;
+    d.left_hip = mapping.source[kUpperLegL];
+    d.right_hip = mapping.source[kUpperLegR];
 
     const std::vector<Eigen::Vector3d> world = forward_kinematics_positions(sk, clip.motion);
     d.positions.resize(world.size());
@@ -122,7 +144,7 @@ DisplayMotion display_from_fk(const Clip& clip, const JointMapping& mapping, con
         d.sides.push_back(joint_side(joint.name));
         d.radii.push_back(joint.is_end_site || hidden_root ? 0.0f : (j == head ? 0.085f : 0.03f));
     }
-    update_bounds(d);
+    finish(d);
     return d;
 }
 

@@ -35,6 +35,7 @@ struct DisplayMotion {
     int num_joints = 0;
     double fps = 30.0;
     int root = 0;                          // the hips: what the camera follows
+    int left_hip = -1, right_hip = -1;     // for the facing direction; -1 if unknown
     std::vector<glm::vec3> positions;      // num_frames x num_joints, metres, Y up
     std::vector<int> parents;              // num_joints
     std::vector<std::string> names;        // num_joints
@@ -47,6 +48,11 @@ struct DisplayMotion {
         return {positions.data() + static_cast<size_t>(f) * num_joints, static_cast<size_t>(num_joints)};
     }
     glm::vec3 root_position(int f) const { return positions[static_cast<size_t>(f) * num_joints + root]; }
+    // Root positions of every frame (the trajectory drawn on the floor).
+    std::vector<glm::vec3> root_path;
+    // Horizontal unit vector the character faces at frame f (from the hip line, else the
+    // direction of travel, else +Z).
+    glm::vec3 facing(int f) const;
     // Frame shown at a shared timeline time: the clip holds its last frame once it ends.
     int frame_at(double time_s) const;
 };

@@ -100,12 +100,16 @@ int main(int argc, char** argv) {
     int exit_code = 0;
     {
         auto grid = fs::render::FloorGrid::create();
+        auto path = fs::render::FloorPath::create();
         auto skel = fs::render::SkeletonRenderer::create();
-        if (!grid || !skel) {
-            std::fprintf(stderr, "flowstyle: %s\n", (!grid ? grid.error() : skel.error()).str().c_str());
-            exit_code = 1;
-        }
+        for (const fs::Error* e : {grid ? nullptr : &grid.error(), path ? nullptr : &path.error(),
+                                   skel ? nullptr : &skel.error()})
+            if (e) {
+                std::fprintf(stderr, "flowstyle: %s\n", e->str().c_str());
+                exit_code = 1;
+            }
         Scene scene{grid ? std::move(grid).value() : fs::render::FloorGrid(),
+                    path ? std::move(path).value() : fs::render::FloorPath(),
                     skel ? std::move(skel).value() : fs::render::SkeletonRenderer()};
 
         // 5. State: two clip slots, three viewports, the browser on the sample clips.

@@ -81,7 +81,7 @@ void clip_info(const LoadedClip& c) {
     if (c.mapping.unmapped.empty()) {
         ImGui::TextUnformatted("none");
     } else {
-        ImGui::Text("%zu joints kept", c.mapping.unmapped.size());
+        ImGui::Text("%zu joint%s kept", c.mapping.unmapped.size(), c.mapping.unmapped.size() == 1 ? "" : "s");
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", join(c.mapping.unmapped, 40).c_str());
     }
     row("Up axis", "%s", c.units.up == UpAxis::Y ? "Y" : "Z");
@@ -145,7 +145,6 @@ void slot_section(AppState& app, int index) {
 
 void browser_section(AppState& app) {
     FileBrowser& b = app.browser;
-    if (!ImGui::CollapsingHeader("Browse", ImGuiTreeNodeFlags_DefaultOpen)) return;
     if (ImGui::Button("Up")) {
         b.up();
         copy_to(app.browser_edit, b.folder);
@@ -225,6 +224,7 @@ float draw_main_menu(AppState& app, bool& reset_cameras) {
         if (ImGui::BeginMenu("View")) {
             ImGui::MenuItem("Floor shadows", nullptr, &app.view.shadows);
             ImGui::MenuItem("World axes", nullptr, &app.view.axes);
+            ImGui::MenuItem("Root trajectory", nullptr, &app.view.trajectory);
             ImGui::MenuItem("Link cameras", nullptr, &app.link_cameras);
             if (ImGui::MenuItem("Reset cameras")) reset_cameras = true;
             ImGui::EndMenu();
@@ -247,9 +247,18 @@ void draw_clip_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     ImGui::SetNextWindowPos(pos);
     ImGui::SetNextWindowSize(size);
     ImGui::Begin("Clips", nullptr, kPanelFlags);
-    slot_section(app, kStyleSlot);
-    slot_section(app, kContentSlot);
-    browser_section(app);
+    if (ImGui::BeginTabBar("clip tabs")) {
+        if (ImGui::BeginTabItem("Clips")) {
+            slot_section(app, kStyleSlot);
+            slot_section(app, kContentSlot);
+            ImGui::EndTabItem();
+        }
+        if (ImGui::BeginTabItem("Browse")) {
+            browser_section(app);
+            ImGui::EndTabItem();
+        }
+        ImGui::EndTabBar();
+    }
     ImGui::End();
 }
 
@@ -295,6 +304,15 @@ void draw_timeline(AppState& app, const ImVec2& pos, const ImVec2& size) {
     ImGui::SetNextItemWidth(-1.0f);
     if (ImGui::SliderInt("##scrub", &f, 0, std::max(t.num_frames() - 1, 0), "%d", ImGuiSliderFlags_AlwaysClamp))
         t.seek_frame(f);
+    // Scrubbing holds playback and resumes it on release, as in a DCC timeline.
+    if (ImGui::IsItemActivated() && t.playing) {
+        app.resume_after_scrub = true;
+        t.playing = false;
+    }
+    if (ImGui::IsItemDeactivated() && app.resume_after_scrub) {
+        app.resume_after_scrub = false;
+        t.playing = true;
+    }
     ImGui::EndDisabled();
     if (empty) ImGui::TextDisabled("Load a clip to play it.");
     ImGui::End();

@@ -51,7 +51,8 @@ std::string state_json(const AppState& app, int window_width, int window_height,
                      {"num_frames", app.timeline.num_frames()}, {"playing", app.timeline.playing},
                      {"loop", app.timeline.loop}};
     j["result"] = {{"available", false}, {"reason", "no trained flow model loaded"}};
-    return j.dump(2) + "\n";
+    // Error messages quote file bytes, which need not be UTF-8.
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 Status write_state(const std::string& path, const AppState& app, int window_width, int window_height, int frames_rendered) {

@@ -1,6 +1,7 @@
 #include "app/gui/viewport.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace fs::gui {
@@ -26,9 +27,11 @@ void Viewport::frame_clip(const LoadedClip& clip, int frame) {
     if (d.num_frames <= 0) return;
     const glm::vec3 root = d.root_position(std::clamp(frame, 0, d.num_frames - 1));
     const float height = std::max(d.bounds_max.y - std::min(d.bounds_min.y, 0.0f), 0.5f);
-    camera.target = glm::vec3(root.x, 0.55f * height, root.z);
-    camera.distance = std::clamp(2.6f * height, 2.0f, 40.0f);
+    camera.target = glm::vec3(root.x, 0.5f * height, root.z);
+    camera.distance = std::clamp(2.1f * height, 1.5f, 40.0f);
     camera.pitch_deg = 10.0f;
+    const glm::vec3 fwd = d.facing(frame);
+    camera.yaw_deg = glm::degrees(std::atan2(fwd.x, fwd.z)) + 40.0f;
 }
 
 bool Viewport::contains(const ImVec2& p) const {
@@ -55,14 +58,21 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
     ImGui::EndDisabled();
     if (clip) {
         ImGui::SameLine();
-        ImGui::TextDisabled("%s", clip->display.source == DisplayMotion::Source::Canonical ? "canonical 21 joints"
-                                                                                            : "raw FK (rig not mapped)");
+        const bool canonical = clip->display.source == DisplayMotion::Source::Canonical;
+        ImGui::TextDisabled("%s", canonical ? "canonical" : "raw FK");
+        if (!canonical && ImGui::IsItemHovered())
+            ImGui::SetTooltip("Shown with the file's own joints: %s", clip->canonical_error.c_str());
     }
     ImGui::SetCursorPosY(ImGui::GetCursorPosY() + 2);
 
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const int w = std::max(static_cast<int>(avail.x), 1), h = std::max(static_cast<int>(avail.y), 1);
-    if (Status st = target_.ensure(w, h, view.samples); !st) status_ = st.error().str();
+    // Render at framebuffer resolution so HiDPI screens get sharp skeletons.
+    const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+    if (Status st = target_.ensure(static_cast<int>(static_cast<float>(w) * std::max(scale.x, 1.0f)),
+                                   static_cast<int>(static_cast<float>(h) * std::max(scale.y, 1.0f)), view.samples);
+        !st)
+        status_ = st.error().str();
 
     image_min_ = ImGui::GetCursorScreenPos();
     image_max_ = ImVec2(image_min_.x + static_cast<float>(w), image_min_.y + static_cast<float>(h));
@@ -105,10 +115,14 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
         text_with_shadow(dl, p, IM_COL32(235, 235, 240, 255), clip->name.c_str());
         p.y += ImGui::GetTextLineHeightWithSpacing();
         char line[160];
-        std::snprintf(line, sizeof(line), "%s  |  %d frames @ %.0f fps  |  %s", clip->mapping.rig.c_str(),
-                      clip->display.num_frames, clip->display.fps,
-                      clip->mapping.complete() ? "mapping complete" : "mapping incomplete");
+        std::snprintf(line, sizeof(line), "%s  |  %d frames  |  %.0f fps", clip->mapping.rig.c_str(),
+                      clip->display.num_frames, clip->display.fps);
         text_with_shadow(dl, p, IM_COL32(170, 172, 180, 255), line);
+        if (!clip->mapping.complete()) {
+            p.y += ImGui::GetTextLineHeightWithSpacing();
+            std::snprintf(line, sizeof(line), "mapping: %zu of 21 joints missing", clip->mapping.missing.size());
+            text_with_shadow(dl, p, IM_COL32(250, 200, 90, 255), line);
+        }
         // Legend, top right.
         const char* l = "L";
         const char* r = "R";
@@ -149,6 +163,7 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
     render::FloorGridStyle grid_style;
     grid_style.axes = view.axes;
     scene.grid.draw(cam, camera.target, grid_style);
+    if (d && view.trajectory) scene.path.draw(d->root_path, f, cam);
 
     if (d) {
         colors_.resize(static_cast<size_t>(d->num_joints));

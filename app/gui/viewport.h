@@ -9,6 +9,7 @@
 
 #include "app/gui/clip_loader.h"
 #include "render/floor_grid.h"
+#include "render/floor_path.h"
 #include "render/orbit_camera.h"
 #include "render/render_target.h"
 #include "render/skeleton_renderer.h"
@@ -23,12 +24,14 @@ namespace fs::gui {
 // GL resources every viewport shares.
 struct Scene {
     render::FloorGrid grid;
+    render::FloorPath path;
     render::SkeletonRenderer skeleton;
 };
 
 struct ViewSettings {
     bool shadows = true;
     bool axes = true;
+    bool trajectory = true;   // the root's path on the floor
     int samples = 4;          // MSAA samples per viewport
 };
 
@@ -40,7 +43,8 @@ public:
     void ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip, int frame, const ViewSettings& view);
     void render(const Scene& scene, const LoadedClip* clip, int frame, const ViewSettings& view, float dt_s);
 
-    // Puts the camera on the clip: target on the hips at `frame`, distance from its height.
+    // Puts the camera on the clip: target on the hips at `frame`, distance from its height,
+    // looking at the character from the front-left.
     void frame_clip(const LoadedClip& clip, int frame);
 
     const std::string& title() const { return title_; }

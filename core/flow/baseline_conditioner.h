@@ -66,17 +66,14 @@ public:
         T* dpost = scratch;
         T* dpre = scratch + n * F_;
         const T* last = acts + n * kIn + size_t(2 * (L_ - 1) + 1) * n * F_;
-        std::memset(dpost, 0, sizeof(T) * size_t(n * F_));
-        linear_backward(dpost, F_, G(head_w), G(head_b), dmus, 2 * kDB, last, F_, ps.val(head_w), n, F_, 2 * kDB);
+        linear_backward(dpost, F_, G(head_w), G(head_b), dmus, 2 * kDB, last, F_, ps.val(head_w), n, F_, 2 * kDB, true);
         for (int l = L_ - 1; l >= 0; --l) {
             const T* post = acts + n * kIn + size_t(2 * l + 1) * n * F_;
-            std::memset(dpre, 0, sizeof(T) * size_t(n * F_));
-            relu_backward(dpre, dpost, post, n * F_);
+            relu_backward(dpre, dpost, post, n * F_, true);
             const int wl = w[static_cast<size_t>(l)], bl = bias[static_cast<size_t>(l)];
             if (l > 0) {
                 const T* x = acts + n * kIn + size_t(2 * (l - 1) + 1) * n * F_;
-                std::memset(dpost, 0, sizeof(T) * size_t(n * F_));
-                linear_backward(dpost, F_, G(wl), G(bl), dpre, F_, x, F_, ps.val(wl), n, F_, F_);
+                linear_backward(dpost, F_, G(wl), G(bl), dpre, F_, x, F_, ps.val(wl), n, F_, F_, true);
             } else {
                 linear_backward<T>(nullptr, 0, G(wl), G(bl), dpre, F_, acts, kIn, ps.val(wl), n, kIn, F_);
                 mat(da, n, kDA, ldda).noalias() += cmat(dpre, n, F_, F_) * cmat(ps.val(wl), F_, kDA, kIn);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <malloc.h>
 
 namespace fs::flow {
 
@@ -17,15 +18,20 @@ namespace {
 
 constexpr double kLog2Pi = 1.8378770664093453;
 
+// 64-byte aligned buffers: Eigen's vectorised reductions peel by alignment, so equal
+// alignment everywhere makes results independent of where the allocator put a buffer.
+template <class T>
+using AVec = std::vector<T, Eigen::aligned_allocator<T>>;
+
 // Per-thread (per chunk) workspace; buffers only grow.
 template <class T>
 struct Chunk {
-    std::vector<T> ctx, ct, cond;        // packed conditioning inputs
-    std::vector<T> hs, u1, u2, mus;      // (K+1) x n x 63, K x n x 63, K x n x 63, K x n x 64
-    std::vector<T> acts, scratch;        // conditioner activations (K or 1 slots), backward scratch
-    std::vector<T> dh, du1, du2, dmus;
-    std::vector<T> grad;                 // flat trainable gradients
-    std::vector<T> dW;                   // K x 63 x 63 dense invertible-linear gradients
+    AVec<T> ctx, ct, cond;        // packed conditioning inputs
+    AVec<T> hs, u1, u2, mus;      // (K+1) x n x 63, K x n x 63, K x n x 63, K x n x 64
+    AVec<T> acts, scratch;        // conditioner activations (K or 1 slots), backward scratch
+    AVec<T> dh, du1, du2, dmus;
+    AVec<T> grad;                 // flat trainable gradients
+    AVec<T> dW;                   // K x 63 x 63 dense invertible-linear gradients
     std::vector<double> ld;              // log-det per row
     size_t slot = 0;                     // elements per activation slot
     bool store_all = true;
@@ -47,7 +53,7 @@ struct BasicFlowModel<T>::Impl {
     struct Step {
         int an_b, an_logs, l, u, logabs, sign, perm;
         std::unique_ptr<Conditioner<T>> cond;
-        std::vector<T> W, Winv;
+        AVec<T> W, Winv;
         std::vector<int> permi;
         double ld_const = 0;   // sum(logs) + sum(logabs)
     };
@@ -56,7 +62,7 @@ struct BasicFlowModel<T>::Impl {
     ThreadPool* pool = nullptr;
     size_t store_budget = size_t(768) << 20;
     mutable std::vector<Chunk<T>> chunks;
-    mutable std::vector<T> tmp_z, tmp_x;
+    mutable AVec<T> tmp_z, tmp_x;
     mutable std::vector<double> tmp_ld;
 
     bool wen() const { return cfg.conditioner == "wen2021"; }
@@ -310,8 +316,7 @@ struct BasicFlowModel<T>::Impl {
             s.cond->backward(acts, c.scratch.data(), u2, kD, r, dm, du2, kD, c.grad.data(), ps);
             // invertible linear: u2 = u1 W^T
             T* du1 = c.du1.data();
-            std::memset(du1, 0, sizeof(T) * static_cast<size_t>(n * kD));
-            linear_backward<T>(du1, kD, c.dW.data() + size_t(k) * kD * kD, nullptr, du2, kD, u1, kD, s.W.data(), n, kD, kD);
+            linear_backward<T>(du1, kD, c.dW.data() + size_t(k) * kD * kD, nullptr, du2, kD, u1, kD, s.W.data(), n, kD, kD, true);
             T* gla = c.grad.data() + ps.offset[static_cast<size_t>(s.logabs)];
             for (int j = 0; j < kD; ++j) gla[j] += dld * T(n);
             // ActNorm: u1 = (h + b) e^logs
@@ -360,7 +365,7 @@ struct BasicFlowModel<T>::Impl {
     }
 
     // wen2021 synthesis: one token per coupling and layer per frame, against the rings.
-    mutable std::vector<T> syn_cache, syn_tmp, syn_cond;
+    mutable AVec<T> syn_cache, syn_tmp, syn_cond;
     void synth_wen(const T* z, int Tn, const T* init, const T* controls, T* out) const {
         std::memcpy(out, init, sizeof(T) * kTau * kD);
         if (Tn <= 0) return;
@@ -418,6 +423,15 @@ struct BasicFlowModel<T>::Impl {
 // -------------------------------------------------------------------------------------
 template <class T>
 Result<BasicFlowModel<T>> BasicFlowModel<T>::create(const FlowConfig& config, uint64_t seed) {
+    // Eigen's GEMM takes its packing buffers from malloc on every product above 128 KB;
+    // with glibc's default thresholds those are fresh mmaps, page-faulted on every call.
+    // Keep them in the heap (the peer's bench sets the same through the environment).
+    static const bool malloc_tuned = [] {
+        mallopt(M_MMAP_THRESHOLD, 64 << 20);
+        mallopt(M_TRIM_THRESHOLD, 128 << 20);
+        return true;
+    }();
+    (void)malloc_tuned;
     auto chk = FlowConfig::from_json(config.to_json());
     if (!chk) return chk.error();
     auto impl = std::make_unique<Impl>();

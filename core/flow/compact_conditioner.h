@@ -114,8 +114,7 @@ public:
         const auto G = [&](int id) { return g + ps.offset[static_cast<size_t>(id)]; };
         // head and final LayerNorm
         const T* xlast = A.L.back().hout;
-        std::memset(S.dlnf, 0, sizeof(T) * static_cast<size_t>(n * d));
-        linear_backward(S.dlnf, d, G(head_w), G(head_b), dmus, 2 * kDB, A.lnf, d, ps.val(head_w), n, d, 2 * kDB);
+        linear_backward(S.dlnf, d, G(head_w), G(head_b), dmus, 2 * kDB, A.lnf, d, ps.val(head_w), n, d, 2 * kDB, true);
         // dx of the last layer's output (n x d) lands in S.dx[0] rows with stride d
         T* dout = S.dxa;
         std::memset(dout, 0, sizeof(T) * static_cast<size_t>(n * d));
@@ -136,8 +135,7 @@ public:
             std::memcpy(S.dectx + i * kTau * d, t + d, sizeof(T) * static_cast<size_t>(kTau * d));
         }
         linear_backward<T>(nullptr, 0, G(ctx_w), G(ctx_b), S.dectx, d, r.ctx, kCtxIn, ps.val(ctx_w), n * kTau, kCtxIn, d);
-        std::memset(S.dqin, 0, sizeof(T) * static_cast<size_t>(n * (kDA + kDC)));
-        linear_backward(S.dqin, kDA + kDC, G(q_w), G(q_b), dout, Tt * d, A.qin, kDA + kDC, ps.val(q_w), n, kDA + kDC, d);
+        linear_backward(S.dqin, kDA + kDC, G(q_w), G(q_b), dout, Tt * d, A.qin, kDA + kDC, ps.val(q_w), n, kDA + kDC, d, true);
         mat(da, n, kDA, ldda) += cmat(S.dqin, n, kDA, kDA + kDC);
     }
 
@@ -251,33 +249,23 @@ private:
         const auto G = [&](int id) { return g + ps.offset[static_cast<size_t>(id)]; };
         // h_out = h_mid + ff2(gelu(ff1(ln2(h_mid))))
         std::memcpy(S.dhmid, dout, sizeof(T) * static_cast<size_t>(rq * d));
-        std::memset(S.dg, 0, sizeof(T) * static_cast<size_t>(rq * F_));
-        linear_backward(S.dg, F_, G(b.ff2_w), G(b.ff2_b), dout, d, X.gl, F_, ps.val(b.ff2_w), rq, F_, d);
-        // gelu backward in place: dg <- dg * gelu'(f1), via dln2 as temporary target
-        T* df1 = S.df1;
-        std::memset(df1, 0, sizeof(T) * static_cast<size_t>(rq * F_));
-        gelu_backward(df1, S.dg, X.f1, rq * F_);
-        std::memset(S.dln2, 0, sizeof(T) * static_cast<size_t>(rq * d));
-        linear_backward(S.dln2, d, G(b.ff1_w), G(b.ff1_b), df1, F_, X.ln2, d, ps.val(b.ff1_w), rq, d, F_);
+        linear_backward(S.dg, F_, G(b.ff2_w), G(b.ff2_b), dout, d, X.gl, F_, ps.val(b.ff2_w), rq, F_, d, true);
+        gelu_backward(S.df1, S.dg, X.f1, rq * F_, true);
+        linear_backward(S.dln2, d, G(b.ff1_w), G(b.ff1_b), S.df1, F_, X.ln2, d, ps.val(b.ff1_w), rq, d, F_, true);
         layernorm_backward(S.dhmid, d, G(b.ln2_w), G(b.ln2_b), S.dln2, d, X.hmid, d, X.m2, X.r2, ps.val(b.ln2_w), rq, d);
         // h_mid = x_q + proj(o)
         mat(dx, rq, d, ldxq) += cmat(S.dhmid, rq, d, d);
-        std::memset(S.dob, 0, sizeof(T) * static_cast<size_t>(rq * d));
-        linear_backward(S.dob, d, G(b.proj_w), G(b.proj_b), S.dhmid, d, X.o, d, ps.val(b.proj_w), rq, d, d);
-        std::memset(S.dln1, 0, sizeof(T) * static_cast<size_t>(n * Tt * d));
+        linear_backward(S.dob, d, G(b.proj_w), G(b.proj_b), S.dhmid, d, X.o, d, ps.val(b.proj_w), rq, d, d, true);
         if (!last) {
-            std::memset(S.dqkv, 0, sizeof(T) * static_cast<size_t>(n * Tt * 3 * d));
             attention_backward(S.dqkv, 3 * d, S.dqkv + d, S.dqkv + 2 * d, 3 * d, S.dob, d, X.P, X.qkv, 3 * d, X.qkv + d,
-                               X.qkv + 2 * d, 3 * d, n, Tt, Tt, H_, dh, scale, S.att);
-            linear_backward(S.dln1, d, G(b.qkv_w), G(b.qkv_b), S.dqkv, 3 * d, X.ln1, d, ps.val(b.qkv_w), n * Tt, d, 3 * d);
+                               X.qkv + 2 * d, 3 * d, n, Tt, Tt, H_, dh, scale, S.att, true);
+            linear_backward(S.dln1, d, G(b.qkv_w), G(b.qkv_b), S.dqkv, 3 * d, X.ln1, d, ps.val(b.qkv_w), n * Tt, d, 3 * d, true);
         } else {
-            std::memset(S.dq, 0, sizeof(T) * static_cast<size_t>(n * d));
-            std::memset(S.dqkv, 0, sizeof(T) * static_cast<size_t>(n * Tt * 2 * d));
             attention_backward(S.dq, d, S.dqkv, S.dqkv + d, 2 * d, S.dob, d, X.P, X.q, d, X.qkv, X.qkv + d, 2 * d, n, 1,
-                               Tt, H_, dh, scale, S.att);
-            linear_backward(S.dln1, Tt * d, G(b.qkv_w), G(b.qkv_b), S.dq, d, X.ln1, Tt * d, ps.val(b.qkv_w), n, d, d);
+                               Tt, H_, dh, scale, S.att, true);
             linear_backward(S.dln1, d, G(b.qkv_w) + d * d, G(b.qkv_b) + d, S.dqkv, 2 * d, X.ln1, d,
-                            ps.val(b.qkv_w) + d * d, n * Tt, d, 2 * d);
+                            ps.val(b.qkv_w) + d * d, n * Tt, d, 2 * d, true);
+            linear_backward(S.dln1, Tt * d, G(b.qkv_w), G(b.qkv_b), S.dq, d, X.ln1, Tt * d, ps.val(b.qkv_w), n, d, d);
         }
         layernorm_backward(dx, d, G(b.ln1_w), G(b.ln1_b), S.dln1, d, x, d, X.m1, X.r1, ps.val(b.ln1_w), n * Tt, d);
     }

@@ -45,12 +45,13 @@ void linear_forward_add(T* y, Index ldy, const T* x, Index ldx, const T* W, cons
     Y.noalias() += cmat(x, N, in, ldx) * cmat(W, out, in, in).transpose();
     if (b) Y.rowwise() += CRowVecMap<T>(b, out);
 }
-// dx += dy W;  dW += dy^T x;  db += colsum(dy).
+// dx += dy W (dx = dy W with set_dx);  dW += dy^T x;  db += colsum(dy).
 template <class T>
 void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, const T* x, Index ldx, const T* W,
-                     Index N, Index in, Index out) {
+                     Index N, Index in, Index out, bool set_dx = false) {
     auto DY = cmat(dy, N, out, lddy);
-    if (dx) mat(dx, N, in, lddx).noalias() += DY * cmat(W, out, in, in);
+    if (dx && set_dx) mat(dx, N, in, lddx).noalias() = DY * cmat(W, out, in, in);
+    else if (dx) mat(dx, N, in, lddx).noalias() += DY * cmat(W, out, in, in);
     if (dW) mat(dW, out, in, in).noalias() += DY.transpose() * cmat(x, N, in, ldx);
     if (db) RowVecMap<T>(db, out) += DY.colwise().sum();
 }
@@ -109,20 +110,23 @@ void gelu_forward(T* y, const T* x, Index n) {
     ArrMap<T>(y, n) = T(0.5) * X * (T(1) + (k0 * (X + k1 * X * X * X)).tanh());
 }
 template <class T>
-void gelu_backward(T* dx, const T* dy, const T* x, Index n) {
+void gelu_backward(T* dx, const T* dy, const T* x, Index n, bool set_dx = false) {
     const T k0 = T(0.7978845608028654), k1 = T(0.044715);
     CArrMap<T> X(x, n);
-    const auto t = (k0 * (X + k1 * X * X * X)).tanh().eval();
-    ArrMap<T>(dx, n) += CArrMap<T>(dy, n) *
-                        (T(0.5) * (T(1) + t) + T(0.5) * X * (T(1) - t * t) * k0 * (T(1) + T(3) * k1 * X * X));
+    const auto t = (k0 * (X + k1 * X * X * X)).tanh();
+    const auto g = CArrMap<T>(dy, n) * (T(0.5) * (T(1) + t) + T(0.5) * X * (T(1) - t * t) * k0 * (T(1) + T(3) * k1 * X * X));
+    if (set_dx) ArrMap<T>(dx, n) = g;
+    else ArrMap<T>(dx, n) += g;
 }
 
 // ReLU. Backward uses the output (y > 0 iff x > 0).
 template <class T>
 void relu_forward(T* y, const T* x, Index n) { ArrMap<T>(y, n) = CArrMap<T>(x, n).max(T(0)); }
 template <class T>
-void relu_backward(T* dx, const T* dy, const T* y, Index n) {
-    ArrMap<T>(dx, n) += (CArrMap<T>(y, n) > T(0)).select(CArrMap<T>(dy, n), T(0));
+void relu_backward(T* dx, const T* dy, const T* y, Index n, bool set_dx = false) {
+    const auto g = (CArrMap<T>(y, n) > T(0)).select(CArrMap<T>(dy, n), T(0));
+    if (set_dx) ArrMap<T>(dx, n) = g;
+    else ArrMap<T>(dx, n) += g;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -169,11 +173,12 @@ void attention_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* kk
             mat(o + s * Tq * ldo + h * dh, Tq, dh, ldo).noalias() = Pm.lazyProduct(V);
         }
 }
-// Adds dq, dk, dv (same layouts as q, k, v). scratch: Tq * Tk values.
+// Adds dq, dk, dv (same layouts as q, k, v); with set, writes them (every entry is
+// written once, so no zeroing is needed). scratch: Tq * Tk values.
 template <class T>
 void attention_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T* dout, Index ldo, const T* P,
                         const T* q, Index ldq, const T* kk, const T* v, Index ldkv, Index S, Index Tq, Index Tk,
-                        Index H, Index dh, T scale, T* scratch) {
+                        Index H, Index dh, T scale, T* scratch, bool set = false) {
     for (Index s = 0; s < S; ++s)
         for (Index h = 0; h < H; ++h) {
             const T* p = P + (s * H + h) * Tq * Tk;
@@ -184,10 +189,19 @@ void attention_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T* d
             auto V = cmat(v + s * Tk * ldkv + h * dh, Tk, dh, ldkv);
             auto dP = mat(scratch, Tq, Tk, Tk);
             dP.noalias() = dO.lazyProduct(V.transpose());
-            mat(dv + s * Tk * lddkv + h * dh, Tk, dh, lddkv).noalias() += Pm.transpose().lazyProduct(dO);
+            auto dV = mat(dv + s * Tk * lddkv + h * dh, Tk, dh, lddkv);
+            auto dQ = mat(dq + s * Tq * lddq + h * dh, Tq, dh, lddq);
+            auto dK = mat(dk + s * Tk * lddkv + h * dh, Tk, dh, lddkv);
+            if (set) dV.noalias() = Pm.transpose().lazyProduct(dO);
+            else dV.noalias() += Pm.transpose().lazyProduct(dO);
             softmax_rows_backward(scratch, p, Tq, Tk, Tk);
-            mat(dq + s * Tq * lddq + h * dh, Tq, dh, lddq).noalias() += scale * dP.lazyProduct(K);
-            mat(dk + s * Tk * lddkv + h * dh, Tk, dh, lddkv).noalias() += scale * dP.transpose().lazyProduct(Q);
+            if (set) {
+                dQ.noalias() = scale * dP.lazyProduct(K);
+                dK.noalias() = scale * dP.transpose().lazyProduct(Q);
+            } else {
+                dQ.noalias() += scale * dP.lazyProduct(K);
+                dK.noalias() += scale * dP.transpose().lazyProduct(Q);
+            }
         }
 }
 

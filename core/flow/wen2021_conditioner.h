@@ -138,8 +138,7 @@ public:
                 S.dout[i * 2 * kDB + 2 * c + 1] = dmus[i * 2 * kDB + kDB + c];
             }
         const T* xl = A.L.back().h2;
-        std::memset(S.dx, 0, sizeof(T) * static_cast<size_t>(n * d));
-        linear_backward(S.dx, d, G(head_w), G(head_b), S.dout, 2 * kDB, xl, d, ps.val(head_w), n, d, 2 * kDB);
+        linear_backward(S.dx, d, G(head_w), G(head_b), S.dout, 2 * kDB, xl, d, ps.val(head_w), n, d, 2 * kDB, true);
         for (int l = L_ - 1; l >= 0; --l) {
             const Lyr& y = lyr[static_cast<size_t>(l)];
             const LActs& X = A.L[static_cast<size_t>(l)];
@@ -148,16 +147,13 @@ public:
             std::memset(S.dr, 0, sizeof(T) * static_cast<size_t>(n * d));
             layernorm_backward(S.dr, d, G(y.n2_w), G(y.n2_b), S.dx, d, X.r2, d, X.m2, X.s2, ps.val(y.n2_w), n, d);
             std::memcpy(S.dh1, S.dr, sizeof(T) * static_cast<size_t>(n * d));
-            std::memset(S.dg, 0, sizeof(T) * static_cast<size_t>(n * F_));
-            linear_backward(S.dg, F_, G(y.l2_w), G(y.l2_b), S.dr, d, X.g, F_, ps.val(y.l2_w), n, F_, d);
-            std::memset(S.df1, 0, sizeof(T) * static_cast<size_t>(n * F_));
-            relu_backward(S.df1, S.dg, X.g, n * F_);
+            linear_backward(S.dg, F_, G(y.l2_w), G(y.l2_b), S.dr, d, X.g, F_, ps.val(y.l2_w), n, F_, d, true);
+            relu_backward(S.df1, S.dg, X.g, n * F_, true);
             linear_backward(S.dh1, d, G(y.l1_w), G(y.l1_b), S.df1, F_, X.h1, d, ps.val(y.l1_w), n, d, F_);
             // h1 = LN1(r1), r1 = x + out(attn(qkv(x)))
             std::memset(S.dr, 0, sizeof(T) * static_cast<size_t>(n * d));
             layernorm_backward(S.dr, d, G(y.n1_w), G(y.n1_b), S.dh1, d, X.r1, d, X.m1, X.s1, ps.val(y.n1_w), n, d);
-            std::memset(S.dob, 0, sizeof(T) * static_cast<size_t>(n * d));
-            linear_backward(S.dob, d, G(y.out_w), G(y.out_b), S.dr, d, X.o, d, ps.val(y.out_w), n, d, d);
+            linear_backward(S.dob, d, G(y.out_w), G(y.out_b), S.dr, d, X.o, d, ps.val(y.out_w), n, d, d, true);
             std::memset(S.dqkv, 0, sizeof(T) * static_cast<size_t>(n * 3 * d));
             band_attention_backward(S.dqkv, 3 * d, S.dqkv + d, S.dqkv + 2 * d, 3 * d, S.dob, d, X.P, X.qkv, 3 * d,
                                     X.qkv + d, X.qkv + 2 * d, 3 * d, r.nseq, r.len, H_, dh, int64_t(W_), scale, S.att);

@@ -29,7 +29,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace fs {
@@ -207,6 +209,8 @@ private:
         return s + "'";
     }
 
+    std::string prefix() const { return source_.empty() ? std::string() : source_ + ": "; }
+
     Error expected(const char* at, const std::string& what) const { return error_at(at, "expected " + what + ", found " + found(at)); }
 
     void skip_space() {
@@ -252,6 +256,7 @@ private:
 
     bool parse_joint_body(Skeleton& sk, Joint& j, bool end_site);
     bool parse_motion(Clip& clip);
+    bool line_structure(Clip& clip, const char* start, long long total, Error line_error);
 };
 
 bool Parser::parse_joint_body(Skeleton& sk, Joint& j, bool end_site) {
@@ -293,6 +298,32 @@ bool Parser::parse_joint_body(Skeleton& sk, Joint& j, bool end_site) {
     return true;
 }
 
+// The MOTION data broke the one-frame-per-line rule. If the values, read as one stream,
+// are exactly Frames x channels numbers and nothing else, the file is only laid out
+// unusually (a wrapped or joined line): load it with a warning. Otherwise the line error
+// stands, since it points at where the channel count goes wrong.
+bool Parser::line_structure(Clip& clip, const char* start, long long total, Error line_error) {
+    const char* p = start;
+    const auto n = static_cast<size_t>(total);
+    std::vector<double> vals(std::min(n, static_cast<size_t>(end_ - p) / 2 + 1));
+    size_t k = 0;
+    for (;;) {
+        while (p < end_ && is_space(*p)) ++p;
+        if (p == end_) break;
+        double v;
+        if (k == n || parse_double(p, end_, v) != NumStatus::Ok) return fail(std::move(line_error));
+        if (k == vals.size()) vals.resize(std::min(n, vals.size() * 2 + 1024));
+        vals[k++] = v;
+    }
+    if (k != n) return fail(std::move(line_error));
+    clip.motion.num_frames = clip.motion.num_channels ? static_cast<int>(total / clip.motion.num_channels) : 0;
+    clip.motion.values = std::move(vals);
+    clip.warnings.push_back(prefix() + "MOTION data is not one frame per line (" + line_error.str() +
+                            "); read " + std::to_string(clip.motion.num_frames) + " frames as one stream of values");
+    p_ = p;
+    return true;
+}
+
 bool Parser::parse_motion(Clip& clip) {
     const char* at;
     std::string_view t = next(at);
@@ -300,9 +331,9 @@ bool Parser::parse_motion(Clip& clip) {
     long long frames = -1;
     const char* frames_at;
     if (!integer(frames, frames_at) || frames < 0) return fail(expected(frames_at, "a frame count after Frames:"));
-    if (frames > limits_.max_frames)
+    if (frames > limits_.max_frames || frames > std::numeric_limits<int>::max())
         return fail(error_at(frames_at, "Frames: " + std::to_string(frames) + " exceeds the limit of " +
-                                            std::to_string(limits_.max_frames) + " frames"));
+                                            std::to_string(std::min<long long>(limits_.max_frames, std::numeric_limits<int>::max())) + " frames"));
     t = next(at);
     if (!ieq(t, "Frame")) return fail(expected(at, "'Frame Time:' after the frame count"));
     t = next(at);
@@ -327,6 +358,7 @@ bool Parser::parse_motion(Clip& clip) {
     // Never allocate from the declared count alone: each value takes at least two bytes
     // (a digit and a separator), so the rest of the buffer bounds the reservation.
     const char* p = p_;
+    const char* const data_start = p_;
     const char* const end = end_;
     const size_t remaining_cap = static_cast<size_t>(end - p) / 2 + 1;
     std::vector<double> vals(std::min(static_cast<size_t>(total), remaining_cap));
@@ -350,7 +382,7 @@ bool Parser::parse_motion(Clip& clip) {
                     return fail(error_at(p, "expected " + std::to_string(C) + " values in frame 1, found end of file after " +
                                                 std::to_string(c)));
                 }
-                std::string w = (source_.empty() ? std::string() : source_ + ": ") + "Frames: says " + std::to_string(frames) +
+                std::string w = prefix() + "Frames: says " + std::to_string(frames) +
                                 " but the data ends after " + std::to_string(f) + " full frames";
                 if (c > 0) w += " and a partial frame of " + std::to_string(c) + " of " + std::to_string(C) + " values (dropped)";
                 w += "; read " + std::to_string(f) + " frames";
@@ -363,12 +395,12 @@ bool Parser::parse_motion(Clip& clip) {
             }
             if (c == 0) {
                 if (!newline) [[unlikely]] {
-                    if (f == 0) return fail(expected(p, "a line break after Frame Time: (frame 1 starts on its own line)"));
-                    return fail(expected(p, "a line break after the " + std::to_string(C) + " values of frame " + std::to_string(f) +
+                    if (f == 0) return line_structure(clip, data_start, total, expected(p, "a line break after Frame Time: (frame 1 starts on its own line)"));
+                    return line_structure(clip, data_start, total, expected(p, "a line break after the " + std::to_string(C) + " values of frame " + std::to_string(f) +
                                                 " (one frame per line)"));
                 }
             } else if (newline) [[unlikely]] {
-                return fail(error_at(value_end, "expected " + std::to_string(C) + " values in frame " + std::to_string(f + 1) +
+                return line_structure(clip, data_start, total, error_at(value_end, "expected " + std::to_string(C) + " values in frame " + std::to_string(f + 1) +
                                                     ", found " + std::to_string(c) + " on its line"));
             }
             double v;
@@ -390,7 +422,7 @@ bool Parser::parse_motion(Clip& clip) {
     while (p < end && is_space(*p)) newline |= (*p++ == '\n');
     if (p < end) {
         if (C > 0 && frames > 0 && !newline)
-            return fail(expected(p, "a line break after the " + std::to_string(C) + " values of frame " + std::to_string(frames) +
+            return line_structure(clip, data_start, total, expected(p, "a line break after the " + std::to_string(C) + " values of frame " + std::to_string(frames) +
                                         " (one frame per line)"));
         return fail(expected(p, "end of file after the " + std::to_string(frames) + " frames declared by Frames:"));
     }
@@ -409,6 +441,7 @@ Result<Clip> Parser::parse() {
     if (!ieq(t, "HIERARCHY")) return expected(at, "HIERARCHY at the start of a BVH file");
 
     std::vector<int> open;   // explicit stack of open joints: hostile nesting cannot overflow
+    std::unordered_set<std::string_view> names;
     int roots = 0;
     for (;;) {
         t = next(at);
@@ -451,7 +484,9 @@ Result<Clip> Parser::parse() {
                 return expected(name_at, std::string("a printable joint name after ") + (is_root ? "ROOT" : "JOINT"));
             j.name.assign(name_at, name_end);
             p_ = q;
-            if (sk.find(j.name) >= 0) clip.warnings.push_back(source_ + ": joint name '" + j.name + "' appears more than once");
+            // Names point into the text, which outlives the parse (joint strings may move).
+            if (!names.insert({name_at, static_cast<size_t>(name_end - name_at)}).second)
+                clip.warnings.push_back(prefix() + "joint name '" + j.name + "' appears more than once");
             if (!parse_joint_body(sk, j, false)) return err_;
             roots += is_root;
             open.push_back(static_cast<int>(sk.joints.size()));

@@ -28,7 +28,13 @@ struct CanonicalMotion {
     const Eigen::Vector3d& at(int frame, int joint) const { return positions[static_cast<size_t>(frame) * kCanonicalJoints + joint]; }
 };
 
-// Fails if the mapping is missing joints the model cannot do without (names them).
+// Fails if the mapping is missing joints the model cannot do without (names them), or the
+// clip has no frames. Optional joints the rig lacks (JointMapping::synthesized) get
+// stand-ins: Spine/Chest/Neck interpolated along Hips -> Head at the Bandai rig's bone
+// proportions, Shoulder_* between Chest and UpperArm_*, Toes_* ahead of and below the
+// foot (set at frame 0 from the hip line, then carried by the foot's rotation).
+// Positions are those of the source joints, metres, after the up-axis rotation; a clip
+// not at 30 fps is resampled (core/motion/resample.h) before FK.
 Result<CanonicalMotion> to_canonical(const Clip& clip, const MappingOverride* override_map = nullptr);
 
 }  // namespace fs

@@ -284,6 +284,7 @@ std::string family(const Skeleton& sk, const Rig& rig) {
         mixamo = mixamo || rig.info[i].mixamo;
         size_t cut = n.find_last_of(":|");
         if (cut != std::string::npos) n = n.substr(cut + 1);
+        if (n.rfind("Character", 0) == 0 && n.find('_') != std::string::npos) n = n.substr(n.find('_') + 1);   // HIK "Character1_Hips"
         names.insert(n);
     }
     auto has = [&](const char* n) { return names.count(n) > 0; };

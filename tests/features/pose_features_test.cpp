@@ -168,8 +168,9 @@ TEST_CASE("forward -> inverse on real Bandai clips is exact to float rounding") 
         REQUIRE(f.num_frames == motion->num_frames);
         const Err e = world_error(*motion, features_to_world(f));
         WARN(name << ": " << f.num_frames << " frames, round trip max " << e.max_mm << " mm, mean " << e.mean_mm << " mm");
-        CHECK(e.max_mm < 1.0);
-        CHECK(e.mean_mm < 0.1);
+        // Float rounding of 2 m-sized numbers is ~0.2 um; measured ~0.08 um max.
+        CHECK(e.max_mm < 0.01);
+        CHECK(e.mean_mm < 0.001);
         ++tested;
     }
     CHECK(tested > 0);

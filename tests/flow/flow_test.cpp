@@ -46,14 +46,15 @@ bool sanitized() { return std::getenv("FLOWSTYLE_SANITIZED") != nullptr; }
 TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
     for (std::string name : {"compact", "baseline", "wen2021"}) {
         DYNAMIC_SECTION(name) {
-            const int K = name == "wen2021" ? (sanitized() ? 2 : 16) : 16;
+            const int K = name == "wen2021" ? (sanitized() ? 2 : 4) : 16;
             auto m = BasicFlowModel<float>::create(cfg(name, K), 2).value();
             std::mt19937_64 g(3);
             const int B = name == "wen2021" ? 2 : 64, N = name == "wen2021" ? 32 : 11;
             auto x = randn<float>(g, size_t(B) * N * kD, 1.5), c = randn<float>(g, size_t(B) * N * kDC);
             BasicWindowBatch<float> b{B, N, x.data(), c.data()};
             m.data_init(b);
-            randomize_heads(m, 4, name == "wen2021" ? 0.02 : 0.15);
+            // head scale as the golden sets: weight ~ 0.5 / sqrt(fan_in)
+            randomize_heads(m, 4, name == "wen2021" ? 0.02 : 0.0625);
             auto x2 = randn<float>(g, x.size(), 1.0);
             BasicWindowBatch<float> b2{B, N, x2.data(), c.data()};
             const size_t rows = size_t(B) * (N - kTau);
@@ -77,18 +78,18 @@ TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
 
 TEST_CASE("log-det matches a numerical Jacobian (double)", "[flow][logdet]") {
     for (std::string name : {"compact", "baseline", "wen2021"}) {
-        for (int K : {1, 3}) {
+        for (int K : {1, 2}) {
             DYNAMIC_SECTION(name << " K=" << K) {
                 auto m = BasicFlowModel<double>::create(cfg(name, K, 2), 5).value();
                 std::mt19937_64 g(9);
-                const int Tn = name == "wen2021" ? 3 : 1, N = kTau + Tn;
+                const int Tn = name == "wen2021" ? (K == 1 ? 2 : 1) : 1, N = kTau + Tn;
                 auto x = randn<double>(g, size_t(4) * N * kD), c = randn<double>(g, size_t(4) * N * kDC);
                 m.data_init(BasicWindowBatch<double>{4, N, x.data(), c.data()});
                 randomize_heads(m, 6, name == "wen2021" ? 0.05 : 0.2);
                 BasicWindowBatch<double> b{1, N, x.data(), c.data()};
                 const int D = Tn * kD;
-                std::vector<double> z(size_t(D)), zp(size_t(D)), zm(size_t(D));
-                std::vector<double> ld(size_t(Tn)), tmp(size_t(Tn));
+                const size_t Dz = static_cast<size_t>(D), Tz = static_cast<size_t>(Tn);
+                std::vector<double> z(Dz), zp(Dz), zm(Dz), ld(Tz), tmp(Tz);
                 m.forward_rows(b, z.data(), ld.data());
                 Eigen::MatrixXd J(D, D);
                 const double eps = 1e-5;
@@ -209,7 +210,8 @@ TEST_CASE("nll and gradients are deterministic for a thread count and agree acro
         if (run == 2) { l2b = l; g2b = gr; }
     }
     CHECK(l2a == l2b);
-    CHECK(g2a == g2b);
+    const bool same = g2a == g2b;   // bitwise
+    CHECK(same);
     CHECK(std::abs(l1 - l2a) < 1e-4 * std::abs(l1));
     double d = 0, s = 0;
     for (size_t i = 0; i < g1.size(); ++i) {

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Check a screenshot PNG without third-party modules (zlib only).
 
-usage: png_check.py FILE.png WIDTH HEIGHT [--skeleton-in X0 X1 ...]
+usage: png_check.py FILE.png WIDTH HEIGHT [--skeleton-in X0 X1 ...] [--empty-in X0 X1]
 
 Decodes 8-bit RGB/RGBA PNGs (all five row filters), checks the size, that the picture is
 not blank (many distinct colours, real contrast) and, for each --skeleton-in column band
-given as fractions of the width, that both limb tints are drawn there: warm orange
-(left limbs) and cool blue (right limbs).
+given as fractions of the width (rows 12%-85% of the height, where the 3D views are), that both limb tints are drawn there: warm orange
+(left limbs) and cool blue (right limbs). --empty-in is the control: a band that must have
+next to none of either (the world axes are also red and blue, but not these hues).
 """
 import struct
 import sys
@@ -59,11 +60,17 @@ def decode(path):
 
 def main():
     path, want_w, want_h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-    bands = []
-    args = sys.argv[4:]
-    if args and args[0] == "--skeleton-in":
-        vals = [float(v) for v in args[1:]]
-        bands = list(zip(vals[0::2], vals[1::2]))
+    bands, empty = [], []
+    args, target = sys.argv[4:], None
+    for a in args:
+        if a == "--skeleton-in":
+            target = bands
+        elif a == "--empty-in":
+            target = empty
+        else:
+            target.append(float(a))
+    bands = list(zip(bands[0::2], bands[1::2]))
+    empty = list(zip(empty[0::2], empty[1::2]))
     w, h, bpp, rows = decode(path)
     if (w, h) != (want_w, want_h):
         raise SystemExit(f"{path}: size {w}x{h}, expected {want_w}x{want_h}")
@@ -82,20 +89,33 @@ def main():
     print(f"{path}: {w}x{h}, {len(colours)} colours, luminance mean {mean:.1f} std {std:.1f}")
     if len(colours) < 200 or std < 8.0:
         raise SystemExit(f"{path}: looks blank ({len(colours)} colours, std {std:.1f})")
-    for x0f, x1f in bands:
+    def count(x0f, x1f):
         x0, x1 = int(x0f * w), int(x1f * w)
         warm = cool = 0
-        for y in range(h):
+        # Rows of the 3D views only: not the menu/toolbars (accent-blue checkboxes) above,
+        # nor the timeline (accent-blue slider) below.
+        for y in range(int(0.12 * h), int(0.85 * h)):
             r = rows[y]
             for x in range(x0, x1):
                 R, G, B = r[x * bpp], r[x * bpp + 1], r[x * bpp + 2]
-                if R > 150 and R - B > 80 and R > G + 25:
+                # Orange limbs: R > G > B with a clear gap each way (the red X axis has G == B).
+                if R > 140 and R - G > 30 and G - B > 40:
                     warm += 1
-                elif B > 150 and B - R > 70 and B > G + 10:
+                # Blue limbs: B > G > R, green well above red (the Z axis is a duller blue).
+                elif B > 150 and B - G > 25 and G - R > 0.25 * B:
                     cool += 1
+        return warm, cool
+
+    for x0f, x1f in bands:
+        warm, cool = count(x0f, x1f)
         print(f"  band {x0f:.2f}-{x1f:.2f}: {warm} warm (left limb) px, {cool} cool (right limb) px")
         if warm < 150 or cool < 150:
             raise SystemExit(f"{path}: no skeleton drawn in band {x0f:.2f}-{x1f:.2f}")
+    for x0f, x1f in empty:
+        warm, cool = count(x0f, x1f)
+        print(f"  control band {x0f:.2f}-{x1f:.2f}: {warm} warm px, {cool} cool px")
+        if warm > 30 or cool > 30:
+            raise SystemExit(f"{path}: limb colours found in band {x0f:.2f}-{x1f:.2f}, which should be empty")
 
 
 if __name__ == "__main__":

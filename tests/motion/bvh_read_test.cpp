@@ -207,3 +207,36 @@ TEST_CASE("read: MOTION values are bit-identical to std::from_chars for every nu
         CHECK(std::memcmp(&got, &want, sizeof got) == 0);
     }
 }
+
+TEST_CASE("read: duplicate joint names load with a warning; End Site may say CHANNELS 0", "[motion][bvh]") {
+    auto c = fs::parse_bvh(
+        "HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\nJOINT A\n{\nOFFSET 0 1 0\nEnd Site\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n}\n}\n"
+        "MOTION\nFrames: 3\nFrame Time: 0.1\n\n\n\n",
+        "dup.bvh");
+    REQUIRE(c.ok());
+    CHECK(c->skeleton.joints.size() == 3);
+    CHECK(c->skeleton.joints[2].name == "A_End");
+    CHECK(c->motion.num_frames == 3);
+    CHECK(c->motion.num_channels == 0);
+    REQUIRE(c->warnings.size() == 1);
+    CHECK(c->warnings[0] == "dup.bvh: joint name 'A' appears more than once");
+}
+
+TEST_CASE("read: frames not one per line load with a warning when the total count is exact", "[motion][bvh]") {
+    const std::string h = "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\nFrames: 2\n";
+    auto joined = fs::parse_bvh(h + "Frame Time: 0.0333333 0 1 2\n3 4 5\n", "joined.bvh");
+    REQUIRE(joined.ok());
+    CHECK(joined->motion.num_frames == 2);
+    CHECK(joined->motion.values == std::vector<double>{0, 1, 2, 3, 4, 5});
+    REQUIRE(joined->warnings.size() == 1);
+    CHECK(joined->warnings[0].find("joined.bvh: MOTION data is not one frame per line (joined.bvh:9:23: expected a line break "
+                                   "after Frame Time:") == 0);
+    auto wrapped = fs::parse_bvh(h + "Frame Time: 0.0333333\n0 1\n2\n3 4 5", "wrapped.bvh");
+    REQUIRE(wrapped.ok());
+    CHECK(wrapped->motion.values == std::vector<double>{0, 1, 2, 3, 4, 5});
+    CHECK(wrapped->warnings.size() == 1);
+    // Wrong totals keep the precise line error.
+    auto bad = fs::parse_bvh(h + "Frame Time: 0.0333333\n0 1\n2 3 4 5 6\n", "bad.bvh");
+    REQUIRE_FALSE(bad.ok());
+    CHECK(bad.error().str() == "bad.bvh:10:4: expected 3 values in frame 1, found 2 on its line");
+}

@@ -293,3 +293,16 @@ TEST_CASE("read_mapping_file: plain object, nested under mapping, errors", "[rig
     REQUIRE_FALSE(read_mapping_file((dir / "absent.json").string()).ok());
     std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("HumanIK names with a Character1_ prefix map the same", "[rig]") {
+    Clip clip = rigtest::load(rigtest::fixture("hik_4spine_inches_24fps.bvh"));
+    auto plain = map_joints(clip.skeleton);
+    REQUIRE(plain.ok());
+    for (auto& j : clip.skeleton.joints) j.name = "Character1_" + j.name;
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(m->rig == "hik");
+    CHECK(m->complete());
+    CHECK(m->source == plain->source);
+    CHECK(mapped(clip.skeleton, *m, kChest) == "Character1_Spine3");
+}

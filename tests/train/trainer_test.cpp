@@ -115,8 +115,8 @@ TEST_CASE("resume continues exactly: 2N steps == N + checkpoint + N", "[trainer]
     REQUIRE(rc.ok());
     CHECK(rc->steps == 2 * N);
     CHECK(same_parameters(a->model(), c->model()));
-    CHECK(a->optimizer().m == c->optimizer().m);
-    CHECK(a->optimizer().v == c->optimizer().v);
+    CHECK((a->optimizer().m == c->optimizer().m));   // (no vector dump on failure)
+    CHECK((a->optimizer().v == c->optimizer().v));
     CHECK(a->state().rng == c->state().rng);
     CHECK(a->state().last_test_nll == c->state().last_test_nll);
 

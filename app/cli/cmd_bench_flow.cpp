@@ -1,0 +1,165 @@
+// flowstyle-cli bench flow [--config NAME] [--threads N] [--quick] [--only train|inference] [--json]
+// Speed of the flow with the same `what` names and workloads as the peer's bench.py:
+//   train_step  frames/s through forward + backward + Adam at the configuration's batch
+//               (compact/baseline: 256 frames; wen2021: 100 windows x 22 predicted frames,
+//               with clip-by-value 5, clip-by-norm 100 and the Noam warm-up), random data;
+//   encode      frames/s, one 310-frame clip (300 predicted frames) in one call;
+//   synthesize  frames/s, 300 frames autoregressively at batch 1 (wen2021: K/V cache).
+// min/median/max are rates over the repeats; train_step also reports the sustained
+// GFLOP/s (forward FLOPs per frame x 3 for forward + backward; x 4 when the backward
+// recomputes each step's conditioner).
+#include "app/cli/command.h"
+
+#include "core/common/thread_pool.h"
+#include "core/flow/basic_flow_model.h"
+#include "core/flow/flow_model.h"
+#include "core/train/adam.h"
+#include "core/train/lr_schedule.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+
+namespace fs::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const char* isa() {
+#if defined(__AVX512F__)
+    return "avx512";
+#elif defined(__AVX2__)
+    return "avx2";
+#else
+    return "sse2";
+#endif
+}
+
+std::vector<double> time_it(const std::function<void()>& fn, int warmup, int repeats) {
+    for (int i = 0; i < warmup; ++i) fn();
+    std::vector<double> s;
+    for (int i = 0; i < repeats; ++i) {
+        const auto t0 = Clock::now();
+        fn();
+        s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    return s;
+}
+
+void row(bool json, const std::string& config, int threads, const char* what, const char* unit, double work,
+         const std::vector<double>& secs, const std::string& extra) {
+    std::vector<double> r;
+    for (double s : secs) r.push_back(work / s);
+    std::sort(r.begin(), r.end());
+    const double med = r.size() % 2 ? r[r.size() / 2] : 0.5 * (r[r.size() / 2 - 1] + r[r.size() / 2]);
+    if (json)
+        std::printf("{\"what\":\"%s\",\"config\":\"%s\",\"impl\":\"flowstyle-cpp\",\"unit\":\"%s\",\"value\":%.2f,"
+                    "\"min\":%.2f,\"median\":%.2f,\"max\":%.2f,\"repeats\":%zu,\"threads\":%d,\"isa\":\"%s\"%s}\n",
+                    what, config.c_str(), unit, med, r.front(), med, r.back(), r.size(), threads, isa(), extra.c_str());
+    else
+        std::printf("%-11s %-8s %10.1f %s (min %.1f, max %.1f), %zu repeats, %d threads, %s%s\n", what, config.c_str(),
+                    med, unit, r.front(), r.back(), r.size(), threads, isa(), extra.c_str());
+    std::fflush(stdout);
+}
+
+std::vector<float> randn(std::mt19937_64& g, size_t n) {
+    std::normal_distribution<float> d(0, 1);
+    std::vector<float> v(n);
+    for (auto& x : v) x = d(g);
+    return v;
+}
+
+int run_bench_flow(const std::vector<std::string>& argv) {
+    Args a(argv);
+    const bool json = a.flag("json"), quick = a.flag("quick");
+    const std::string name = a.value("config", "compact");
+    const int threads = std::max(1, std::atoi(a.value("threads", "2").c_str()));
+    const std::string only = a.value("only", "");
+    if (!a.error.empty()) return fail(a.error, 2);
+    if (!a.positional().empty()) return fail("usage: flowstyle-cli bench flow [--config NAME] [--threads N] [--quick] [--only train|inference] [--json]", 2);
+    auto cfg = flow::FlowConfig::named(name);
+    if (!cfg) return fail(cfg.error().str());
+    const flow::FlowConfig& c = cfg.value();
+    const bool wen = c.conditioner == "wen2021";
+    const std::string cname = c.name;
+
+    ThreadPool pool(threads);
+    auto made = flow::FlowModel::create(c, 0);
+    if (!made) return fail(made.error().str());
+    flow::FlowModel m = std::move(made).value();
+    if (threads > 1) m.set_thread_pool(&pool);
+    std::mt19937_64 g(0);
+    {
+        const int B = wen ? 16 : 512, N = wen ? c.train_frames : c.context + 1;
+        auto x = randn(g, size_t(B) * N * 63), u = randn(g, size_t(B) * N * 3);
+        m.data_init({B, N, x.data(), u.data()});
+    }
+
+    if (only.empty() || only == "train") {
+        const int B = c.batch, N = wen ? c.train_frames : c.context + 1, P = N - c.context;
+        std::vector<std::vector<float>> xs, us;
+        for (int i = 0; i < (wen ? 2 : 4); ++i) {
+            xs.push_back(randn(g, size_t(B) * N * 63));
+            us.push_back(randn(g, size_t(B) * N * 3));
+        }
+        train::Adam adam(m.parameters());
+        train::LrSchedule sched{c.lr, c.warmup_steps, false};
+        int it = 0;
+        double loss = 0;
+        auto step = [&] {
+            const size_t d = size_t(it) % xs.size();
+            ++it;
+            m.zero_grad();
+            loss = m.nll({B, N, xs[d].data(), us[d].data()}, true);
+            if (c.clip_value > 0 || c.clip_norm > 0) train::clip_gradients(adam.params(), c.clip_value, c.clip_norm);
+            adam.step(sched.at(adam.steps() + 1));
+        };
+        const int warm = wen ? (quick ? 1 : 2) : (quick ? 1 : 5), reps = wen ? (quick ? 1 : 10) : (quick ? 3 : 30);
+        auto secs = time_it(step, warm, reps);
+        // backward ~ 2x forward; recomputation (activations over the budget) adds 1x
+        const double fpf = m.basic().flops_per_frame(N);
+        const double mult = wen ? 4.0 : 3.0;
+        std::sort(secs.begin(), secs.end());
+        const double med_s = secs[secs.size() / 2];
+        char extra[256];
+        std::snprintf(extra, sizeof extra,
+                      ",\"batch\":%d,\"frames_per_sample\":%d,\"fwd_mflop_per_frame\":%.2f,\"gflop_per_s\":%.1f,\"last_loss\":%.3f",
+                      B, P, fpf / 1e6, fpf * mult * B * P / med_s / 1e9, loss);
+        row(json, cname, threads, "train_step", "frames/s", double(B) * P, secs, extra);
+    }
+    if (only.empty() || only == "inference") {
+        // non-trivial couplings, as the peer's bench (speed does not depend on the weights)
+        std::normal_distribution<float> d(0, 1);
+        for (auto* p : m.parameters())
+            if (p->name.find("head.weight") != std::string::npos) {
+                const float s = 0.02f * 8 / std::sqrt(float(p->shape[1]));
+                for (auto& v : p->value) v = s * d(g);
+            }
+        m.parameters_changed();
+        const int F = quick ? 100 : 300, N = F + c.context;
+        auto x = randn(g, size_t(N) * 63), u = randn(g, size_t(N) * 3), z = randn(g, size_t(F) * 63);
+        std::vector<float> zo(size_t(F) * 63), xo(size_t(N) * 63);
+        std::vector<float> lp(static_cast<size_t>(F));
+        auto secs = time_it([&] { m.encode(x.data(), u.data(), N, zo.data(), lp.data()); }, 2, quick ? 2 : 20);
+        char extra[160];
+        std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"fwd_mflop_per_frame\":%.2f", F,
+                      m.basic().flops_per_frame(N) / 1e6);
+        row(json, cname, threads, "encode", "frames/s", F, secs, extra);
+        secs = time_it([&] { m.synthesize(z.data(), F, x.data(), u.data(), xo.data()); }, wen ? 0 : 1,
+                       quick ? 1 : (wen ? 3 : 5));
+        float mx = 0;
+        for (float v : xo) mx = std::max(mx, std::abs(v));
+        std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"max_abs_x\":%.2f", F, double(mx));
+        row(json, cname, threads, "synthesize", "frames/s", F, secs, extra);
+    }
+    return 0;
+}
+
+Register reg({"bench flow", "[--config NAME] [--threads N] [--quick] [--only train|inference] [--json]",
+              "flow speed (train_step, encode, synthesize frames/s) with the peer's bench.py names", run_bench_flow});
+
+}  // namespace
+}  // namespace fs::cli

@@ -11,6 +11,11 @@ if(FLOWSTYLE_GUI)
   target_include_directories(imgui_backends SYSTEM PUBLIC /usr/include/imgui /usr/include/imgui/backends)
   target_link_libraries(imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW3 OpenGL::GL ${CMAKE_DL_LIBS})
   target_compile_options(imgui_backends PRIVATE -w)
+  if(FLOWSTYLE_SANITIZE)
+    # ImGui 1.86's bundled GL loader indexes past its proc array (harmless there, but
+    # UBSan aborts); it is Debian's code, so it is built unsanitized.
+    target_compile_options(imgui_backends PRIVATE -fno-sanitize=all)
+  endif()
 
   file(GLOB GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
   add_executable(flowstyle ${GUI_SOURCES})

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <random>
 
@@ -38,14 +39,18 @@ const char* isa() {
 #endif
 }
 
-std::vector<double> time_it(const std::function<void()>& fn, int warmup, int repeats) {
+// Wall seconds per repeat; cpu_total gets the process CPU seconds of all repeats (all
+// threads), which stays meaningful when other jobs share the cores.
+std::vector<double> time_it(const std::function<void()>& fn, int warmup, int repeats, double* cpu_total = nullptr) {
     for (int i = 0; i < warmup; ++i) fn();
     std::vector<double> s;
+    const std::clock_t c0 = std::clock();
     for (int i = 0; i < repeats; ++i) {
         const auto t0 = Clock::now();
         fn();
         s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     }
+    if (cpu_total) *cpu_total = double(std::clock() - c0) / CLOCKS_PER_SEC;
     return s;
 }
 
@@ -118,7 +123,8 @@ int run_bench_flow(const std::vector<std::string>& argv) {
             adam.step(sched.at(adam.steps() + 1));
         };
         const int warm = wen ? (quick ? 1 : 2) : (quick ? 1 : 5), reps = wen ? (quick ? 1 : 10) : (quick ? 3 : 30);
-        auto secs = time_it(step, warm, reps);
+        double cpu = 0;
+        auto secs = time_it(step, warm, reps, &cpu);
         // backward ~ 2x forward; recomputation (activations over the budget) adds 1x
         const double fpf = m.basic().flops_per_frame(N);
         const double mult = wen ? 4.0 : 3.0;
@@ -126,8 +132,9 @@ int run_bench_flow(const std::vector<std::string>& argv) {
         const double med_s = secs[secs.size() / 2];
         char extra[256];
         std::snprintf(extra, sizeof extra,
-                      ",\"batch\":%d,\"frames_per_sample\":%d,\"fwd_mflop_per_frame\":%.2f,\"gflop_per_s\":%.1f,\"last_loss\":%.3f",
-                      B, P, fpf / 1e6, fpf * mult * B * P / med_s / 1e9, loss);
+                      ",\"batch\":%d,\"frames_per_sample\":%d,\"fwd_mflop_per_frame\":%.2f,\"gflop_per_s\":%.1f,"
+                      "\"frames_per_cpu_s\":%.1f,\"last_loss\":%.3f",
+                      B, P, fpf / 1e6, fpf * mult * B * P / med_s / 1e9, double(B) * P * reps / cpu, loss);
         row(json, cname, threads, "train_step", "frames/s", double(B) * P, secs, extra);
     }
     if (only.empty() || only == "inference") {
@@ -143,16 +150,18 @@ int run_bench_flow(const std::vector<std::string>& argv) {
         auto x = randn(g, size_t(N) * 63), u = randn(g, size_t(N) * 3), z = randn(g, size_t(F) * 63);
         std::vector<float> zo(size_t(F) * 63), xo(size_t(N) * 63);
         std::vector<float> lp(static_cast<size_t>(F));
-        auto secs = time_it([&] { m.encode(x.data(), u.data(), N, zo.data(), lp.data()); }, 2, quick ? 2 : 20);
-        char extra[160];
-        std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"fwd_mflop_per_frame\":%.2f", F,
-                      m.basic().flops_per_frame(N) / 1e6);
+        double cpu = 0;
+        const int re = quick ? 2 : 20, rs = quick ? 1 : (wen ? 3 : 5);
+        auto secs = time_it([&] { m.encode(x.data(), u.data(), N, zo.data(), lp.data()); }, 2, re, &cpu);
+        char extra[200];
+        std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"fwd_mflop_per_frame\":%.2f,\"frames_per_cpu_s\":%.1f", F,
+                      m.basic().flops_per_frame(N) / 1e6, double(F) * re / cpu);
         row(json, cname, threads, "encode", "frames/s", F, secs, extra);
-        secs = time_it([&] { m.synthesize(z.data(), F, x.data(), u.data(), xo.data()); }, wen ? 0 : 1,
-                       quick ? 1 : (wen ? 3 : 5));
+        secs = time_it([&] { m.synthesize(z.data(), F, x.data(), u.data(), xo.data()); }, wen ? 0 : 1, rs, &cpu);
         float mx = 0;
         for (float v : xo) mx = std::max(mx, std::abs(v));
-        std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"max_abs_x\":%.2f", F, double(mx));
+        std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"max_abs_x\":%.2f,\"frames_per_cpu_s\":%.1f", F, double(mx),
+                      double(F) * rs / cpu);
         row(json, cname, threads, "synthesize", "frames/s", F, secs, extra);
     }
     return 0;

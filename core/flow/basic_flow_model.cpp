@@ -62,6 +62,7 @@ struct BasicFlowModel<T>::Impl {
     ThreadPool* pool = nullptr;
     size_t store_budget = size_t(768) << 20;
     mutable std::vector<Chunk<T>> chunks;
+    mutable ThreadPool* single_pool = nullptr;   // the pool, when one chunk does all the rows
     mutable AVec<T> tmp_z, tmp_x;
     mutable std::vector<double> tmp_ld;
 
@@ -151,6 +152,7 @@ struct BasicFlowModel<T>::Impl {
         r.n = n;
         r.len = Tn;
         r.nseq = Tn > 0 ? n / Tn : 0;
+        r.pool = single_pool;
         if (!needs_cond()) {
             Chunk<T>::grow(c.ctx, static_cast<size_t>(n * kTau * kCtxIn));
             Chunk<T>::grow(c.ct, static_cast<size_t>(n * kDC));
@@ -383,7 +385,7 @@ struct BasicFlowModel<T>::Impl {
             for (int k = K() - 1; k >= 0; --k) {
                 const Step& s = steps[static_cast<size_t>(k)];
                 static_cast<const Wen2021Conditioner<T>*>(s.cond.get())
-                    ->cached_step(syn_cache.data() + size_t(k) * cs, syn_tmp.data(), j, h, syn_cond.data(), mus, ps);
+                    ->cached_step(syn_cache.data() + size_t(k) * cs, syn_tmp.data(), j, h, syn_cond.data(), mus, ps, pool);
                 for (int c = 0; c < kDB; ++c) h[kDA + c] = h[kDA + c] / (sigmoid(mus[kDB + c] + T(2)) + T(1e-6)) - mus[c];
                 k::linear_forward<T>(tmp, kD, h, kD, s.Winv.data(), nullptr, 1, kD, kD);
                 const T* bb = ps.val(s.an_b);
@@ -412,6 +414,7 @@ struct BasicFlowModel<T>::Impl {
             auto [r0, r1] = unit_rows(b, u0, u1);
             fn(ci, chunks[static_cast<size_t>(ci)], r0, r1);
         };
+        single_pool = P == 1 ? pool : nullptr;
         if (P == 1 || !pool) {
             for (int ci = 0; ci < P; ++ci) body(ci);
         } else {
@@ -495,7 +498,10 @@ void BasicFlowModel<T>::zero_grad() {
     for (auto& p : impl_->ps.list) std::fill(p.grad.begin(), p.grad.end(), T(0));
 }
 template <class T> bool BasicFlowModel<T>::initialized() const { return impl_->ps.val(impl_->init_flag)[0] != T(0); }
-template <class T> void BasicFlowModel<T>::set_thread_pool(ThreadPool* pool) { impl_->pool = pool; }
+template <class T> void BasicFlowModel<T>::set_thread_pool(ThreadPool* pool) {
+    impl_->pool = pool;
+    impl_->single_pool = nullptr;
+}
 template <class T> void BasicFlowModel<T>::set_store_budget_bytes(size_t bytes) { impl_->store_budget = bytes; }
 
 template <class T>
@@ -505,6 +511,7 @@ void BasicFlowModel<T>::data_init(const BasicWindowBatch<T>& b) {
     if (I.chunks.empty()) I.chunks.resize(1);
     Chunk<T>& c = I.chunks[0];
     const int64_t rows = int64_t(b.batch) * (b.frames - kTau);
+    I.single_pool = I.pool;
     Rows<T> r = I.pack(c, b, 0, rows);
     I.prepare(c, r, false);
     I.gather_x(c, b, 0, rows);

@@ -6,6 +6,7 @@
 // and baseline treat rows independently, wen2021 runs each sequence causally.
 #pragma once
 
+#include "core/common/thread_pool.h"
 #include "core/flow/flow_model.h"
 
 #include <cmath>
@@ -88,7 +89,20 @@ struct Rows {
     const T* ctx = nullptr;   // compact: n x 10 x 66, row i = [x_{t-10+i}; c_{t-10+i}]
     const T* ct = nullptr;    // compact: n x 3 (c_t)
     const T* cond = nullptr;  // wen2021, baseline: n x 663
+    // Set when this chunk is the only one (one long sequence): the conditioner may then
+    // split its own row ranges over the pool. Deterministic: fixed ranges per thread count.
+    ThreadPool* pool = nullptr;
 };
+
+// fn(begin, end) over [0, n), split over the pool when there is one (else one call).
+template <class F>
+inline void par_ranges(ThreadPool* pool, int64_t n, F&& fn) {
+    if (!pool || pool->size() == 1 || n < 2) {
+        fn(int64_t(0), n);
+        return;
+    }
+    pool->parallel_for(n, [&](int, int64_t b, int64_t e) { fn(b, e); });
+}
 
 // Bump allocator over a caller's buffer; with base == nullptr it only counts, so one
 // layout function gives both the size and the pointers.

@@ -209,12 +209,15 @@ void attention_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T* d
 // query j sees keys i with j - W < i <= j. Computed in blocks of W queries, so a long
 // sequence costs O(T W), not O(T^2). P (S x H x T x W) stores row j's weights at
 // r = i - (j - W + 1) (0 where i < 0).
+// [h0, h1) restricts the heads (threads split them); default all.
 template <class T>
 void band_attention_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* kk, const T* v, Index ldkv,
-                            Index S, Index Tn, Index H, Index dh, Index W, T scale, T* scratch /* W x 2W */) {
+                            Index S, Index Tn, Index H, Index dh, Index W, T scale, T* scratch /* W x 2W */,
+                            Index h0 = 0, Index h1 = -1) {
     const T ninf = -std::numeric_limits<T>::infinity();
+    if (h1 < 0) h1 = H;
     for (Index s = 0; s < S; ++s)
-        for (Index h = 0; h < H; ++h)
+        for (Index h = h0; h < h1; ++h)
             for (Index j0 = 0; j0 < Tn; j0 += W) {
                 const Index j1 = std::min(Tn, j0 + W), nq = j1 - j0;
                 const Index k0 = std::max<Index>(0, j0 - W + 1), nk = j1 - k0;

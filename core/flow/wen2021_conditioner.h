@@ -91,32 +91,49 @@ public:
         using namespace k;
         const int64_t n = r.n, d = kDM, dh = kDM / H_;
         auto A = layout(acts, r);
-        for (int64_t i = 0; i < n; ++i) {
-            T* x = A.x0 + i * d;
-            pe_row(r.pos0 + i % r.len, x);
-            for (int c = 0; c < kDA; ++c) x[c] += a[i * lda + c];
-            const T* cd = r.cond + i * kCond;
-            for (int c = 0; c < kCond; ++c) x[kDA + c] += cd[c];
-        }
+        ThreadPool* pool = r.pool;
+        par_ranges(pool, n, [&](int64_t b0, int64_t b1) {
+            for (int64_t i = b0; i < b1; ++i) {
+                T* x = A.x0 + i * d;
+                pe_row(r.pos0 + i % r.len, x);
+                for (int c = 0; c < kDA; ++c) x[c] += a[i * lda + c];
+                const T* cd = r.cond + i * kCond;
+                for (int c = 0; c < kCond; ++c) x[kDA + c] += cd[c];
+            }
+        });
+        // Row-split linear and LayerNorm, head-split attention (no-ops without a pool).
+        auto lin = [&](T* y, int64_t ldy, const T* x, int64_t ldx, int wi, int bi, int64_t in, int64_t out) {
+            par_ranges(pool, n, [&](int64_t b0, int64_t b1) {
+                linear_forward(y + b0 * ldy, ldy, x + b0 * ldx, ldx, ps.val(wi), ps.val(bi), b1 - b0, in, out);
+            });
+        };
+        auto ln = [&](T* y, T* m, T* s, const T* x, int wi, int bi) {
+            par_ranges(pool, n, [&](int64_t b0, int64_t b1) {
+                layernorm_forward(y + b0 * d, d, m + b0, s + b0, x + b0 * d, d, ps.val(wi), ps.val(bi), b1 - b0, d);
+            });
+        };
         const T scale = T(1) / std::sqrt(T(dh));
         const T* x = A.x0;
         for (int l = 0; l < L_; ++l) {
             const Lyr& y = lyr[static_cast<size_t>(l)];
             const LActs& X = A.L[static_cast<size_t>(l)];
-            linear_forward(X.qkv, 3 * d, x, d, ps.val(y.in_w), ps.val(y.in_b), n, d, 3 * d);
-            band_attention_forward(X.o, d, X.P, X.qkv, 3 * d, X.qkv + d, X.qkv + 2 * d, 3 * d, r.nseq, r.len, H_, dh,
-                                   int64_t(W_), scale, A.att);
-            linear_forward(X.r1, d, X.o, d, ps.val(y.out_w), ps.val(y.out_b), n, d, d);
+            lin(X.qkv, 3 * d, x, d, y.in_w, y.in_b, d, 3 * d);
+            par_ranges(pool, H_, [&](int64_t h0, int64_t h1) {
+                // each head range gets its own band scratch (acts holds H_ of them)
+                band_attention_forward(X.o, d, X.P, X.qkv, 3 * d, X.qkv + d, X.qkv + 2 * d, 3 * d, r.nseq, r.len, H_, dh,
+                                       int64_t(W_), scale, A.att + h0 * 2 * W_ * W_, h0, h1);
+            });
+            lin(X.r1, d, X.o, d, y.out_w, y.out_b, d, d);
             mat(X.r1, n, d, d) += cmat(x, n, d, d);
-            layernorm_forward(X.h1, d, X.m1, X.s1, X.r1, d, ps.val(y.n1_w), ps.val(y.n1_b), n, d);
-            linear_forward(X.f1, F_, X.h1, d, ps.val(y.l1_w), ps.val(y.l1_b), n, d, F_);
+            ln(X.h1, X.m1, X.s1, X.r1, y.n1_w, y.n1_b);
+            lin(X.f1, F_, X.h1, d, y.l1_w, y.l1_b, d, F_);
             relu_forward(X.g, X.f1, n * F_);
-            linear_forward(X.r2, d, X.g, F_, ps.val(y.l2_w), ps.val(y.l2_b), n, F_, d);
+            lin(X.r2, d, X.g, F_, y.l2_w, y.l2_b, F_, d);
             mat(X.r2, n, d, d) += cmat(X.h1, n, d, d);
-            layernorm_forward(X.h2, d, X.m2, X.s2, X.r2, d, ps.val(y.n2_w), ps.val(y.n2_b), n, d);
+            ln(X.h2, X.m2, X.s2, X.r2, y.n2_w, y.n2_b);
             x = X.h2;
         }
-        linear_forward(A.out, 2 * kDB, x, d, ps.val(head_w), ps.val(head_b), n, d, 2 * kDB);
+        lin(A.out, 2 * kDB, x, d, head_w, head_b, d, 2 * kDB);
         for (int64_t i = 0; i < n; ++i)
             for (int c = 0; c < kDB; ++c) {
                 mus[i * 2 * kDB + c] = A.out[i * 2 * kDB + 2 * c];
@@ -177,8 +194,17 @@ public:
 
     // Token j (0-based position) of one sequence: a' (31), cond (663) -> mus (64), updating
     // the rings (slot j % W).
-    void cached_step(T* cache, T* tmp, int64_t j, const T* a, const T* cond, T* mus, const ParamStore<T>& ps) const {
+    void cached_step(T* cache, T* tmp, int64_t j, const T* a, const T* cond, T* mus, const ParamStore<T>& ps,
+                     ThreadPool* pool = nullptr) const {
         using namespace k;
+        // One token: the products are matrix-vector, bound by reading the weights, so the
+        // threads split the output features (each reads its share of the rows of W).
+        auto gemv = [&](T* y, const T* x, int wi, int bi, int64_t in, int64_t out) {
+            par_ranges(pool, out / 16, [&](int64_t b0, int64_t b1) {
+                const int64_t o0 = b0 * 16, o1 = b1 * 16 == (out / 16) * 16 ? out : b1 * 16;
+                linear_forward(y + o0, out, x, in, ps.val(wi) + o0 * in, ps.val(bi) + o0, 1, in, o1 - o0);
+            });
+        };
         const int64_t d = kDM, dh = kDM / H_;
         T* x = tmp;
         T* qkv = x + d;
@@ -198,7 +224,7 @@ public:
             const Lyr& y = lyr[static_cast<size_t>(l)];
             T* Kc = cache + size_t(l) * 2 * size_t(W_) * d;
             T* Vc = Kc + size_t(W_) * d;
-            linear_forward(qkv, 3 * d, x, d, ps.val(y.in_w), ps.val(y.in_b), 1, d, 3 * d);
+            gemv(qkv, x, y.in_w, y.in_b, d, 3 * d);
             std::memcpy(Kc + slot * d, qkv + d, sizeof(T) * size_t(d));
             std::memcpy(Vc + slot * d, qkv + 2 * d, sizeof(T) * size_t(d));
             for (int h = 0; h < H_; ++h) {
@@ -210,13 +236,13 @@ public:
                 softmax_rows(sc, 1, filled, filled);
                 mat(o + h * dh, 1, dh, d).noalias() = s * Vh;
             }
-            linear_forward(r1, d, o, d, ps.val(y.out_w), ps.val(y.out_b), 1, d, d);
+            gemv(r1, o, y.out_w, y.out_b, d, d);
             for (int64_t c = 0; c < d; ++c) r1[c] += x[c];
             T m, rs;
             layernorm_forward(h1, d, &m, &rs, r1, d, ps.val(y.n1_w), ps.val(y.n1_b), 1, d);
-            linear_forward(f1, F_, h1, d, ps.val(y.l1_w), ps.val(y.l1_b), 1, d, F_);
+            gemv(f1, h1, y.l1_w, y.l1_b, d, F_);
             relu_forward(f1, f1, F_);
-            linear_forward(r2, d, f1, F_, ps.val(y.l2_w), ps.val(y.l2_b), 1, F_, d);
+            gemv(r2, f1, y.l2_w, y.l2_b, F_, d);
             for (int64_t c = 0; c < d; ++c) r2[c] += h1[c];
             layernorm_forward(x, d, &m, &rs, r2, d, ps.val(y.n2_w), ps.val(y.n2_b), 1, d);
         }
@@ -248,7 +274,7 @@ private:
         Acts A{Carve<T>{base}, nullptr, nullptr, nullptr, {}};
         A.x0 = A.c.take(n * d);
         A.out = A.c.take(n * 2 * kDB);
-        A.att = A.c.take(int64_t(W_) * 2 * W_);
+        A.att = A.c.take(int64_t(H_) * 2 * W_ * W_);
         for (int l = 0; l < L_; ++l) {
             LActs x;
             x.qkv = A.c.take(n * 3 * d);

@@ -28,6 +28,8 @@ else()
 endif()
 if(FLOWSTYLE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12's flow analysis under the sanitizers reports false maybe-uninitialized (Catch2, Eigen).
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 
 namespace fs::cli {
 namespace {
@@ -29,6 +30,7 @@ int run_nll(const std::vector<std::string>& argv) {
     const std::string threads_s = args.value("threads", "2");
     const std::string batch_s = args.value("batch", "1024");
     const std::string cache = args.value("features-cache");
+    const std::string test_fraction_s = args.value("test-fraction", "0.1");
     if (!args.error.empty()) return fail(args.error, 2);
     for (const auto& p : args.positional()) return fail("nll: unexpected argument '" + p + "'", 2);
     if (model_path.empty()) return fail("nll: --model M is required", 2);
@@ -47,6 +49,12 @@ int run_nll(const std::vector<std::string>& argv) {
     if (!loaded) return fail(loaded.error().str());
     DatasetOptions dopt;
     dopt.threads = threads;
+    {
+        char* end = nullptr;
+        dopt.test_fraction = std::strtod(test_fraction_s.c_str(), &end);
+        if (test_fraction_s.empty() || *end != '\0' || !(dopt.test_fraction >= 0 && dopt.test_fraction < 1))
+            return fail("--test-fraction must be in [0, 1), got '" + test_fraction_s + "'", 2);
+    }
     auto data = train::load_data(data_paths, cache, dopt);
     if (!data) return fail(data.error().str());
     train::restandardize(data->poses, data->controls, data->stats, loaded->stats);
@@ -74,7 +82,7 @@ int run_nll(const std::vector<std::string>& argv) {
     return 0;
 }
 
-const Register reg({"nll", "--model M --data PATH... [--all] [--json] [--threads N] [--batch N] [--features-cache DIR]",
+const Register reg({"nll", "--model M --data PATH... [--all] [--json] [--threads N] [--batch N] [--features-cache DIR] [--test-fraction F (BVH input)]",
                     "held-out negative log-likelihood (nats/dim) of a model on BVH files or a features directory",
                     run_nll});
 

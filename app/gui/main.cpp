@@ -173,7 +173,10 @@ int main(int argc, char** argv) {
                     }
                 app.timeline.set_range(duration, fps);
             }
-            app.timeline.advance(dt);
+            // Screenshots hold the playhead until every clip is in, so frame N is frame N.
+            const bool loads_done = std::none_of(app.slots.begin(), app.slots.end(), [](const ClipSlot& s) { return s.loading(); });
+            const double waited = std::chrono::duration<double>(now - start).count();
+            if (!screenshot || loads_done) app.timeline.advance(dt);
 
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
@@ -242,8 +245,6 @@ int main(int argc, char** argv) {
             glfwGetFramebufferSize(window, &fb_w, &fb_h);
 
             // Screenshot: once every requested load is done (or 120 s passed), after N frames.
-            const bool loads_done = std::none_of(app.slots.begin(), app.slots.end(), [](const ClipSlot& s) { return s.loading(); });
-            const double waited = std::chrono::duration<double>(now - start).count();
             if (loads_done || waited > 120.0) ++frames_after_load;
             if (screenshot && frames_after_load >= opt.frames) {
                 // Draw the UI into an offscreen target: the window's own pixels may be

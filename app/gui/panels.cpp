@@ -93,9 +93,15 @@ void clip_info(const LoadedClip& c) {
         ImGui::TableSetColumnIndex(0);
         ImGui::TextDisabled("Shown as");
         ImGui::TableSetColumnIndex(1);
-        ImGui::PushStyleColor(ImGuiCol_Text, kWarnColor);
-        ImGui::TextWrapped("raw FK (%s)", c.canonical_error.c_str());
-        ImGui::PopStyleColor();
+        ImGui::TextColored(kWarnColor, "raw FK, %d frames @ %.4g fps", c.display.num_frames, c.display.fps);
+        if (ImGui::IsItemHovered()) {
+            ImGui::BeginTooltip();
+            ImGui::PushTextWrapPos(480.0f);
+            ImGui::TextUnformatted(c.canonical_error.c_str());
+            ImGui::PopTextWrapPos();
+            ImGui::EndTooltip();
+        }
+        ImGui::TextDisabled("not canonical: hover for why");
     }
     for (const std::string& w : c.warnings) {
         ImGui::TableNextRow();
@@ -231,7 +237,7 @@ float draw_main_menu(AppState& app, bool& reset_cameras) {
         }
         if (ImGui::BeginMenu("Help")) {
             ImGui::TextUnformatted("Viewports: left drag orbit, right/middle drag pan, wheel zoom,\n"
-                                   "double-click reframe. Timeline: Space play/pause, Left/Right step,\n"
+                                   "double-click or F reframe. Timeline: Space play/pause, Left/Right step,\n"
                                    "Home/End jump. Drop .bvh files on a viewport to load them.");
             ImGui::EndMenu();
         }

@@ -102,7 +102,8 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
             camera.zoom(io.MouseWheel);
             camera_moved_ = true;
         }
-        if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && clip) {
+        const bool frame_key = !io.WantTextInput && ImGui::IsKeyPressed('F', false);
+        if ((ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) || frame_key) && clip) {
             frame_clip(*clip, frame);
             follow = true;
         }
@@ -115,8 +116,8 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
         text_with_shadow(dl, p, IM_COL32(235, 235, 240, 255), clip->name.c_str());
         p.y += ImGui::GetTextLineHeightWithSpacing();
         char line[160];
-        std::snprintf(line, sizeof(line), "%s  |  %d frames  |  %.0f fps", clip->mapping.rig.c_str(),
-                      clip->display.num_frames, clip->display.fps);
+        std::snprintf(line, sizeof(line), "%s  |  frame %d / %d  |  %.0f fps", clip->mapping.rig.c_str(), frame,
+                      std::max(clip->display.num_frames - 1, 0), clip->display.fps);
         text_with_shadow(dl, p, IM_COL32(170, 172, 180, 255), line);
         if (!clip->mapping.complete()) {
             p.y += ImGui::GetTextLineHeightWithSpacing();

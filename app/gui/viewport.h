@@ -1,6 +1,6 @@
 // Viewport: one 3D view in its own ImGui window: an offscreen RenderTarget shown with
 // ImGui::Image, an OrbitCamera driven by the mouse over it (left drag orbits, right or
-// middle drag pans, wheel zooms, double-click reframes), and a text overlay.
+// middle drag pans, wheel zooms, double-click or F reframes), and a text overlay.
 //
 // Per frame, in this order: ui() lays the window out, sizes the target and records the
 // image; render() then draws the scene into the target (before ImGui renders the frame,

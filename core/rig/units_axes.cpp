@@ -66,7 +66,9 @@ UnitsAxes make_units_axes(UpAxis up, int up_sign, double metres_per_unit) {
 
 std::string up_axis_name(const UnitsAxes& u) {
     const char* axis = u.up == UpAxis::Y ? "Y" : u.up == UpAxis::Z ? "Z" : "X";
-    return (u.up_sign < 0 ? "-" : "") + std::string(axis);
+    std::string name = u.up_sign < 0 ? "-" : "";
+    name += axis;   // appended, not operator+: GCC 12 raises a false -Wrestrict on the latter
+    return name;
 }
 
 UnitsAxes detect_units_axes(const Skeleton& sk, const Motion& motion, const JointMapping& m) {

@@ -302,7 +302,7 @@ Result<TrainReport> Trainer::run() {
             take(static_cast<double>(t.state.step) / total,
                  steps_per_s > 0 ? (total - static_cast<double>(t.state.step)) / steps_per_s : -1);
         }
-        if (o.max_minutes > 0) take(t.state.train_seconds / (60 * o.max_minutes), 60 * o.max_minutes - t.state.train_seconds);
+        if (o.max_minutes > 0) take(t.state.train_seconds / (60 * o.max_minutes), std::max(0.0, 60 * o.max_minutes - t.state.train_seconds));
         p.fraction = frac;
         p.eta_s = eta;
         t.progress->update(p, force);

@@ -9,6 +9,9 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 failures=0
 fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
+# numpy lives in the system Python (/usr/bin/python3) here; the other checks need only the stdlib.
+NUMPY_PY=python3
+[ -x /usr/bin/python3 ] && NUMPY_PY=/usr/bin/python3
 
 # npy_check FILE "d0,d1,d2" [frame joint x y z]: shape and dtype (and one position).
 npy_check() {
@@ -95,6 +98,59 @@ else
     fail "bench bvh exited non-zero"
 fi
 "$BIN" bench bvh "$SRC/tests/data/malformed" --json >/dev/null 2>&1 && fail "bench bvh on malformed files exited 0"
+
+# 6. fk on real clips against an independent reference (numpy, 3x3 matrices, its own
+#    tokenizer): Bandai (6 channels on every joint, position channels on non-root joints)
+#    and CMU (ZYX, 3 channels).
+if [ -f "$CMU" ] && [ -f "$BANDAI" ] && "$NUMPY_PY" -c 'import numpy' 2>/dev/null; then
+    for clip in "$BANDAI" "$CMU"; do
+        "$BIN" fk "$clip" --out "$TMP/ref.npy" || { fail "fk $(basename "$clip") exited non-zero"; continue; }
+        "$NUMPY_PY" - "$clip" "$TMP/ref.npy" <<'PY' || fail "fk $(basename "$clip") differs from the numpy reference"
+import sys
+import numpy as np
+toks = open(sys.argv[1]).read().split()
+i, joints, stack = 0, [], []
+while toks[i] != "MOTION":
+    t = toks[i]
+    if t in ("ROOT", "JOINT"):
+        joints.append({"parent": stack[-1] if stack else -1, "end": False, "ch": []}); i += 2
+    elif t == "End":
+        joints.append({"parent": stack[-1], "end": True, "ch": []}); i += 2
+    elif t == "{": stack.append(len(joints) - 1); i += 1
+    elif t == "}": stack.pop(); i += 1
+    elif t == "OFFSET": joints[-1]["off"] = np.array([float(x) for x in toks[i + 1:i + 4]]); i += 4
+    elif t == "CHANNELS":
+        n = int(toks[i + 1]); joints[-1]["ch"] = toks[i + 2:i + 2 + n]; i += 2 + n
+    else: i += 1
+frames = int(toks[i + 2])
+vals = np.array([float(x) for x in toks[i + 6:]]).reshape(frames, -1)
+def rot(axis, deg):
+    a = np.radians(deg); c, s = np.cos(a), np.sin(a)
+    return {"X": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
+            "Y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+            "Z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+ref = []
+for f in range(frames):
+    col, W, P = 0, [], []
+    for j in joints:
+        t, r = j["off"].copy(), np.eye(3)
+        for c in j["ch"]:
+            v = vals[f, col]; col += 1
+            if c.endswith("position"): t["XYZ".index(c[0])] = v
+            else: r = r @ rot(c[0], v)
+        if j["parent"] < 0: P.append(t); W.append(r)
+        else: P.append(P[j["parent"]] + W[j["parent"]] @ t); W.append(W[j["parent"]] @ r)
+    ref.append([p for p, j in zip(P, joints) if not j["end"]])
+ref = np.array(ref)
+got = np.load(sys.argv[2])
+assert got.shape == ref.shape, (got.shape, ref.shape)
+err = np.abs(got - ref).max()
+assert err < 1e-4 * max(1.0, np.abs(ref).max()), err
+PY
+    done
+else
+    echo "notice: numpy or $SHARED/data is absent; FK reference check skipped"
+fi
 
 if [ "$failures" -ne 0 ]; then
     echo "motion_cli: $failures failure(s)" >&2

@@ -36,7 +36,10 @@ for key in ("style", "content"):
     assert slot["frames"] > 0 and slot["display_frames"] > 0, slot
     assert slot["display"] in ("canonical", "raw_fk"), slot
 assert s["error_modal"] == [], s["error_modal"]
-assert s["timeline"]["duration_s"] > 0 and s["timeline"]["frame"] > 0, s["timeline"]
+# 30 frames rendered after loading at a fixed 1/30 s step: the shared 30 fps playhead is
+# exactly one second in.
+assert s["timeline"]["duration_s"] > 0 and s["timeline"]["frame"] == 30, s["timeline"]
+assert s["timeline"]["fps"] == 30 and s["timeline"]["playing"], s["timeline"]
 assert s["result"]["available"] is False
 print("state ok:", {k: (v["name"], v["display"], v["display_frames"]) for k, v in s["slots"].items()})
 PYEOF

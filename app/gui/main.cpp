@@ -99,16 +99,18 @@ int main(int argc, char** argv) {
     //    cleanly: without shaders there is nothing to show.
     int exit_code = 0;
     {
+        auto backdrop = fs::render::Backdrop::create();
         auto grid = fs::render::FloorGrid::create();
         auto path = fs::render::FloorPath::create();
         auto skel = fs::render::SkeletonRenderer::create();
-        for (const fs::Error* e : {grid ? nullptr : &grid.error(), path ? nullptr : &path.error(),
-                                   skel ? nullptr : &skel.error()})
+        for (const fs::Error* e : {backdrop ? nullptr : &backdrop.error(), grid ? nullptr : &grid.error(),
+                                   path ? nullptr : &path.error(), skel ? nullptr : &skel.error()})
             if (e) {
                 std::fprintf(stderr, "flowstyle: %s\n", e->str().c_str());
                 exit_code = 1;
             }
-        Scene scene{grid ? std::move(grid).value() : fs::render::FloorGrid(),
+        Scene scene{backdrop ? std::move(backdrop).value() : fs::render::Backdrop(),
+                    grid ? std::move(grid).value() : fs::render::FloorGrid(),
                     path ? std::move(path).value() : fs::render::FloorPath(),
                     skel ? std::move(skel).value() : fs::render::SkeletonRenderer()};
 

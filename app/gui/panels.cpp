@@ -84,7 +84,7 @@ void clip_info(const LoadedClip& c) {
         ImGui::Text("%zu joint%s kept", c.mapping.unmapped.size(), c.mapping.unmapped.size() == 1 ? "" : "s");
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", join(c.mapping.unmapped, 40).c_str());
     }
-    row("Up axis", "%s", c.units.up == UpAxis::Y ? "Y" : "Z");
+    row("Up axis", "%s", up_axis_name(c.units).c_str());
     row("Units", "%s (%.4g m/unit)", unit_name(c.units.metres_per_unit), c.units.metres_per_unit);
     if (c.canonical) {
         row("Shown as", "canonical, %d frames @ %.0f fps", c.display.num_frames, c.display.fps);

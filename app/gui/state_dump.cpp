@@ -27,7 +27,7 @@ std::string state_json(const AppState& app, int window_width, int window_height,
             o["mapping_complete"] = c->mapping.complete();
             o["missing"] = c->mapping.missing;
             o["unmapped"] = c->mapping.unmapped;
-            o["up_axis"] = c->units.up == UpAxis::Y ? "Y" : "Z";
+            o["up_axis"] = up_axis_name(c->units);
             o["metres_per_unit"] = c->units.metres_per_unit;
             o["display"] = c->display.source == DisplayMotion::Source::Canonical ? "canonical" : "raw_fk";
             o["display_frames"] = c->display.num_frames;

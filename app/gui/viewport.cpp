@@ -159,6 +159,7 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
     glClearColor(kBackground.r, kBackground.g, kBackground.b, kBackground.a);
     glClearStencil(0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    scene.backdrop.draw();
     const float aspect = static_cast<float>(target_.width()) / static_cast<float>(std::max(target_.height(), 1));
     const render::CameraMatrices cam = camera.matrices(aspect);
     render::FloorGridStyle grid_style;

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "app/gui/clip_loader.h"
+#include "render/backdrop.h"
 #include "render/floor_grid.h"
 #include "render/floor_path.h"
 #include "render/orbit_camera.h"
@@ -23,6 +24,7 @@ namespace fs::gui {
 
 // GL resources every viewport shares.
 struct Scene {
+    render::Backdrop backdrop;
     render::FloorGrid grid;
     render::FloorPath path;
     render::SkeletonRenderer skeleton;

@@ -99,8 +99,8 @@ std::vector<Window> slice_windows(const Dataset& data, int length = 32, int over
 // poses.npy (N,63) f4, controls.npy (N,3) f4 (both standardized), pose_mean.npy (63,),
 // pose_std.npy (63,), control_mean.npy (3,), control_std.npy (3,) f4, clip_starts.npy (M,) i8,
 // split.npy (M,) u1 and labels.json ({"fps", "clips": [{path, dataset, content, style, id,
-// frames, split}], "skipped": [...]}) into `dir` (created if missing). Every file is written
-// atomically.
+// frames, start (first row), split ("train"/"test")}], "skipped": [...]}) into `dir` (created
+// if missing). Every file is written atomically. Fails on an empty or inconsistent dataset.
 Status export_npy(const Dataset& data, const std::string& dir);
 // Reads an export back. Only poses, controls and clip_starts are required (train.py's
 // minimum): without split.npy every 10th clip (index % 10 == 9) is test, or the last when

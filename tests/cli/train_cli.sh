@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# End to end: train on a few Bandai clips (features computed and cached), nll prints JSON
+# (the same on the features directory and on the BVH files), --resume continues, Ctrl+C
+# saves a checkpoint, corrupted and truncated model files give a clean error.
+# Usage: train_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
+set -u
+BIN="$1/flowstyle-cli"
+SHARED="$2"
+D2="$SHARED/data/bandai/dataset-2"
+if [ ! -d "$D2" ]; then
+  echo "train_cli: no $D2, skipped"
+  exit 0
+fi
+T=$(mktemp -d)
+trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
+fail() { echo "train_cli: FAIL: $*" >&2; exit 1; }
+json() { /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read().strip().splitlines()[-1]); print(d$1)"; }
+
+CLIPS=""
+for s in active elderly; do for i in 001 002 003; do CLIPS="$CLIPS $D2/dataset-2_walk_${s}_$i.bvh"; done; done
+COMMON="--batch 32 --test-fraction 0.34 --seed 3"
+
+# 1. Train a few steps from BVH files.
+"$BIN" train --data $CLIPS --out "$T/m.fsm" --steps 12 $COMMON --log "$T/train.csv" --json \
+  >"$T/train1.json" 2>"$T/train1.err" || { cat "$T/train1.err"; fail "train exited $?"; }
+[ -s "$T/m.fsm" ] || fail "no model file"
+[ -s "$T/m.fsm.ckpt" ] || fail "no checkpoint"
+[ -f "$T/m.fsm.features/poses.npy" ] || fail "no features cache"
+grep -q "computed and cached" "$T/train1.err" || fail "first run did not compute features"
+[ "$(json "['steps']" <"$T/train1.json")" = 12 ] || fail "steps != 12"
+head -1 "$T/train.csv" | grep -q '^step,epoch,elapsed_s,train_nll_per_dim,test_nll_per_dim,lr,grad_norm,samples_per_s$' \
+  || fail "CSV header"
+TEST1=$(json "['test_nll_per_dim']" <"$T/train1.json")
+
+# 2. nll: JSON, same figure from the features directory and from the BVH files.
+"$BIN" nll --model "$T/m.fsm" --data "$T/m.fsm.features" --json >"$T/nll1.json" || fail "nll on features dir"
+"$BIN" nll --model "$T/m.fsm" --data $CLIPS --test-fraction 0.34 --json >"$T/nll2.json" || fail "nll on BVH"
+N1=$(json "['nll_per_dim']" <"$T/nll1.json")
+N2=$(json "['nll_per_dim']" <"$T/nll2.json")
+FR=$(json "['frames']" <"$T/nll1.json")
+CL=$(json "['clips']" <"$T/nll1.json")
+[ "$N1" = "$N2" ] || fail "nll differs between features dir ($N1) and BVH ($N2)"
+[ "$N1" = "$TEST1" ] || fail "nll ($N1) differs from the trainer's held-out figure ($TEST1)"
+[ "$FR" -gt 0 ] && [ "$CL" -gt 0 ] || fail "frames/clips"
+"$BIN" nll --model "$T/m.fsm" --data "$T/m.fsm.features" --all --json >"$T/nll3.json" || fail "nll --all"
+[ "$(json "['frames']" <"$T/nll3.json")" -gt "$FR" ] || fail "--all should count more frames"
+
+# 3. Resume to 24 steps; the features come from the cache.
+"$BIN" train --data $CLIPS --out "$T/m.fsm" --steps 24 $COMMON --log "$T/train.csv" --resume --json \
+  >"$T/train2.json" 2>"$T/train2.err" || { cat "$T/train2.err"; fail "resume"; }
+grep -q "from the cache" "$T/train2.err" || fail "second run did not use the features cache"
+grep -q "resuming at step 12" "$T/train2.err" || fail "did not resume at step 12"
+[ "$(json "['steps']" <"$T/train2.json")" = 24 ] || fail "resumed run did not reach 24 steps"
+[ "$(tail -1 "$T/train.csv" | cut -d, -f1)" = 24 ] || fail "CSV does not end at step 24"
+
+# 4. Ctrl+C: saves a checkpoint, exits 130; resume continues from it.
+"$BIN" train --data "$T/m.fsm.features" --out "$T/i.fsm" --minutes 5 $COMMON --checkpoint-every 0 --json \
+  >"$T/int.json" 2>"$T/int.err" &
+PID=$!
+for _ in $(seq 1 100); do grep -q "steps per epoch" "$T/int.err" 2>/dev/null && break; sleep 0.2; done
+sleep 2
+kill -INT $PID
+wait $PID
+RC=$?
+[ $RC = 130 ] || { cat "$T/int.err"; fail "interrupted train exited $RC, expected 130"; }
+grep -q "checkpoint saved" "$T/int.err" || fail "no checkpoint message"
+[ -s "$T/i.fsm.ckpt" ] && [ -s "$T/i.fsm" ] || fail "interrupt did not save"
+ISTEPS=$(json "['steps']" <"$T/int.json")
+"$BIN" train --data "$T/m.fsm.features" --out "$T/i.fsm" --steps $((ISTEPS + 3)) $COMMON --resume --json --quiet \
+  >"$T/int2.json" || fail "resume after interrupt"
+[ "$(json "['steps']" <"$T/int2.json")" = $((ISTEPS + 3)) ] || fail "resume after interrupt: steps"
+
+# 5. Corrupted and truncated model files: a clean error (exit 1, no crash).
+cp "$T/m.fsm" "$T/bad.fsm"
+/usr/bin/python3 -c "
+import sys; p=sys.argv[1]; b=bytearray(open(p,'rb').read()); b[len(b)//2]^=0x20; open(p,'wb').write(b)" "$T/bad.fsm"
+"$BIN" nll --model "$T/bad.fsm" --data "$T/m.fsm.features" --json >"$T/bad.out" 2>"$T/bad.err"
+RC=$?
+[ $RC = 1 ] || fail "corrupted model: exit $RC, expected 1"
+grep -q "checksum mismatch" "$T/bad.err" || { cat "$T/bad.err"; fail "corrupted model: message"; }
+head -c 5000 "$T/m.fsm" >"$T/short.fsm"
+"$BIN" nll --model "$T/short.fsm" --data "$T/m.fsm.features" 2>"$T/short.err"
+RC=$?
+[ $RC = 1 ] || fail "truncated model: exit $RC"
+grep -q "short.fsm" "$T/short.err" || fail "truncated model: the error does not name the file"
+"$BIN" train --data "$T/m.fsm.features" --out "$T/x.fsm" --resume --steps 1 2>"$T/nock.err"
+[ $? = 1 ] && grep -q "no checkpoint" "$T/nock.err" || fail "--resume without a checkpoint"
+"$BIN" train --data "$T/m.fsm.features" --out "$T/x.fsm" --config nosuch --steps 1 2>/dev/null
+[ $? = 2 ] || fail "unknown config should exit 2"
+
+echo "train_cli: ok (held-out NLL after 12 steps $N1 nats/dim over $FR frames)"

@@ -2,7 +2,9 @@
 //     [--minutes M | --epochs E | --steps S] [--resume] [--seed S] [--threads N] [--log train.csv]
 // Trains a flow by maximum likelihood (core/train/trainer.h). PATH is a features directory
 // (poses.npy ...) or BVH files/folders, whose features are cached in <out>.features/.
-// Checkpoints go to <out>.ckpt every few minutes, at the end and on Ctrl+C.
+// Checkpoints go to <out>.ckpt every --checkpoint-every seconds (300; 0 = only at the end),
+// at the end and on Ctrl+C (exit status 130). Budgets are totals over a run and its
+// resumptions; --minutes counts time in training steps (default: 10 minutes, as train.py).
 #include "app/cli/command.h"
 #include "core/common/thread_pool.h"
 #include "core/train/data_source.h"

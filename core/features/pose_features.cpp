@@ -51,6 +51,26 @@ std::vector<RootState> root_trajectory(const CanonicalMotion& motion) {
     std::vector<double> kernel(static_cast<size_t>(2 * radius + 1));
     for (int k = -radius; k <= radius; ++k) kernel[k + radius] = std::exp(-0.5 * k * k / (sigma * sigma));
 
+    // The root's floor point is the Hips' floor projection smoothed by the same kernel, so
+    // the Hips' own x, z in the facing frame keep the hip sway instead of being constant
+    // zeros (a constant channel has zero variance and breaks ActNorm's data init).
+    std::vector<Eigen::Vector2d> hips_floor(static_cast<size_t>(n));
+    for (int t = 0; t < n; ++t) hips_floor[t] = roots[t].position;
+    // Past the clip ends the path is extended by point reflection through the end point,
+    // which keeps a straight constant-speed path exactly straight and constant-speed.
+    const auto extended = [&](int i) -> Eigen::Vector2d {
+        if (i < 0) return 2.0 * hips_floor[0] - hips_floor[std::min(-i, n - 1)];
+        if (i >= n) return 2.0 * hips_floor[n - 1] - hips_floor[std::max(2 * (n - 1) - i, 0)];
+        return hips_floor[i];
+    };
+    double kernel_sum = 0;
+    for (double w : kernel) kernel_sum += w;
+    for (int t = 0; t < n; ++t) {
+        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+        for (int k = -radius; k <= radius; ++k) sum += kernel[k + radius] * extended(t + k);
+        roots[t].position = sum / kernel_sum;
+    }
+
     Eigen::Vector2d previous(0, 1);   // used only if a whole neighbourhood is degenerate
     for (int t = 0; t < n; ++t) {
         Eigen::Vector2d sum = Eigen::Vector2d::Zero();

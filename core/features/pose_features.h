@@ -1,7 +1,8 @@
 // Canonical pose features (the paper's motion representation) and their inverse.
 //
 // Frames. World: metres, +Y up, right-handed (the CanonicalMotion frame). The character's
-// facing frame at frame t: origin on the floor under the root (Hips x, z; y = 0), +Y up,
+// facing frame at frame t: origin on the floor under the root (the Hips' floor projection
+// smoothed over time with the heading's Gaussian; y = 0), +Y up,
 // +Z forward (the facing direction), +X to the character's left (so X x Y = Z).
 // Heading theta_t: yaw about +Y, radians; 0 faces world +Z, positive turns +Z towards +X
 // (a counter-clockwise turn seen from above, i.e. a turn to the character's left).
@@ -15,8 +16,10 @@
 //
 // Per frame t:
 //   pose_t    (63): joint j at [3j, 3j+3): the joint's world position minus the root's
-//                   floor point (Hips.x, 0, Hips.z), in frame t's facing frame (metres).
-//                   Hips' own x and z are therefore always exactly 0.
+//                   floor point (smoothed Hips x, 0, z), in frame t's facing frame (metres).
+//                   Hips' own x and z carry the hip sway around the smoothed path (an
+//                   unsmoothed root would make them constant zeros, which a flow's
+//                   ActNorm cannot standardize).
 //   control_t (3):  [0] forward velocity, [1] sideways velocity (positive = to the left),
 //                   both m/s: (root floor point t - root floor point t-1) * fps, expressed in
 //                   frame t-1's facing frame; [2] yaw velocity (rad/s, positive = turning

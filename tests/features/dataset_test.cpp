@@ -200,7 +200,8 @@ TEST_CASE("build_dataset: deterministic for any thread count, skips with reasons
     CHECK(tests >= 1);
     CHECK(tests < 20);
 
-    // Training rows: mean ~0, std ~1 per channel (Hips x and z are constant 0).
+    // Training rows: mean ~0, std ~1 per channel, every channel (no constant channels:
+    // the smoothed root leaves the hip sway in Hips x and z).
     std::vector<double> s(kPoseDim + kControlDim), s2(kPoseDim + kControlDim);
     int64_t rows = 0;
     for (int c = 0; c < d.num_clips(); ++c) {
@@ -217,12 +218,8 @@ TEST_CASE("build_dataset: deterministic for any thread count, skips with reasons
         const double mean = s[k] / rows, var = std::max(0.0, s2[k] / rows - mean * mean);
         INFO("mean " << mean << " var " << var);
         CHECK(std::abs(mean) < 1e-4);
-        if (k == 3 * kHips || k == 3 * kHips + 2) {
-            CHECK(var == 0.0);
-            CHECK(d.stats.pose_std[k] == kStdFloor);
-        } else {
-            CHECK(std::sqrt(var) == Approx(1.0).margin(1e-3));
-        }
+        if (k < kPoseDim) CHECK(d.stats.pose_std[k] > kStdFloor);
+        CHECK(std::sqrt(var) == Approx(1.0).margin(1e-3));
     }
     // Destandardizing gives the raw features of a clip back.
     const int c = 3;

@@ -54,14 +54,18 @@ TEST_CASE("straight walker: forward 1.2 m/s, no sideways, no yaw, body in the fa
     // Root-relative, facing frame: +X is the character's left, +Z forward.
     const int t = 37;
     const double phase = 2 * 3.14159265358979 * 1.8 * t / 30.0;
+    // The root is the smoothed Hips path, so the body sits in the facing frame up to the
+    // hips' own sway around it: compare joints relative to the hips.
+    const Eigen::Vector3d hips_want = test::body_joint(kHips, phase);
     for (int j = 0; j < kCanonicalJoints; ++j) {
-        const Eigen::Vector3d want = test::body_joint(j, phase);
-        CHECK(pose(f, t, j, 0) == Approx(want.x()).margin(1e-5));
-        CHECK(pose(f, t, j, 1) == Approx(want.y()).margin(1e-5));
-        CHECK(pose(f, t, j, 2) == Approx(want.z()).margin(1e-5));
+        const Eigen::Vector3d want = test::body_joint(j, phase) - hips_want;
+        CHECK(pose(f, t, j, 0) - pose(f, t, kHips, 0) == Approx(want.x()).margin(1e-5));
+        CHECK(pose(f, t, j, 1) == Approx(test::body_joint(j, phase).y()).margin(1e-5));
+        CHECK(pose(f, t, j, 2) - pose(f, t, kHips, 2) == Approx(want.z()).margin(1e-5));
     }
-    CHECK(pose(f, t, kHips, 0) == 0.0f);
-    CHECK(pose(f, t, kHips, 2) == 0.0f);
+    // The sway left in Hips x, z is small (centimetres) but present where the body sways.
+    CHECK(std::abs(pose(f, t, kHips, 0)) < 0.1f);
+    CHECK(std::abs(pose(f, t, kHips, 2)) < 0.1f);
     CHECK(pose(f, t, kUpperLegL, 0) > 0.05f);
     CHECK(pose(f, t, kToesL, 2) > pose(f, t, kFootL, 2));   // toes point forward
 }
@@ -76,7 +80,16 @@ TEST_CASE("turning walker: yaw rate has the turn's sign and size") {
             CHECK(control(f, t, 2) == Approx(rate).margin(1e-4));
             // The chord from t-1 to t in frame t-1's facing frame: length 2 r sin(w dt/2),
             // turned by w dt/2 towards the turn.
-            const double chord = 2 * (1.0 / std::abs(rate)) * std::sin(std::abs(rate) * dt / 2) / dt;
+            // The root path is the hips' circle smoothed by the Gaussian, a concentric circle
+            // whose radius shrinks by g = sum_k w_k cos(k w dt) / sum_k w_k.
+            double wsum = 0, wcos = 0;
+            for (int k = -12; k <= 12; ++k) {
+                const double w = std::exp(-0.5 * k * k / (kFacingSigmaFrames * kFacingSigmaFrames));
+                wsum += w;
+                wcos += w * std::cos(k * rate * dt);
+            }
+            const double radius = (1.0 / std::abs(rate)) * wcos / wsum;
+            const double chord = 2 * radius * std::sin(std::abs(rate) * dt / 2) / dt;
             CHECK(control(f, t, 0) == Approx(chord * std::cos(rate * dt / 2)).margin(1e-4));
             CHECK(control(f, t, 1) == Approx(chord * std::sin(rate * dt / 2)).margin(1e-4));
         }

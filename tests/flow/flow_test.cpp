@@ -79,6 +79,7 @@ TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
 TEST_CASE("log-det matches a numerical Jacobian (double)", "[flow][logdet]") {
     for (std::string name : {"compact", "baseline", "wen2021"}) {
         for (int K : {1, 2}) {
+            if (K == 2 && name == "wen2021" && sanitized()) continue;   // too slow sanitized; K = 1 still runs
             DYNAMIC_SECTION(name << " K=" << K) {
                 auto m = BasicFlowModel<double>::create(cfg(name, K, 2), 5).value();
                 std::mt19937_64 g(9);

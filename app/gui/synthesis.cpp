@@ -1,0 +1,188 @@
+#include "app/gui/synthesis.h"
+
+#include "core/style/canonical_export.h"
+
+#include <algorithm>
+#include <exception>
+#include <filesystem>
+#include <vector>
+
+namespace fs::gui {
+
+struct Synthesizer::ModelJob {
+    std::string path;
+    std::atomic<bool> done{false};
+    std::optional<Result<flow::LoadedModel>> result;
+    std::thread thread;
+
+    explicit ModelJob(std::string p) : path(std::move(p)) {
+        thread = std::thread([this] {
+            try {
+                result.emplace(flow::load_model(path));
+            } catch (const std::exception& e) {
+                result.emplace(file_error(path, std::string("could not load the model: ") + e.what()));
+            }
+            done.store(true, std::memory_order_release);
+        });
+    }
+    ~ModelJob() {
+        if (thread.joinable()) thread.join();
+    }
+};
+
+struct Synthesizer::Job {
+    SynthRequest request;
+    std::shared_ptr<flow::LoadedModel> model;
+    std::atomic<float> progress{0.0f};
+    std::atomic<bool> cancel{false};
+    std::atomic<bool> done{false};
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    std::optional<Result<SynthOutput>> result;
+    std::thread thread;
+
+    Job(SynthRequest r, std::shared_ptr<flow::LoadedModel> m) : request(std::move(r)), model(std::move(m)) {
+        thread = std::thread([this] {
+            try {
+                result.emplace(run());
+            } catch (const std::exception& e) {
+                result.emplace(make_error(std::string("synthesis failed: ") + e.what()));
+            }
+            done.store(true, std::memory_order_release);
+        });
+    }
+    ~Job() {
+        cancel.store(true);
+        if (thread.joinable()) thread.join();
+    }
+
+    Result<SynthOutput> run() {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto enc = style::encode_style(model->model, model->stats, *request.style);
+        if (!enc) return file_error(request.style_name, enc.error().message);
+        style::TransferOptions opt;
+        opt.zero_init = request.zero_init;
+        opt.progress = &progress;
+        opt.cancel = &cancel;
+        auto r = style::synthesize_content(model->model, model->stats, *enc, *request.content, opt);
+        if (!r) return r.error().message == "cancelled" ? r.error() : file_error(request.content_name, r.error().message);
+        SynthOutput out;
+        out.result = std::move(r).value();
+        out.content = request.content;
+        out.style_latent_frames = enc->frames;
+        out.style_nll_per_dim = enc->nll_per_dim;
+        out.zero_init = request.zero_init;
+        LoadedClip& c = out.clip;
+        c.path = request.content_name;
+        c.name = std::filesystem::path(request.content_name).stem().string() + " in the style of " +
+                 std::filesystem::path(request.style_name).stem().string();
+        c.source_frames = out.result.motion.num_frames;
+        c.source_fps = out.result.motion.fps;
+        c.source_joints = kCanonicalJoints;
+        c.mapping = request.content->mapping;
+        c.units = request.content->units;
+        c.canonical = true;
+        c.display = display_from_canonical(out.result.motion);
+        out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        c.load_seconds = out.seconds;
+        return out;
+    }
+};
+
+Synthesizer::Synthesizer() = default;
+Synthesizer::~Synthesizer() = default;   // jobs cancel and join in their destructors
+
+void Synthesizer::request_model(const std::string& path) {
+    requested_model_ = path;
+    model_error_.clear();
+    // A load in flight finishes first (joined here: reading a model file is bounded and
+    // short); its result is superseded by this one.
+    model_job_ = std::make_unique<ModelJob>(path);
+}
+
+void Synthesizer::request(SynthRequest r) {
+    error_.clear();
+    if (job_) {
+        job_->cancel.store(true);
+        pending_ = std::move(r);   // starts once the running job has stopped
+        return;
+    }
+    start(std::move(r));
+}
+
+void Synthesizer::start(SynthRequest r) {
+    if (!model_) {
+        error_ = "no model loaded";
+        return;
+    }
+    if (!r.style || !r.content) {
+        error_ = "synthesis needs a style and a content clip that map to the canonical skeleton";
+        return;
+    }
+    job_ = std::make_unique<Job>(std::move(r), model_);
+}
+
+void Synthesizer::cancel() {
+    pending_.reset();
+    if (job_) job_->cancel.store(true);
+}
+
+float Synthesizer::progress() const { return job_ ? job_->progress.load(std::memory_order_relaxed) : 0.0f; }
+
+double Synthesizer::elapsed_s() const {
+    return job_ ? std::chrono::duration<double>(std::chrono::steady_clock::now() - job_->start).count() : 0.0;
+}
+
+Synthesizer::Event Synthesizer::poll() {
+    if (model_job_ && model_job_->done.load(std::memory_order_acquire)) {
+        std::unique_ptr<ModelJob> j = std::move(model_job_);
+        j->thread.join();
+        Result<flow::LoadedModel>& r = *j->result;
+        if (!r) {
+            model_error_ = r.error().str();
+            return Event::ModelFailed;
+        }
+        model_ = std::make_shared<flow::LoadedModel>(std::move(r).value());
+        model_path_ = j->path;
+        return Event::ModelLoaded;
+    }
+    if (job_ && job_->done.load(std::memory_order_acquire)) {
+        std::unique_ptr<Job> j = std::move(job_);
+        j->thread.join();
+        const bool superseded = pending_.has_value();
+        if (superseded) {
+            SynthRequest next = std::move(*pending_);
+            pending_.reset();
+            start(std::move(next));
+        }
+        Result<SynthOutput>& r = *j->result;
+        if (superseded) return Event::None;   // its result is stale either way
+        if (!r) {
+            error_ = r.error().str();
+            return Event::SynthFailed;
+        }
+        output_ = std::make_unique<SynthOutput>(std::move(r).value());
+        ++completed_;
+        return Event::Synthesized;
+    }
+    return Event::None;
+}
+
+Status Synthesizer::export_bvh(const std::string& path, bool restore_fps) const {
+    if (!output_) return file_error(path, "nothing to export: no synthesized result yet");
+    return style::write_canonical_bvh(path, output_->result.motion, *output_->content,
+                                      style::export_options_for(*output_->content, restore_fps));
+}
+
+std::string default_model_path(const std::string& assets_dir) {
+    namespace stdfs = std::filesystem;
+    std::error_code ec;
+    const stdfs::path dir = stdfs::path(assets_dir) / "models";
+    if (stdfs::exists(dir / "flowstyle.fsm", ec)) return (dir / "flowstyle.fsm").string();
+    std::vector<std::string> found;
+    for (stdfs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+        if (it->path().extension() == ".fsm" && it->is_regular_file(ec)) found.push_back(it->path().string());
+    std::sort(found.begin(), found.end());
+    return found.empty() ? std::string() : found.front();
+}
+
+}  // namespace fs::gui

@@ -1,0 +1,94 @@
+// Synthesis off the UI thread: loading a model file and running style transfer.
+//
+// Synthesizer is owned by the UI thread. request_model() and request() return at once;
+// the work runs on a std::thread per job (the clip_loader pattern) and poll(), called
+// once per frame, picks up what finished. A FlowModel is not thread-safe, so at most one
+// transfer job runs at a time: a new request while one runs sets the running job's cancel
+// flag and waits (queued, not blocking) until it has stopped. The progress value is an
+// atomic the UI reads each frame.
+#pragma once
+
+#include "app/gui/clip_loader.h"
+#include "core/common/error.h"
+#include "core/flow/model_file.h"
+#include "core/rig/canonical_motion.h"
+#include "core/style/style_transfer.h"
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+namespace fs::gui {
+
+// What one transfer needs; the clips and the model are shared with the UI (read-only).
+struct SynthRequest {
+    std::shared_ptr<const CanonicalMotion> style, content;
+    std::string style_name, content_name;
+    bool zero_init = false;
+};
+
+struct SynthOutput {
+    style::StyleResult result;
+    std::shared_ptr<const CanonicalMotion> content;   // the export's reference skeleton
+    LoadedClip clip;                                   // what the Result viewport draws
+    int style_latent_frames = 0;
+    double style_nll_per_dim = 0;
+    bool zero_init = false;
+    double seconds = 0;                                // encode + synthesize, wall clock
+};
+
+class Synthesizer {
+public:
+    enum class Event { None, ModelLoaded, ModelFailed, Synthesized, SynthFailed };
+
+    Synthesizer();
+    ~Synthesizer();
+    Synthesizer(const Synthesizer&) = delete;
+    Synthesizer& operator=(const Synthesizer&) = delete;
+
+    void request_model(const std::string& path);
+    void request(SynthRequest r);
+    void cancel();
+    // Picks up at most one finished job per call; call until it returns None.
+    Event poll();
+
+    bool has_model() const { return model_ != nullptr; }
+    const std::string& model_path() const { return model_path_; }
+    const flow::LoadedModel* model() const { return model_.get(); }
+    bool model_loading() const { return model_job_ != nullptr; }
+    const std::string& requested_model() const { return requested_model_; }
+    const std::string& model_error() const { return model_error_; }
+
+    bool busy() const { return job_ != nullptr || pending_.has_value(); }
+    float progress() const;
+    double elapsed_s() const;
+    const SynthOutput* output() const { return output_.get(); }
+    const std::string& error() const { return error_; }
+    int completed() const { return completed_; }   // transfers finished so far
+
+    // Writes the shown result as BVH in the content's units and axes (atomic).
+    Status export_bvh(const std::string& path, bool restore_fps) const;
+
+private:
+    struct ModelJob;
+    struct Job;
+    void start(SynthRequest r);
+
+    std::shared_ptr<flow::LoadedModel> model_;
+    std::string model_path_, requested_model_, model_error_;
+    std::unique_ptr<ModelJob> model_job_;
+    std::unique_ptr<Job> job_;
+    std::optional<SynthRequest> pending_;
+    std::unique_ptr<SynthOutput> output_;
+    std::string error_;
+    int completed_ = 0;
+};
+
+// The shipped model: assets/models/flowstyle.fsm, else the first *.fsm there (sorted);
+// empty when there is none.
+std::string default_model_path(const std::string& assets_dir);
+
+}  // namespace fs::gui

@@ -1,0 +1,90 @@
+// Style transfer with a trained flow (../shared/spec/reference-model.md, "Style transfer").
+//
+//   1. encode_style: the style clip S's canonical features, standardized with the MODEL's
+//      statistics; z_t = f(x^S_t | x^S_{t-10..t-1}, c^S_{t-10..t}) for every frame t >= tau
+//      of S (FlowModel::encode): (N_S - tau) x 63 latents and log p per frame.
+//   2. synthesize_content: frame by frame for the content clip C,
+//      x_t = f^-1(z_t | previously generated x, control c^C), t = tau..N_C-1, with z_t
+//      taken from S (index (t - tau) mod (N_S - tau): cycled when S is shorter). The first
+//      tau frames are C's own (standardized) poses, or zero (the training mean pose) with
+//      zero_init. Optional edit of the latents before synthesis (LatentEdit).
+//      The poses are un-standardized and put in the world with C's root trajectory: C's
+//      raw controls and start state (features_to_world).
+// Result: 21 canonical joints' world positions, metres, Y up, 30 fps, one frame per frame
+// of C (at 30 fps), carrying C's mapping and units so export restores C's units and axes.
+//
+// Threads: FlowModel calls are not thread-safe; one model must be used by one transfer at
+// a time. progress / cancel are polled from other threads (the GUI's worker pattern).
+#pragma once
+
+#include "core/common/error.h"
+#include "core/features/pose_features.h"
+#include "core/flow/model_file.h"
+#include "core/rig/canonical_motion.h"
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace fs::style {
+
+// The latents of a style clip.
+struct StyleEncoding {
+    int frames = 0;                 // L = N_S - tau latent frames
+    std::vector<float> z;           // L x 63, standard normal if the clip is "typical"
+    std::vector<float> log_p;       // L: log p(x_t | context), nats per frame
+    double nll_per_dim = 0;         // -mean(log_p) / 63
+};
+
+// Applied to every latent before synthesis, per dimension d:
+//   z'_d = temperature * scale_d * z_d + offset_d
+// (empty offset / scale = 0 / 1). Sliders move offset; temperature < 1 calms the motion.
+struct LatentEdit {
+    std::vector<float> offset;      // empty or 63
+    std::vector<float> scale;       // empty or 63
+    float temperature = 1.0f;
+    bool identity() const { return offset.empty() && scale.empty() && temperature == 1.0f; }
+};
+
+struct TransferOptions {
+    bool zero_init = false;         // first tau frames = 0 (mean pose) instead of C's own
+    LatentEdit edit;
+    // Polled during synthesis: progress in [0, 1] written, cancel read (may be null).
+    std::atomic<float>* progress = nullptr;
+    const std::atomic<bool>* cancel = nullptr;
+    int chunk_frames = 16;          // frames per synthesize() call between progress updates
+};
+
+struct StyleResult {
+    CanonicalMotion motion;         // N_C frames x 21, metres, Y up, 30 fps; C's mapping/units
+    PoseFeatures features;          // un-standardized synthesized poses + C's controls/start
+    std::vector<float> poses_std;   // N_C x 63, the synthesized poses, standardized units
+    int style_frames_used = 0;      // distinct latent frames used (min(L, N_C - tau))
+    bool cycled = false;            // the style's latents were reused (L < N_C - tau)
+    double seconds = 0;             // wall clock of synthesis
+};
+
+// Standardize with the model's statistics, in place (frames rows), and back.
+void standardize(const flow::FeatureStats& stats, float* poses, float* controls, int64_t frames);
+void destandardize(const flow::FeatureStats& stats, float* poses, float* controls, int64_t frames);
+
+// Fails when S has <= tau frames (nothing to encode) or the stats are malformed. The
+// clip's file is not known here: callers name it.
+Result<StyleEncoding> encode_style(const flow::FlowModel& model, const flow::FeatureStats& stats,
+                                   const CanonicalMotion& style);
+
+// Fails when C has <= tau frames, the encoding is empty or an edit has the wrong size;
+// returns an Error "cancelled" when options.cancel was set.
+Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow::FeatureStats& stats,
+                                       const StyleEncoding& style, const CanonicalMotion& content,
+                                       const TransferOptions& options = {});
+
+// encode_style + synthesize_content.
+Result<StyleResult> transfer_style(const flow::FlowModel& model, const flow::FeatureStats& stats,
+                                   const CanonicalMotion& style, const CanonicalMotion& content,
+                                   const TransferOptions& options = {});
+
+// L latent frames drawn from N(0, temperature^2 I) (a random style), reproducible by seed.
+StyleEncoding sample_latents(int frames, uint64_t seed, float temperature = 1.0f);
+
+}  // namespace fs::style

@@ -1,0 +1,156 @@
+#include "style_util.h"
+
+#include <algorithm>
+#include <atomic>
+
+using namespace style_test;
+using fs::kPoseDim;
+
+namespace {
+
+// Standardized features of a motion, as the model sees them.
+fs::PoseFeatures standardized(const Fixture& fx, const fs::CanonicalMotion& m) {
+    fs::PoseFeatures f = fs::compute_features(m);
+    fs::style::standardize(fx.stats, f.poses.data(), f.controls.data(), f.num_frames);
+    return f;
+}
+
+// z of synthesized poses under the content's controls: must equal the latents fed in.
+std::vector<float> reencode(const Fixture& fx, const fs::style::StyleResult& r, const fs::CanonicalMotion& content) {
+    fs::PoseFeatures c = standardized(fx, content);
+    const int tau = fx.model.config().context, n = c.num_frames;
+    std::vector<float> z(static_cast<size_t>(n - tau) * kPoseDim), lp(static_cast<size_t>(n - tau));
+    fx.model.encode(r.poses_std.data(), c.controls.data(), n, z.data(), lp.data());
+    return z;
+}
+
+float max_abs_diff(const float* a, const float* b, size_t n) {
+    float m = 0;
+    for (size_t i = 0; i < n; ++i) m = std::max(m, std::abs(a[i] - b[i]));
+    return m;
+}
+
+}  // namespace
+
+TEST_CASE("self-transfer with init from the clip reproduces the clip", "[style]") {
+    Fixture fx = make_fixture();
+    auto r = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip);
+    REQUIRE(r.ok());
+    const fs::PoseFeatures want = standardized(fx, fx.clip);
+    REQUIRE(r->poses_std.size() == want.poses.size());
+    const float err = max_abs_diff(r->poses_std.data(), want.poses.data(), want.poses.size());
+    INFO("max |x - x_S| (standardized) = " << err);
+    CHECK(err < 1e-3f);
+    CHECK_FALSE(r->cycled);
+    // World positions: the clip's own, up to float rounding of the features (metres).
+    REQUIRE(r->motion.num_frames == fx.clip.num_frames);
+    double werr = 0;
+    for (size_t i = 0; i < fx.clip.positions.size(); ++i) werr = std::max(werr, (r->motion.positions[i] - fx.clip.positions[i]).norm());
+    INFO("max world error " << werr * 1000 << " mm");
+    CHECK(werr < 2e-3);
+}
+
+TEST_CASE("a shorter style clip's latents are cycled", "[style]") {
+    Fixture fx = make_fixture();
+    const int tau = fx.model.config().context, L = 23;
+    const fs::CanonicalMotion style = head_of(fx.clip, tau + L);
+    auto enc = fs::style::encode_style(fx.model, fx.stats, style);
+    REQUIRE(enc.ok());
+    REQUIRE(enc->frames == L);
+    auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip);
+    REQUIRE(r.ok());
+    CHECK(r->cycled);
+    CHECK(r->style_frames_used == L);
+    const std::vector<float> z = reencode(fx, *r, fx.clip);
+    const int steps = fx.clip.num_frames - tau;
+    float err = 0;
+    for (int t = 0; t < steps; ++t)
+        err = std::max(err, max_abs_diff(z.data() + static_cast<size_t>(t) * kPoseDim,
+                                         enc->z.data() + static_cast<size_t>(t % L) * kPoseDim, kPoseDim));
+    INFO("max |f(x_t) - z_(t mod L)| = " << err);
+    CHECK(err < 1e-3f);
+    // The first frames come from the content clip.
+    const fs::PoseFeatures c = standardized(fx, fx.clip);
+    CHECK(max_abs_diff(r->poses_std.data(), c.poses.data(), static_cast<size_t>(tau) * kPoseDim) == 0.0f);
+}
+
+TEST_CASE("zero initialise gives finite output starting from the mean pose", "[style]") {
+    Fixture fx = make_fixture();
+    const fs::CanonicalMotion style = load_canonical("dataset-2_walk_exhausted_001.bvh");
+    fs::style::TransferOptions opt;
+    opt.zero_init = true;
+    std::atomic<float> progress{0.0f};
+    opt.progress = &progress;
+    auto r = fs::style::transfer_style(fx.model, fx.stats, style, fx.clip, opt);
+    REQUIRE(r.ok());
+    CHECK(progress.load() == 1.0f);
+    const int tau = fx.model.config().context;
+    for (int i = 0; i < tau * kPoseDim; ++i) REQUIRE(r->poses_std[static_cast<size_t>(i)] == 0.0f);
+    for (const auto& p : r->motion.positions) REQUIRE(p.allFinite());
+    // The root follows the content's trajectory: Hips floor point matches the content.
+    double err = 0;
+    for (int f = 0; f < fx.clip.num_frames; ++f) {
+        const Eigen::Vector3d a = r->motion.at(f, fs::kHips), b = fx.clip.at(f, fs::kHips);
+        err = std::max(err, std::hypot(a.x() - b.x(), a.z() - b.z()));
+    }
+    CHECK(err < 2e-3);
+}
+
+TEST_CASE("latent edits are applied before synthesis", "[style]") {
+    Fixture fx = make_fixture();
+    auto enc = fs::style::encode_style(fx.model, fx.stats, fx.clip);
+    REQUIRE(enc.ok());
+    fs::style::TransferOptions opt;
+    opt.edit.offset.assign(kPoseDim, 0.0f);
+    opt.edit.offset[5] = 0.5f;
+    opt.edit.scale.assign(kPoseDim, 1.0f);
+    opt.edit.scale[7] = 2.0f;
+    opt.edit.temperature = 0.5f;
+    auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
+    REQUIRE(r.ok());
+    const std::vector<float> z = reencode(fx, *r, fx.clip);
+    float err = 0;
+    for (int t = 0; t < enc->frames; ++t)
+        for (int d = 0; d < kPoseDim; ++d) {
+            const float zin = enc->z[static_cast<size_t>(t * kPoseDim + d)];
+            const float want = 0.5f * (d == 7 ? 2.0f : 1.0f) * zin + (d == 5 ? 0.5f : 0.0f);
+            err = std::max(err, std::abs(z[static_cast<size_t>(t * kPoseDim + d)] - want));
+        }
+    CHECK(err < 1e-3f);
+
+    opt.edit.offset.resize(3);
+    CHECK_FALSE(fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt).ok());
+}
+
+TEST_CASE("cancel stops synthesis; short clips are refused", "[style]") {
+    Fixture fx = make_fixture();
+    std::atomic<bool> cancel{true};
+    fs::style::TransferOptions opt;
+    opt.cancel = &cancel;
+    auto r = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip, opt);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().message == "cancelled");
+
+    const int tau = fx.model.config().context;
+    auto short_style = fs::style::encode_style(fx.model, fx.stats, head_of(fx.clip, tau));
+    REQUIRE_FALSE(short_style.ok());
+    CHECK(short_style.error().message.find("style clip") != std::string::npos);
+    auto enc = fs::style::encode_style(fx.model, fx.stats, fx.clip);
+    REQUIRE(enc.ok());
+    auto short_content = fs::style::synthesize_content(fx.model, fx.stats, *enc, head_of(fx.clip, 5));
+    REQUIRE_FALSE(short_content.ok());
+    CHECK(short_content.error().message.find("content clip") != std::string::npos);
+}
+
+TEST_CASE("sampled latents are reproducible and standard normal", "[style]") {
+    const auto a = fs::style::sample_latents(200, 42), b = fs::style::sample_latents(200, 42);
+    CHECK(a.z == b.z);
+    double m = 0, q = 0;
+    for (float v : a.z) m += v;
+    m /= static_cast<double>(a.z.size());
+    for (float v : a.z) q += (v - m) * (v - m);
+    q /= static_cast<double>(a.z.size());
+    CHECK(std::abs(m) < 0.05);
+    CHECK(std::abs(q - 1.0) < 0.05);
+    CHECK(a.nll_per_dim == Approx(0.5 * std::log(2 * 3.14159265358979) + 0.5 * q).epsilon(0.01));
+}

@@ -1,0 +1,93 @@
+// Shared fixtures of the style tests: a real clip as canonical motion, its feature
+// statistics, and an untrained but data-initialised compact flow whose conditioner heads
+// are randomised (a zero head would ignore the context and hide plumbing errors).
+#pragma once
+
+#include "core/features/pose_features.h"
+#include "core/flow/flow_model.h"
+#include "core/flow/model_file.h"
+#include "core/motion/bvh.h"
+#include "core/rig/canonical_motion.h"
+#include "core/style/style_transfer.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace style_test {
+
+inline fs::CanonicalMotion load_canonical(const std::string& file) {
+    auto clip = fs::read_bvh(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/" + file);
+    REQUIRE(clip.ok());
+    auto c = fs::to_canonical(*clip);
+    REQUIRE(c.ok());
+    return std::move(c).value();
+}
+
+// First `frames` frames of a motion.
+inline fs::CanonicalMotion head_of(const fs::CanonicalMotion& m, int frames) {
+    fs::CanonicalMotion out = m;
+    out.num_frames = frames;
+    out.positions.resize(static_cast<size_t>(frames) * fs::kCanonicalJoints);
+    return out;
+}
+
+inline fs::flow::FeatureStats stats_of(const fs::PoseFeatures& f) {
+    fs::flow::FeatureStats s;
+    auto fill = [&](const std::vector<float>& v, int dim, std::vector<float>& mean, std::vector<float>& sd) {
+        mean.assign(static_cast<size_t>(dim), 0.0f);
+        sd.assign(static_cast<size_t>(dim), 0.0f);
+        const int n = static_cast<int>(v.size()) / dim;
+        for (int d = 0; d < dim; ++d) {
+            double m = 0, q = 0;
+            for (int t = 0; t < n; ++t) m += v[static_cast<size_t>(t * dim + d)];
+            m /= n;
+            for (int t = 0; t < n; ++t) q += std::pow(v[static_cast<size_t>(t * dim + d)] - m, 2);
+            mean[static_cast<size_t>(d)] = static_cast<float>(m);
+            sd[static_cast<size_t>(d)] = static_cast<float>(std::max(std::sqrt(q / n), 1e-5));
+        }
+    };
+    fill(f.poses, fs::kPoseDim, s.pose_mean, s.pose_std);
+    fill(f.controls, fs::kControlDim, s.control_mean, s.control_std);
+    return s;
+}
+
+struct Fixture {
+    fs::CanonicalMotion clip;
+    fs::flow::FeatureStats stats;
+    fs::flow::FlowModel model;
+};
+
+inline Fixture make_fixture(uint64_t seed = 7) {
+    fs::CanonicalMotion clip = load_canonical("dataset-2_walk_elderly_001.bvh");
+    fs::PoseFeatures f = fs::compute_features(clip);
+    fs::flow::FeatureStats stats = stats_of(f);
+    auto cfg = fs::flow::FlowConfig::named("compact");
+    REQUIRE(cfg.ok());
+    cfg->steps = 4;   // plumbing, not capacity: a short flow keeps the sanitized run fast
+    auto model = fs::flow::FlowModel::create(*cfg, seed);
+    REQUIRE(model.ok());
+    // data_init on every (tau + 1)-frame window of the clip.
+    const int tau = cfg->context, n = f.num_frames, w = tau + 1, b = n - tau;
+    std::vector<float> poses = f.poses, controls = f.controls;
+    fs::style::standardize(stats, poses.data(), controls.data(), n);
+    std::vector<float> bp, bc;
+    for (int s = 0; s < b; ++s) {
+        bp.insert(bp.end(), poses.begin() + s * fs::kPoseDim, poses.begin() + (s + w) * fs::kPoseDim);
+        bc.insert(bc.end(), controls.begin() + s * fs::kControlDim, controls.begin() + (s + w) * fs::kControlDim);
+    }
+    fs::flow::WindowBatch batch{b, w, bp.data(), bc.data()};
+    model->data_init(batch);
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    std::normal_distribution<float> normal(0.0f, 0.05f);
+    for (fs::flow::Parameter* p : model->parameters())
+        if (p->name.find("head") != std::string::npos)
+            for (float& v : p->value) v = normal(rng);
+    model->parameters_changed();
+    return Fixture{std::move(clip), std::move(stats), std::move(model).value()};
+}
+
+}  // namespace style_test

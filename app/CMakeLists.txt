@@ -19,8 +19,7 @@ if(FLOWSTYLE_GUI)
 
   file(GLOB GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
   add_executable(flowstyle ${GUI_SOURCES})
-  # The editor so far calls motion + rig only (BVH, mapping, canonical motion); it links the
-  # whole flowstyle_core once it drives synthesis.
-  target_link_libraries(flowstyle PRIVATE flowstyle_render fs_rig imgui_backends)
+  # The editor drives synthesis (core/style), so it links the whole core.
+  target_link_libraries(flowstyle PRIVATE flowstyle_render flowstyle_core imgui_backends)
   target_compile_definitions(flowstyle PRIVATE FLOWSTYLE_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
 endif()

@@ -85,7 +85,10 @@ int run_info(const std::vector<std::string>& argv) {
             e["name"] = jt.name;
             e["parent"] = jt.parent < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(sk.joints[static_cast<size_t>(jt.parent)].name);
             std::string ch;
-            for (auto c : jt.channels) ch += (ch.empty() ? "" : " ") + std::string(channel_name(c));
+            for (auto c : jt.channels) {
+                if (!ch.empty()) ch += ' ';
+                ch += channel_name(c);
+            }
             e["channels"] = ch;
             names.push_back(e);
         }

@@ -4,6 +4,7 @@
 
 #include "app/gui/clip_slot.h"
 #include "app/gui/file_browser.h"
+#include "app/gui/synthesis.h"
 #include "app/gui/timeline.h"
 #include "app/gui/viewport.h"
 
@@ -29,7 +30,24 @@ struct AppState {
     std::string shown_error;                  // the one in the modal now
     bool quit = false;
 
+    // Synthesis: the model, the transfer job and its result (the Result viewport).
+    Synthesizer synth;
+    std::array<char, 1024> model_edit{};
+    std::array<char, 1024> export_edit{};
+    bool zero_init = false;
+    bool auto_synthesize = true;     // resynthesize when a clip, the model or an option changes
+    bool synth_dirty = false;        // inputs changed since the last request
+    bool export_restore_fps = true;  // export at the content clip's frame rate
+    std::string export_status;       // last export: "wrote ..." or the error
+    bool export_ok = false;
+
     void request(int slot, const std::string& path);
+    void request_model(const std::string& path);
+    // Both clips canonical and a model loaded.
+    bool can_synthesize() const;
+    // Starts a transfer of the current clips (cancelling one in flight).
+    void synthesize();
+    Status export_result(const std::string& path);
 };
 
 }  // namespace fs::gui

@@ -33,6 +33,7 @@ Result<LoadedClip> load_clip(const std::string& path) {
         out.units = canonical->units;
         out.mapping = canonical->mapping;
         out.display = display_from_canonical(*canonical);
+        out.motion = std::make_shared<const CanonicalMotion>(std::move(canonical).value());
     } else {
         out.canonical_error = canonical ? "no frames after resampling" : canonical.error().str();
         out.units = detect_units_axes(clip->skeleton, clip->motion, out.mapping);

@@ -10,6 +10,7 @@
 #include "app/gui/display_motion.h"
 #include "core/common/error.h"
 #include "core/motion/motion.h"
+#include "core/rig/canonical_motion.h"
 #include "core/rig/joint_mapping.h"
 #include "core/rig/units_axes.h"
 
@@ -36,6 +37,7 @@ struct LoadedClip {
     bool canonical = false;             // to_canonical succeeded
     std::string canonical_error;        // why not, when it did not
     DisplayMotion display;
+    std::shared_ptr<const CanonicalMotion> motion;   // the canonical motion (synthesis input); null unless canonical
     double load_seconds = 0.0;
 };
 

@@ -2,7 +2,8 @@
 // content, result) and a timeline below them. Read top to bottom like Dear ImGui's
 // example_glfw_opengl3: options, GLFW + GL 3.3 core + ImGui, then per frame: poll
 // events and loads, build the UI, render the viewports into their targets, render ImGui,
-// swap. Loading runs on worker threads (clip_loader.h); this thread never parses.
+// swap. Loading and synthesis run on worker threads (clip_loader.h, synthesis.h); this
+// thread never parses and never waits on the flow.
 #include "app/gui/app_state.h"
 #include "app/gui/options.h"
 #include "app/gui/panels.h"
@@ -118,9 +119,13 @@ int main(int argc, char** argv) {
         AppState app;
         app.view.samples = opt.samples;
         std::array<Viewport, 3> views{Viewport("Style", "No style clip"), Viewport("Content", "No content clip"),
-                                      Viewport("Result", "Result: waiting for a model")};
-        views[2].note = "Stylized motion appears here once a trained flow model is loaded. "
-                        "Synthesis is not available in this build yet.";
+                                      Viewport("Result", "No result yet")};
+        app.zero_init = opt.zero_init;
+        {
+            const std::string model = !opt.model_path.empty() ? opt.model_path : default_model_path(FLOWSTYLE_ASSETS_DIR);
+            if (!model.empty() && !opt.no_model) app.request_model(model);
+        }
+        bool exported = opt.export_path.empty();
         std::string style = opt.style_path, content = opt.content_path;
         if (style.empty() && content.empty()) {
             style = sample_clip("dataset-2_walk_elderly_001.bvh");
@@ -164,8 +169,38 @@ int main(int argc, char** argv) {
                                  c->source_fps, c->mapping.rig.c_str(), c->canonical ? "canonical" : "raw FK");
                     views[static_cast<size_t>(i)].frame_clip(*c, 0);
                     range_changed = true;
+                    app.synth_dirty = true;
                 }
             }
+            // Model loads and transfers that finished since the last frame.
+            for (Synthesizer::Event e; (e = app.synth.poll()) != Synthesizer::Event::None;) {
+                if (e == Synthesizer::Event::ModelLoaded) {
+                    const fs::flow::FlowConfig& c = app.synth.model()->model.config();
+                    std::fprintf(stderr, "flowstyle: model %s: %s, %lld parameters\n", app.synth.model_path().c_str(),
+                                 c.name.c_str(), static_cast<long long>(app.synth.model()->model.num_trainable()));
+                    app.synth_dirty = true;
+                } else if (e == Synthesizer::Event::ModelFailed) {
+                    std::fprintf(stderr, "flowstyle: could not load the model: %s\n", app.synth.model_error().c_str());
+                } else if (e == Synthesizer::Event::SynthFailed) {
+                    std::fprintf(stderr, "flowstyle: synthesis failed: %s\n", app.synth.error().c_str());
+                } else if (e == Synthesizer::Event::Synthesized) {
+                    const SynthOutput* o = app.synth.output();
+                    std::fprintf(stderr, "flowstyle: synthesized %s: %d frames in %.0f ms\n", o->clip.name.c_str(),
+                                 o->result.motion.num_frames, o->seconds * 1000.0);
+                    if (app.synth.completed() == 1) views[2].frame_clip(o->clip, 0);
+                    range_changed = true;
+                    if (!exported) {
+                        exported = true;
+                        if (fs::Status st = app.export_result(opt.export_path); !st) {
+                            std::fprintf(stderr, "flowstyle: --export: %s\n", st.error().str().c_str());
+                            exit_code = 1;
+                        } else {
+                            std::fprintf(stderr, "flowstyle: exported %s\n", opt.export_path.c_str());
+                        }
+                    }
+                }
+            }
+            if (app.synth_dirty && app.auto_synthesize && app.can_synthesize()) app.synthesize();
             if (range_changed) {
                 double duration = 0.0, fps = 0.0;
                 for (const ClipSlot& s : app.slots)
@@ -173,10 +208,17 @@ int main(int argc, char** argv) {
                         duration = std::max(duration, c->display.duration_s());
                         fps = std::max(fps, c->display.fps);
                     }
+                if (const SynthOutput* o = app.synth.output()) {
+                    duration = std::max(duration, o->clip.display.duration_s());
+                    fps = std::max(fps, o->clip.display.fps);
+                }
                 app.timeline.set_range(duration, fps);
             }
             // Screenshots hold the playhead until every clip is in, so frame N is frame N.
-            const bool loads_done = std::none_of(app.slots.begin(), app.slots.end(), [](const ClipSlot& s) { return s.loading(); });
+            // Synthesis counts as loading: the Result viewport is part of the picture.
+            const bool loads_done = std::none_of(app.slots.begin(), app.slots.end(), [](const ClipSlot& s) { return s.loading(); }) &&
+                                    !app.synth.model_loading() && !app.synth.busy() &&
+                                    !(app.synth_dirty && app.auto_synthesize && app.can_synthesize());
             const double waited = std::chrono::duration<double>(now - start).count();
             if (!screenshot || loads_done) app.timeline.advance(dt);
 
@@ -194,8 +236,18 @@ int main(int argc, char** argv) {
             const float views_h = std::max(display.y - menu_h - timeline_h, 1.0f);
             draw_clip_panel(app, ImVec2(0, menu_h), ImVec2(panel_w, views_h));
             std::array<int, 3> frames{};
+            const SynthOutput* result = app.synth.output();
+            const LoadedClip* result_clip = result ? &result->clip : nullptr;
+            if (!result_clip)
+                views[2].note = app.synth.busy()            ? "Synthesizing ..."
+                                : !app.synth.error().empty() ? app.synth.error()
+                                : app.synth.model_loading() ? "Loading model " + app.synth.requested_model() + " ..."
+                                : !app.synth.model_error().empty() ? app.synth.model_error()
+                                : !app.synth.has_model()
+                                    ? std::string("No flow model: put one at assets/models/flowstyle.fsm or load one in the Clips panel.")
+                                    : std::string("Load a style and a content clip that map to the canonical skeleton.");
             for (size_t v = 0; v < views.size(); ++v) {
-                const LoadedClip* clip = v < kNumSlots ? app.slots[v].clip() : nullptr;
+                const LoadedClip* clip = v < kNumSlots ? app.slots[v].clip() : result_clip;
                 frames[v] = clip ? clip->display.frame_at(app.timeline.time_s) : 0;
                 if (v < kNumSlots && !clip)
                     views[v].note = app.slots[v].loading()  ? "Loading " + app.slots[v].requested_path() + " ..."
@@ -215,6 +267,7 @@ int main(int argc, char** argv) {
                     views[v].camera = fs::render::OrbitCamera();
                     views[v].follow = true;
                     if (v < kNumSlots && app.slots[v].clip()) views[v].frame_clip(*app.slots[v].clip(), frames[v]);
+                    if (v == 2 && result_clip) views[v].frame_clip(*result_clip, frames[v]);
                 }
             if (app.link_cameras)
                 for (const Viewport& src : views)
@@ -240,7 +293,7 @@ int main(int argc, char** argv) {
 
             // Viewports into their targets, then the UI on top of the window.
             for (size_t v = 0; v < views.size(); ++v)
-                views[v].render(scene, v < kNumSlots ? app.slots[v].clip() : nullptr, frames[v], app.view,
+                views[v].render(scene, v < kNumSlots ? app.slots[v].clip() : result_clip, frames[v], app.view,
                                 static_cast<float>(dt));
             ImGui::Render();
             int fb_w = 0, fb_h = 0;
@@ -281,6 +334,14 @@ int main(int argc, char** argv) {
             ++frames_total;
         }
 
+        if (!exported) {
+            std::fprintf(stderr, "flowstyle: --export %s: nothing was synthesized (%s)\n", opt.export_path.c_str(),
+                         !app.synth.error().empty()       ? app.synth.error().c_str()
+                         : !app.synth.model_error().empty() ? app.synth.model_error().c_str()
+                         : !app.synth.has_model()          ? "no model"
+                                                           : "no style and content clips");
+            exit_code = 1;
+        }
         // 7. Shutdown: state for tests, then GL objects (scene, targets) while the context lives.
         if (!opt.dump_state_path.empty()) {
             int w = 0, h = 0;

@@ -16,12 +16,17 @@ bool parse_int(const std::string& s, int& out, int lo, int hi) {
 
 const char* usage() {
     return "usage: flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]\n"
-           "                 [--size WxH] [--dump-state OUT.json] [--samples N]\n"
+           "                 [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]\n"
+           "                 [--zero-init] [--export OUT.bvh]\n"
            "  --style, --content  clips to open (default: the sample clips in assets/clips)\n"
            "  --screenshot        after loading, run N frames (--frames, default 30), save the window, exit\n"
            "  --size              window size in pixels (default 1600x900)\n"
            "  --dump-state        write the UI state as JSON on exit\n"
-           "  --samples           MSAA samples per viewport (default 4, 1 = off)\n";
+           "  --samples           MSAA samples per viewport (default 4, 1 = off)\n"
+           "  --model             flow model to load (default: assets/models/flowstyle.fsm or the first *.fsm there)\n"
+           "  --no-model          start without a model (the Result viewport stays empty)\n"
+           "  --zero-init         start synthesis from the mean pose instead of the content's first frames\n"
+           "  --export            write the synthesized result as BVH once it is ready\n";
 }
 
 Result<Options> parse_options(const std::vector<std::string>& args) {
@@ -34,11 +39,18 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
         };
         if (a == "--help" || a == "-h") {
             o.help = true;
-        } else if (a == "--style" || a == "--content" || a == "--screenshot" || a == "--dump-state") {
+        } else if (a == "--no-model") {
+            o.no_model = true;
+        } else if (a == "--zero-init") {
+            o.zero_init = true;
+        } else if (a == "--style" || a == "--content" || a == "--screenshot" || a == "--dump-state" || a == "--model" ||
+                   a == "--export") {
             auto v = value("a path");
             if (!v) return v.error();
             (a == "--style" ? o.style_path : a == "--content" ? o.content_path
                               : a == "--screenshot"         ? o.screenshot_path
+                              : a == "--model"              ? o.model_path
+                              : a == "--export"             ? o.export_path
                                                             : o.dump_state_path) = *v;
         } else if (a == "--frames") {
             auto v = value("a frame count");
@@ -59,6 +71,7 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
             return make_error("unknown option '" + a + "'");
         }
     }
+    if (o.no_model && !o.model_path.empty()) return make_error("--model and --no-model exclude each other");
     return o;
 }
 

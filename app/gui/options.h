@@ -1,9 +1,12 @@
 // Command line of the editor:
 //   flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]
-//             [--size WxH] [--dump-state OUT.json] [--samples N]
+//             [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]
+//             [--zero-init] [--export OUT.bvh]
 // --screenshot runs N frames (default 30) once every requested clip has finished loading,
 // saves the whole window to OUT.png and exits 0. --dump-state writes the UI state (clips,
-// errors, timeline) as JSON on exit, for tests.
+// errors, timeline, synthesis) as JSON on exit, for tests. --model loads that model instead
+// of the shipped one (assets/models); --export writes the synthesized result when it is
+// ready (a screenshot run waits for synthesis).
 #pragma once
 
 #include "core/common/error.h"
@@ -18,6 +21,10 @@ struct Options {
     std::string content_path;
     std::string screenshot_path;
     std::string dump_state_path;
+    std::string model_path;
+    std::string export_path;
+    bool zero_init = false;
+    bool no_model = false;
     int frames = 30;
     int width = 1600;
     int height = 900;

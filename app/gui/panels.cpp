@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 namespace fs::gui {
@@ -207,11 +208,135 @@ void browser_section(AppState& app) {
     ImGui::EndChild();
 }
 
+void model_info(const flow::LoadedModel& m, const std::string& path) {
+    if (!ImGui::BeginTable("model", 2, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) return;
+    ImGui::TableSetupColumn("k", ImGuiTableColumnFlags_WidthFixed, 92.0f);
+    ImGui::TableSetupColumn("v", ImGuiTableColumnFlags_WidthStretch);
+    const flow::FlowConfig& c = m.model.config();
+    row("File", "%s", path.c_str());
+    row("Config", "%s (%s, K = %d, tau = %d)", c.name.c_str(), c.conditioner.c_str(), c.steps, c.context);
+    row("Parameters", "%.2f M", static_cast<double>(m.model.num_trainable()) / 1.0e6);
+    row("Trained", "%lld steps, %.2f epochs, %.0f s", static_cast<long long>(m.meta.steps), m.meta.epochs, m.meta.train_seconds);
+    if (std::isfinite(m.meta.heldout_nll_per_dim)) row("Held-out NLL", "%.4f nats/dim", m.meta.heldout_nll_per_dim);
+    ImGui::EndTable();
+}
+
+void synthesis_section(AppState& app) {
+    Synthesizer& sy = app.synth;
+    ImGui::PushID("synthesis");
+    if (ImGui::CollapsingHeader("Model and synthesis", ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::SetNextItemWidth(-64.0f);
+        const bool enter = ImGui::InputTextWithHint("##model", "path/to/model.fsm", app.model_edit.data(), app.model_edit.size(),
+                                                    ImGuiInputTextFlags_EnterReturnsTrue);
+        ImGui::SameLine();
+        if ((ImGui::Button("Load", ImVec2(-1, 0)) || enter) && app.model_edit[0] != '\0') app.request_model(app.model_edit.data());
+        if (sy.model_loading())
+            ImGui::TextColored(kWarnColor, "Loading model %s ...", sy.requested_model().c_str());
+        if (!sy.model_error().empty()) {
+            ImGui::PushStyleColor(ImGuiCol_Text, kErrorColor);
+            ImGui::TextWrapped("%s", sy.model_error().c_str());
+            ImGui::PopStyleColor();
+        }
+        if (const flow::LoadedModel* m = sy.model())
+            model_info(*m, sy.model_path());
+        else if (!sy.model_loading())
+            ImGui::TextDisabled("No model. Train one with flowstyle-cli train, or put it at assets/models/flowstyle.fsm.");
+
+        ImGui::Spacing();
+        if (ImGui::Checkbox("Zero initialise", &app.zero_init)) app.synth_dirty = true;
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Start synthesis from the mean pose instead of the content's first 10 frames");
+        ImGui::SameLine();
+        ImGui::Checkbox("Auto", &app.auto_synthesize);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Synthesize again whenever a clip, the model or an option changes");
+        ImGui::BeginDisabled(!app.can_synthesize());
+        if (ImGui::Button("Synthesize", ImVec2(120, 0))) app.synthesize();
+        ImGui::EndDisabled();
+        ImGui::SameLine();
+        ImGui::BeginDisabled(!sy.busy());
+        if (ImGui::Button("Cancel", ImVec2(80, 0))) sy.cancel();
+        ImGui::EndDisabled();
+        if (sy.busy()) {
+            char overlay[64];
+            std::snprintf(overlay, sizeof(overlay), "%.0f%%  (%.1f s)", 100.0 * static_cast<double>(sy.progress()), sy.elapsed_s());
+            ImGui::ProgressBar(sy.progress(), ImVec2(-1, 0), overlay);
+        } else if (!app.can_synthesize()) {
+            ImGui::TextDisabled("%s", !sy.has_model() ? "Needs a model." : "Needs style and content clips that map to the canonical skeleton.");
+        }
+        if (!sy.error().empty()) {
+            ImGui::PushStyleColor(ImGuiCol_Text, kErrorColor);
+            ImGui::TextWrapped("%s", sy.error().c_str());
+            ImGui::PopStyleColor();
+        }
+        if (const SynthOutput* o = sy.output()) {
+            if (ImGui::BeginTable("result", 2, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) {
+                ImGui::TableSetupColumn("k", ImGuiTableColumnFlags_WidthFixed, 92.0f);
+                ImGui::TableSetupColumn("v", ImGuiTableColumnFlags_WidthStretch);
+                row("Result", "%s", o->clip.name.c_str());
+                row("Frames", "%d @ 30 fps%s%s", o->result.motion.num_frames, o->zero_init ? ", zero initialised" : "",
+                    o->result.cycled ? ", style cycled" : "");
+                row("Style log p", "%.4f nats/dim over %d frames", -o->style_nll_per_dim, o->style_latent_frames);
+                row("Time", "%.0f ms", o->seconds * 1000.0);
+                ImGui::EndTable();
+            }
+            ImGui::SetNextItemWidth(-96.0f);
+            const bool exp_enter = ImGui::InputTextWithHint("##export", "stylized.bvh", app.export_edit.data(),
+                                                            app.export_edit.size(), ImGuiInputTextFlags_EnterReturnsTrue);
+            ImGui::SameLine();
+            if ((ImGui::Button("Export BVH...", ImVec2(-1, 0)) || exp_enter) && app.export_edit[0] != '\0')
+                (void)app.export_result(app.export_edit.data());
+            ImGui::Checkbox("Export at the content's frame rate", &app.export_restore_fps);
+            if (!app.export_status.empty()) {
+                ImGui::PushStyleColor(ImGuiCol_Text, app.export_ok ? kOkColor : kErrorColor);
+                ImGui::TextWrapped("%s", app.export_status.c_str());
+                ImGui::PopStyleColor();
+            }
+        }
+        ImGui::Spacing();
+    }
+    ImGui::PopID();
+}
+
 }  // namespace
 
 void AppState::request(int slot, const std::string& path) {
     slots[static_cast<size_t>(slot)].request(path);
     copy_to(path_edit[static_cast<size_t>(slot)], path);
+}
+
+void AppState::request_model(const std::string& path) {
+    synth.request_model(path);
+    copy_to(model_edit, path);
+}
+
+bool AppState::can_synthesize() const {
+    const LoadedClip* s = slots[kStyleSlot].clip();
+    const LoadedClip* c = slots[kContentSlot].clip();
+    return synth.has_model() && s && c && s->motion && c->motion;
+}
+
+void AppState::synthesize() {
+    synth_dirty = false;
+    if (!can_synthesize()) return;
+    const LoadedClip* s = slots[kStyleSlot].clip();
+    const LoadedClip* c = slots[kContentSlot].clip();
+    SynthRequest r;
+    r.style = s->motion;
+    r.content = c->motion;
+    r.style_name = s->path;
+    r.content_name = c->path;
+    r.zero_init = zero_init;
+    synth.request(std::move(r));
+    if (export_edit[0] == '\0') {
+        const std::string dir = std::filesystem::path(c->path).parent_path().string();
+        copy_to(export_edit, (std::filesystem::path(dir.empty() ? "." : dir) / (c->name + "_as_" + s->name + ".bvh")).string());
+    }
+}
+
+Status AppState::export_result(const std::string& path) {
+    Status st = synth.export_bvh(path, export_restore_fps);
+    export_ok = st.ok();
+    export_status = st ? "Wrote " + path : st.error().str();
+    return st;
 }
 
 float draw_main_menu(AppState& app, bool& reset_cameras) {
@@ -257,6 +382,7 @@ void draw_clip_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
         if (ImGui::BeginTabItem("Clips")) {
             slot_section(app, kStyleSlot);
             slot_section(app, kContentSlot);
+            synthesis_section(app);
             ImGui::EndTabItem();
         }
         if (ImGui::BeginTabItem("Browse")) {

@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace fs::gui {
 
 std::string state_json(const AppState& app, int window_width, int window_height, int frames_rendered) {
@@ -50,7 +53,51 @@ std::string state_json(const AppState& app, int window_width, int window_height,
                      {"fps", app.timeline.fps},         {"frame", app.timeline.frame()},
                      {"num_frames", app.timeline.num_frames()}, {"playing", app.timeline.playing},
                      {"loop", app.timeline.loop}};
-    j["result"] = {{"available", false}, {"reason", "no trained flow model loaded"}};
+    const Synthesizer& sy = app.synth;
+    nlohmann::json model;
+    model["loaded"] = sy.has_model();
+    model["path"] = sy.model_path();
+    model["requested"] = sy.requested_model();
+    model["loading"] = sy.model_loading();
+    model["error"] = sy.model_error();
+    if (const flow::LoadedModel* m = sy.model()) {
+        model["config"] = m->model.config().name;
+        model["conditioner"] = m->model.config().conditioner;
+        model["parameters"] = m->model.num_trainable();
+        model["train_steps"] = m->meta.steps;
+    }
+    j["model"] = model;
+    nlohmann::json result;
+    result["synthesized"] = sy.output() != nullptr;
+    result["available"] = sy.output() != nullptr;
+    result["busy"] = sy.busy();
+    result["error"] = sy.error();
+    result["completed"] = sy.completed();
+    result["zero_init_option"] = app.zero_init;
+    if (const SynthOutput* o = sy.output()) {
+        result["name"] = o->clip.name;
+        result["frames"] = o->result.motion.num_frames;
+        result["fps"] = o->result.motion.fps;
+        result["zero_init"] = o->zero_init;
+        result["cycled"] = o->result.cycled;
+        result["style_latent_frames"] = o->style_latent_frames;
+        result["style_nll_per_dim"] = o->style_nll_per_dim;
+        result["seconds"] = o->seconds;
+        bool finite = true;
+        float extent = 0.0f;
+        for (const glm::vec3& p : o->clip.display.positions) finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+        const glm::vec3 size = o->clip.display.bounds_max - o->clip.display.bounds_min;
+        extent = std::max({size.x, size.y, size.z});
+        result["finite"] = finite;
+        result["extent_m"] = extent;
+    } else {
+        result["reason"] = !sy.has_model() ? "no trained flow model loaded"
+                           : sy.busy()     ? "synthesizing"
+                           : !sy.error().empty() ? sy.error()
+                                                 : "needs style and content clips that map to the canonical skeleton";
+    }
+    result["export"] = {{"status", app.export_status}, {"ok", app.export_ok}};
+    j["result"] = result;
     // Error messages quote file bytes, which need not be UTF-8.
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

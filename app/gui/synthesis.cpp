@@ -94,8 +94,8 @@ Synthesizer::~Synthesizer() = default;   // jobs cancel and join in their destru
 void Synthesizer::request_model(const std::string& path) {
     requested_model_ = path;
     model_error_.clear();
-    // A load in flight finishes first (joined here: reading a model file is bounded and
-    // short); its result is superseded by this one.
+    // A load in flight is superseded: it finishes in retired_models_ and is dropped.
+    if (model_job_) retired_models_.push_back(std::move(model_job_));
     model_job_ = std::make_unique<ModelJob>(path);
 }
 
@@ -133,6 +133,7 @@ double Synthesizer::elapsed_s() const {
 }
 
 Synthesizer::Event Synthesizer::poll() {
+    std::erase_if(retired_models_, [](const std::unique_ptr<ModelJob>& j) { return j->done.load(std::memory_order_acquire); });
     if (model_job_ && model_job_->done.load(std::memory_order_acquire)) {
         std::unique_ptr<ModelJob> j = std::move(model_job_);
         j->thread.join();

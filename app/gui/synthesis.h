@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace fs::gui {
 
@@ -80,6 +81,7 @@ private:
     std::shared_ptr<flow::LoadedModel> model_;
     std::string model_path_, requested_model_, model_error_;
     std::unique_ptr<ModelJob> model_job_;
+    std::vector<std::unique_ptr<ModelJob>> retired_models_;
     std::unique_ptr<Job> job_;
     std::optional<SynthRequest> pending_;
     std::unique_ptr<SynthOutput> output_;

@@ -15,7 +15,8 @@ STYLE=$SRC_DIR/assets/clips/dataset-2_walk_elderly_001.bvh
 CONTENT=$SRC_DIR/assets/clips/dataset-2_walk_normal_001.bvh
 for f in "$STYLE" "$CONTENT"; do [ -f "$f" ] || { echo "missing sample clip $f"; exit 1; }; done
 
-"$BIN_DIR/flowstyle" --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 30 \
+# --no-model: this test pins the editor without synthesis (tests/gui/synthesis.sh has it).
+"$BIN_DIR/flowstyle" --no-model --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 30 \
   --screenshot "$TMP/shot.png" --dump-state "$TMP/state.json" 2> "$TMP/stderr.txt" || {
   echo "flowstyle exited with $?"; cat "$TMP/stderr.txt"; exit 1; }
 cat "$TMP/stderr.txt"
@@ -40,7 +41,7 @@ assert s["error_modal"] == [], s["error_modal"]
 # exactly one second in.
 assert s["timeline"]["duration_s"] > 0 and s["timeline"]["frame"] == 30, s["timeline"]
 assert s["timeline"]["fps"] == 30 and s["timeline"]["playing"], s["timeline"]
-assert s["result"]["available"] is False
+assert s["result"]["available"] is False and s["model"]["loaded"] is False, s["result"]
 print("state ok:", {k: (v["name"], v["display"], v["display_frames"]) for k, v in s["slots"].items()})
 PYEOF
 echo "gui screenshot: ok"

@@ -87,12 +87,12 @@ TEST_CASE("zero initialise gives finite output starting from the mean pose", "[s
     const int tau = fx.model.config().context;
     for (int i = 0; i < tau * kPoseDim; ++i) REQUIRE(r->poses_std[static_cast<size_t>(i)] == 0.0f);
     for (const auto& p : r->motion.positions) REQUIRE(p.allFinite());
-    // The root follows the content's trajectory: Hips floor point matches the content.
+    // The root floor point follows the content's trajectory.
+    const auto got = fs::integrate_controls(r->features);
+    const auto want = fs::root_trajectory(fx.clip);
+    REQUIRE(got.size() == want.size());
     double err = 0;
-    for (int f = 0; f < fx.clip.num_frames; ++f) {
-        const Eigen::Vector3d a = r->motion.at(f, fs::kHips), b = fx.clip.at(f, fs::kHips);
-        err = std::max(err, std::hypot(a.x() - b.x(), a.z() - b.z()));
-    }
+    for (size_t f = 0; f < got.size(); ++f) err = std::max(err, (got[f].position - want[f].position).norm());
     CHECK(err < 2e-3);
 }
 

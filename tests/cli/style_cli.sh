@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# End to end: style transfer with a model file (assets/models/*.fsm, else a tiny one trained
+# here on a few real clips), the output reads back with `info`, has the content's frame
+# count and rate, --json reports the style encoding; zero-init and random-style run; bad
+# inputs fail with an error naming the file and leave no output behind.
+# Usage: style_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
+set -u
+BIN="$1/flowstyle-cli"
+SHARED="$2"
+SRC="$3"
+T=$(mktemp -d)
+trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
+fail() { echo "style_cli: FAIL: $*" >&2; exit 1; }
+py() { /usr/bin/python3 -c "$1"; }
+
+STYLE="$SRC/assets/clips/dataset-2_walk_elderly_001.bvh"
+CONTENT="$SRC/assets/clips/dataset-2_walk_normal_001.bvh"
+OTHER="$SRC/assets/clips/dataset-2_walk_exhausted_001.bvh"
+
+MODEL=""
+for m in "$SRC/assets/models/flowstyle.fsm" "$SRC"/assets/models/*.fsm; do
+  [ -f "$m" ] && { MODEL="$m"; break; }
+done
+if [ -z "$MODEL" ]; then
+  # A tiny model: a few optimiser steps on the sample clips (plumbing, not quality).
+  "$BIN" train --data "$STYLE" "$CONTENT" "$OTHER" --out "$T/tiny.fsm" --steps 10 --batch 32 --test-fraction 0.34 \
+    --seed 1 >"$T/train.out" 2>"$T/train.err" || { cat "$T/train.err"; fail "could not train a tiny model"; }
+  MODEL="$T/tiny.fsm"
+fi
+echo "style_cli: model $MODEL"
+
+# 1. Transfer, JSON summary.
+"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/out.bvh" --json >"$T/t1.json" 2>"$T/t1.err" \
+  || { cat "$T/t1.err"; fail "transfer exited $?"; }
+[ -s "$T/out.bvh" ] || fail "no output file"
+"$BIN" info "$T/out.bvh" --json >"$T/info.json" || fail "info cannot read the output"
+"$BIN" info "$CONTENT" --json >"$T/info_c.json" || fail "info on the content clip"
+py "
+import json
+t = json.load(open('$T/t1.json')); i = json.load(open('$T/info.json')); c = json.load(open('$T/info_c.json'))
+assert i['frames'] == c['frames'], (i['frames'], c['frames'])
+assert abs(i['fps'] - c['fps']) < 1e-3, (i['fps'], c['fps'])
+assert t['out_frames'] == c['frames'], t
+assert t['style_latent_frames'] > 0 and t['style_nll_per_dim'] == t['style_nll_per_dim'], t
+assert t['synthesized_frames'] == t['content_frames'], t
+print('transfer ok:', t['out_frames'], 'frames,', round(t['synthesis_seconds'], 3), 's, style nll/dim', round(t['style_nll_per_dim'], 3))
+" || fail "summary / info mismatch"
+grep -q "Hips" "$T/out.bvh" && grep -q "Toes_R" "$T/out.bvh" || fail "output lacks canonical joints"
+# The output maps completely back to the canonical skeleton.
+py "
+import json; i = json.load(open('$T/info.json')); c = json.load(open('$T/info_c.json'))
+assert i['complete'] and i['missing'] == [] and i['joints'] == 21, i
+assert i['up_axis'] == c['up_axis'] and abs(i['metres_per_unit'] - c['metres_per_unit']) < 1e-9, (i, c)
+" || fail "output does not map to the canonical skeleton in the content's units"
+
+# 2. Plain text summary, zero init, random style; reproducible.
+"$BIN" transfer --model "$MODEL" --style "$OTHER" --content "$CONTENT" --out "$T/z.bvh" --zero-init >"$T/t2.out" 2>&1 \
+  || { cat "$T/t2.out"; fail "zero-init transfer"; }
+grep -q "zero initialised" "$T/t2.out" || fail "text summary does not mention zero init"
+grep -q "log p" "$T/t2.out" || fail "text summary lacks the style log p"
+"$BIN" transfer --model "$MODEL" --random-style --seed 5 --content "$CONTENT" --out "$T/r1.bvh" >/dev/null || fail "random style"
+"$BIN" transfer --model "$MODEL" --random-style --seed 5 --content "$CONTENT" --out "$T/r2.bvh" >/dev/null || fail "random style 2"
+cmp -s "$T/r1.bvh" "$T/r2.bvh" || fail "random style with the same seed is not reproducible"
+"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/k.bvh" --keep-30fps --json >"$T/k.json" || fail "--keep-30fps"
+
+# 3. Errors name the file; nothing is written.
+"$BIN" transfer --model "$T/nope.fsm" --style "$STYLE" --content "$CONTENT" --out "$T/e1.bvh" 2>"$T/e1.err" && fail "missing model accepted"
+grep -q "nope.fsm" "$T/e1.err" || fail "missing model error does not name the file: $(cat "$T/e1.err")"
+printf 'HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 x\n' >"$T/bad.bvh"
+"$BIN" transfer --model "$MODEL" --style "$T/bad.bvh" --content "$CONTENT" --out "$T/e2.bvh" 2>"$T/e2.err" && fail "bad style accepted"
+grep -q "bad.bvh" "$T/e2.err" || fail "bad style error does not name the file: $(cat "$T/e2.err")"
+"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/no/such/dir/x.bvh" 2>"$T/e3.err" && fail "unwritable output accepted"
+grep -q "x.bvh" "$T/e3.err" || fail "output error does not name the file: $(cat "$T/e3.err")"
+"$BIN" transfer --model "$MODEL" --content "$CONTENT" --out "$T/e4.bvh" 2>/dev/null; [ $? -eq 2 ] || fail "missing --style should be a usage error (2)"
+[ ! -e "$T/e1.bvh" ] && [ ! -e "$T/e2.bvh" ] && [ ! -e "$T/e4.bvh" ] || fail "a failed transfer left an output file"
+echo "style_cli: ok"

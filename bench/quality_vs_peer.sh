@@ -15,22 +15,29 @@ data=("$@"); ((${#data[@]})) || data=("$here/../shared/data/bandai")
 peer=${PEER_DIR:-$here/../shared/bench/peer_torch}
 bin=${BIN_DIR:-$here/build/bin}
 out=${OUT_DIR:-$here/bench/out/quality-$config}
-threads=${THREADS:-2}
+threads=${THREADS:-1}
 mkdir -p "$out"
-feats=$out/features
-[[ -f $feats/poses.npy ]] || "$bin/flowstyle-cli" features "${data[@]}" --out "$feats" >&2
+# DATA may be a features directory already (poses.npy inside) or BVH folders/files.
+if [[ ${#data[@]} -eq 1 && -f ${data[0]}/poses.npy ]]; then
+  feats=${data[0]}
+else
+  feats=$out/features
+  [[ -f $feats/poses.npy ]] || "$bin/flowstyle-cli" features "${data[@]}" --out "$feats" >&2
+fi
 
-echo "# peer: train.py --config $config --minutes $minutes --threads $threads" >&2
+# Both sides train at the same time, THREADS threads each (default 1: one core each on a
+# 2-core machine), so they share whatever else the machine is doing.
+echo "# peer and flowstyle: --config $config --minutes $minutes --threads $threads, side by side" >&2
 (cd "$peer" && /usr/bin/python3 train.py --data "$feats" --config "$config" --minutes "$minutes" \
-   --seed 0 --threads "$threads" --out "$out/peer.pt") | tee "$out/peer.jsonl" >&2
-peer_nll=$(grep '"final"' "$out/peer.jsonl" | sed -E 's/.*"test_nll_per_dim": ([-0-9.e]+).*/\1/')
-
-echo "# flowstyle: train --config $config --minutes $minutes --threads $threads" >&2
+   --seed 0 --threads "$threads" --out "$out/peer.pt") > "$out/peer.jsonl" 2> "$out/peer.err" &
+peer_pid=$!
 "$bin/flowstyle-cli" train --data "$feats" --config "$config" --minutes "$minutes" --seed 0 \
-   --threads "$threads" --out "$out/flowstyle.fsm" --log "$out/flowstyle.csv" >&2
+   --threads "$threads" --out "$out/flowstyle.fsm" --log "$out/flowstyle.csv" > "$out/flowstyle.out" 2>&1
+wait "$peer_pid"
+peer_nll=$(grep '"final"' "$out/peer.jsonl" | sed -E 's/.*"test_nll_per_dim": ([-0-9.e+]+).*/\1/')
 ours=$("$bin/flowstyle-cli" nll --model "$out/flowstyle.fsm" --data "$feats" --json)
 echo "$ours" > "$out/flowstyle-nll.json"
-our_nll=$(sed -E 's/.*"nll_per_dim": ?([-0-9.e]+).*/\1/' <<<"$ours")
+our_nll=$(sed -E 's/.*"nll_per_dim": ?([-0-9.e+]+).*/\1/' <<<"$ours")
 
 printf '{"what":"quality","config":"%s","minutes":%s,"threads":%s,"peer_test_nll_per_dim":%s,"flowstyle_test_nll_per_dim":%s}\n' \
   "$config" "$minutes" "$threads" "$peer_nll" "$our_nll"

@@ -35,6 +35,7 @@ struct AppState {
     std::array<char, 1024> model_edit{};
     std::array<char, 1024> export_edit{};
     bool zero_init = false;
+    float temperature = 1.0f;        // latent temperature (1 = the style as encoded)
     bool auto_synthesize = true;     // resynthesize when a clip, the model or an option changes
     bool synth_dirty = false;        // inputs changed since the last request
     bool export_restore_fps = true;  // export at the content clip's frame rate

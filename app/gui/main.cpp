@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
                     std::fprintf(stderr, "flowstyle: synthesis failed: %s\n", app.synth.error().c_str());
                 } else if (e == Synthesizer::Event::Synthesized) {
                     const SynthOutput* o = app.synth.output();
-                    std::fprintf(stderr, "flowstyle: synthesized %s: %d frames in %.0f ms\n", o->clip.name.c_str(),
+                    std::fprintf(stderr, "flowstyle: synthesized %s: %d frames in %.0f ms\n", o->description.c_str(),
                                  o->result.motion.num_frames, o->seconds * 1000.0);
                     if (app.synth.completed() == 1) views[2].frame_clip(o->clip, 0);
                     range_changed = true;

@@ -5,7 +5,6 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <string>
 
 namespace fs::gui {
@@ -247,6 +246,10 @@ void synthesis_section(AppState& app) {
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Start synthesis from the mean pose instead of the content's first 10 frames");
         ImGui::SameLine();
         ImGui::Checkbox("Auto", &app.auto_synthesize);
+        ImGui::SetNextItemWidth(-96.0f);
+        ImGui::SliderFloat("Temperature", &app.temperature, 0.0f, 1.5f, "%.2f");
+        if (ImGui::IsItemDeactivatedAfterEdit()) app.synth_dirty = true;   // on release, not every drag step
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Scales the style's latent codes: below 1 calms the motion, 0 gives the mode");
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Synthesize again whenever a clip, the model or an option changes");
         ImGui::BeginDisabled(!app.can_synthesize());
         if (ImGui::Button("Synthesize", ImVec2(120, 0))) app.synthesize();
@@ -271,14 +274,15 @@ void synthesis_section(AppState& app) {
             if (ImGui::BeginTable("result", 2, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) {
                 ImGui::TableSetupColumn("k", ImGuiTableColumnFlags_WidthFixed, 92.0f);
                 ImGui::TableSetupColumn("v", ImGuiTableColumnFlags_WidthStretch);
-                row("Result", "%s", o->clip.name.c_str());
+                row("Result", "%s", o->description.c_str());
                 row("Frames", "%d @ 30 fps%s%s", o->result.motion.num_frames, o->zero_init ? ", zero initialised" : "",
                     o->result.cycled ? ", style cycled" : "");
+                if (o->temperature != 1.0f) row("Temperature", "%.2f", static_cast<double>(o->temperature));
                 row("Style log p", "%.4f nats/dim over %d frames", -o->style_nll_per_dim, o->style_latent_frames);
                 row("Time", "%.0f ms", o->seconds * 1000.0);
                 ImGui::EndTable();
             }
-            ImGui::SetNextItemWidth(-96.0f);
+            ImGui::SetNextItemWidth(-112.0f);
             const bool exp_enter = ImGui::InputTextWithHint("##export", "stylized.bvh", app.export_edit.data(),
                                                             app.export_edit.size(), ImGuiInputTextFlags_EnterReturnsTrue);
             ImGui::SameLine();
@@ -325,11 +329,11 @@ void AppState::synthesize() {
     r.style_name = s->path;
     r.content_name = c->path;
     r.zero_init = zero_init;
+    r.temperature = temperature;
     synth.request(std::move(r));
-    if (export_edit[0] == '\0') {
-        const std::string dir = std::filesystem::path(c->path).parent_path().string();
-        copy_to(export_edit, (std::filesystem::path(dir.empty() ? "." : dir) / (c->name + "_as_" + s->name + ".bvh")).string());
-    }
+    // Default export name in the working folder (never next to the inputs, which may be
+    // read-only or the app's own sample clips).
+    if (export_edit[0] == '\0') copy_to(export_edit, c->name + "_as_" + s->name + ".bvh");
 }
 
 Status AppState::export_result(const std::string& path) {
@@ -380,9 +384,9 @@ void draw_clip_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     ImGui::Begin("Clips", nullptr, kPanelFlags);
     if (ImGui::BeginTabBar("clip tabs")) {
         if (ImGui::BeginTabItem("Clips")) {
+            synthesis_section(app);
             slot_section(app, kStyleSlot);
             slot_section(app, kContentSlot);
-            synthesis_section(app);
             ImGui::EndTabItem();
         }
         if (ImGui::BeginTabItem("Browse")) {

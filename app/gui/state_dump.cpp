@@ -75,10 +75,11 @@ std::string state_json(const AppState& app, int window_width, int window_height,
     result["completed"] = sy.completed();
     result["zero_init_option"] = app.zero_init;
     if (const SynthOutput* o = sy.output()) {
-        result["name"] = o->clip.name;
+        result["name"] = o->description;
         result["frames"] = o->result.motion.num_frames;
         result["fps"] = o->result.motion.fps;
         result["zero_init"] = o->zero_init;
+        result["temperature"] = o->temperature;
         result["cycled"] = o->result.cycled;
         result["style_latent_frames"] = o->style_latent_frames;
         result["style_nll_per_dim"] = o->style_nll_per_dim;

@@ -61,6 +61,7 @@ struct Synthesizer::Job {
         if (!enc) return file_error(request.style_name, enc.error().message);
         style::TransferOptions opt;
         opt.zero_init = request.zero_init;
+        opt.edit.temperature = request.temperature;
         opt.progress = &progress;
         opt.cancel = &cancel;
         auto r = style::synthesize_content(model->model, model->stats, *enc, *request.content, opt);
@@ -71,10 +72,13 @@ struct Synthesizer::Job {
         out.style_latent_frames = enc->frames;
         out.style_nll_per_dim = enc->nll_per_dim;
         out.zero_init = request.zero_init;
+        out.temperature = request.temperature;
         LoadedClip& c = out.clip;
         c.path = request.content_name;
-        c.name = std::filesystem::path(request.content_name).stem().string() + " in the style of " +
-                 std::filesystem::path(request.style_name).stem().string();
+        const std::string content = std::filesystem::path(request.content_name).stem().string();
+        const std::string style_name = std::filesystem::path(request.style_name).stem().string();
+        c.name = "as " + style_name;   // short: the viewport overlay has one line for it
+        out.description = content + " in the style of " + style_name;
         c.source_frames = out.result.motion.num_frames;
         c.source_fps = out.result.motion.fps;
         c.source_joints = kCanonicalJoints;

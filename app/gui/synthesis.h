@@ -29,15 +29,18 @@ struct SynthRequest {
     std::shared_ptr<const CanonicalMotion> style, content;
     std::string style_name, content_name;
     bool zero_init = false;
+    float temperature = 1.0f;   // scales the style's latents (LatentEdit::temperature)
 };
 
 struct SynthOutput {
     style::StyleResult result;
     std::shared_ptr<const CanonicalMotion> content;   // the export's reference skeleton
     LoadedClip clip;                                   // what the Result viewport draws
+    std::string description;                           // "<content> in the style of <style>"
     int style_latent_frames = 0;
     double style_nll_per_dim = 0;
     bool zero_init = false;
+    float temperature = 1.0f;
     double seconds = 0;                                // encode + synthesize, wall clock
 };
 

@@ -13,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -63,6 +64,8 @@ struct Fixture {
 
 inline Fixture make_fixture(uint64_t seed = 7) {
     fs::CanonicalMotion clip = load_canonical("dataset-2_walk_elderly_001.bvh");
+    // Sanitized builds run the flow ~20x slower: a shorter clip, the same assertions.
+    if (std::getenv("FLOWSTYLE_SANITIZED")) clip = head_of(clip, 120);
     fs::PoseFeatures f = fs::compute_features(clip);
     fs::flow::FeatureStats stats = stats_of(f);
     auto cfg = fs::flow::FlowConfig::named("compact");

@@ -2,7 +2,17 @@
 
 #include <algorithm>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define FS_CPU_RELAX() _mm_pause()
+#else
+#define FS_CPU_RELAX() ((void)0)
+#endif
+
 namespace fs {
+namespace {
+constexpr int kSpinIterations = 1 << 14;   // ~50 us of pause instructions
+}
 
 ThreadPool::ThreadPool(int threads) : threads_(std::max(1, threads)) {
     for (int i = 1; i < threads_; ++i) workers_.emplace_back([this, i] { worker(i); });
@@ -11,7 +21,7 @@ ThreadPool::ThreadPool(int threads) : threads_(std::max(1, threads)) {
 ThreadPool::~ThreadPool() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        stop_ = true;
+        stop_.store(true);
     }
     wake_.notify_all();
     for (auto& t : workers_) t.join();
@@ -27,20 +37,22 @@ std::pair<int64_t, int64_t> ThreadPool::chunk(int64_t n, int parts, int i) {
 void ThreadPool::worker(int id) {
     uint64_t seen = 0;
     for (;;) {
-        const std::function<void(int)>* job;
-        int tasks;
-        {
+        for (int i = 0; i < kSpinIterations && generation_.load(std::memory_order_acquire) == seen &&
+                        !stop_.load(std::memory_order_relaxed);
+             ++i)
+            FS_CPU_RELAX();
+        if (generation_.load(std::memory_order_acquire) == seen) {
             std::unique_lock<std::mutex> lock(mutex_);
-            wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-            if (stop_) return;
-            seen = generation_;
-            job = job_;
-            tasks = tasks_;
+            wake_.wait(lock, [&] { return stop_.load() || generation_.load() != seen; });
         }
+        if (stop_.load()) return;
+        seen = generation_.load(std::memory_order_acquire);
+        const std::function<void(int)>* job = job_;
+        const int tasks = tasks_;
         for (int t = id; t < tasks; t += threads_) (*job)(t);
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (--pending_ == 0) done_.notify_one();
+        if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+            std::lock_guard<std::mutex> lock(mutex_);   // pairs with the caller's wait
+            done_.notify_one();
         }
     }
 }
@@ -61,13 +73,14 @@ void ThreadPool::run(int tasks, const std::function<void(int)>& fn) {
         std::lock_guard<std::mutex> lock(mutex_);
         job_ = &fn;
         tasks_ = tasks;
-        pending_ = threads_ - 1;
-        ++generation_;
+        pending_.store(threads_ - 1, std::memory_order_relaxed);
+        generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     for (int t = 0; t < tasks; t += threads_) fn(t);
+    for (int i = 0; i < kSpinIterations && pending_.load(std::memory_order_acquire) != 0; ++i) FS_CPU_RELAX();
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [&] { return pending_ == 0; });
+    done_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });
     job_ = nullptr;
     busy_ = false;
 }

@@ -5,8 +5,14 @@
 // (chunk 0 on the caller). Results that are reduced in chunk order are therefore
 // bit-identical from run to run. Calls are not re-entrant: one parallel_for at a time
 // per pool (a nested call from inside a task runs inline, serially).
+//
+// Hand-off cost matters: wen2021 synthesis splits every matrix product of one token over
+// the pool, hundreds of run() calls per frame of a few tens of microseconds each. So idle
+// workers and a waiting caller spin for a short bounded time (kSpinIterations pauses,
+// about 50 us) before they sleep on a condition variable; a sleeping pool costs nothing.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -44,12 +50,14 @@ private:
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;
+    // job_ and tasks_ are written before generation_ is bumped (release) and read after a
+    // worker sees the new generation (acquire).
     const std::function<void(int)>* job_ = nullptr;
     int tasks_ = 0;
-    uint64_t generation_ = 0;
-    int pending_ = 0;
-    bool stop_ = false;
-    bool busy_ = false;
+    std::atomic<uint64_t> generation_{0};
+    std::atomic<int> pending_{0};
+    std::atomic<bool> stop_{false};
+    bool busy_ = false;   // under mutex_
 };
 
 }  // namespace fs

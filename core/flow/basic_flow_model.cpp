@@ -54,6 +54,7 @@ struct BasicFlowModel<T>::Impl {
         int an_b, an_logs, l, u, logabs, sign, perm;
         std::unique_ptr<Conditioner<T>> cond;
         AVec<T> W, Winv;
+        AVec<T> an_inv;        // exp(-ActNorm logs): the inverse's per-channel scale
         std::vector<int> permi;
         double ld_const = 0;   // sum(logs) + sum(logabs)
     };
@@ -91,6 +92,8 @@ struct BasicFlowModel<T>::Impl {
         }
         const T* lg = ps.val(s.an_logs);
         for (int i = 0; i < kD; ++i) ldc += double(lg[i]);
+        s.an_inv.resize(kD);
+        for (int i = 0; i < kD; ++i) s.an_inv[static_cast<size_t>(i)] = std::exp(-lg[i]);
         s.ld_const = ldc;
         const T* pm = ps.val(s.perm);
         s.permi.resize(kD);
@@ -389,8 +392,7 @@ struct BasicFlowModel<T>::Impl {
                 for (int c = 0; c < kDB; ++c) h[kDA + c] = h[kDA + c] / (sigmoid(mus[kDB + c] + T(2)) + T(1e-6)) - mus[c];
                 k::linear_forward<T>(tmp, kD, h, kD, s.Winv.data(), nullptr, 1, kD, kD);
                 const T* bb = ps.val(s.an_b);
-                const T* lg = ps.val(s.an_logs);
-                for (int c = 0; c < kD; ++c) h[c] = tmp[c] * std::exp(-lg[c]) - bb[c];
+                for (int c = 0; c < kD; ++c) h[c] = tmp[c] * s.an_inv[static_cast<size_t>(c)] - bb[c];
             }
             std::memcpy(out + size_t(t) * kD, h, sizeof(h));
         }
@@ -607,9 +609,8 @@ void BasicFlowModel<T>::inverse_rows(const BasicWindowBatch<T>& b, const T* z, T
             }
             k::linear_forward<T>(tmp, kD, h, kD, s.Winv.data(), nullptr, r.n, kD, kD);
             const T* bb = I.ps.val(s.an_b);
-            const T* lg = I.ps.val(s.an_logs);
             for (int j = 0; j < kD; ++j) {
-                const T e = std::exp(-lg[j]);
+                const T e = s.an_inv[static_cast<size_t>(j)];
                 for (int64_t i = 0; i < r.n; ++i) h[i * kD + j] = tmp[i * kD + j] * e - bb[j];
             }
         }

@@ -61,17 +61,14 @@ void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, c
 // 1/std per row for the backward pass.
 template <class T>
 void layernorm_forward(T* y, Index ldy, T* mean, T* rstd, const T* x, Index ldx, const T* w, const T* b, Index N, Index C) {
+    // Eigen's vectorised row reductions: a scalar loop here was a tenth of synthesis time.
+    const CArrMap<T> W(w, C), B(b, C);
     for (Index i = 0; i < N; ++i) {
-        const T* xi = x + i * ldx;
-        T* yi = y + i * ldy;
-        T m = 0;
-        for (Index c = 0; c < C; ++c) m += xi[c];
-        m /= T(C);
-        T v = 0;
-        for (Index c = 0; c < C; ++c) v += (xi[c] - m) * (xi[c] - m);
-        v /= T(C);
+        const CArrMap<T> X(x + i * ldx, C);
+        const T m = X.sum() / T(C);
+        const T v = (X - m).square().sum() / T(C);
         const T r = T(1) / std::sqrt(v + T(1e-5));
-        for (Index c = 0; c < C; ++c) yi[c] = (xi[c] - m) * r * w[c] + b[c];
+        ArrMap<T>(y + i * ldy, C) = ((X - m) * r) * W + B;
         mean[i] = m;
         rstd[i] = r;
     }

@@ -151,13 +151,25 @@ TEST_CASE("compact and baseline: encode(synthesize(z)) = z in float32", "[flow][
         m.data_init(BasicWindowBatch<float>{1, N, x.data(), c.data()});
         randomize_heads(m, 8, 0.1f);
         auto z = randn<float>(g, size_t(Tn) * kD);
-        std::vector<float> out(size_t(N) * kD), z2(size_t(Tn) * kD);
-        m.synthesize(z.data(), Tn, x.data(), c.data(), out.data());
-        m.encode(out.data(), c.data(), N, z2.data(), nullptr);
-        double dz = 0;
-        for (size_t i = 0; i < z.size(); ++i) dz = std::max(dz, double(std::abs(z[i] - z2[i])));
-        INFO(name);
-        CHECK(dz < 1e-3);
+        // Synthesis runs one frame at a time, encode all 30 rows at once. The second round
+        // changes every coupling weight and calls parameters_changed(): derived inverse
+        // state that did not follow would break the round trip.
+        for (int round = 0; round < 2; ++round) {
+            if (round == 1) {
+                std::normal_distribution<double> d(0, 0.02);
+                for (auto* p : m.parameters())
+                    if (p->name.find(".coupling.") != std::string::npos)
+                        for (auto& v : p->value) v += float(d(g));
+                m.parameters_changed();
+            }
+            std::vector<float> out(size_t(N) * kD), z2(size_t(Tn) * kD);
+            m.synthesize(z.data(), Tn, x.data(), c.data(), out.data());
+            m.encode(out.data(), c.data(), N, z2.data(), nullptr);
+            double dz = 0;
+            for (size_t i = 0; i < z.size(); ++i) dz = std::max(dz, double(std::abs(z[i] - z2[i])));
+            INFO(name << " round " << round);
+            CHECK(dz < 1e-3);
+        }
     }
 }
 

@@ -246,11 +246,11 @@ void synthesis_section(AppState& app) {
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Start synthesis from the mean pose instead of the content's first 10 frames");
         ImGui::SameLine();
         ImGui::Checkbox("Auto", &app.auto_synthesize);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Synthesize again whenever a clip, the model or an option changes");
         ImGui::SetNextItemWidth(-96.0f);
         ImGui::SliderFloat("Temperature", &app.temperature, 0.0f, 1.5f, "%.2f");
         if (ImGui::IsItemDeactivatedAfterEdit()) app.synth_dirty = true;   // on release, not every drag step
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Scales the style's latent codes: below 1 calms the motion, 0 gives the mode");
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Synthesize again whenever a clip, the model or an option changes");
         ImGui::BeginDisabled(!app.can_synthesize());
         if (ImGui::Button("Synthesize", ImVec2(120, 0))) app.synthesize();
         ImGui::EndDisabled();

@@ -127,7 +127,7 @@ int run_bench_flow(const std::vector<std::string>& argv) {
         auto secs = time_it(step, warm, reps, &cpu);
         // backward ~ 2x forward; recomputation (activations over the budget) adds 1x
         const double fpf = m.basic().flops_per_frame(N);
-        const double mult = wen ? 4.0 : 3.0;
+        const double mult = m.basic().last_backward_recomputed() ? 4.0 : 3.0;
         std::sort(secs.begin(), secs.end());
         const double med_s = secs[secs.size() / 2];
         char extra[256];

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <malloc.h>
@@ -61,7 +62,10 @@ struct BasicFlowModel<T>::Impl {
     std::vector<Step> steps;
     int init_flag = -1;
     ThreadPool* pool = nullptr;
-    size_t store_budget = size_t(768) << 20;
+    // wen2021 training at batch 100 keeps ~1.4 GB of activations; recomputing them instead
+    // costs a third more work (the machines this targets have 24 GB).
+    size_t store_budget = size_t(3) << 30;
+    mutable std::atomic<bool> recomputed{false};   // the last backward pass recomputed activations (chunks write it concurrently)
     mutable std::vector<Chunk<T>> chunks;
     mutable ThreadPool* single_pool = nullptr;   // the pool, when one chunk does all the rows
     mutable AVec<T> tmp_z, tmp_x;
@@ -196,6 +200,7 @@ struct BasicFlowModel<T>::Impl {
         }
         c.slot = slot;
         c.store_all = for_backward && slot * Kz * sizeof(T) <= store_budget / size_t(std::max(1, threads()));
+        if (for_backward) recomputed = !c.store_all;
         Chunk<T>::grow(c.hs, (Kz + 1) * n * kD);
         Chunk<T>::grow(c.u1, Kz * n * kD);
         Chunk<T>::grow(c.u2, Kz * n * kD);
@@ -505,6 +510,7 @@ template <class T> void BasicFlowModel<T>::set_thread_pool(ThreadPool* pool) {
     impl_->single_pool = nullptr;
 }
 template <class T> void BasicFlowModel<T>::set_store_budget_bytes(size_t bytes) { impl_->store_budget = bytes; }
+template <class T> bool BasicFlowModel<T>::last_backward_recomputed() const { return impl_->recomputed; }
 
 template <class T>
 void BasicFlowModel<T>::data_init(const BasicWindowBatch<T>& b) {

@@ -62,6 +62,8 @@ public:
 
     void set_thread_pool(ThreadPool* pool);
     void set_store_budget_bytes(size_t bytes);
+    // Whether the last gradient pass recomputed the conditioner forwards (over budget).
+    bool last_backward_recomputed() const;
 
     // Forward FLOPs per predicted frame (multiply-add = 2) for the given window length.
     double flops_per_frame(int frames) const;

@@ -4,6 +4,7 @@
 #include "core/common/thread_pool.h"
 #include "core/flow/basic_flow_model.h"
 #include "core/flow/flow_model.h"
+#include "flow/flow_test_util.h"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
@@ -17,22 +18,8 @@ using namespace fs::flow;
 
 namespace {
 
-template <class T>
-std::vector<T> randn(std::mt19937_64& g, size_t n, double s = 1) {
-    std::normal_distribution<double> d(0, s);
-    std::vector<T> v(n);
-    for (auto& x : v) x = T(d(g));
-    return v;
-}
-template <class T>
-void randomize_heads(BasicFlowModel<T>& m, uint64_t seed, double s) {
-    std::mt19937_64 g(seed);
-    std::normal_distribution<double> d(0, s);
-    for (auto* p : m.parameters())
-        if (p->name.find("head.") != std::string::npos)
-            for (auto& v : p->value) v = T(d(g));
-    m.parameters_changed();
-}
+using test::randn;
+using test::randomize_heads;
 FlowConfig cfg(const std::string& name, int K, int window = 22) {
     FlowConfig c = FlowConfig::named(name).value();
     c.steps = K;

@@ -2,6 +2,7 @@
 // then the whole flow's NLL gradient (K = 2) for all three conditioners.
 #include "core/flow/basic_flow_model.h"
 #include "core/flow/kernels.h"
+#include "flow/flow_test_util.h"
 
 #include <catch2/catch.hpp>
 
@@ -155,21 +156,10 @@ FlowConfig small_config(const std::string& name, int K) {
 // Random heads so the couplings (and the conditioner gradients) are not trivial.
 template <class T>
 void randomize_heads(BasicFlowModel<T>& m, uint64_t seed, double s = 0.05) {
-    std::mt19937_64 g(seed);
-    std::normal_distribution<double> d(0, s);
-    for (auto* p : m.parameters())
-        if (p->name.find("head.") != std::string::npos)
-            for (auto& v : p->value) v = T(d(g));
-    m.parameters_changed();
+    test::randomize_heads(m, seed, s);
 }
 
-template <class T>
-std::vector<T> randn(std::mt19937_64& g, size_t n) {
-    std::normal_distribution<double> d(0, 1);
-    std::vector<T> v(n);
-    for (auto& x : v) x = T(d(g));
-    return v;
-}
+using test::randn;
 
 }  // namespace
 

@@ -3,15 +3,8 @@
 # 0 after the screenshot, prints the error with file:line:col on stderr, shows it (the
 # dumped UI state has it in the slot and in the error modal) and still loads the good clip.
 # Usage: bash bad_clip.sh BIN_DIR SHARED_DIR SRC_DIR
-set -euo pipefail
-BIN_DIR=$1 SHARED_DIR=$2 SRC_DIR=$3
-if [ -z "${DISPLAY:-}" ]; then
-  exec xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$@"
-fi
-PY=$(command -v python3)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-GOOD=$SRC_DIR/assets/clips/dataset-2_walk_normal_001.bvh
+source "$(dirname "$0")/setup.bash"
+GOOD=$CONTENT
 
 # Line 4, after OFFSET: a word where a number must be.
 printf 'HIERARCHY\nROOT Hips\n{\n\tOFFSET 0.0 abc 0.0\n\tCHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\nFrames: 1\nFrame Time: 0.033333\n0 0 0\n' > "$TMP/broken.bvh"

@@ -2,18 +2,7 @@
 # GUI end to end: open two real clips, render 30 frames, save the window, check the PNG
 # (size, not blank, both skeletons drawn with left/right tints) and the dumped UI state.
 # Usage: bash screenshot.sh BIN_DIR SHARED_DIR SRC_DIR
-set -euo pipefail
-BIN_DIR=$1 SHARED_DIR=$2 SRC_DIR=$3
-if [ -z "${DISPLAY:-}" ]; then
-  exec xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$@"
-fi
-PY=$(command -v python3)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-
-STYLE=$SRC_DIR/assets/clips/dataset-2_walk_elderly_001.bvh
-CONTENT=$SRC_DIR/assets/clips/dataset-2_walk_normal_001.bvh
-for f in "$STYLE" "$CONTENT"; do [ -f "$f" ] || { echo "missing sample clip $f"; exit 1; }; done
+source "$(dirname "$0")/setup.bash"
 
 # --no-model: this test pins the editor without synthesis (tests/gui/synthesis.sh has it).
 "$BIN_DIR/flowstyle" --no-model --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 30 \

@@ -4,19 +4,7 @@
 # content on its worker thread, draws the result in the Result viewport, exports it with
 # --export; the dumped state says the result was synthesized, and the exported BVH has the
 # content's frame count. Usage: bash synthesis.sh BIN_DIR SHARED_DIR SRC_DIR
-set -euo pipefail
-BIN_DIR=$1 SHARED_DIR=$2 SRC_DIR=$3
-if [ -z "${DISPLAY:-}" ]; then
-  exec xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$@"
-fi
-PY=$(command -v python3)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-
-STYLE=$SRC_DIR/assets/clips/dataset-2_walk_elderly_001.bvh
-CONTENT=$SRC_DIR/assets/clips/dataset-2_walk_normal_001.bvh
-OTHER=$SRC_DIR/assets/clips/dataset-2_walk_exhausted_001.bvh
-for f in "$STYLE" "$CONTENT" "$OTHER"; do [ -f "$f" ] || { echo "missing sample clip $f"; exit 1; }; done
+source "$(dirname "$0")/setup.bash"
 
 MODEL=$SRC_DIR/assets/models/flowstyle.fsm
 if [ ! -f "$MODEL" ]; then

@@ -1,0 +1,18 @@
+# (Not a test itself: the ctest glob takes tests/gui/*.sh only.)
+# Sourced by the GUI end-to-end scripts (bash SCRIPT.sh BIN_DIR SHARED_DIR SRC_DIR):
+# re-runs the calling script under Xvfb when there is no display, then sets BIN_DIR,
+# SHARED_DIR, SRC_DIR, PY (python3), TMP (removed on exit) and the sample clips STYLE,
+# CONTENT and OTHER, checking that they exist.
+set -euo pipefail
+BIN_DIR=$1 SHARED_DIR=$2 SRC_DIR=$3
+if [ -z "${DISPLAY:-}" ]; then
+  exec xvfb-run -a -s "-screen 0 1280x800x24" bash "$0" "$@"
+fi
+PY=$(command -v python3)
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+STYLE=$SRC_DIR/assets/clips/dataset-2_walk_elderly_001.bvh
+CONTENT=$SRC_DIR/assets/clips/dataset-2_walk_normal_001.bvh
+OTHER=$SRC_DIR/assets/clips/dataset-2_walk_exhausted_001.bvh
+for f in "$STYLE" "$CONTENT" "$OTHER"; do [ -f "$f" ] || { echo "missing sample clip $f"; exit 1; }; done
+export BIN_DIR SHARED_DIR SRC_DIR

@@ -69,7 +69,9 @@ else
 fi
 
 # 3. A malformed file: non-zero exit, file:line:col error on stderr, no output written.
-BAD="$SRC/tests/data/malformed/offset_abc.bvh"
+mkdir -p "$TMP/bad"
+BAD="$TMP/bad/offset_abc.bvh"
+printf 'HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 abc 0\n\tCHANNELS 3 Xposition Yposition Zposition\n\tEnd Site\n\t{\n\t\tOFFSET 0 1 0\n\t}\n}\nMOTION\nFrames: 2\nFrame Time: 0.0333333\n0 0 0\n1 1 1\n' > "$BAD"
 if "$BIN" fk "$BAD" --out "$TMP/bad.npy" 2>"$TMP/err.txt"; then
     fail "fk on a malformed file exited 0"
 fi
@@ -97,7 +99,7 @@ PY
 else
     fail "bench bvh exited non-zero"
 fi
-"$BIN" bench bvh "$SRC/tests/data/malformed" --json >/dev/null 2>&1 && fail "bench bvh on malformed files exited 0"
+"$BIN" bench bvh "$TMP/bad" --json >/dev/null 2>&1 && fail "bench bvh on malformed files exited 0"
 
 # 6. fk on real clips against an independent reference (numpy, 3x3 matrices, its own
 #    tokenizer): Bandai (6 channels on every joint, position channels on non-root joints)

@@ -21,7 +21,7 @@ std::vector<T> randn(std::mt19937_64& g, size_t n, double s = 1) {
 
 // Head weights ~ N(0, s^2), then parameters_changed().
 template <class T>
-void randomize_heads(BasicFlowModel<T>& m, uint64_t seed, double s) {
+void randomize_heads(BasicFlowModel<T>& m, uint64_t seed, double s = 0.05) {
     std::mt19937_64 g(seed);
     std::normal_distribution<double> d(0, s);
     for (auto* p : m.parameters())

@@ -153,13 +153,10 @@ FlowConfig small_config(const std::string& name, int K) {
     return c;
 }
 
-// Random heads so the couplings (and the conditioner gradients) are not trivial.
-template <class T>
-void randomize_heads(BasicFlowModel<T>& m, uint64_t seed, double s = 0.05) {
-    test::randomize_heads(m, seed, s);
-}
-
+// Random heads (test::randomize_heads) so the couplings and the conditioner gradients
+// are not trivial.
 using test::randn;
+using test::randomize_heads;
 
 }  // namespace
 

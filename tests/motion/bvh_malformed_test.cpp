@@ -1,50 +1,40 @@
-// The malformed-input corpus: tests/data/malformed/NAME.bvh is refused with exactly the
-// message in NAME.expected (parsed with source name "NAME.bvh").
+// The malformed-input corpus (bvh_malformed_cases.h): every text is refused with exactly
+// its expected message, from memory (source name NAME) and from a file (the path).
+#include "motion/bvh_malformed_cases.h"
 #include "core/common/atomic_file.h"
 #include "core/motion/bvh.h"
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <filesystem>
-
-namespace {
-
-std::string trim_newline(std::string s) {
-    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-    return s;
-}
-
-}  // namespace
+#include <string>
 
 TEST_CASE("malformed corpus: every file is refused with its exact expected error", "[motion][bvh][malformed]") {
     namespace stdfs = std::filesystem;
-    const stdfs::path dir = stdfs::path(FLOWSTYLE_TEST_DATA) / "malformed";
-    REQUIRE(stdfs::is_directory(dir));
+    const stdfs::path dir = stdfs::temp_directory_path() / ("fs_malformed_" + std::to_string(::getpid()));
+    stdfs::create_directories(dir);
     int checked = 0;
-    for (const auto& e : stdfs::directory_iterator(dir)) {
-        if (e.path().extension() != ".bvh") continue;
-        const std::string name = e.path().filename().string();
-        stdfs::path expected_path = e.path();
-        expected_path.replace_extension(".expected");
+    for (const malformed::Case& c : malformed::kCases) {
+        const std::string name = c.name;
         INFO(name);
-        REQUIRE(stdfs::exists(expected_path));
-        auto text = fs::read_file(e.path().string());
-        REQUIRE(text.ok());
-        auto expected = fs::read_file(expected_path.string());
-        REQUIRE(expected.ok());
-        auto clip = fs::parse_bvh(*text, name);
+        auto clip = fs::parse_bvh(c.text, name);
         REQUIRE_FALSE(clip.ok());
-        CHECK(clip.error().str() == trim_newline(*expected));
+        CHECK(clip.error().str() == c.expected);
         CHECK(clip.error().file == name);
         CHECK(clip.error().line > 0);
         CHECK(clip.error().column > 0);
         // read_bvh names the path it was given.
-        auto via_file = fs::read_bvh(e.path().string());
+        const std::string path = (dir / name).string();
+        REQUIRE(fs::write_file_atomic(path, c.text).ok());
+        auto via_file = fs::read_bvh(path);
         REQUIRE_FALSE(via_file.ok());
-        CHECK(via_file.error().file == e.path().string());
+        CHECK(via_file.error().file == path);
         CHECK(via_file.error().message == clip.error().message);
         ++checked;
     }
+    stdfs::remove_all(dir);
     CHECK(checked >= 40);
 }
 

@@ -61,7 +61,7 @@ void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, c
 // 1/std per row for the backward pass.
 template <class T>
 void layernorm_forward(T* y, Index ldy, T* mean, T* rstd, const T* x, Index ldx, const T* w, const T* b, Index N, Index C) {
-    // Eigen's vectorised row reductions: a scalar loop here was a tenth of synthesis time.
+    // Eigen's vectorised row reductions rather than scalar loops.
     const CArrMap<T> W(w, C), B(b, C);
     for (Index i = 0; i < N; ++i) {
         const CArrMap<T> X(x + i * ldx, C);

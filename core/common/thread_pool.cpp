@@ -69,6 +69,26 @@ void ThreadPool::run(int tasks, const std::function<void(int)>& fn) {
         for (int t = 0; t < tasks; ++t) fn(t);
         return;
     }
+    dispatch(tasks, fn);
+}
+
+bool ThreadPool::run_team(int tasks, const std::function<void(int)>& fn) {
+    if (tasks <= 0 || tasks > threads_) return false;
+    if (tasks == 1) {
+        fn(0);
+        return true;
+    }
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (busy_) return false;
+        busy_ = true;
+    }
+    dispatch(tasks, fn);
+    return true;
+}
+
+// With busy_ set by the caller: hands fn to the workers, runs the caller's share, waits.
+void ThreadPool::dispatch(int tasks, const std::function<void(int)>& fn) {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         job_ = &fn;

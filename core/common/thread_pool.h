@@ -40,11 +40,17 @@ public:
     // tasks of one thread in increasing order. Returns when all are done.
     void run(int tasks, const std::function<void(int task)>& fn);
 
+    // Runs fn(0..tasks-1) each on its own thread at the same time, so the tasks may wait
+    // for one another (SpinBarrier). Returns false, running nothing, when that cannot be
+    // promised: tasks > size(), or a nested call while the pool is busy.
+    bool run_team(int tasks, const std::function<void(int task)>& fn);
+
     // Cuts [0, n) into min(size(), n) chunks (see chunk()) and runs fn(i, begin, end) for each.
     void parallel_for(int64_t n, const std::function<void(int chunk, int64_t begin, int64_t end)>& fn);
 
 private:
     void worker(int id);
+    void dispatch(int tasks, const std::function<void(int)>& fn);
 
     int threads_ = 1;
     std::vector<std::thread> workers_;

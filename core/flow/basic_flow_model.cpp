@@ -2,6 +2,7 @@
 
 #include "core/flow/baseline_conditioner.h"
 #include "core/flow/compact_conditioner.h"
+#include "core/flow/compact_synthesis.h"
 #include "core/flow/kernels.h"
 #include "core/flow/wen2021_conditioner.h"
 
@@ -403,6 +404,26 @@ struct BasicFlowModel<T>::Impl {
         }
     }
 
+    // compact synthesis (float): the frame split over the cores, see compact_synthesis.h.
+    mutable CompactSynthesis csyn;
+    bool synth_compact(const T* z, int Tn, const T* init, const T* controls, T* out) const {
+        if constexpr (!std::is_same_v<T, float>) {
+            return false;
+        } else {
+            if (cfg.conditioner != "compact" || steps.empty()) return false;
+            std::vector<CompactStepView> views;
+            for (const Step& s : steps) {
+                CompactStepView v{static_cast<const CompactConditioner<float>*>(s.cond.get())->view(ps), s.Winv.data(),
+                                  s.an_inv.data(), ps.val(s.an_b)};
+                if (!CompactSynthesis::supports(v.cond)) return false;
+                views.push_back(std::move(v));
+            }
+            csyn.pack(views);
+            csyn.run(z, Tn, init, controls, out, pool);
+            return true;
+        }
+    }
+
     // Chunks: compact/baseline split rows freely, wen2021 only at window boundaries.
     int64_t units(const BasicWindowBatch<T>& b) const {
         return wen() ? b.batch : int64_t(b.batch) * (b.frames - kTau);
@@ -676,6 +697,7 @@ void BasicFlowModel<T>::synthesize(const T* z, int Tn, const T* init_poses, cons
         I.synth_wen(z, Tn, init_poses, controls, out);
         return;
     }
+    if (I.synth_compact(z, Tn, init_poses, controls, out)) return;
     synthesize_uncached(z, Tn, init_poses, controls, out);
 }
 

@@ -139,6 +139,26 @@ public:
         mat(da, n, kDA, ldda) += cmat(S.dqin, n, kDA, kDA + kDC);
     }
 
+    // Read-only views of the weights (W out x in, as PyTorch), for batch-1 synthesis
+    // (compact_synthesis.h), which lays them out its own way.
+    struct BlockView {
+        const T *ln1_w, *ln1_b, *qkv_w, *qkv_b, *proj_w, *proj_b, *ln2_w, *ln2_b, *ff1_w, *ff1_b, *ff2_w, *ff2_b;
+    };
+    struct View {
+        int d_model, heads, layers, d_ff;
+        const T *ctx_w, *ctx_b, *q_w, *q_b, *pos, *lnf_w, *lnf_b, *head_w, *head_b;
+        std::vector<BlockView> blocks;
+    };
+    View view(const ParamStore<T>& ps) const {
+        View v{d_, H_, L_, F_, ps.val(ctx_w), ps.val(ctx_b), ps.val(q_w), ps.val(q_b), ps.val(pos),
+               ps.val(lnf_w), ps.val(lnf_b), ps.val(head_w), ps.val(head_b), {}};
+        for (const Blk& k : blk)
+            v.blocks.push_back({ps.val(k.ln1_w), ps.val(k.ln1_b), ps.val(k.qkv_w), ps.val(k.qkv_b), ps.val(k.proj_w),
+                                ps.val(k.proj_b), ps.val(k.ln2_w), ps.val(k.ln2_b), ps.val(k.ff1_w), ps.val(k.ff1_b),
+                                ps.val(k.ff2_w), ps.val(k.ff2_b)});
+        return v;
+    }
+
 private:
     struct Blk {
         int ln1_w, ln1_b, qkv_w, qkv_b, proj_w, proj_b, ln2_w, ln2_b, ff1_w, ff1_b, ff2_w, ff2_b;

@@ -160,6 +160,39 @@ TEST_CASE("compact and baseline: encode(synthesize(z)) = z in float32", "[flow][
     }
 }
 
+TEST_CASE("compact split-frame synthesis equals the generic inverse, at any thread count", "[flow][synth][threads]") {
+    // layers 1, 2 (shipped) and 3: the last-layer split, two barriers, alternating buffers
+    for (int layers : {1, 2, 3}) {
+        FlowConfig fc = cfg("compact", 16);
+        fc.layers = layers;
+        auto m = BasicFlowModel<float>::create(fc, 3).value();
+        std::mt19937_64 g(21);
+        const int Tn = 40, N = kTau + Tn;
+        auto x = randn<float>(g, size_t(N) * kD), c = randn<float>(g, size_t(N) * kDC);
+        m.data_init(BasicWindowBatch<float>{1, N, x.data(), c.data()});
+        randomize_heads(m, 9, 0.1);
+        auto z = randn<float>(g, size_t(Tn) * kD);
+        std::vector<float> ref(size_t(N) * kD), one(ref.size()), two(ref.size()), three(ref.size());
+        m.synthesize_uncached(z.data(), Tn, x.data(), c.data(), ref.data());
+        m.synthesize(z.data(), Tn, x.data(), c.data(), one.data());
+        ThreadPool p2(2), p3(3);
+        m.set_thread_pool(&p2);
+        m.synthesize(z.data(), Tn, x.data(), c.data(), two.data());
+        m.set_thread_pool(&p3);
+        m.synthesize(z.data(), Tn, x.data(), c.data(), three.data());
+        m.set_thread_pool(nullptr);
+        double d = 0, scale = 0;
+        for (size_t i = 0; i < ref.size(); ++i) {
+            d = std::max(d, double(std::abs(one[i] - ref[i])));
+            scale = std::max(scale, double(std::abs(ref[i])));
+        }
+        INFO("layers " << layers << ": max |fast - generic| " << d << " of max |x| " << scale);
+        CHECK(d < 1e-4 * std::max(1.0, scale));
+        CHECK(one == two);     // bit-identical: rows are split, never re-summed
+        CHECK(one == three);
+    }
+}
+
 TEST_CASE("ActNorm data init gives zero mean, unit variance at step 0", "[flow]") {
     auto m = BasicFlowModel<double>::create(cfg("compact", 2), 1).value();
     std::mt19937_64 g(2);

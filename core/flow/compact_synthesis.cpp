@@ -1,0 +1,243 @@
+#include "core/flow/compact_synthesis.h"
+
+#include "core/common/spin_barrier.h"
+#include "core/flow/kernels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace fs::flow {
+
+namespace {
+
+constexpr int kTok = kTau + 1;   // 11 tokens: query (row 0) and 10 context frames
+constexpr int kKeyPad = 16;      // row stride of the attention probabilities (64 bytes)
+
+using Buf = std::vector<float, Eigen::aligned_allocator<float>>;
+
+// One thread's working rows (at most all 11 tokens).
+struct Local {
+    Buf ctxin, lnc;                 // phase A: 10 x 66 context inputs, 10 x d LayerNorm
+    Buf qin, e0, ln0, qkv0;         // the query token, layer 0
+    Buf keys;                       // 11 x 3d: layer-0 Q|K|V of all tokens (row 0 = query)
+    Buf o, hm, ln2, f1, g1, hout, lnl, mean, rstd, P;
+    Buf lnf, mus, tmp;
+    void size(int d, int F) {
+        ctxin.resize(kTau * kCtxIn);
+        lnc.resize(size_t(kTau) * d);
+        qin.resize(kDA + kDC);
+        e0.resize(size_t(d));
+        ln0.resize(size_t(d));
+        qkv0.resize(size_t(3 * d));
+        keys.resize(size_t(kTok) * 3 * d);
+        P.resize(size_t(kTok) * kKeyPad);
+        for (Buf* b : {&o, &hm, &ln2, &hout, &lnl}) b->resize(size_t(kTok) * d);
+        f1.resize(size_t(kTok) * F);
+        g1.resize(size_t(kTok) * F);
+        mean.resize(kTok);
+        rstd.resize(kTok);
+        lnf.resize(size_t(d));
+        mus.resize(2 * kDB);
+        tmp.resize(64);
+    }
+};
+
+float sigmoidf(float x) { return 1.0f / (1.0f + std::exp(-x)); }
+
+// Attention of nq query rows (ld apart) over the kTok keys and values of all heads:
+// o = softmax(scale q_h K_h^T) V_h. The probabilities go to P with rows kKeyPad apart
+// from an aligned base, so Eigen's vectorised softmax treats every row the same way and
+// a row's bits do not depend on how the rows were split over threads.
+void attend_rows(float* o, int64_t ldo, float* P, const float* q, const float* k, const float* v, int64_t ld, int nq,
+                 int H, int dh, float scale) {
+    for (int h = 0; h < H; ++h) {
+        auto Q = k::cmat(q + h * dh, nq, dh, ld);
+        auto K = k::cmat(k + h * dh, kTok, dh, ld);
+        auto V = k::cmat(v + h * dh, kTok, dh, ld);
+        auto S = k::mat(P, nq, kTok, kKeyPad);
+        S.noalias() = scale * Q.lazyProduct(K.transpose());
+        k::softmax_rows(P, nq, kTok, kKeyPad);
+        k::mat(o + h * dh, nq, dh, ldo).noalias() = S.lazyProduct(V);
+    }
+}
+
+}  // namespace
+
+bool CompactSynthesis::supports(const CompactConditioner<float>::View& v) {
+    return v.d_model % PackedLinear::kColBlock == 0 && v.d_ff % PackedLinear::kColBlock == 0 && v.heads > 0 &&
+           v.d_model % v.heads == 0 && v.layers >= 1;
+}
+
+void CompactSynthesis::pack(const std::vector<CompactStepView>& steps) {
+    steps_.resize(steps.size());
+    if (steps.empty()) return;
+    const auto& c0 = steps[0].cond;
+    d_ = c0.d_model;
+    H_ = c0.heads;
+    L_ = c0.layers;
+    F_ = c0.d_ff;
+    const int d = d_;
+    for (size_t k = 0; k < steps.size(); ++k) {
+        const auto& v = steps[k].cond;
+        Step& s = steps_[k];
+        s.ctx_in.pack(v.ctx_w, v.ctx_b, kCtxIn, d);
+        s.q_in.pack(v.q_w, v.q_b, kDA + kDC, d);
+        s.head.pack(v.head_w, v.head_b, d, 2 * kDB);
+        s.winv.pack(steps[k].winv, nullptr, kD, kD);
+        s.layers.resize(size_t(L_));
+        for (int l = 0; l < L_; ++l) {
+            const auto& b = v.blocks[size_t(l)];
+            Layer& y = s.layers[size_t(l)];
+            y.qkv.pack(b.qkv_w, b.qkv_b, d, 3 * d);
+            if (l == L_ - 1) {
+                y.q.pack(b.qkv_w, b.qkv_b, d, d);
+                y.kv.pack(b.qkv_w + size_t(d) * d, b.qkv_b + d, d, 2 * d);
+            }
+            y.proj.pack(b.proj_w, b.proj_b, d, d);
+            y.ff1.pack(b.ff1_w, b.ff1_b, d, F_);
+            y.ff2.pack(b.ff2_w, b.ff2_b, F_, d);
+            y.ln1_w = b.ln1_w;
+            y.ln1_b = b.ln1_b;
+            y.ln2_w = b.ln2_w;
+            y.ln2_b = b.ln2_b;
+        }
+        s.pos = v.pos;
+        s.lnf_w = v.lnf_w;
+        s.lnf_b = v.lnf_b;
+        s.an_inv = steps[k].an_inv;
+        s.an_b = steps[k].an_b;
+        s.E.resize(size_t(kTau) * d);
+        s.qkvc.resize(size_t(kTau) * 3 * d);
+    }
+}
+
+void CompactSynthesis::run(const float* z, int Tn, const float* init, const float* controls, float* out,
+                           ThreadPool* pool) {
+    std::memcpy(out, init, sizeof(float) * kTau * kD);
+    if (Tn <= 0 || steps_.empty()) return;
+    const int d = d_, H = H_, L = L_, F = F_, dh = d / H, K = static_cast<int>(steps_.size());
+    const int64_t ld3 = 3 * d;
+    const float scale = 1.0f / std::sqrt(float(dh));
+
+    // Shared between the threads: the flow state, the layer inputs (each thread touches
+    // only its own rows) and two alternating Q|K|V buffers (a layer reads one while the
+    // next layer's rows are written into the other).
+    alignas(64) float h[64] = {};
+    Buf X(size_t(kTok) * d), QKV[2] = {Buf(size_t(kTok) * ld3), Buf(size_t(kTok) * ld3)};
+
+    const auto frame_loop = [&](int P, int tid, SpinBarrier& bar, Local& W) {
+        const auto [r0, r1] = ThreadPool::chunk(kTok, P, tid);
+        const int nr = static_cast<int>(r1 - r0);
+        const auto [k0, k1] = ThreadPool::chunk(K, P, tid);
+        for (int j = 0; j < Tn; ++j) {
+            const int t = j + kTau;
+            // Phase A: context tokens of this thread's couplings.
+            for (int i = 0; i < kTau; ++i) {
+                std::memcpy(W.ctxin.data() + i * kCtxIn, out + size_t(t - kTau + i) * kD, sizeof(float) * kD);
+                std::memcpy(W.ctxin.data() + i * kCtxIn + kD, controls + size_t(t - kTau + i) * kDC, sizeof(float) * kDC);
+            }
+            for (int64_t k = k0; k < k1; ++k) {
+                Step& s = steps_[size_t(k)];
+                const Layer& y = s.layers[0];
+                s.ctx_in.apply(s.E.data(), d, W.ctxin.data(), kCtxIn, kTau);
+                for (int64_t c = 0; c < int64_t(kTau) * d; ++c) s.E[size_t(c)] += s.pos[d + c];
+                k::layernorm_forward(W.lnc.data(), d, W.mean.data(), W.rstd.data(), s.E.data(), d, y.ln1_w, y.ln1_b,
+                                     kTau, d);
+                y.qkv.apply(s.qkvc.data(), ld3, W.lnc.data(), d, kTau);
+            }
+            if (tid == 0) std::memcpy(h, z + size_t(j) * kD, sizeof(float) * kD);
+            bar.wait();
+
+            // Phase B: the couplings in inverse order.
+            for (int k = K - 1; k >= 0; --k) {
+                const Step& s = steps_[size_t(k)];
+                // The query token's layer 0, on every thread (cheaper than a barrier).
+                std::memcpy(W.qin.data(), h, sizeof(float) * kDA);
+                std::memcpy(W.qin.data() + kDA, controls + size_t(t) * kDC, sizeof(float) * kDC);
+                s.q_in.apply(W.e0.data(), d, W.qin.data(), kDA + kDC, 1);
+                for (int c = 0; c < d; ++c) W.e0[size_t(c)] += s.pos[c];
+                const Layer& y0 = s.layers[0];
+                k::layernorm_forward(W.ln0.data(), d, W.mean.data(), W.rstd.data(), W.e0.data(), d, y0.ln1_w,
+                                     y0.ln1_b, 1, d);
+                y0.qkv.apply(W.qkv0.data(), ld3, W.ln0.data(), d, 1);
+                std::memcpy(W.keys.data(), W.qkv0.data(), sizeof(float) * size_t(ld3));
+                std::memcpy(W.keys.data() + ld3, s.qkvc.data(), sizeof(float) * size_t(kTau) * size_t(ld3));
+
+                const float* keys = W.keys.data();
+                const auto xin = [&](int l, int64_t r) -> const float* {
+                    if (l > 0) return X.data() + r * d;
+                    return r == 0 ? W.e0.data() : s.E.data() + (r - 1) * d;
+                };
+                for (int l = 0; l + 1 < L; ++l) {
+                    const Layer& y = s.layers[size_t(l)];
+                    if (nr > 0) {
+                        attend_rows(W.o.data(), d, W.P.data(), keys + r0 * ld3, keys + d, keys + 2 * d, ld3, nr, H, dh,
+                                    scale);
+                        y.proj.apply(W.hm.data(), d, W.o.data(), d, nr);
+                        for (int r = 0; r < nr; ++r) {
+                            const float* x = xin(l, r0 + r);
+                            for (int c = 0; c < d; ++c) W.hm[size_t(r * d + c)] += x[c];
+                        }
+                        k::layernorm_forward(W.ln2.data(), d, W.mean.data(), W.rstd.data(), W.hm.data(), d, y.ln2_w,
+                                             y.ln2_b, nr, d);
+                        y.ff1.apply(W.f1.data(), F, W.ln2.data(), d, nr);
+                        k::gelu_forward(W.g1.data(), W.f1.data(), int64_t(nr) * F);
+                        float* xo = X.data() + r0 * d;
+                        y.ff2.apply(xo, d, W.g1.data(), F, nr);
+                        for (int64_t c = 0; c < int64_t(nr) * d; ++c) xo[c] += W.hm[size_t(c)];
+                        // The next layer's keys and values for these rows.
+                        const Layer& yn = s.layers[size_t(l + 1)];
+                        float* q = QKV[(l + 1) & 1].data();
+                        k::layernorm_forward(W.lnl.data(), d, W.mean.data(), W.rstd.data(), xo, d, yn.ln1_w, yn.ln1_b,
+                                             nr, d);
+                        if (l + 2 == L) {
+                            yn.kv.apply(q + r0 * ld3 + d, ld3, W.lnl.data(), d, nr);
+                            if (r0 == 0) yn.q.apply(q, ld3, W.lnl.data(), d, 1);
+                        } else {
+                            yn.qkv.apply(q + r0 * ld3, ld3, W.lnl.data(), d, nr);
+                        }
+                    }
+                    bar.wait();
+                    keys = QKV[(l + 1) & 1].data();
+                }
+                if (tid == 0) {
+                    // Last layer, query row only; then invert the step.
+                    const Layer& y = s.layers[size_t(L - 1)];
+                    attend_rows(W.o.data(), d, W.P.data(), keys, keys + d, keys + 2 * d, ld3, 1, H, dh, scale);
+                    y.proj.apply(W.hm.data(), d, W.o.data(), d, 1);
+                    const float* x = xin(L - 1, 0);
+                    for (int c = 0; c < d; ++c) W.hm[size_t(c)] += x[c];
+                    k::layernorm_forward(W.ln2.data(), d, W.mean.data(), W.rstd.data(), W.hm.data(), d, y.ln2_w,
+                                         y.ln2_b, 1, d);
+                    y.ff1.apply(W.f1.data(), F, W.ln2.data(), d, 1);
+                    k::gelu_forward(W.g1.data(), W.f1.data(), F);
+                    y.ff2.apply(W.hout.data(), d, W.g1.data(), F, 1);
+                    for (int c = 0; c < d; ++c) W.hout[size_t(c)] += W.hm[size_t(c)];
+                    k::layernorm_forward(W.lnf.data(), d, W.mean.data(), W.rstd.data(), W.hout.data(), d, s.lnf_w,
+                                         s.lnf_b, 1, d);
+                    s.head.apply(W.mus.data(), 2 * kDB, W.lnf.data(), d, 1);
+                    const float* m = W.mus.data();
+                    for (int c = 0; c < kDB; ++c)
+                        h[kDA + c] = h[kDA + c] / (sigmoidf(m[kDB + c] + 2.0f) + 1e-6f) - m[c];
+                    s.winv.apply(W.tmp.data(), 64, h, kD, 1);
+                    for (int c = 0; c < kD; ++c) h[c] = W.tmp[size_t(c)] * s.an_inv[c] - s.an_b[c];
+                    if (k == 0) std::memcpy(out + size_t(t) * kD, h, sizeof(float) * kD);
+                }
+                bar.wait();
+            }
+        }
+    };
+
+    int P = pool ? std::min(pool->size(), 4) : 1;
+    std::vector<Local> locals(size_t(std::max(P, 1)));
+    for (auto& w : locals) w.size(d, F);
+    if (P > 1) {
+        SpinBarrier bar(P);
+        if (pool->run_team(P, [&](int tid) { frame_loop(P, tid, bar, locals[size_t(tid)]); })) return;
+    }
+    SpinBarrier solo(1);
+    frame_loop(1, 0, solo, locals[0]);
+}
+
+}  // namespace fs::flow

@@ -51,6 +51,8 @@ float sigmoidf(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 // a row's bits do not depend on how the rows were split over threads.
 void attend_rows(float* o, int64_t ldo, float* P, const float* q, const float* k, const float* v, int64_t ld, int nq,
                  int H, int dh, float scale) {
+    // (k::attention16_forward transposes each head's keys first, which at 1 to 6 query
+    // rows costs more than it saves: measured slower here.)
     for (int h = 0; h < H; ++h) {
         auto Q = k::cmat(q + h * dh, nq, dh, ld);
         auto K = k::cmat(k + h * dh, kTok, dh, ld);

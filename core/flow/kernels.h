@@ -9,12 +9,16 @@
 // them first or accumulates over several uses; a null gradient pointer skips that term.
 #pragma once
 
+#include "core/flow/packed_linear.h"
+
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
+#include <vector>
 
 namespace fs::flow::k {
 
@@ -32,8 +36,29 @@ template <class T> CMatMap<T> cmat(const T* p, Index rows, Index cols, Index ld)
 
 // ---------------------------------------------------------------------------------------
 // Linear: y (N x out) = x (N x in) W^T + b, W stored (out x in) as PyTorch.
+//
+// float products of many rows and an output width that is a multiple of 32 (every
+// product of the compact conditioner) run on PackedLinear's register-blocked kernel, with
+// W^T laid out per call (in x out values, against N x in x out multiply-adds): Eigen's
+// GEMM re-packs both operands of these skinny products and reaches about half the speed.
+constexpr Index kPackedMinRows = 64;
+inline bool packed_shape(Index N, Index out) { return N >= kPackedMinRows && out % PackedLinear::kColBlock == 0; }
+// A (rows x cols, row stride lda) transposed into a per-thread buffer (cols x rows).
+inline float* packed_transpose(const float* A, Index lda, Index rows, Index cols) {
+    thread_local std::vector<float, Eigen::aligned_allocator<float>> t;
+    if (t.size() < size_t(rows * cols)) t.resize(size_t(rows * cols));
+    mat(t.data(), cols, rows, rows) = cmat(A, rows, cols, lda).transpose();
+    return t.data();
+}
+
 template <class T>
 void linear_forward(T* y, Index ldy, const T* x, Index ldx, const T* W, const T* b, Index N, Index in, Index out) {
+    if constexpr (std::is_same_v<T, float>) {
+        if (packed_shape(N, out)) {
+            gemm_rows(y, ldy, x, ldx, packed_transpose(W, in, out, in), out, b, N, int(in), int(out), false);
+            return;
+        }
+    }
     auto Y = mat(y, N, out, ldy);
     Y.noalias() = cmat(x, N, in, ldx) * cmat(W, out, in, in).transpose();
     if (b) Y.rowwise() += CRowVecMap<T>(b, out);
@@ -50,8 +75,17 @@ template <class T>
 void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, const T* x, Index ldx, const T* W,
                      Index N, Index in, Index out, bool set_dx = false) {
     auto DY = cmat(dy, N, out, lddy);
-    if (dx && set_dx) mat(dx, N, in, lddx).noalias() = DY * cmat(W, out, in, in);
+    bool dx_done = false;
+    if constexpr (std::is_same_v<T, float>) {
+        if (dx && packed_shape(N, in)) {   // dx = dy W: W (out x in) is already the row-major right operand
+            gemm_rows(dx, lddx, dy, lddy, W, in, nullptr, N, int(out), int(in), !set_dx);
+            dx_done = true;
+        }
+    }
+    if (dx_done) {
+    } else if (dx && set_dx) mat(dx, N, in, lddx).noalias() = DY * cmat(W, out, in, in);
     else if (dx) mat(dx, N, in, lddx).noalias() += DY * cmat(W, out, in, in);
+    // (dW's long reduction over N rows: Eigen's GEMM measured faster than the row kernel.)
     if (dW) mat(dW, out, in, in).noalias() += DY.transpose() * cmat(x, N, in, ldx);
     if (db) RowVecMap<T>(db, out) += DY.colwise().sum();
 }
@@ -76,25 +110,16 @@ void layernorm_forward(T* y, Index ldy, T* mean, T* rstd, const T* x, Index ldx,
 template <class T>
 void layernorm_backward(T* dx, Index lddx, T* dw, T* db, const T* dy, Index lddy, const T* x, Index ldx,
                         const T* mean, const T* rstd, const T* w, Index N, Index C) {
+    const CArrMap<T> W(w, C);
     for (Index i = 0; i < N; ++i) {
-        const T* xi = x + i * ldx;
-        const T* gi = dy + i * lddy;
+        const CArrMap<T> X(x + i * ldx, C), G(dy + i * lddy, C);
         const T m = mean[i], r = rstd[i];
-        T s1 = 0, s2 = 0;
-        for (Index c = 0; c < C; ++c) {
-            const T n = (xi[c] - m) * r, dn = gi[c] * w[c];
-            s1 += dn;
-            s2 += dn * n;
-        }
-        s1 /= T(C);
-        s2 /= T(C);
-        T* di = dx + i * lddx;
-        for (Index c = 0; c < C; ++c) {
-            const T n = (xi[c] - m) * r, dn = gi[c] * w[c];
-            di[c] += (dn - s1 - n * s2) * r;
-            if (dw) dw[c] += gi[c] * n;
-            if (db) db[c] += gi[c];
-        }
+        const auto nrm = (X - m) * r;
+        const auto dn = G * W;
+        const T s1 = dn.sum() / T(C), s2 = (dn * nrm).sum() / T(C);
+        ArrMap<T>(dx + i * lddx, C) += (dn - s1 - nrm * s2) * r;
+        if (dw) ArrMap<T>(dw, C) += G * nrm;
+        if (db) ArrMap<T>(db, C) += G;
     }
 }
 
@@ -155,9 +180,115 @@ void softmax_rows_backward(T* dp, const T* p, Index rows, Index cols, Index ld) 
 //   per sequence s and head h: O = softmax(scale Q K^T) V, Q (Tq x dh), K, V (Tk x dh).
 // q row r of sequence s is q + (s*Tq + r)*ldq, head h at column h*dh (same for k, v, o).
 // P (S x H x Tq x Tk) keeps the probabilities for the backward pass.
+//
+// Heads of 16 channels over at most 16 keys (compact: 11 tokens, d_model 64, 4 heads)
+// take attention16_*: a head's keys are transposed into a 16 x 16 tile so every score
+// row is 16 multiply-adds across the keys and every output row 16 across the channels,
+// where Eigen's products of these tiny dynamic blocks run scalar.
+template <class T>
+void attention16_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* kk, const T* v, Index ldkv, Index S,
+                         Index Tq, Index Tk, Index H, T scale) {
+    constexpr int L = 16;
+    alignas(64) T kt[L * L];
+    alignas(64) T sc[L];
+    for (Index s = 0; s < S; ++s)
+        for (Index h = 0; h < H; ++h) {
+            const T* K = kk + s * Tk * ldkv + h * L;
+            const T* V = v + s * Tk * ldkv + h * L;
+            const T* Q = q + s * Tq * ldq + h * L;
+            T* p = P + (s * H + h) * Tq * Tk;
+            for (int c = 0; c < L; ++c)
+                for (int j = 0; j < L; ++j) kt[c * L + j] = j < Tk ? K[j * ldkv + c] : T(0);
+            for (Index i = 0; i < Tq; ++i) {
+                const T* qi = Q + i * ldq;
+                for (int j = 0; j < L; ++j) sc[j] = 0;
+                for (int c = 0; c < L; ++c) {
+                    const T a = qi[c];
+                    for (int j = 0; j < L; ++j) sc[j] += a * kt[c * L + j];
+                }
+                T m = -std::numeric_limits<T>::infinity();
+                for (Index j = 0; j < Tk; ++j) m = std::max(m, scale * sc[j]);
+                for (int j = 0; j < L; ++j) sc[j] = scale * sc[j] - m;
+                Eigen::Map<Eigen::Array<T, L, 1>, Eigen::Aligned64> E(sc);
+                E = E.exp();
+                T sum = 0;
+                for (Index j = 0; j < Tk; ++j) sum += sc[j];
+                T* pi = p + i * Tk;
+                for (Index j = 0; j < Tk; ++j) pi[j] = sc[j] / sum;
+                alignas(64) T acc[L] = {};
+                for (Index j = 0; j < Tk; ++j) {
+                    const T w = pi[j];
+                    const T* vj = V + j * ldkv;
+                    for (int c = 0; c < L; ++c) acc[c] += w * vj[c];
+                }
+                T* oi = o + (s * Tq + i) * ldo + h * L;
+                for (int c = 0; c < L; ++c) oi[c] = acc[c];
+            }
+        }
+}
+// Same contract as attention_backward.
+template <class T>
+void attention16_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T* dout, Index ldo, const T* P,
+                          const T* q, Index ldq, const T* kk, const T* v, Index ldkv, Index S, Index Tq, Index Tk,
+                          Index H, T scale, bool set) {
+    constexpr int L = 16;
+    alignas(64) T vt[L * L];
+    alignas(64) T dK[L * L], dV[L * L];
+    alignas(64) T dp[L];
+    for (Index s = 0; s < S; ++s)
+        for (Index h = 0; h < H; ++h) {
+            const T* K = kk + s * Tk * ldkv + h * L;
+            const T* V = v + s * Tk * ldkv + h * L;
+            const T* Q = q + s * Tq * ldq + h * L;
+            const T* p = P + (s * H + h) * Tq * Tk;
+            for (int c = 0; c < L; ++c)
+                for (int j = 0; j < L; ++j) vt[c * L + j] = j < Tk ? V[j * ldkv + c] : T(0);
+            for (int i = 0; i < L * L; ++i) dK[i] = dV[i] = 0;
+            for (Index i = 0; i < Tq; ++i) {
+                const T* pi = p + i * Tk;
+                const T* gi = dout + (s * Tq + i) * ldo + h * L;
+                const T* qi = Q + i * ldq;
+                // dP_ij = dO_i . v_j
+                for (int j = 0; j < L; ++j) dp[j] = 0;
+                for (int c = 0; c < L; ++c) {
+                    const T a = gi[c];
+                    for (int j = 0; j < L; ++j) dp[j] += a * vt[c * L + j];
+                }
+                T dot = 0;
+                for (Index j = 0; j < Tk; ++j) dot += pi[j] * dp[j];
+                alignas(64) T dqi[L] = {};
+                for (Index j = 0; j < Tk; ++j) {
+                    const T ds = scale * (pi[j] * (dp[j] - dot)), w = pi[j];
+                    const T* kj = K + j * ldkv;
+                    T* dkj = dK + j * L;
+                    T* dvj = dV + j * L;
+                    for (int c = 0; c < L; ++c) {
+                        dqi[c] += ds * kj[c];
+                        dkj[c] += ds * qi[c];
+                        dvj[c] += w * gi[c];
+                    }
+                }
+                T* dqo = dq + (s * Tq + i) * lddq + h * L;
+                for (int c = 0; c < L; ++c) dqo[c] = set ? dqi[c] : dqo[c] + dqi[c];
+            }
+            for (Index j = 0; j < Tk; ++j) {
+                T* dko = dk + (s * Tk + j) * lddkv + h * L;
+                T* dvo = dv + (s * Tk + j) * lddkv + h * L;
+                for (int c = 0; c < L; ++c) {
+                    dko[c] = set ? dK[j * L + c] : dko[c] + dK[j * L + c];
+                    dvo[c] = set ? dV[j * L + c] : dvo[c] + dV[j * L + c];
+                }
+            }
+        }
+}
+
 template <class T>
 void attention_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* kk, const T* v, Index ldkv,
                        Index S, Index Tq, Index Tk, Index H, Index dh, T scale) {
+    if (dh == 16 && Tk <= 16) {
+        attention16_forward(o, ldo, P, q, ldq, kk, v, ldkv, S, Tq, Tk, H, scale);
+        return;
+    }
     for (Index s = 0; s < S; ++s)
         for (Index h = 0; h < H; ++h) {
             T* p = P + (s * H + h) * Tq * Tk;
@@ -176,6 +307,10 @@ template <class T>
 void attention_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T* dout, Index ldo, const T* P,
                         const T* q, Index ldq, const T* kk, const T* v, Index ldkv, Index S, Index Tq, Index Tk,
                         Index H, Index dh, T scale, T* scratch, bool set = false) {
+    if (dh == 16 && Tk <= 16) {
+        attention16_backward(dq, lddq, dk, dv, lddkv, dout, ldo, P, q, ldq, kk, v, ldkv, S, Tq, Tk, H, scale, set);
+        return;
+    }
     for (Index s = 0; s < S; ++s)
         for (Index h = 0; h < H; ++h) {
             const T* p = P + (s * H + h) * Tq * Tk;

@@ -31,4 +31,9 @@ struct PackedLinear {
     void apply(float* y, int64_t ldy, const float* x, int64_t ldx, int M) const;
 };
 
+// The same kernel on a caller's row-major B: y (M x N) = x (M x K) B (K x N) + bias, or
+// with accumulate y += x B (bias unused). N must be a multiple of 32; any M and K.
+void gemm_rows(float* y, int64_t ldy, const float* x, int64_t ldx, const float* B, int64_t ldb, const float* bias,
+               int64_t M, int K, int N, bool accumulate);
+
 }  // namespace fs::flow

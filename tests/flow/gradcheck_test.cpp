@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <functional>
 #include <random>
+#include <tuple>
 #include <vector>
 
 using namespace fs::flow;
@@ -97,9 +98,9 @@ TEST_CASE("layer backward passes match finite differences", "[flow][grad]") {
         k::softmax_rows_backward(d.data(), p.data(), rows, cols, cols);
         check_grad("softmax", x, d, loss);
     }
-    SECTION("attention, full and query-only") {
-        for (int Tq : {5, 1}) {
-            const int S = 2, Tk = 5, H = 2, dh = 3, d = H * dh;
+    SECTION("attention, full and query-only; generic and 16-channel heads") {
+        for (auto [Tq, Tk, dh] : {std::tuple{5, 5, 3}, {1, 5, 3}, {11, 11, 16}, {1, 11, 16}}) {
+            const int S = 2, H = 2, d = H * dh;
             V q = randv(g, S * Tq * d), kk = randv(g, S * Tk * d), v = randv(g, S * Tk * d), R = randv(g, S * Tq * d);
             V o(S * Tq * d), P(S * H * Tq * Tk), scr(Tq * Tk);
             const double sc = 1 / std::sqrt(double(dh));

@@ -1,11 +1,14 @@
 // PackedLinear against a plain Eigen product, for every row count a kernel block takes
 // and a padded output width (63 -> 64).
+#include "core/flow/kernels.h"
 #include "core/flow/packed_linear.h"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
+#include <vector>
 
 using fs::flow::PackedLinear;
 
@@ -32,4 +35,38 @@ TEST_CASE("PackedLinear equals x W^T + b for 1..13 rows and padded widths", "[fl
             if (p.out_pad > out) CHECK(Y.rightCols(p.out_pad - out).cwiseAbs().maxCoeff() == 0.0f);
         }
     }
+}
+
+// The float Linear forward and backward take the packed kernel for shapes like these
+// (many rows, widths a multiple of 32); the double instance (gradient-checked) does not.
+TEST_CASE("float linear_forward / linear_backward on the packed path match double", "[flow][kernels]") {
+    namespace k = fs::flow::k;
+    std::mt19937_64 g(6);
+    std::normal_distribution<double> n(0, 1);
+    const int N = 150, in = 64, out = 96, ldx = 70, ldy = 100;
+    std::vector<double> xd(size_t(N) * ldx), Wd(size_t(out) * in), bd(out), dyd(size_t(N) * ldy);
+    for (auto* v : {&xd, &Wd, &bd, &dyd})
+        for (auto& e : *v) e = n(g);
+    const auto f = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
+    auto xf = f(xd), Wf = f(Wd), bf = f(bd), dyf = f(dyd);
+    REQUIRE(k::packed_shape(N, out));
+    REQUIRE(k::packed_shape(N, in));
+    std::vector<double> yd(size_t(N) * ldy, 0), dxd(size_t(N) * ldx, 0.5), dWd(Wd.size(), 0.25), dbd(out, 0);
+    std::vector<float> yf(yd.size(), 0), dxf(dxd.size(), 0.5f), dWf(dWd.size(), 0.25f), dbf(out, 0);
+    k::linear_forward(yd.data(), ldy, xd.data(), ldx, Wd.data(), bd.data(), N, in, out);
+    k::linear_forward(yf.data(), ldy, xf.data(), ldx, Wf.data(), bf.data(), N, in, out);
+    for (bool set : {false, true}) {
+        k::linear_backward(dxd.data(), ldx, dWd.data(), dbd.data(), dyd.data(), ldy, xd.data(), ldx, Wd.data(), N, in, out, set);
+        k::linear_backward(dxf.data(), ldx, dWf.data(), dbf.data(), dyf.data(), ldy, xf.data(), ldx, Wf.data(), N, in, out, set);
+    }
+    const auto worst = [](const std::vector<double>& a, const std::vector<float>& b, int rows, int cols, int ld) {
+        double w = 0;
+        for (int r = 0; r < rows; ++r)
+            for (int c = 0; c < cols; ++c) w = std::max(w, std::abs(a[size_t(r * ld + c)] - double(b[size_t(r * ld + c)])));
+        return w;
+    };
+    CHECK(worst(yd, yf, N, out, ldy) < 1e-4);
+    CHECK(worst(dxd, dxf, N, in, ldx) < 1e-4);
+    CHECK(worst(dWd, dWf, out, in, in) < 1e-3);   // sums over 150 rows, twice
+    CHECK(worst(dbd, dbf, 1, out, out) < 1e-3);
 }

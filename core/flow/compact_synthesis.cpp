@@ -111,6 +111,7 @@ void CompactSynthesis::pack(const std::vector<CompactStepView>& steps) {
         s.an_b = steps[k].an_b;
         s.E.resize(size_t(kTau) * d);
         s.qkvc.resize(size_t(kTau) * 3 * d);
+        s.ring.resize(size_t(kTau) * d);
     }
 }
 
@@ -142,8 +143,22 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
             for (int64_t k = k0; k < k1; ++k) {
                 Step& s = steps_[size_t(k)];
                 const Layer& y = s.layers[0];
-                s.ctx_in.apply(s.E.data(), d, W.ctxin.data(), kCtxIn, kTau);
-                for (int64_t c = 0; c < int64_t(kTau) * d; ++c) s.E[size_t(c)] += s.pos[d + c];
+                // W_ctx [x; c] + b of a frame does not depend on its token position: keep
+                // them in a ring (slot = frame % 10) and embed only the newest frame.
+                if (j == 0) {
+                    for (int i = 0; i < kTau; ++i)
+                        s.ctx_in.apply(s.ring.data() + size_t((t - kTau + i) % kTau) * d, d,
+                                       W.ctxin.data() + i * kCtxIn, kCtxIn, 1);
+                } else {
+                    s.ctx_in.apply(s.ring.data() + size_t((t - 1) % kTau) * d, d,
+                                   W.ctxin.data() + (kTau - 1) * kCtxIn, kCtxIn, 1);
+                }
+                for (int i = 0; i < kTau; ++i) {
+                    const float* e = s.ring.data() + size_t((t - kTau + i) % kTau) * d;
+                    const float* p = s.pos + size_t(1 + i) * d;
+                    float* E = s.E.data() + size_t(i) * d;
+                    for (int c = 0; c < d; ++c) E[c] = e[c] + p[c];
+                }
                 k::layernorm_forward(W.lnc.data(), d, W.mean.data(), W.rstd.data(), s.E.data(), d, y.ln1_w, y.ln1_b,
                                      kTau, d);
                 y.qkv.apply(s.qkvc.data(), ld3, W.lnc.data(), d, kTau);

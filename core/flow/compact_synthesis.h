@@ -6,7 +6,8 @@
 // work splits in two:
 // - the context tokens' embeddings and their first-layer LayerNorm and Q, K, V depend
 //   only on the previous frames, not on a'. They are computed for all K couplings at the
-//   start of the frame, couplings divided over the threads;
+//   start of the frame, couplings divided over the threads (each frame's context
+//   embedding W_ctx [x; c] is kept in a ring, so only the newest frame is embedded);
 // - the rest follows a' from coupling to coupling. Every operation except attention is
 //   row-wise, so the 11 token rows are divided over the threads, which meet at a spin
 //   barrier once per layer (after each has written its rows' keys and values). The last
@@ -56,6 +57,7 @@ public:
         std::vector<Layer> layers;
         const float *pos, *lnf_w, *lnf_b, *an_inv, *an_b;
         std::vector<float> E, qkvc;   // per frame: context tokens (10 x d) and their layer-0 Q|K|V (10 x 3d)
+        std::vector<float> ring;      // W_ctx [x; c] + b of the last 10 frames, slot = frame % 10
     };
 
 private:

@@ -42,7 +42,15 @@ template <class T> CMatMap<T> cmat(const T* p, Index rows, Index cols, Index ld)
 // W^T laid out per call (in x out values, against N x in x out multiply-adds): Eigen's
 // GEMM re-packs both operands of these skinny products and reaches about half the speed.
 constexpr Index kPackedMinRows = 64;
-inline bool packed_shape(Index N, Index out) { return N >= kPackedMinRows && out % PackedLinear::kColBlock == 0; }
+// Only with AVX-512's 32 vector registers: on AVX2 Eigen's GEMM measured faster.
+#if defined(__AVX512F__)
+constexpr bool kPackedRows = true;
+#else
+constexpr bool kPackedRows = false;
+#endif
+inline bool packed_shape(Index N, Index out) {
+    return kPackedRows && N >= kPackedMinRows && out % PackedLinear::kColBlock == 0;
+}
 // A (rows x cols, row stride lda) transposed into a per-thread buffer (cols x rows).
 inline float* packed_transpose(const float* A, Index lda, Index rows, Index cols) {
     thread_local std::vector<float, Eigen::aligned_allocator<float>> t;

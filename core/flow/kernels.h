@@ -193,6 +193,12 @@ void softmax_rows_backward(T* dp, const T* p, Index rows, Index cols, Index ld) 
 // take attention16_*: a head's keys are transposed into a 16 x 16 tile so every score
 // row is 16 multiply-adds across the keys and every output row 16 across the channels,
 // where Eigen's products of these tiny dynamic blocks run scalar.
+// t[c * 16 + j] = a[j * ld + c] for the Tk rows of a head's 16 channels, 0 for j >= Tk.
+template <class T>
+void tile16_transpose(T* t, const T* a, Index ld, Index Tk) {
+    for (int c = 0; c < 16; ++c)
+        for (int j = 0; j < 16; ++j) t[c * 16 + j] = j < Tk ? a[j * ld + c] : T(0);
+}
 template <class T>
 void attention16_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* kk, const T* v, Index ldkv, Index S,
                          Index Tq, Index Tk, Index H, T scale) {
@@ -205,8 +211,7 @@ void attention16_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* 
             const T* V = v + s * Tk * ldkv + h * L;
             const T* Q = q + s * Tq * ldq + h * L;
             T* p = P + (s * H + h) * Tq * Tk;
-            for (int c = 0; c < L; ++c)
-                for (int j = 0; j < L; ++j) kt[c * L + j] = j < Tk ? K[j * ldkv + c] : T(0);
+            tile16_transpose(kt, K, ldkv, Tk);
             for (Index i = 0; i < Tq; ++i) {
                 const T* qi = Q + i * ldq;
                 for (int j = 0; j < L; ++j) sc[j] = 0;
@@ -249,8 +254,7 @@ void attention16_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T*
             const T* V = v + s * Tk * ldkv + h * L;
             const T* Q = q + s * Tq * ldq + h * L;
             const T* p = P + (s * H + h) * Tq * Tk;
-            for (int c = 0; c < L; ++c)
-                for (int j = 0; j < L; ++j) vt[c * L + j] = j < Tk ? V[j * ldkv + c] : T(0);
+            tile16_transpose(vt, V, ldkv, Tk);
             for (int i = 0; i < L * L; ++i) dK[i] = dV[i] = 0;
             for (Index i = 0; i < Tq; ++i) {
                 const T* pi = p + i * Tk;

@@ -28,6 +28,23 @@ FlowConfig cfg(const std::string& name, int K, int window = 22) {
 }
 bool sanitized() { return std::getenv("FLOWSTYLE_SANITIZED") != nullptr; }
 
+// A float model with ActNorm initialised on random poses x and controls c (10 + Tn frames)
+// and random heads, and latents z for Tn synthesized frames.
+struct SynthCase {
+    BasicFlowModel<float> m;
+    std::vector<float> x, c, z;
+};
+SynthCase synth_case(const FlowConfig& fc, uint64_t model_seed, uint64_t data_seed, int Tn) {
+    auto m = BasicFlowModel<float>::create(fc, model_seed).value();
+    std::mt19937_64 g(data_seed);
+    const int N = kTau + Tn;
+    auto x = randn<float>(g, size_t(N) * kD), c = randn<float>(g, size_t(N) * kDC);
+    m.data_init(BasicWindowBatch<float>{1, N, x.data(), c.data()});
+    randomize_heads(m, data_seed + 1, 0.1);
+    auto z = randn<float>(g, size_t(Tn) * kD);
+    return {std::move(m), std::move(x), std::move(c), std::move(z)};
+}
+
 }  // namespace
 
 TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
@@ -131,13 +148,9 @@ TEST_CASE("wen2021 cached synthesis equals recomputation; encode(synthesize(z)) 
 
 TEST_CASE("compact and baseline: encode(synthesize(z)) = z in float32", "[flow][synth]") {
     for (std::string name : {"compact", "baseline"}) {
-        auto m = BasicFlowModel<float>::create(cfg(name, 16), 7).value();
-        std::mt19937_64 g(13);
+        auto [m, x, c, z] = synth_case(cfg(name, 16), 7, 13, 30);
         const int Tn = 30, N = kTau + Tn;
-        auto x = randn<float>(g, size_t(N) * kD), c = randn<float>(g, size_t(N) * kDC);
-        m.data_init(BasicWindowBatch<float>{1, N, x.data(), c.data()});
-        randomize_heads(m, 8, 0.1f);
-        auto z = randn<float>(g, size_t(Tn) * kD);
+        std::mt19937_64 g(14);
         // Synthesis runs one frame at a time, encode all 30 rows at once. The second round
         // changes every coupling weight and calls parameters_changed(): derived inverse
         // state that did not follow would break the round trip.
@@ -165,13 +178,8 @@ TEST_CASE("compact split-frame synthesis equals the generic inverse, at any thre
     for (int layers : {1, 2, 3}) {
         FlowConfig fc = cfg("compact", 16);
         fc.layers = layers;
-        auto m = BasicFlowModel<float>::create(fc, 3).value();
-        std::mt19937_64 g(21);
+        auto [m, x, c, z] = synth_case(fc, 3, 21, 40);
         const int Tn = 40, N = kTau + Tn;
-        auto x = randn<float>(g, size_t(N) * kD), c = randn<float>(g, size_t(N) * kDC);
-        m.data_init(BasicWindowBatch<float>{1, N, x.data(), c.data()});
-        randomize_heads(m, 9, 0.1);
-        auto z = randn<float>(g, size_t(Tn) * kD);
         std::vector<float> ref(size_t(N) * kD), one(ref.size()), two(ref.size()), three(ref.size());
         m.synthesize_uncached(z.data(), Tn, x.data(), c.data(), ref.data());
         m.synthesize(z.data(), Tn, x.data(), c.data(), one.data());

@@ -19,7 +19,7 @@ using Buf = std::vector<float, Eigen::aligned_allocator<float>>;
 // One thread's working rows (at most all 11 tokens).
 struct Local {
     Buf ctxin, lnc;                 // phase A: 10 x 66 context inputs, 10 x d LayerNorm
-    Buf qin, e0, ln0, qkv0;         // the query token, layer 0
+    Buf qin, e0, ln0;               // the query token, layer 0
     Buf keys;                       // 11 x 3d: layer-0 Q|K|V of all tokens (row 0 = query)
     Buf o, hm, ln2, f1, g1, hout, lnl, mean, rstd, P;
     Buf lnf, mus, tmp;
@@ -29,7 +29,6 @@ struct Local {
         qin.resize(kDA + kDC);
         e0.resize(size_t(d));
         ln0.resize(size_t(d));
-        qkv0.resize(size_t(3 * d));
         keys.resize(size_t(kTok) * 3 * d);
         P.resize(size_t(kTok) * kKeyPad);
         for (Buf* b : {&o, &hm, &ln2, &hout, &lnl}) b->resize(size_t(kTok) * d);
@@ -177,8 +176,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                 const Layer& y0 = s.layers[0];
                 k::layernorm_forward(W.ln0.data(), d, W.mean.data(), W.rstd.data(), W.e0.data(), d, y0.ln1_w,
                                      y0.ln1_b, 1, d);
-                y0.qkv.apply(W.qkv0.data(), ld3, W.ln0.data(), d, 1);
-                std::memcpy(W.keys.data(), W.qkv0.data(), sizeof(float) * size_t(ld3));
+                y0.qkv.apply(W.keys.data(), ld3, W.ln0.data(), d, 1);
                 std::memcpy(W.keys.data() + ld3, s.qkvc.data(), sizeof(float) * size_t(kTau) * size_t(ld3));
 
                 const float* keys = W.keys.data();

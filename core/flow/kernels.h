@@ -83,15 +83,13 @@ template <class T>
 void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, const T* x, Index ldx, const T* W,
                      Index N, Index in, Index out, bool set_dx = false) {
     auto DY = cmat(dy, N, out, lddy);
-    bool dx_done = false;
     if constexpr (std::is_same_v<T, float>) {
         if (dx && packed_shape(N, in)) {   // dx = dy W: W (out x in) is already the row-major right operand
             gemm_rows(dx, lddx, dy, lddy, W, in, nullptr, N, int(out), int(in), !set_dx);
-            dx_done = true;
+            dx = nullptr;   // done
         }
     }
-    if (dx_done) {
-    } else if (dx && set_dx) mat(dx, N, in, lddx).noalias() = DY * cmat(W, out, in, in);
+    if (dx && set_dx) mat(dx, N, in, lddx).noalias() = DY * cmat(W, out, in, in);
     else if (dx) mat(dx, N, in, lddx).noalias() += DY * cmat(W, out, in, in);
     // (dW's long reduction over N rows: Eigen's GEMM measured faster than the row kernel.)
     if (dW) mat(dW, out, in, in).noalias() += DY.transpose() * cmat(x, N, in, ldx);

@@ -90,14 +90,6 @@ constexpr BlockFn kBlocks[kMaxRows + 1] = {nullptr, block<1>, block<2>, block<3>
 
 }  // namespace
 
-void PackedLinear::apply(float* y, int64_t ldy, const float* x, int64_t ldx, int M) const {
-    for (int c0 = 0; c0 < out_pad; c0 += kColBlock)
-        for (int r0 = 0; r0 < M; r0 += kMaxRows) {
-            const int mr = std::min(kMaxRows, M - r0);
-            kBlocks[mr](y + r0 * ldy + c0, ldy, x + r0 * ldx, ldx, wt.data() + c0, out_pad, b.data() + c0, in);
-        }
-}
-
 void gemm_rows(float* y, int64_t ldy, const float* x, int64_t ldx, const float* B, int64_t ldb, const float* bias,
                int64_t M, int K, int N, bool accumulate) {
     alignas(64) static const float zeros[PackedLinear::kColBlock] = {};
@@ -113,6 +105,10 @@ void gemm_rows(float* y, int64_t ldy, const float* x, int64_t ldx, const float* 
             }
         }
     }
+}
+
+void PackedLinear::apply(float* y, int64_t ldy, const float* x, int64_t ldx, int M) const {
+    gemm_rows(y, ldy, x, ldx, wt.data(), out_pad, b.data(), M, in, out_pad, false);
 }
 
 }  // namespace fs::flow

@@ -16,6 +16,21 @@ struct Case {
 
 using namespace std::string_view_literals;
 
+// The hierarchy most cases share: a root with three position channels and an end site
+// (10 lines). A macro so that it joins the case's own string literals at compile time.
+#define FS_MINIMAL_HIERARCHY                                                               \
+    "HIERARCHY\n"                                                                          \
+    "ROOT Hips\n"                                                                          \
+    "{\n"                                                                                  \
+    "\tOFFSET 0 0 0\n"                                                                     \
+    "\tCHANNELS 3 Xposition Yposition Zposition\n"                                         \
+    "\tEnd Site\n"                                                                         \
+    "\t{\n"                                                                                \
+    "\t\tOFFSET 0 1 0\n"                                                                   \
+    "\t}\n"                                                                                \
+    "}\n"
+
+
 inline constexpr Case kCases[] = {
     {"binary_garbage.bvh",
          "HIERARCHY\n"
@@ -192,16 +207,7 @@ inline constexpr Case kCases[] = {
          "Frame Time: 0.0333333\n"""sv,
      "end_without_site.bvh:6:6: expected 'Site' after 'End', found 'Sight'"},
     {"extra_close_brace.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "}\n"
          "MOTION\n"
          "Frames: 2\n"
@@ -210,32 +216,14 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "extra_close_brace.bvh:11:1: expected ROOT or MOTION, found '}'"},
     {"frame_time_missing.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "0 0 0\n"
          "1 1 1\n"""sv,
      "frame_time_missing.bvh:13:1: expected 'Frame Time:' after the frame count, found '0'"},
     {"frame_time_nan.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: nan\n"
@@ -243,16 +231,7 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "frame_time_nan.bvh:13:13: expected a finite number after Frame Time:, found 'nan'"},
     {"frame_time_negative.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: -0.0333333\n"
@@ -260,16 +239,7 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "frame_time_negative.bvh:13:13: expected a positive frame time after Frame Time:, found '-0.0333333'"},
     {"frame_time_zero.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0\n"
@@ -277,16 +247,7 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "frame_time_zero.bvh:13:13: expected a positive frame time after Frame Time:, found '0'"},
     {"frames_billion.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 1000000000\n"
          "Frame Time: 0.0333333\n"
@@ -294,16 +255,7 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "frames_billion.bvh:12:9: Frames: 1000000000 exceeds the limit of 10000000 frames"},
     {"frames_negative.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: -2\n"
          "Frame Time: 0.0333333\n"
@@ -311,16 +263,7 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "frames_negative.bvh:12:9: expected a frame count after Frames:, found '-2'"},
     {"frames_no_colon.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames 2\n"
          "Frame Time: 0.0333333\n"
@@ -328,16 +271,7 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "frames_no_colon.bvh:12:1: expected 'Frames:' after MOTION, found 'Frames'"},
     {"frames_not_int.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2.5\n"
          "Frame Time: 0.0333333\n"
@@ -345,32 +279,14 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "frames_not_int.bvh:12:9: expected a frame count after Frames:, found '2.5'"},
     {"frames_overflow.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 99999999999999999999999\n"
          "Frame Time: 0.0333333\n"
          "0 0 0\n"""sv,
      "frames_overflow.bvh:12:9: expected a frame count after Frames:, found '99999999999999999999999'"},
     {"garbage_after_hierarchy.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTON\n"
          "MOTION\n"
          "Frames: 2\n"
@@ -384,16 +300,7 @@ inline constexpr Case kCases[] = {
          "}\n"""sv,
      "joint_outside_root.bvh:2:1: expected ROOT, found 'JOINT'"},
     {"last_line_too_long.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -401,16 +308,7 @@ inline constexpr Case kCases[] = {
          "1 1 1 1\n"""sv,
      "last_line_too_long.bvh:15:7: expected a line break after the 3 values of frame 2 (one frame per line), found '1'"},
     {"line_too_long.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -418,16 +316,7 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "line_too_long.bvh:14:7: expected a line break after the 3 values of frame 1 (one frame per line), found '0'"},
     {"line_too_short.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -449,16 +338,7 @@ inline constexpr Case kCases[] = {
          "Frame Time: 0.0333333\n"""sv,
      "missing_open_brace.bvh:3:2: expected '{' after joint 'Hips', found 'OFFSET'"},
     {"more_frames_than_declared.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -483,31 +363,13 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "motion_inside_joint.bvh:10:1: expected '}' to close joint 'Hips' before MOTION, found 'MOTION'"},
     {"no_data.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 3\n"
          "Frame Time: 0.0333333\n"""sv,
      "no_data.bvh:14:1: expected 3 frames of 3 values after Frame Time:, found end of file"},
     {"no_full_frame.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 3\n"
          "Frame Time: 0.0333333\n"
@@ -629,16 +491,7 @@ inline constexpr Case kCases[] = {
          "\t}\n"""sv,
      "unclosed_joint.bvh:10:1: expected JOINT, End Site or '}' in joint 'Hips', found end of file"},
     {"value_comma.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -646,16 +499,7 @@ inline constexpr Case kCases[] = {
          "1 1 1\n"""sv,
      "value_comma.bvh:14:1: expected a number (frame 1, channel 1), found '0,0'"},
     {"value_inf.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -663,16 +507,7 @@ inline constexpr Case kCases[] = {
          "1 1 -inf\n"""sv,
      "value_inf.bvh:15:5: expected a finite number (frame 2, channel 3), found '-inf'"},
     {"value_junk.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -680,16 +515,7 @@ inline constexpr Case kCases[] = {
          "1 1.0abc 1\n"""sv,
      "value_junk.bvh:15:3: expected a number (frame 2, channel 2), found '1.0abc'"},
     {"value_nan.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -697,16 +523,7 @@ inline constexpr Case kCases[] = {
          "1 NaN 1\n"""sv,
      "value_nan.bvh:15:3: expected a finite number (frame 2, channel 2), found 'NaN'"},
     {"value_overflow.bvh",
-         "HIERARCHY\n"
-         "ROOT Hips\n"
-         "{\n"
-         "\tOFFSET 0 0 0\n"
-         "\tCHANNELS 3 Xposition Yposition Zposition\n"
-         "\tEnd Site\n"
-         "\t{\n"
-         "\t\tOFFSET 0 1 0\n"
-         "\t}\n"
-         "}\n"
+         FS_MINIMAL_HIERARCHY
          "MOTION\n"
          "Frames: 2\n"
          "Frame Time: 0.0333333\n"
@@ -716,3 +533,5 @@ inline constexpr Case kCases[] = {
 };
 
 }  // namespace malformed
+
+#undef FS_MINIMAL_HIERARCHY

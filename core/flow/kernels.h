@@ -38,11 +38,13 @@ template <class T> CMatMap<T> cmat(const T* p, Index rows, Index cols, Index ld)
 // Linear: y (N x out) = x (N x in) W^T + b, W stored (out x in) as PyTorch.
 //
 // float products of many rows and an output width that is a multiple of 32 (every
-// product of the compact conditioner) run on PackedLinear's register-blocked kernel, with
-// W^T laid out per call (in x out values, against N x in x out multiply-adds): Eigen's
-// GEMM re-packs both operands of these skinny products and reaches about half the speed.
+// product of the compact conditioner) run on PackedLinear's register-blocked kernel
+// (linear_forward_rows, linear_dx_rows), with W^T laid out per call (in x out values,
+// against N x in x out multiply-adds): Eigen's GEMM re-packs both operands of these skinny
+// products and reaches about half the speed.
 constexpr Index kPackedMinRows = 64;
-// Only with AVX-512's 32 vector registers: on AVX2 Eigen's GEMM measured faster.
+// Only with AVX-512's 32 vector registers: on AVX2 Eigen's GEMM measured faster. (The
+// row kernels themselves build everywhere, so their tests run on every build.)
 #if defined(__AVX512F__)
 constexpr bool kPackedRows = true;
 #else
@@ -58,14 +60,22 @@ inline float* packed_transpose(const float* A, Index lda, Index rows, Index cols
     mat(t.data(), cols, rows, rows) = cmat(A, rows, cols, lda).transpose();
     return t.data();
 }
+// y = x W^T + b on the row kernel; out a multiple of 32.
+inline void linear_forward_rows(float* y, Index ldy, const float* x, Index ldx, const float* W, const float* b,
+                                Index N, Index in, Index out) {
+    gemm_rows(y, ldy, x, ldx, packed_transpose(W, in, out, in), out, b, N, int(in), int(out), false);
+}
+// dx += dy W (dx = dy W with set) on the row kernel; in a multiple of 32. W (out x in) is
+// already the row-major right operand.
+inline void linear_dx_rows(float* dx, Index lddx, const float* dy, Index lddy, const float* W, Index N, Index in,
+                           Index out, bool set) {
+    gemm_rows(dx, lddx, dy, lddy, W, in, nullptr, N, int(out), int(in), !set);
+}
 
 template <class T>
 void linear_forward(T* y, Index ldy, const T* x, Index ldx, const T* W, const T* b, Index N, Index in, Index out) {
     if constexpr (std::is_same_v<T, float>) {
-        if (packed_shape(N, out)) {
-            gemm_rows(y, ldy, x, ldx, packed_transpose(W, in, out, in), out, b, N, int(in), int(out), false);
-            return;
-        }
+        if (packed_shape(N, out)) return linear_forward_rows(y, ldy, x, ldx, W, b, N, in, out);
     }
     auto Y = mat(y, N, out, ldy);
     Y.noalias() = cmat(x, N, in, ldx) * cmat(W, out, in, in).transpose();
@@ -78,19 +88,23 @@ void linear_forward_add(T* y, Index ldy, const T* x, Index ldx, const T* W, cons
     Y.noalias() += cmat(x, N, in, ldx) * cmat(W, out, in, in).transpose();
     if (b) Y.rowwise() += CRowVecMap<T>(b, out);
 }
-// dx += dy W (dx = dy W with set_dx);  dW += dy^T x;  db += colsum(dy).
+// dx += dy W (dx = dy W with set).
+template <class T>
+void linear_dx(T* dx, Index lddx, const T* dy, Index lddy, const T* W, Index N, Index in, Index out, bool set) {
+    if constexpr (std::is_same_v<T, float>) {
+        if (packed_shape(N, in)) return linear_dx_rows(dx, lddx, dy, lddy, W, N, in, out, set);
+    }
+    auto DX = mat(dx, N, in, lddx);
+    if (set) DX.noalias() = cmat(dy, N, out, lddy) * cmat(W, out, in, in);
+    else DX.noalias() += cmat(dy, N, out, lddy) * cmat(W, out, in, in);
+}
+// dx += dy W (dx = dy W with set_dx);  dW += dy^T x;  db += colsum(dy). Null pointers
+// skip their term.
 template <class T>
 void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, const T* x, Index ldx, const T* W,
                      Index N, Index in, Index out, bool set_dx = false) {
+    if (dx) linear_dx(dx, lddx, dy, lddy, W, N, in, out, set_dx);
     auto DY = cmat(dy, N, out, lddy);
-    if constexpr (std::is_same_v<T, float>) {
-        if (dx && packed_shape(N, in)) {   // dx = dy W: W (out x in) is already the row-major right operand
-            gemm_rows(dx, lddx, dy, lddy, W, in, nullptr, N, int(out), int(in), !set_dx);
-            dx = nullptr;   // done
-        }
-    }
-    if (dx && set_dx) mat(dx, N, in, lddx).noalias() = DY * cmat(W, out, in, in);
-    else if (dx) mat(dx, N, in, lddx).noalias() += DY * cmat(W, out, in, in);
     // (dW's long reduction over N rows: Eigen's GEMM measured faster than the row kernel.)
     if (dW) mat(dW, out, in, in).noalias() += DY.transpose() * cmat(x, N, in, ldx);
     if (db) RowVecMap<T>(db, out) += DY.colwise().sum();
@@ -187,10 +201,20 @@ void softmax_rows_backward(T* dp, const T* p, Index rows, Index cols, Index ld) 
 // q row r of sequence s is q + (s*Tq + r)*ldq, head h at column h*dh (same for k, v, o).
 // P (S x H x Tq x Tk) keeps the probabilities for the backward pass.
 //
+// HeadAt: where head h of sequence s starts in a query-side array (q, o, dq, dout: Tq
+// rows per sequence), in a key-side one (k, v, dk, dv: Tk rows), and in P.
+struct HeadAt {
+    Index s, h, Tq, Tk, H, dh;
+    Index q(Index ld) const { return s * Tq * ld + h * dh; }
+    Index kv(Index ld) const { return s * Tk * ld + h * dh; }
+    Index p() const { return (s * H + h) * Tq * Tk; }
+};
+
 // Heads of 16 channels over at most 16 keys (compact: 11 tokens, d_model 64, 4 heads)
 // take attention16_*: a head's keys are transposed into a 16 x 16 tile so every score
 // row is 16 multiply-adds across the keys and every output row 16 across the channels,
 // where Eigen's products of these tiny dynamic blocks run scalar.
+//
 // t[c * 16 + j] = a[j * ld + c] for the Tk rows of a head's 16 channels, 0 for j >= Tk.
 template <class T>
 void tile16_transpose(T* t, const T* a, Index ld, Index Tk) {
@@ -205,13 +229,12 @@ void attention16_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* 
     alignas(64) T sc[L];
     for (Index s = 0; s < S; ++s)
         for (Index h = 0; h < H; ++h) {
-            const T* K = kk + s * Tk * ldkv + h * L;
-            const T* V = v + s * Tk * ldkv + h * L;
-            const T* Q = q + s * Tq * ldq + h * L;
-            T* p = P + (s * H + h) * Tq * Tk;
-            tile16_transpose(kt, K, ldkv, Tk);
+            const HeadAt at{s, h, Tq, Tk, H, L};
+            const T* V = v + at.kv(ldkv);
+            T* p = P + at.p();
+            tile16_transpose(kt, kk + at.kv(ldkv), ldkv, Tk);
             for (Index i = 0; i < Tq; ++i) {
-                const T* qi = Q + i * ldq;
+                const T* qi = q + at.q(ldq) + i * ldq;
                 for (int j = 0; j < L; ++j) sc[j] = 0;
                 for (int c = 0; c < L; ++c) {
                     const T a = qi[c];
@@ -232,7 +255,7 @@ void attention16_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* 
                     const T* vj = V + j * ldkv;
                     for (int c = 0; c < L; ++c) acc[c] += w * vj[c];
                 }
-                T* oi = o + (s * Tq + i) * ldo + h * L;
+                T* oi = o + at.q(ldo) + i * ldo;
                 for (int c = 0; c < L; ++c) oi[c] = acc[c];
             }
         }
@@ -248,16 +271,15 @@ void attention16_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T*
     alignas(64) T dp[L];
     for (Index s = 0; s < S; ++s)
         for (Index h = 0; h < H; ++h) {
-            const T* K = kk + s * Tk * ldkv + h * L;
-            const T* V = v + s * Tk * ldkv + h * L;
-            const T* Q = q + s * Tq * ldq + h * L;
-            const T* p = P + (s * H + h) * Tq * Tk;
-            tile16_transpose(vt, V, ldkv, Tk);
+            const HeadAt at{s, h, Tq, Tk, H, L};
+            const T* K = kk + at.kv(ldkv);
+            const T* p = P + at.p();
+            tile16_transpose(vt, v + at.kv(ldkv), ldkv, Tk);
             for (int i = 0; i < L * L; ++i) dK[i] = dV[i] = 0;
             for (Index i = 0; i < Tq; ++i) {
                 const T* pi = p + i * Tk;
-                const T* gi = dout + (s * Tq + i) * ldo + h * L;
-                const T* qi = Q + i * ldq;
+                const T* gi = dout + at.q(ldo) + i * ldo;
+                const T* qi = q + at.q(ldq) + i * ldq;
                 // dP_ij = dO_i . v_j
                 for (int j = 0; j < L; ++j) dp[j] = 0;
                 for (int c = 0; c < L; ++c) {
@@ -278,12 +300,12 @@ void attention16_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T*
                         dvj[c] += w * gi[c];
                     }
                 }
-                T* dqo = dq + (s * Tq + i) * lddq + h * L;
+                T* dqo = dq + at.q(lddq) + i * lddq;
                 for (int c = 0; c < L; ++c) dqo[c] = set ? dqi[c] : dqo[c] + dqi[c];
             }
             for (Index j = 0; j < Tk; ++j) {
-                T* dko = dk + (s * Tk + j) * lddkv + h * L;
-                T* dvo = dv + (s * Tk + j) * lddkv + h * L;
+                T* dko = dk + at.kv(lddkv) + j * lddkv;
+                T* dvo = dv + at.kv(lddkv) + j * lddkv;
                 for (int c = 0; c < L; ++c) {
                     dko[c] = set ? dK[j * L + c] : dko[c] + dK[j * L + c];
                     dvo[c] = set ? dV[j * L + c] : dvo[c] + dV[j * L + c];
@@ -301,14 +323,15 @@ void attention_forward(T* o, Index ldo, T* P, const T* q, Index ldq, const T* kk
     }
     for (Index s = 0; s < S; ++s)
         for (Index h = 0; h < H; ++h) {
-            T* p = P + (s * H + h) * Tq * Tk;
-            auto Q = cmat(q + s * Tq * ldq + h * dh, Tq, dh, ldq);
-            auto K = cmat(kk + s * Tk * ldkv + h * dh, Tk, dh, ldkv);
-            auto V = cmat(v + s * Tk * ldkv + h * dh, Tk, dh, ldkv);
+            const HeadAt at{s, h, Tq, Tk, H, dh};
+            T* p = P + at.p();
+            auto Q = cmat(q + at.q(ldq), Tq, dh, ldq);
+            auto K = cmat(kk + at.kv(ldkv), Tk, dh, ldkv);
+            auto V = cmat(v + at.kv(ldkv), Tk, dh, ldkv);
             auto Pm = mat(p, Tq, Tk, Tk);
             Pm.noalias() = scale * Q.lazyProduct(K.transpose());
             softmax_rows(p, Tq, Tk, Tk);
-            mat(o + s * Tq * ldo + h * dh, Tq, dh, ldo).noalias() = Pm.lazyProduct(V);
+            mat(o + at.q(ldo), Tq, dh, ldo).noalias() = Pm.lazyProduct(V);
         }
 }
 // Adds dq, dk, dv (same layouts as q, k, v); with set, writes them (every entry is
@@ -323,17 +346,18 @@ void attention_backward(T* dq, Index lddq, T* dk, T* dv, Index lddkv, const T* d
     }
     for (Index s = 0; s < S; ++s)
         for (Index h = 0; h < H; ++h) {
-            const T* p = P + (s * H + h) * Tq * Tk;
+            const HeadAt at{s, h, Tq, Tk, H, dh};
+            const T* p = P + at.p();
             auto Pm = cmat(p, Tq, Tk, Tk);
-            auto dO = cmat(dout + s * Tq * ldo + h * dh, Tq, dh, ldo);
-            auto Q = cmat(q + s * Tq * ldq + h * dh, Tq, dh, ldq);
-            auto K = cmat(kk + s * Tk * ldkv + h * dh, Tk, dh, ldkv);
-            auto V = cmat(v + s * Tk * ldkv + h * dh, Tk, dh, ldkv);
+            auto dO = cmat(dout + at.q(ldo), Tq, dh, ldo);
+            auto Q = cmat(q + at.q(ldq), Tq, dh, ldq);
+            auto K = cmat(kk + at.kv(ldkv), Tk, dh, ldkv);
+            auto V = cmat(v + at.kv(ldkv), Tk, dh, ldkv);
             auto dP = mat(scratch, Tq, Tk, Tk);
             dP.noalias() = dO.lazyProduct(V.transpose());
-            auto dV = mat(dv + s * Tk * lddkv + h * dh, Tk, dh, lddkv);
-            auto dQ = mat(dq + s * Tq * lddq + h * dh, Tq, dh, lddq);
-            auto dK = mat(dk + s * Tk * lddkv + h * dh, Tk, dh, lddkv);
+            auto dV = mat(dv + at.kv(lddkv), Tk, dh, lddkv);
+            auto dQ = mat(dq + at.q(lddq), Tq, dh, lddq);
+            auto dK = mat(dk + at.kv(lddkv), Tk, dh, lddkv);
             if (set) dV.noalias() = Pm.transpose().lazyProduct(dO);
             else dV.noalias() += Pm.transpose().lazyProduct(dO);
             softmax_rows_backward(scratch, p, Tq, Tk, Tk);

@@ -37,9 +37,9 @@ TEST_CASE("PackedLinear equals x W^T + b for 1..13 rows and padded widths", "[fl
     }
 }
 
-// The float Linear forward and backward take the packed kernel for shapes like these
-// (many rows, widths a multiple of 32, AVX-512 builds); the double instance
-// (gradient-checked) never does.
+// The float Linear forward and backward take the row kernel for shapes like these (many
+// rows, widths a multiple of 32) on AVX-512 builds; the double instance (gradient-checked)
+// never does. The row kernels are also called directly, so every build checks them.
 TEST_CASE("float linear_forward / linear_backward on the packed path match double", "[flow][kernels]") {
     namespace k = fs::flow::k;
     std::mt19937_64 g(6);
@@ -50,7 +50,7 @@ TEST_CASE("float linear_forward / linear_backward on the packed path match doubl
         for (auto& e : *v) e = n(g);
     const auto f = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
     auto xf = f(xd), Wf = f(Wd), bf = f(bd), dyf = f(dyd);
-    // (On builds without AVX-512 packed_shape() is false and this checks the Eigen path.)
+    // (On builds without AVX-512 packed_shape() is false, and these check the Eigen path.)
     std::vector<double> yd(size_t(N) * ldy, 0), dxd(size_t(N) * ldx, 0.5), dWd(Wd.size(), 0.25), dbd(out, 0);
     std::vector<float> yf(yd.size(), 0), dxf(dxd.size(), 0.5f), dWf(dWd.size(), 0.25f), dbf(out, 0);
     k::linear_forward(yd.data(), ldy, xd.data(), ldx, Wd.data(), bd.data(), N, in, out);
@@ -69,4 +69,16 @@ TEST_CASE("float linear_forward / linear_backward on the packed path match doubl
     CHECK(worst(dxd, dxf, N, in, ldx) < 1e-4);
     CHECK(worst(dWd, dWf, out, in, in) < 1e-3);   // sums over 150 rows, twice
     CHECK(worst(dbd, dbf, 1, out, out) < 1e-3);
+
+    // The row kernels themselves: forward, then dx set and accumulated (dx = 2 dy W).
+    std::vector<float> yr(yf.size(), 0), dxr(dxf.size(), 0);
+    k::linear_forward_rows(yr.data(), ldy, xf.data(), ldx, Wf.data(), bf.data(), N, in, out);
+    CHECK(worst(yd, yr, N, out, ldy) < 1e-4);
+    std::vector<double> dx2(size_t(N) * ldx, 0);
+    k::linear_backward<double>(dx2.data(), ldx, nullptr, nullptr, dyd.data(), ldy, xd.data(), ldx, Wd.data(), N, in, out,
+                               true);
+    for (auto& e : dx2) e *= 2;
+    k::linear_dx_rows(dxr.data(), ldx, dyf.data(), ldy, Wf.data(), N, in, out, true);
+    k::linear_dx_rows(dxr.data(), ldx, dyf.data(), ldy, Wf.data(), N, in, out, false);
+    CHECK(worst(dx2, dxr, N, in, ldx) < 1e-4);
 }

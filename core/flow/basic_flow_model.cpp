@@ -79,6 +79,7 @@ struct BasicFlowModel<T>::Impl {
 
     // ---------------------------------------------------------------------------------
     void rebuild(Step& s) {
+        csyn_current = false;
         using Md = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
         Md L = Md::Identity(kD, kD), U = Md::Zero(kD, kD);
         const T* l = ps.val(s.l);
@@ -405,20 +406,25 @@ struct BasicFlowModel<T>::Impl {
     }
 
     // compact synthesis (float): the frame split over the cores, see compact_synthesis.h.
+    // Its packed weights are derived weights like Winv: laid out again after rebuild().
     mutable CompactSynthesis csyn;
+    mutable bool csyn_current = false;
     bool synth_compact(const T* z, int Tn, const T* init, const T* controls, T* out) const {
         if constexpr (!std::is_same_v<T, float>) {
             return false;
         } else {
             if (cfg.conditioner != "compact" || steps.empty()) return false;
-            std::vector<CompactStepView> views;
-            for (const Step& s : steps) {
-                CompactStepView v{static_cast<const CompactConditioner<float>*>(s.cond.get())->view(ps), s.Winv.data(),
-                                  s.an_inv.data(), ps.val(s.an_b)};
-                if (!CompactSynthesis::supports(v.cond)) return false;
-                views.push_back(std::move(v));
+            if (!csyn_current) {
+                std::vector<CompactStepView> views;
+                for (const Step& s : steps) {
+                    CompactStepView v{static_cast<const CompactConditioner<float>*>(s.cond.get())->view(ps),
+                                      s.Winv.data(), s.an_inv.data(), ps.val(s.an_b)};
+                    if (!CompactSynthesis::supports(v.cond)) return false;
+                    views.push_back(std::move(v));
+                }
+                csyn.pack(views);
+                csyn_current = true;
             }
-            csyn.pack(views);
             csyn.run(z, Tn, init, controls, out, pool);
             return true;
         }

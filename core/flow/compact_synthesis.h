@@ -13,9 +13,10 @@
 //   barrier once per layer (after each has written its rows' keys and values). The last
 //   layer is needed only for the query token; thread 0 finishes it, inverts the coupling,
 //   the invertible linear and ActNorm, and the next coupling starts.
-// Matrix products use PackedLinear (weights laid out once per call, ~1 ms for the
-// shipped model, so a later weight change is always seen). The numbers match the
-// generic inverse to float rounding and do not depend on the thread count.
+// Matrix products use PackedLinear: pack() lays the weights out (~1 ms for the shipped
+// model), and BasicFlowModel packs again after parameters_changed(), as it rebuilds its
+// other derived weights. The numbers match the generic inverse to float rounding and do
+// not depend on the thread count.
 #pragma once
 
 #include "core/common/thread_pool.h"

@@ -56,7 +56,7 @@ public:
 
     // Stable order; pointers stay valid for the model's lifetime. After writing values
     // (optimiser step, loading a file) call parameters_changed() so derived weights
-    // (LU products, inverses) are rebuilt.
+    // (LU products, inverses, the packed synthesis weights) are rebuilt.
     std::vector<Parameter*> parameters();
     Parameter* find(const std::string& name);
     void parameters_changed();

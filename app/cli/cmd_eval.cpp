@@ -80,6 +80,8 @@ int run_eval(const std::vector<std::string>& argv) {
     const std::vector<std::string> data_paths = args.values("data");
     const bool json = args.flag("json");
     const bool zero_init = args.flag("zero-init");
+    const bool style_init = args.flag("style-init");
+    const bool foot_lock = args.flag("foot-lock");
     const std::string max_pairs_s = args.value("max-pairs", "0");
     const std::string seed_s = args.value("seed", "0");
     const std::string strength_s = args.value("strength", "1");
@@ -108,6 +110,7 @@ int run_eval(const std::vector<std::string>& argv) {
     if (!style::latent_source_from_name(latents_s, topt.latents)) return fail("--latents must be sequence, statistics or sampled, got '" + latents_s + "'", 2);
     if (judges_s != "leave-pair-out" && judges_s != "all") return fail("--judges must be leave-pair-out or all, got '" + judges_s + "'", 2);
     topt.zero_init = zero_init;
+    topt.style_init = style_init;
     topt.strength = static_cast<float>(strength);
     topt.seed = seed;
     topt.edit.temperature = static_cast<float>(temperature);
@@ -182,6 +185,7 @@ int run_eval(const std::vector<std::string>& argv) {
     }
     eval::EvalOptions eopt;
     eopt.transfer = topt;
+    eopt.foot_lock = foot_lock;
     eopt.leave_pair_out = judges_s == "leave-pair-out";
     auto loo_style = eval::leave_one_out_accuracy(rows, styles, eopt.judge);
     if (!loo_style) return fail("eval: style judge: " + loo_style.error().message);
@@ -205,7 +209,7 @@ int run_eval(const std::vector<std::string>& argv) {
         j["held_out_nll_frames"] = nll_frames;
         j["held_out_clips"] = held_out;
         j["transfer"] = {{"strength", strength}, {"latents", latents_s}, {"temperature", temperature},
-                         {"zero_init", zero_init}, {"seed", seed}};
+                         {"zero_init", zero_init}, {"style_init", style_init}, {"foot_lock", foot_lock}, {"seed", seed}};
         j["judges"] = {{"training", judges_s}, {"clips", clips.size()}, {"styles", style_set},
                        {"style_loo_accuracy", *loo_style}, {"content_loo_accuracy", *loo_content},
                        {"features", "per-clip mean, std, mean |frame-to-frame change| of the 63 facing-frame coordinates"}};

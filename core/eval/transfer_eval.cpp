@@ -4,6 +4,7 @@
 #include "core/eval/jitter.h"
 #include "core/eval/judge.h"
 #include "core/eval/posture_matching.h"
+#include "core/style/foot_lock.h"
 
 #include <map>
 
@@ -121,6 +122,13 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         }
         auto flow_out = style::synthesize_content(model, stats, enc_it->second, c.motion, opt.transfer);
         if (!flow_out) return about(c.path, make_error("transfer with style " + s.path + ": " + flow_out.error().message));
+        if (opt.foot_lock) {
+            auto floor = style::foot_floor(c.motion);
+            if (!floor) return about(c.path, floor.error());
+            auto locked = style::lock_feet(flow_out->motion, *floor);
+            if (!locked) return about(c.path, make_error("foot lock with style " + s.path + ": " + locked.error().message));
+            flow_out->motion = std::move(locked->motion);
+        }
 
         PairResult r;
         r.pair = p;

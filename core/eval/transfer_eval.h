@@ -2,7 +2,8 @@
 // the flow transfer and the baselines on the same pairs.
 //
 // A pair is (content clip C, style clip S). Each method makes an output motion:
-//   flow              style::synthesize_content with EvalOptions::transfer;
+//   flow              style::synthesize_content with EvalOptions::transfer (feet locked
+//                     with EvalOptions::foot_lock);
 //   content           C unchanged;
 //   style             S itself (what a judge says of the real style clip);
 //   match_mean_spread posture statistics matching (core/eval/posture_matching.h);
@@ -68,6 +69,9 @@ struct PairResult {
 
 struct EvalOptions {
     style::TransferOptions transfer;
+    // The flow's output with its feet planted (style::lock_feet on C's floor), as the
+    // export on the content's rig writes it; false measures the raw synthesis.
+    bool foot_lock = false;
     bool leave_pair_out = true;   // judges trained without the pair's S and C
     ContactOptions contact;
     analysis::LogisticRegressionOptions judge;

@@ -107,6 +107,7 @@ Result<StyleEncoding> encode_style(const flow::FlowModel& model, const flow::Fea
     enc.nll_per_dim = -sum / (static_cast<double>(enc.frames) * kPoseDim);
     if (!all_finite(enc.z)) return make_error("the model's encoding of the style clip is not finite");
     set_latent_statistics(enc);
+    enc.context.assign(f.poses.begin(), f.poses.begin() + static_cast<ptrdiff_t>(tau) * kPoseDim);
     return enc;
 }
 
@@ -123,6 +124,7 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
     if (!edit.scale.empty() && edit.scale.size() != kPoseDim) return make_error("latent scale must have 63 values");
     if (!std::isfinite(edit.temperature)) return make_error("latent temperature must be finite");
     if (!(options.strength >= 0.0f && options.strength <= 2.0f)) return make_error("style strength must be in [0, 2]");
+    if (options.zero_init && options.style_init) return make_error("zero and style initialisation exclude each other");
     const bool has_stats = style.mean.size() == kPoseDim && style.spread.size() == kPoseDim;
     if (options.latents != LatentSource::sequence && !has_stats && !(style.mean.empty() && style.spread.empty()))
         return make_error("the style encoding's latent statistics must have 63 values");
@@ -194,7 +196,13 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
 
     StyleResult out;
     out.poses_std.assign(static_cast<size_t>(n) * kPoseDim, 0.0f);
-    if (!options.zero_init) std::copy(poses_in.begin(), poses_in.begin() + static_cast<ptrdiff_t>(tau) * kPoseDim, out.poses_std.begin());
+    if (options.style_init) {
+        if (style.context.size() != static_cast<size_t>(tau) * kPoseDim)
+            return make_error("the style encoding carries no start poses to initialise from");
+        std::copy(style.context.begin(), style.context.end(), out.poses_std.begin());
+    } else if (!options.zero_init) {
+        std::copy(poses_in.begin(), poses_in.begin() + static_cast<ptrdiff_t>(tau) * kPoseDim, out.poses_std.begin());
+    }
 
     // compact / baseline condition on the last tau frames only, so synthesis in chunks
     // (each seeded with the previous chunk's last tau poses) is the same computation and
@@ -303,6 +311,17 @@ Result<StyleEncoding> blend_styles(const std::vector<StyleEncoding>& styles, con
         for (int d = 0; d < kPoseDim; ++d) {
             out.mean[d] += w * s.mean[d];
             out.spread[d] += w * s.spread[d];
+        }
+    }
+    // Start poses: the weighted mean of the styles' own (a blend moves continuously with
+    // its weights); none when any style has none or they disagree in length.
+    bool contexts = true;
+    for (const auto& s : styles) contexts = contexts && !s.context.empty() && s.context.size() == styles[0].context.size();
+    if (contexts) {
+        out.context.assign(styles[0].context.size(), 0.0f);
+        for (size_t i = 0; i < styles.size(); ++i) {
+            const float w = static_cast<float>(weights[i] / total);
+            for (size_t k = 0; k < out.context.size(); ++k) out.context[k] += w * styles[i].context[k];
         }
     }
     double sum = 0;

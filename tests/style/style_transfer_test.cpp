@@ -263,3 +263,48 @@ TEST_CASE("a blend with one weight 1 equals that style; weights are normalised",
     CHECK_FALSE(fs::style::blend_styles({*ea, *eb}, {-1.0f, 2.0f}).ok());
     CHECK_FALSE(fs::style::blend_styles({*ea, fs::style::StyleEncoding{}}, {1.0f, 1.0f}).ok());
 }
+
+TEST_CASE("style initialisation starts from the style clip's first poses", "[style][init]") {
+    Fixture fx = make_fixture();
+    const int tau = fx.model.config().context;
+    const fs::CanonicalMotion style = load_canonical("dataset-2_walk_exhausted_001.bvh");
+    auto enc = fs::style::encode_style(fx.model, fx.stats, style);
+    REQUIRE(enc.ok());
+    REQUIRE(enc->context.size() == static_cast<size_t>(tau) * kPoseDim);
+    const fs::PoseFeatures s = standardized(fx, style);
+    CHECK(max_abs_diff(enc->context.data(), s.poses.data(), enc->context.size()) == 0.0f);
+
+    fs::style::TransferOptions opt;
+    opt.style_init = true;
+    auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
+    REQUIRE(r.ok());
+    CHECK(max_abs_diff(r->poses_std.data(), s.poses.data(), static_cast<size_t>(tau) * kPoseDim) == 0.0f);
+    // The latents fed in are still exactly what the output encodes to under C's controls.
+    const std::vector<float> z = reencode(fx, *r, fx.clip);
+    const int steps = std::min(enc->frames, fx.clip.num_frames - tau);
+    CHECK(max_abs_diff(z.data(), enc->z.data(), static_cast<size_t>(steps) * kPoseDim) < 1e-3f);
+    // On the clip itself, style and content initialisation are the same start.
+    auto self = fs::style::encode_style(fx.model, fx.stats, fx.clip);
+    REQUIRE(self.ok());
+    auto a = fs::style::synthesize_content(fx.model, fx.stats, *self, fx.clip, opt);
+    auto b = fs::style::synthesize_content(fx.model, fx.stats, *self, fx.clip);
+    REQUIRE((a.ok() && b.ok()));
+    CHECK(a->poses_std == b->poses_std);
+
+    // Blends carry the weighted mean of the start poses; weight 1 gives that style's.
+    auto only = fs::style::blend_styles({*enc, *self}, {1.0f, 0.0f});
+    REQUIRE(only.ok());
+    CHECK(only->context == enc->context);
+    auto half = fs::style::blend_styles({*enc, *self}, {0.5f, 0.5f});
+    REQUIRE(half.ok());
+    CHECK(half->context[7] == Approx(0.5 * enc->context[7] + 0.5 * self->context[7]).margin(1e-6));
+
+    // Refused: both initialisations at once, and an encoding without start poses.
+    fs::style::TransferOptions both = opt;
+    both.zero_init = true;
+    CHECK_FALSE(fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, both).ok());
+    const fs::style::StyleEncoding sampled = fs::style::sample_latents(40, 3);
+    auto refused = fs::style::synthesize_content(fx.model, fx.stats, sampled, fx.clip, opt);
+    REQUIRE_FALSE(refused.ok());
+    CHECK(refused.error().message.find("start poses") != std::string::npos);
+}

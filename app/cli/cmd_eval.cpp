@@ -80,7 +80,7 @@ int run_eval(const std::vector<std::string>& argv) {
     const std::vector<std::string> data_paths = args.values("data");
     const bool json = args.flag("json");
     const bool zero_init = args.flag("zero-init");
-    const bool style_init = args.flag("style-init");
+    const std::string style_start_s = args.value("style-start", "0");
     const bool foot_lock = args.flag("foot-lock");
     const std::string max_pairs_s = args.value("max-pairs", "0");
     const std::string seed_s = args.value("seed", "0");
@@ -110,7 +110,10 @@ int run_eval(const std::vector<std::string>& argv) {
     if (!style::latent_source_from_name(latents_s, topt.latents)) return fail("--latents must be sequence, statistics or sampled, got '" + latents_s + "'", 2);
     if (judges_s != "leave-pair-out" && judges_s != "all") return fail("--judges must be leave-pair-out or all, got '" + judges_s + "'", 2);
     topt.zero_init = zero_init;
-    topt.style_init = style_init;
+    double style_start = 0;
+    if (!parse_double(style_start_s, style_start) || style_start < 0 || style_start > 1)
+        return fail("--style-start must be a number in [0, 1], got '" + style_start_s + "'", 2);
+    topt.style_start = static_cast<float>(style_start);
     topt.strength = static_cast<float>(strength);
     topt.seed = seed;
     topt.edit.temperature = static_cast<float>(temperature);
@@ -209,7 +212,7 @@ int run_eval(const std::vector<std::string>& argv) {
         j["held_out_nll_frames"] = nll_frames;
         j["held_out_clips"] = held_out;
         j["transfer"] = {{"strength", strength}, {"latents", latents_s}, {"temperature", temperature},
-                         {"zero_init", zero_init}, {"style_init", style_init}, {"foot_lock", foot_lock}, {"seed", seed}};
+                         {"zero_init", zero_init}, {"style_start", style_start}, {"foot_lock", foot_lock}, {"seed", seed}};
         j["judges"] = {{"training", judges_s}, {"clips", clips.size()}, {"styles", style_set},
                        {"style_loo_accuracy", *loo_style}, {"content_loo_accuracy", *loo_content},
                        {"features", "per-clip mean, std, mean |frame-to-frame change| of the 63 facing-frame coordinates"}};

@@ -124,7 +124,7 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
     if (!edit.scale.empty() && edit.scale.size() != kPoseDim) return make_error("latent scale must have 63 values");
     if (!std::isfinite(edit.temperature)) return make_error("latent temperature must be finite");
     if (!(options.strength >= 0.0f && options.strength <= 2.0f)) return make_error("style strength must be in [0, 2]");
-    if (options.zero_init && options.style_init) return make_error("zero and style initialisation exclude each other");
+    if (!(options.style_start >= 0.0f && options.style_start <= 1.0f)) return make_error("the style start weight must be in [0, 1]");
     const bool has_stats = style.mean.size() == kPoseDim && style.spread.size() == kPoseDim;
     if (options.latents != LatentSource::sequence && !has_stats && !(style.mean.empty() && style.spread.empty()))
         return make_error("the style encoding's latent statistics must have 63 values");
@@ -196,12 +196,12 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
 
     StyleResult out;
     out.poses_std.assign(static_cast<size_t>(n) * kPoseDim, 0.0f);
-    if (options.style_init) {
+    if (!options.zero_init) std::copy(poses_in.begin(), poses_in.begin() + static_cast<ptrdiff_t>(tau) * kPoseDim, out.poses_std.begin());
+    if (options.style_start > 0.0f) {
         if (style.context.size() != static_cast<size_t>(tau) * kPoseDim)
             return make_error("the style encoding carries no start poses to initialise from");
-        std::copy(style.context.begin(), style.context.end(), out.poses_std.begin());
-    } else if (!options.zero_init) {
-        std::copy(poses_in.begin(), poses_in.begin() + static_cast<ptrdiff_t>(tau) * kPoseDim, out.poses_std.begin());
+        const float w = options.style_start;
+        for (size_t i = 0; i < style.context.size(); ++i) out.poses_std[i] = (1.0f - w) * out.poses_std[i] + w * style.context[i];
     }
 
     // compact / baseline condition on the last tau frames only, so synthesis in chunks

@@ -46,7 +46,7 @@ struct StyleEncoding {
     double nll_per_dim = 0;         // -mean(log_p) / 63
     std::vector<float> mean;        // 63: per-dimension mean of z over the frames
     std::vector<float> spread;      // 63: per-dimension population std of z over the frames
-    std::vector<float> context;     // tau x 63: S's first tau poses, standardized (style_init)
+    std::vector<float> context;     // tau x 63: S's first tau poses, standardized (style_start)
 };
 
 // Fills enc.mean / enc.spread from enc.z (frames >= 1).
@@ -68,7 +68,9 @@ bool latent_source_from_name(const std::string& name, LatentSource& out);
 
 struct TransferOptions {
     bool zero_init = false;         // first tau frames = 0 (mean pose) instead of C's own
-    bool style_init = false;        // first tau frames = S's first tau poses (StyleEncoding::context)
+    // w in [0, 1]: the first tau frames are (1 - w) x (C's own poses, or 0 with zero_init)
+    // + w x S's first tau poses (StyleEncoding::context). 1 = style initialisation.
+    float style_start = 0.0f;
     LatentSource latents = LatentSource::sequence;
     float strength = 1.0f;          // alpha in [0, 2]: 0 = C's own latents, 1 = the style's (> 1 extrapolates)
     uint64_t seed = 0;              // LatentSource::sampled's draws (core/common/rng.h)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 
 using namespace style_test;
 using fs::kPoseDim;
@@ -275,7 +276,7 @@ TEST_CASE("style initialisation starts from the style clip's first poses", "[sty
     CHECK(max_abs_diff(enc->context.data(), s.poses.data(), enc->context.size()) == 0.0f);
 
     fs::style::TransferOptions opt;
-    opt.style_init = true;
+    opt.style_start = 1.0f;
     auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
     REQUIRE(r.ok());
     CHECK(max_abs_diff(r->poses_std.data(), s.poses.data(), static_cast<size_t>(tau) * kPoseDim) == 0.0f);
@@ -299,10 +300,25 @@ TEST_CASE("style initialisation starts from the style clip's first poses", "[sty
     REQUIRE(half.ok());
     CHECK(half->context[7] == Approx(0.5 * enc->context[7] + 0.5 * self->context[7]).margin(1e-6));
 
-    // Refused: both initialisations at once, and an encoding without start poses.
-    fs::style::TransferOptions both = opt;
-    both.zero_init = true;
-    CHECK_FALSE(fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, both).ok());
+    // Weight 1/2: halfway between C's and S's first poses; with zero_init, half of S's.
+    const fs::PoseFeatures c = standardized(fx, fx.clip);
+    opt.style_start = 0.5f;
+    auto mid = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
+    REQUIRE(mid.ok());
+    CHECK(mid->poses_std[9] == Approx(0.5 * c.poses[9] + 0.5 * s.poses[9]).margin(1e-6));
+    opt.zero_init = true;
+    auto half_zero = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
+    REQUIRE(half_zero.ok());
+    CHECK(half_zero->poses_std[9] == Approx(0.5 * s.poses[9]).margin(1e-6));
+    opt.zero_init = false;
+    opt.style_start = 1.0f;
+
+    // Refused: a weight outside [0, 1], and an encoding without start poses.
+    for (float bad : {-0.1f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
+        fs::style::TransferOptions b = opt;
+        b.style_start = bad;
+        CHECK_FALSE(fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, b).ok());
+    }
     const fs::style::StyleEncoding sampled = fs::style::sample_latents(40, 3);
     auto refused = fs::style::synthesize_content(fx.model, fx.stats, sampled, fx.clip, opt);
     REQUIRE_FALSE(refused.ok());

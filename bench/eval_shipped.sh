@@ -18,6 +18,17 @@ declare -A args=(
   [statistics-strength-1.5]="--latents statistics --strength 1.5"
   [sampled]="--latents sampled"
   [statistics-temperature-0.7]="--latents statistics --temperature 0.7"
+  [style-start]="--style-start 1"
+  [style-start-0.5-temperature-0.7]="--style-start 0.5 --temperature 0.7"
+  [style-start-0.75-temperature-0.7]="--style-start 0.75 --temperature 0.7"
+  [style-start-temperature-0.7]="--style-start 1 --temperature 0.7"
+  [style-start-temperature-0.5]="--style-start 1 --temperature 0.5"
+  [style-start-temperature-0.3]="--style-start 1 --temperature 0.3"
+  [style-start-temperature-0]="--style-start 1 --temperature 0"
+  [style-start-statistics]="--style-start 1 --latents statistics"
+  [style-start-strength-1.5]="--style-start 1 --strength 1.5"
+  [style-start-sampled-temperature-0.7]="--style-start 1 --latents sampled --temperature 0.7"
+  [style-start-temperature-0.7-foot-lock]="--style-start 1 --temperature 0.7 --foot-lock"
 )
 variants=("$@")
 [ ${#variants[@]} -eq 0 ] && variants=(plain zero-init strength-0.5 strength-1.5 temperature-0.7 statistics statistics-strength-1.5 sampled)

@@ -3,7 +3,10 @@
 # of the first variant's run; they do not depend on the variant). usage: bench/eval_table.py [RESULTS_DIR] [TAG]
 import json,sys,os
 d = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), 'results')
-order=['plain','zero-init','strength-0.5','strength-1.5','temperature-0.7','statistics','statistics-strength-1.5','statistics-temperature-0.7','sampled']
+order=['plain','zero-init','strength-0.5','strength-1.5','temperature-0.7','statistics','statistics-strength-1.5','statistics-temperature-0.7','sampled',
+       'style-start','style-start-0.5-temperature-0.7','style-start-0.75-temperature-0.7','style-start-temperature-0.7',
+       'style-start-temperature-0.5','style-start-temperature-0.3','style-start-temperature-0','style-start-statistics',
+       'style-start-strength-1.5','style-start-sampled-temperature-0.7','style-start-temperature-0.7-foot-lock']
 tag = sys.argv[2] if len(sys.argv) > 2 else ''
 rows=[]
 base=None

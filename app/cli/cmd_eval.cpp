@@ -61,6 +61,7 @@ nlohmann::json summary_json(const eval::MethodSummary& s) {
     return {{"method", s.method},
             {"group", s.group},
             {"pairs", s.pairs},
+            {"failed", s.failed},
             {"sra", s.sra},
             {"content_accuracy", s.content_accuracy},
             {"sc", s.sc},
@@ -230,6 +231,10 @@ int run_eval(const std::vector<std::string>& argv) {
                 p["methods"][eval::kMethodNames[static_cast<size_t>(m)]] = {
                     {"style_judged", o.style_judged}, {"content_judged", o.content_judged}, {"sc", o.sc}, {"cc", o.cc},
                     {"sliding", o.sliding}, {"jitter", o.jitter}, {"nll_per_dim", o.nll}};
+                if (o.failed) {
+                    p["methods"][eval::kMethodNames[static_cast<size_t>(m)]]["failed"] = true;
+                    p["methods"][eval::kMethodNames[static_cast<size_t>(m)]]["failure"] = o.failure;
+                }
             }
             j["pairs"].push_back(p);
         }
@@ -246,6 +251,8 @@ int run_eval(const std::vector<std::string>& argv) {
         for (const auto& s : summary)
             std::printf("%-7s %-18s %5d %6.3f %6.3f %6.3f %6.3f %8.3f %8.3f %8.4f\n", s.group.c_str(), s.method.c_str(), s.pairs,
                         s.sra, s.content_accuracy, s.sc, s.cc, s.sliding_ratio, s.jitter_ratio, s.nll);
+        for (const auto& s : summary)
+            if (s.failed > 0 && s.group == "all") std::printf("%s: %d of %d outputs failed (counted as misses)\n", s.method.c_str(), s.failed, s.pairs);
         std::printf("(%.1f s)\n", secs);
     }
     return 0;

@@ -54,6 +54,21 @@ OutputFigures judged(const Figures& f, const Judge& style_judge, const Judge& co
     return o;
 }
 
+// The flow's transfer for one pair, its feet locked if asked, measured.
+Result<Figures> flow_figures(const flow::FlowModel& model, const flow::FeatureStats& stats, const style::StyleEncoding& enc,
+                             const EvalClip& c, const EvalOptions& opt) {
+    auto out = style::synthesize_content(model, stats, enc, c.motion, opt.transfer);
+    if (!out) return out.error();
+    if (opt.foot_lock) {
+        auto floor = style::foot_floor(c.motion);
+        if (!floor) return floor.error();
+        auto locked = style::lock_feet(out->motion, *floor);
+        if (!locked) return make_error("foot lock: " + locked.error().message);
+        out->motion = std::move(locked->motion);
+    }
+    return figures_of(model, stats, out->motion, opt.contact);
+}
+
 }  // namespace
 
 Result<EvalClip> prepare_clip(const flow::FlowModel& model, const flow::FeatureStats& stats, const std::string& path,
@@ -120,22 +135,17 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
             if (!e) return about(s.path, e.error());
             enc_it = encodings.emplace(p.style, std::move(e).value()).first;
         }
-        auto flow_out = style::synthesize_content(model, stats, enc_it->second, c.motion, opt.transfer);
-        if (!flow_out) return about(c.path, make_error("transfer with style " + s.path + ": " + flow_out.error().message));
-        if (opt.foot_lock) {
-            auto floor = style::foot_floor(c.motion);
-            if (!floor) return about(c.path, floor.error());
-            auto locked = style::lock_feet(flow_out->motion, *floor);
-            if (!locked) return about(c.path, make_error("foot lock with style " + s.path + ": " + locked.error().message));
-            flow_out->motion = std::move(locked->motion);
-        }
-
         PairResult r;
         r.pair = p;
         r.same_content = c.label.content == s.label.content;
-        auto flow_f = figures_of(model, stats, flow_out->motion, opt.contact);
-        if (!flow_f) return about(c.path, flow_f.error());
-        r.methods[kFlow] = judged(*flow_f, sj, cj, c, s);
+        auto flow_f = flow_figures(model, stats, enc_it->second, c, opt);
+        if (!flow_f && flow_f.error().cancelled()) return flow_f.error();
+        if (flow_f) {
+            r.methods[kFlow] = judged(*flow_f, sj, cj, c, s);
+        } else {
+            r.methods[kFlow].failed = true;
+            r.methods[kFlow].failure = c.path + " with style " + s.path + ": " + flow_f.error().message;
+        }
         r.methods[kContent] = judged({c.statistics, c.sliding, c.jitter, c.nll}, sj, cj, c, s);
         r.methods[kStyle] = judged({s.statistics, s.sliding, s.jitter, s.nll}, sj, cj, c, s);
         for (auto [method, mode] : {std::pair{kMatchMeanSpread, PostureMatch::mean_and_spread}, std::pair{kMatchMean, PostureMatch::mean_only}}) {
@@ -168,6 +178,10 @@ std::vector<MethodSummary> summarize(const std::vector<PairResult>& results, con
                 s.content_accuracy += o.content_ok;
                 s.sc += o.sc;
                 s.cc += o.cc;
+                if (o.failed) {
+                    ++s.failed;
+                    continue;
+                }
                 s.sliding += o.sliding;
                 s.content_sliding += c.sliding;
                 s.jitter += o.jitter;
@@ -175,9 +189,10 @@ std::vector<MethodSummary> summarize(const std::vector<PairResult>& results, con
                 s.nll += o.nll;
             }
             if (s.pairs > 0) {
-                for (double* v : {&s.sra, &s.content_accuracy, &s.sc, &s.cc, &s.sliding, &s.content_sliding, &s.jitter,
-                                  &s.content_jitter, &s.nll})
-                    *v /= s.pairs;
+                for (double* v : {&s.sra, &s.content_accuracy, &s.sc, &s.cc}) *v /= s.pairs;
+            }
+            if (s.pairs > s.failed) {
+                for (double* v : {&s.sliding, &s.content_sliding, &s.jitter, &s.content_jitter, &s.nll}) *v /= s.pairs - s.failed;
                 s.sliding_ratio = s.content_sliding > 0 ? s.sliding / s.content_sliding : 0.0;
                 s.jitter_ratio = s.content_jitter > 0 ? s.jitter / s.content_jitter : 0.0;
             }

@@ -55,6 +55,11 @@ struct EvalPair {
 };
 
 struct OutputFigures {
+    // The method produced no usable motion (the flow's synthesis left the finite range, or
+    // its output could not be measured): a miss for style and content, sc = cc = 0, and
+    // left out of the sliding, jitter and NLL means.
+    bool failed = false;
+    std::string failure;
     bool style_ok = false, content_ok = false;
     double sc = 0, cc = 0;
     double sliding = 0, jitter = 0, nll = 0;
@@ -79,18 +84,22 @@ struct EvalOptions {
 };
 
 // `judge_clips`: indices of the clips the judges learn from (real clips only). Fails when
-// an index is out of range, a judge cannot be trained (fewer than 2 labels left) or a
-// transfer fails (the error names the pair's files).
+// an index is out of range or a judge cannot be trained (fewer than 2 labels left). A
+// transfer that fails is a failed output (OutputFigures::failed, naming the pair's files),
+// not an error: a model that diverges on some pairs is measured, not refused. Cancellation
+// (EvalOptions::transfer.cancel) is an error.
 Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, const flow::FeatureStats& stats,
                                                const std::vector<EvalClip>& clips, const std::vector<int>& judge_clips,
                                                const std::vector<EvalPair>& pairs, const EvalOptions& options = {});
 
 // Aggregates over one group of pairs ("same": S and C share a content label, "across":
-// they do not, "all"). Rates are fractions of the group's pairs; sliding and jitter are
-// means over pairs, *_ratio = mean output / mean content of the same pairs.
+// they do not, "all"). Rates are fractions of the group's pairs; sliding, jitter and NLL
+// are means over the pairs whose output did not fail, *_ratio = mean output / mean content
+// of those same pairs.
 struct MethodSummary {
     std::string method, group;
     int pairs = 0;
+    int failed = 0;   // outputs that failed (counted in pairs, as misses)
     double sra = 0, content_accuracy = 0, sc = 0, cc = 0;
     double sliding = 0, content_sliding = 0, sliding_ratio = 0;
     double jitter = 0, content_jitter = 0, jitter_ratio = 0;

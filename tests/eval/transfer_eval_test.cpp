@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 
 namespace {
@@ -87,4 +88,42 @@ TEST_CASE("evaluate_pairs scores the flow and the baselines on the same pairs", 
     CHECK(fs::eval::evaluate_pairs(fx.model, fx.stats, clips, judge_clips, {{0, 1}}, opt).ok());
     CHECK_FALSE(fs::eval::evaluate_pairs(fx.model, fx.stats, clips, {0, 9}, pairs, opt).ok());
     CHECK_FALSE(fs::eval::evaluate_pairs(fx.model, fx.stats, clips, judge_clips, {{0, 7}}, opt).ok());
+}
+
+TEST_CASE("a transfer that fails is a failed output, a cancel is an error", "[eval][pairs]") {
+    const style_test::Fixture fx = style_test::make_fixture();
+    const auto clips = clips_for(fx);
+    const std::vector<int> judge_clips = {0, 1, 2, 3, 4, 5};
+    const std::vector<fs::eval::EvalPair> pairs = {{0, 1}, {0, 5}};
+    fs::eval::EvalOptions opt;
+    opt.leave_pair_out = false;
+    // A latent offset of the wrong width makes every flow synthesis fail.
+    opt.transfer.edit.offset.assign(5, 0.0f);
+    auto r = fs::eval::evaluate_pairs(fx.model, fx.stats, clips, judge_clips, pairs, opt);
+    REQUIRE(r.ok());
+    for (const auto& p : *r) {
+        const auto& flow = p.methods[fs::eval::kFlow];
+        CHECK(flow.failed);
+        CHECK_FALSE(flow.style_ok);
+        CHECK_FALSE(flow.content_ok);
+        CHECK(flow.failure.find("/nowhere/dataset-2_walk_normal_001.bvh") != std::string::npos);
+        CHECK(flow.failure.find("63 values") != std::string::npos);
+        CHECK_FALSE(p.methods[fs::eval::kContent].failed);
+    }
+    for (const auto& s : fs::eval::summarize(*r, clips)) {
+        if (s.method == "flow") {
+            CHECK(s.failed == s.pairs);
+            CHECK(s.sra == 0.0);
+            CHECK(s.sliding == 0.0);   // no output to measure
+        } else {
+            CHECK(s.failed == 0);
+        }
+    }
+    // Cancelling is not a failure of the method: the evaluation stops.
+    opt.transfer.edit.offset.clear();
+    std::atomic<bool> cancel{true};
+    opt.transfer.cancel = &cancel;
+    auto stopped = fs::eval::evaluate_pairs(fx.model, fx.stats, clips, judge_clips, pairs, opt);
+    REQUIRE_FALSE(stopped.ok());
+    CHECK(stopped.error().cancelled());
 }

@@ -197,10 +197,10 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
     StyleResult out;
     out.poses_std.assign(static_cast<size_t>(n) * kPoseDim, 0.0f);
     if (!options.zero_init) std::copy(poses_in.begin(), poses_in.begin() + static_cast<ptrdiff_t>(tau) * kPoseDim, out.poses_std.begin());
-    if (options.style_start > 0.0f) {
+    const float w = options.style_start * std::min(alpha, 1.0f);
+    if (w > 0.0f) {
         if (style.context.size() != static_cast<size_t>(tau) * kPoseDim)
             return make_error("the style encoding carries no start poses to initialise from");
-        const float w = options.style_start;
         for (size_t i = 0; i < style.context.size(); ++i) out.poses_std[i] = (1.0f - w) * out.poses_std[i] + w * style.context[i];
     }
 

@@ -68,8 +68,10 @@ bool latent_source_from_name(const std::string& name, LatentSource& out);
 
 struct TransferOptions {
     bool zero_init = false;         // first tau frames = 0 (mean pose) instead of C's own
-    // w in [0, 1]: the first tau frames are (1 - w) x (C's own poses, or 0 with zero_init)
-    // + w x S's first tau poses (StyleEncoding::context). 1 = style initialisation.
+    // In [0, 1]: the first tau frames are (1 - w) x (C's own poses, or 0 with zero_init)
+    // + w x S's first tau poses (StyleEncoding::context), w = style_start x min(strength, 1),
+    // so strength 0 keeps C's own start as well as its latents. 1 = start from S: most of a
+    // style lives in the context, not the latents (bench/results/style-start.md).
     float style_start = 0.0f;
     LatentSource latents = LatentSource::sequence;
     float strength = 1.0f;          // alpha in [0, 2]: 0 = C's own latents, 1 = the style's (> 1 extrapolates)

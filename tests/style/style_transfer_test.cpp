@@ -313,6 +313,21 @@ TEST_CASE("style initialisation starts from the style clip's first poses", "[sty
     opt.zero_init = false;
     opt.style_start = 1.0f;
 
+    // Strength scales the start too: strength 0 is C's own synthesis whatever the start
+    // weight, strength 1/2 starts halfway.
+    opt.strength = 0.0f;
+    auto own = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
+    fs::style::TransferOptions plain0;
+    plain0.strength = 0.0f;
+    auto own_plain = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, plain0);
+    REQUIRE((own.ok() && own_plain.ok()));
+    CHECK(own->poses_std == own_plain->poses_std);
+    opt.strength = 0.5f;
+    auto half_strength = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
+    REQUIRE(half_strength.ok());
+    CHECK(half_strength->poses_std[9] == Approx(0.5 * c.poses[9] + 0.5 * s.poses[9]).margin(1e-6));
+    opt.strength = 1.0f;
+
     // Refused: a weight outside [0, 1], and an encoding without start poses.
     for (float bad : {-0.1f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
         fs::style::TransferOptions b = opt;

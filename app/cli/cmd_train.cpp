@@ -73,6 +73,7 @@ int train_ranks(const std::vector<std::string>& argv, MpiCommunicator* comm) {
     const std::string cache_arg = args.value("features-cache");
     const std::string test_fraction_s = args.value("test-fraction", "0.1");
     const std::string grad_shards_s = args.value("grad-shards", "0");
+    const std::string pose_noise_s = args.value("pose-noise-mm", "0");
     const bool json = args.flag("json");
     const bool quiet = args.flag("quiet") || (comm && comm->rank() != 0);
     if (!args.error.empty()) return fail(args.error, 2);
@@ -105,6 +106,10 @@ int train_ranks(const std::vector<std::string>& argv, MpiCommunicator* comm) {
         return fail("--eval-every must be epochs >= 0, got '" + eval_every_s + "'", 2);
     if (!parse(grad_shards_s, opt.grad_shards) || opt.grad_shards < 0)
         return fail("--grad-shards must be an integer >= 0, got '" + grad_shards_s + "'", 2);
+    double pose_noise_mm = 0;
+    if (!parse(pose_noise_s, pose_noise_mm) || pose_noise_mm < 0 || pose_noise_mm > 100)
+        return fail("--pose-noise-mm must be a number in [0, 100], got '" + pose_noise_s + "'", 2);
+    opt.pose_noise_m = pose_noise_mm / 1000.0;
     DatasetOptions dopt;
     dopt.threads = threads;
     if (!parse(test_fraction_s, dopt.test_fraction) || !(dopt.test_fraction >= 0 && dopt.test_fraction < 1))
@@ -199,7 +204,7 @@ const Register reg({"train",
                     "--data PATH... --out model.fsm [--config compact|wen2021|baseline|FILE.json] "
                     "[--minutes M | --epochs E | --steps S] [--resume] [--seed S] [--threads N] [--log train.csv] "
                     "[--checkpoint PATH] [--checkpoint-every SEC] [--batch B] [--lr X] [--warmup N] [--noam-decay] "
-                    "[--eval-every EPOCHS] [--features-cache DIR] [--test-fraction F] [--grad-shards R] [--json] [--quiet]",
+                    "[--eval-every EPOCHS] [--features-cache DIR] [--test-fraction F] [--grad-shards R] [--pose-noise-mm MM] [--json] [--quiet]",
                     "train a flow model on BVH folders/files or a features directory (Ctrl+C saves a checkpoint)",
                     run_train});
 

@@ -38,6 +38,7 @@ struct Trainer::Impl {
     BatchBuffer buf;
     std::vector<int64_t> starts, shard;   // the global batch's window starts, this rank's part
     std::vector<float> flat_grad;         // all-reduce workspace
+    std::vector<float> noise;             // the global batch's pose noise (pose_noise_m), standardized units
     std::unique_ptr<Progress> progress;
 
     explicit Impl(flow::FlowModel m) : model(std::move(m)) {}
@@ -181,8 +182,22 @@ Result<StepResult> Trainer::step() {
     t.sampler.draw(t.rng, t.state.batch, t.starts);
     t.state.rng = t.rng.state();
     ++t.state.batches;
-    auto gather = [&](const std::vector<int64_t>& starts) {
+    // Pose noise for the whole global batch, from (seed, step) alone: every shard and rank
+    // adds the slice of its own windows, and a resumed run draws what it would have.
+    const size_t window_values = static_cast<size_t>(t.frames()) * kPoseDim;
+    if (t.opt.pose_noise_m > 0) {
+        t.noise.resize(static_cast<size_t>(t.state.batch) * window_values);
+        Rng noise_rng(t.state.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(t.state.step) + 1);
+        for (size_t i = 0; i < t.noise.size(); ++i)
+            t.noise[i] = static_cast<float>(t.opt.pose_noise_m * noise_rng.normal()) / t.stats.pose_std[i % kPoseDim];
+    }
+    auto gather = [&](const std::vector<int64_t>& starts, size_t first_window) {
         t.buf.gather(t.data->poses.data(), t.data->controls.data(), starts, t.frames());
+        if (t.opt.pose_noise_m > 0) {
+            const float* n = t.noise.data() + first_window * window_values;
+            float* p = t.buf.poses.data();
+            for (size_t i = 0; i < starts.size() * window_values; ++i) p[i] += n[i];
+        }
         return flow::WindowBatch{t.buf.batch, t.buf.frames, t.buf.poses.data(), t.buf.controls.data()};
     };
 
@@ -191,7 +206,7 @@ Result<StepResult> Trainer::step() {
     std::string bad;
     if (!t.state.actnorm_initialized) {
         // On the whole global batch, on every rank: the same statistics everywhere.
-        const flow::WindowBatch all = gather(t.starts);
+        const flow::WindowBatch all = gather(t.starts, 0);
         if (t.model.initialized()) {
             t.state.actnorm_initialized = true;
         } else if (!t.buf.finite()) {
@@ -206,7 +221,7 @@ Result<StepResult> Trainer::step() {
         t.model.zero_grad();
         const int shards = t.opt.grad_shards > 0 ? t.opt.grad_shards : t.ranks();
         if (shards == 1) {
-            r.loss = t.model.nll(gather(t.starts), true);
+            r.loss = t.model.nll(gather(t.starts, 0), true);
         } else {
             // This rank's shards, each one's mean loss and gradient weighted by its share of
             // the batch, summed in shard order, then over the ranks: the global batch's mean
@@ -221,7 +236,7 @@ Result<StepResult> Trainer::step() {
                 t.shard.assign(t.starts.begin() + lo, t.starts.begin() + hi);
                 const double weight = static_cast<double>(hi - lo) / t.state.batch;
                 t.model.zero_grad();
-                reduced[0] += weight * t.model.nll(gather(t.shard), true);
+                reduced[0] += weight * t.model.nll(gather(t.shard, static_cast<size_t>(lo)), true);
                 accumulate_gradients(params, weight, t.flat_grad);
             }
             if (t.ranks() > 1) {

@@ -77,6 +77,13 @@ struct TrainOptions {
     // (1 for one process, which computes the batch in one piece as before); otherwise a
     // multiple of the rank count, fixing the gradient's summation order across rank counts.
     int grad_shards = 0;
+    // Gaussian noise of this standard deviation (metres) added to every training pose
+    // coordinate, context and predicted frames alike, drawn anew each step (seeded by the
+    // run's seed and the step, so a resumed run and any rank count draw the same noise).
+    // Why: the canonical poses satisfy exact constraints (bone lengths), and a flow fit to
+    // them puts sub-millimetre variances on those directions: 0.25 mm of noise on a real
+    // walk costs the shipped model 1.35 nats/dim (bench/results/pose-noise.md). 0 = off.
+    double pose_noise_m = 0;
     std::string note;              // stored in the model file's metadata
 };
 

@@ -2,6 +2,7 @@
 // Frame Time text; a fresh read + FK reproduces the generated motion's mapped joints.
 // Round trips (generated = C's own canonical motion) on every fixture rig, the shipped
 // Bandai clips and the shared CMU-21 clips.
+#include "core/common/rng.h"
 #include "core/flow/model_file.h"
 #include "core/motion/bvh.h"
 #include "core/motion/forward_kinematics.h"
@@ -375,5 +376,72 @@ TEST_CASE("rig export: reproduction of real transfers on every rig, shipped mode
                     std::filesystem::path(path).filename().string().c_str(), rep.max_direction_deg, rep.max_branch_deg,
                     rep.worst_branch >= 0 ? fs::kCanonicalJointNames[static_cast<size_t>(rep.worst_branch)] : "-", rep.max_mm);
         CHECK(rep.max_direction_deg < 1.0);
+    }
+}
+
+// Issue 9's question "is the rig path or the motion out of distribution?" (hidden:
+// `test_style "[measure]"`): a Bandai walk, written on each foreign rig by export_on_rig and
+// read back through to_canonical, scored by the shipped model against the same walk scored
+// directly. A rig path that keeps the model's view of the motion scores alike.
+TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][measure][style][rig_export]") {
+    const std::string model_path = std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm";
+    auto loaded = fs::flow::load_model(model_path);
+    REQUIRE(loaded.ok());
+    const CanonicalMotion walk = canonical(load(bandai_clip("dataset-2_walk_normal_001.bvh")));
+    std::vector<std::string> rigs = {rig_fixture("cmu31_120fps.bvh"), rig_fixture("mixamo_fingers.bvh"),
+                                     rig_fixture("hik_4spine_inches_24fps.bvh"), rig_fixture("blender_zup_metres_60fps.bvh"),
+                                     rig_fixture("kinect_one_spine.bvh")};
+    if (std::filesystem::is_directory(cmu21_dir())) rigs.push_back(cmu21_dir() + "/walk.bvh");
+    // How much millimetres cost: the same walk with Gaussian noise of sigma mm on every
+    // joint's position, scored directly.
+    for (double mm : {0.25, 0.5, 1.0, 2.0, 5.0}) {
+        CanonicalMotion noisy = walk;
+        fs::Rng rng(11);
+        for (auto& p : noisy.positions)
+            for (int k = 0; k < 3; ++k) p[k] += 0.001 * mm * rng.normal();
+        auto nll = fs::style::motion_nll_per_dim(loaded->model, loaded->stats, noisy);
+        REQUIRE(nll.ok());
+        std::printf("Bandai walk with %.2f mm position noise: NLL %.3f nats/dim\n", mm, *nll);
+    }
+    for (const auto& path : rigs) {
+        Clip content = load(path);
+        // C long enough for the whole walk: its last frame repeated (only its rig and
+        // frame rate matter here; every mapped joint is overwritten).
+        const double fps_c = fs::nominal_fps(content.motion.fps());
+        const int want = static_cast<int>(std::floor((walk.num_frames - 1) * fps_c / 30.0)) + 1;
+        fs::Motion& m = content.motion;
+        while (m.num_frames < want) {
+            const std::vector<double> last(m.frame(m.num_frames - 1), m.frame(m.num_frames - 1) + m.num_channels);
+            m.values.insert(m.values.end(), last.begin(), last.end());
+            ++m.num_frames;
+        }
+        CanonicalMotion gen = walk;
+        const CanonicalMotion ccan = canonical(content);
+        gen.mapping = ccan.mapping;
+        gen.units = ccan.units;
+        auto out = fs::style::export_on_rig(gen, content);
+        REQUIRE(out.ok());
+        const CanonicalMotion back = canonical(reread(*out));
+        auto own = fs::style::motion_nll_per_dim(loaded->model, loaded->stats, walk);
+        auto there = fs::style::motion_nll_per_dim(loaded->model, loaded->stats, back);
+        REQUIRE((own.ok() && there.ok()));
+        std::printf("Bandai walk on %-28s NLL %.3f nats/dim (itself %.3f), %d frames at 30 fps, leg scale %.3f, floor %+.3f m, foot pitch %.1f deg\n",
+                    std::filesystem::path(path).filename().string().c_str(), *there, *own, back.num_frames, back.leg_scale,
+                    back.floor_offset, back.foot_pitch * 180.0 / M_PI);
+        CHECK(std::isfinite(*there));
+        // Where the motion changed on the way: mean distance per joint (root-relative, cm).
+        const int n = std::min(back.num_frames, walk.num_frames);
+        std::string per_joint;
+        for (int j = 0; j < fs::kCanonicalJoints; ++j) {
+            double sum = 0;
+            for (int f = 0; f < n; ++f)
+                sum += ((back.at(f, j) - back.at(f, fs::kHips)) - (walk.at(f, j) - walk.at(f, fs::kHips))).norm();
+            char buf[64];
+            std::snprintf(buf, sizeof buf, " %s %.1f", fs::kCanonicalJointNames[static_cast<size_t>(j)], 100 * sum / n);
+            per_joint += buf;
+        }
+        double dy = 0;
+        for (int f = 0; f < n; ++f) dy += back.at(f, fs::kHips).y() - walk.at(f, fs::kHips).y();
+        std::printf("    hips height %+.1f cm; root-relative cm:%s\n", 100 * dy / n, per_joint.c_str());
     }
 }

@@ -123,7 +123,8 @@ TEST_CASE("shards cover the batch in rank order, sizes within one", "[data_paral
 namespace {
 
 // Runs `size` ranks as threads; returns their trainers after `steps` steps.
-std::vector<std::optional<Trainer>> run_ranks(const Dataset& d, int batch, int64_t steps, int size, int grad_shards) {
+std::vector<std::optional<Trainer>> run_ranks(const Dataset& d, int batch, int64_t steps, int size, int grad_shards,
+                                              double pose_noise_m = 0) {
     Room room(size);
     std::vector<ThreadRank> comms;
     for (int r = 0; r < size; ++r) comms.emplace_back(room, r, size);
@@ -132,6 +133,7 @@ std::vector<std::optional<Trainer>> run_ranks(const Dataset& d, int batch, int64
         TrainOptions o = steps_only(steps);
         o.comm = &comms[static_cast<size_t>(r)];
         o.grad_shards = grad_shards;
+        o.pose_noise_m = pose_noise_m;
         auto t = Trainer::create(tiny_model(batch), d, o);
         REQUIRE(t.ok());
         ranks[static_cast<size_t>(r)].emplace(std::move(*t));
@@ -145,9 +147,10 @@ std::vector<std::optional<Trainer>> run_ranks(const Dataset& d, int batch, int64
     return ranks;
 }
 
-std::optional<Trainer> run_one(const Dataset& d, int batch, int64_t steps, int grad_shards) {
+std::optional<Trainer> run_one(const Dataset& d, int batch, int64_t steps, int grad_shards, double pose_noise_m = 0) {
     TrainOptions o = steps_only(steps);
     o.grad_shards = grad_shards;
+    o.pose_noise_m = pose_noise_m;
     auto t = Trainer::create(tiny_model(batch), d, o);
     REQUIRE(t.ok());
     REQUIRE(t->run().ok());
@@ -172,6 +175,15 @@ TEST_CASE("N ranks train the weights of one process with the same gradient shard
             CHECK(relative_difference(one->model(), t.model()) == 0);
         }
     }
+}
+
+TEST_CASE("with pose noise, 2 ranks still train the weights of one process", "[data_parallel][trainer][noise]") {
+    const Dataset d = test::synthetic_dataset(8, 60, 3);
+    auto one = run_one(d, 33, 4, 2, 0.01);
+    auto quiet_one = run_one(d, 33, 4, 2);
+    CHECK(relative_difference(one->model(), quiet_one->model()) > 0);   // the noise acts
+    auto ranks = run_ranks(d, 33, 4, 2, 2, 0.01);
+    for (auto& t : ranks) CHECK(relative_difference(one->model(), t->model()) == 0);
 }
 
 TEST_CASE("the gradient's summation order matters: why gradient shards exist", "[data_parallel][trainer]") {

@@ -286,3 +286,37 @@ TEST_CASE("restandardize maps one standardization into another", "[stats]") {
     CHECK(p2 == poses);
     CHECK(c2 == controls);
 }
+
+TEST_CASE("pose noise changes training and resumes exactly", "[trainer][noise]") {
+    TempDir dir;
+    Dataset d = test::synthetic_dataset(6, 50, 2);
+    const int N = 4;
+    TrainOptions o = quiet(2 * N);
+    o.seed = 5;
+    o.eval_every_epochs = 0;
+    auto plain = Trainer::create(new_model(tiny_config(), 3), d, o);
+    REQUIRE(plain.ok());
+    REQUIRE(plain->run().ok());
+
+    o.pose_noise_m = 0.01;
+    auto a = Trainer::create(new_model(tiny_config(), 3), d, o);
+    REQUIRE(a.ok());
+    REQUIRE(a->run().ok());
+    CHECK_FALSE(same_parameters(a->model(), plain->model()));
+
+    // N steps, checkpoint, N more: the same noise, so the same weights.
+    TrainOptions o1 = o;
+    o1.max_steps = N;
+    o1.checkpoint = dir.file("ckpt");
+    auto b = Trainer::create(new_model(tiny_config(), 3), d, o1);
+    REQUIRE(b.ok());
+    REQUIRE(b->run().ok());
+    TrainOptions o2 = o1;
+    o2.max_steps = 2 * N;
+    auto c = Trainer::resume(o1.checkpoint, d, o2);
+    REQUIRE(c.ok());
+    REQUIRE(c->run().ok());
+    CHECK(same_parameters(a->model(), c->model()));
+
+    // (Shards and ranks: tests/train/data_parallel_test.cpp.)
+}

@@ -23,6 +23,19 @@ foreach(module common motion rig features flow train style analysis eval)
   endif()
 endforeach()
 
+# The editor's logic that needs no window (settings, background jobs, the training job):
+# test_gui, from tests/gui/*.cpp and those app/gui sources, linking the core only.
+if(FLOWSTYLE_GUI)
+  file(GLOB GUI_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
+  add_executable(test_gui ${GUI_UNIT_TESTS} $<TARGET_OBJECTS:catch_main>
+    ${CMAKE_SOURCE_DIR}/app/gui/settings.cpp
+    ${CMAKE_SOURCE_DIR}/app/gui/training_job.cpp)
+  target_link_libraries(test_gui PRIVATE flowstyle_core Catch2::Catch2)
+  target_include_directories(test_gui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(test_gui PRIVATE FLOWSTYLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  catch_discover_tests(test_gui TEST_PREFIX "gui: " PROPERTIES LABELS "unit;gui")
+endif()
+
 # End-to-end tests of the front ends: shell scripts tests/cli/*.sh and tests/gui/*.sh,
 # each called with the bin dir, the shared dir and the source dir.
 foreach(kind cli gui)

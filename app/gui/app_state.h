@@ -3,7 +3,12 @@
 #pragma once
 
 #include "app/gui/clip_slot.h"
+#include "app/gui/compare.h"
+#include "app/gui/export_dialog.h"
 #include "app/gui/file_browser.h"
+#include "app/gui/mapping_panel.h"
+#include "app/gui/model_panel.h"
+#include "app/gui/settings.h"
 #include "app/gui/synthesis.h"
 #include "app/gui/timeline.h"
 #include "app/gui/viewport.h"
@@ -43,12 +48,23 @@ struct AppState {
     std::string export_status;       // last export: "wrote ..." or the error
     bool export_ok = false;
 
+    // Model tab, Compare view, export dialog, joint mappings, saved settings.
+    ModelPanel model_panel;
+    CompareSettings compare;
+    ExportDialog export_dialog;
+    std::array<MappingEdit, kNumSlots> mapping;
+    Settings settings;
+    std::string settings_path;
+    bool settings_corrupt = false;   // the file read at start was not valid: kept aside on save
+
     void request(int slot, const std::string& path);
     void request_model(const std::string& path);
     // Both clips canonical and a model loaded.
     bool can_synthesize() const;
     // Starts a transfer of the current clips (cancelling one in flight).
     void synthesize();
+    // Writes the shown result (atomic; the content's rig unless export_canonical) and sets
+    // export_status to where it went. No UI involved: scripts call it too.
     Status export_result(const std::string& path);
 };
 

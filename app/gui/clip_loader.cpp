@@ -3,13 +3,20 @@
 #include "core/motion/bvh.h"
 #include "core/rig/canonical_motion.h"
 
-#include <exception>
+#include <chrono>
 #include <filesystem>
 
 namespace fs::gui {
 
-Result<LoadedClip> load_clip(const std::string& path) {
+Result<LoadedClip> load_clip(const std::string& path, const std::string& mapping_file) {
     const auto t0 = std::chrono::steady_clock::now();
+    MappingOverride override_map;
+    if (!mapping_file.empty()) {
+        auto o = read_mapping_file(mapping_file);
+        if (!o) return o.error();
+        override_map = std::move(o).value();
+    }
+    const MappingOverride* overrides = mapping_file.empty() ? nullptr : &override_map;
     auto clip = read_bvh(path);
     if (!clip) return clip.error();
     if (clip->motion.num_frames <= 0) return file_error(path, "the clip has no frames");
@@ -22,12 +29,13 @@ Result<LoadedClip> load_clip(const std::string& path) {
     out.source_joints = clip->skeleton.num_joints_without_end_sites();
     out.source_channels = clip->skeleton.num_channels;
     out.warnings = clip->warnings;
+    out.mapping_file = mapping_file;
 
-    auto mapping = map_joints(clip->skeleton);
-    if (!mapping) return mapping.error();
+    auto mapping = map_joints(clip->skeleton, overrides);
+    if (!mapping) return mapping_file.empty() ? mapping.error() : file_error(mapping_file, mapping.error().str());
     out.mapping = *mapping;
 
-    auto canonical = to_canonical(*clip);
+    auto canonical = to_canonical(*clip, overrides);
     if (canonical && canonical->num_frames > 0) {
         out.canonical = true;
         out.units = canonical->units;
@@ -42,34 +50,6 @@ Result<LoadedClip> load_clip(const std::string& path) {
     out.source = std::make_shared<const Clip>(std::move(clip).value());
     out.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
-}
-
-LoadJob::LoadJob(std::string path)
-    : path_(std::move(path)), start_(std::chrono::steady_clock::now()), thread_([this] {
-          // Core reports errors as values; an exception here can only be an allocation
-          // failure on a huge file, which must still not take the editor down.
-          try {
-              result_.emplace(load_clip(path_));
-          } catch (const std::exception& e) {
-              result_.emplace(file_error(path_, std::string("could not load: ") + e.what()));
-          }
-          done_.store(true, std::memory_order_release);
-      }) {}
-
-LoadJob::~LoadJob() {
-    if (thread_.joinable()) thread_.join();
-}
-
-double LoadJob::elapsed_s() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-}
-
-Result<LoadedClip> LoadJob::take() {
-    if (thread_.joinable()) thread_.join();
-    if (!result_) return file_error(path_, "load result already taken");
-    Result<LoadedClip> r = std::move(*result_);
-    result_.reset();
-    return r;
 }
 
 }  // namespace fs::gui

@@ -1,27 +1,23 @@
 #include "app/gui/clip_slot.h"
 
-#include <algorithm>
-
 namespace fs::gui {
 
-void ClipSlot::request(const std::string& path) {
-    if (job_) retired_.push_back(std::move(job_));
+void ClipSlot::request(const std::string& path, const std::string& mapping_file) {
     requested_ = path;
+    requested_mapping_ = mapping_file;
     error_.clear();
-    job_ = std::make_unique<LoadJob>(path);
+    // A parse is bounded by the file's size and not cancellable: the control is unused.
+    job_.start([path, mapping_file](JobControl&) { return load_clip(path, mapping_file); }, path);
 }
 
 ClipSlot::Event ClipSlot::poll() {
-    // Superseded jobs are only joined once they are done, so this never waits.
-    std::erase_if(retired_, [](const std::unique_ptr<LoadJob>& j) { return j->state() == LoadJob::State::Done; });
-    if (!job_ || job_->state() != LoadJob::State::Done) return Event::None;
-    Result<LoadedClip> r = job_->take();
-    job_.reset();
-    if (!r) {
-        error_ = r.error().str();
+    std::optional<Result<LoadedClip>> r = job_.poll();
+    if (!r) return Event::None;
+    if (!*r) {
+        error_ = r->error().str();
         return Event::Failed;
     }
-    clip_ = std::make_unique<LoadedClip>(std::move(r).value());
+    clip_ = std::make_unique<LoadedClip>(std::move(*r).value());
     error_.clear();
     return Event::Loaded;
 }

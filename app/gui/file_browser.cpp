@@ -10,10 +10,11 @@ namespace fs::gui {
 namespace stdfs = std::filesystem;
 
 namespace {
-bool is_bvh(const stdfs::path& p) {
+bool listed(const stdfs::path& p, const std::vector<std::string>& extensions) {
+    if (extensions.empty()) return true;
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext == ".bvh";
+    return std::find(extensions.begin(), extensions.end(), ext) != extensions.end();
 }
 }  // namespace
 
@@ -40,7 +41,7 @@ void FileBrowser::open(const std::string& path) {
         if (name.empty() || name[0] == '.') continue;
         if (dir) {
             list.push_back({name, true, 0});
-        } else if (is_bvh(de.path())) {
+        } else if (listed(de.path(), extensions)) {
             const std::uintmax_t size = de.file_size(e2);
             list.push_back({name, false, e2 ? 0 : size});
         }

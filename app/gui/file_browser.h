@@ -1,6 +1,7 @@
-// FileBrowser: the listing behind the Clips panel's browser: one folder's sub-folders and
-// .bvh files, sorted by name, folders first. Listing errors (missing folder, no
-// permission) become a message, never an exception.
+// FileBrowser: the listing behind the Clips panel's browser and the file dialogs: one
+// folder's sub-folders and the files with one of `extensions` (.bvh by default; case
+// does not matter; empty = every file), sorted by name, folders first. Listing errors
+// (missing folder, no permission) become a message, never an exception.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +17,7 @@ struct FileBrowser {
         std::uintmax_t size = 0;   // bytes, files only
     };
 
+    std::vector<std::string> extensions{".bvh"};   // lower case, with the dot
     std::string folder;            // absolute, as listed
     std::vector<Entry> entries;
     std::string error;             // why the last open() listed nothing

@@ -5,8 +5,11 @@
 // swap. Loading and synthesis run on worker threads (clip_loader.h, synthesis.h); this
 // thread never parses and never waits on the flow.
 #include "app/gui/app_state.h"
+#include "app/gui/file_drop.h"
 #include "app/gui/options.h"
+#include "app/gui/panel_layout.h"
 #include "app/gui/panels.h"
+#include "app/gui/persistence.h"
 #include "app/gui/state_dump.h"
 #include "app/gui/theme.h"
 #include "app/gui/viewport.h"
@@ -67,6 +70,10 @@ int main(int argc, char** argv) {
         return 0;
     }
     const bool screenshot = !opt.screenshot_path.empty();
+    const StartupSettings startup = load_startup_settings();   // a corrupt file is reported and ignored
+    const bool saved_size = !opt.size_given && startup.settings.window_width >= 320 && startup.settings.window_height >= 240;
+    const int win_w = saved_size ? startup.settings.window_width : opt.width;
+    const int win_h = saved_size ? startup.settings.window_height : opt.height;
 
     // 2. Window and GL 3.3 core context.
     glfwSetErrorCallback(on_glfw_error);
@@ -78,9 +85,9 @@ int main(int argc, char** argv) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GL_TRUE);
-    GLFWwindow* window = glfwCreateWindow(opt.width, opt.height, "flowstyle", nullptr, nullptr);
+    GLFWwindow* window = glfwCreateWindow(win_w, win_h, "flowstyle", nullptr, nullptr);
     if (!window) {
-        std::fprintf(stderr, "flowstyle: could not create a %dx%d OpenGL 3.3 core window\n", opt.width, opt.height);
+        std::fprintf(stderr, "flowstyle: could not create a %dx%d OpenGL 3.3 core window\n", win_w, win_h);
         glfwTerminate();
         return 1;
     }
@@ -141,6 +148,9 @@ int main(int argc, char** argv) {
                                                                              : std::string());
             std::snprintf(app.browser_edit.data(), app.browser_edit.size(), "%s", app.browser.folder.c_str());
         }
+        apply_settings(app, startup, opt.style_path.empty() && opt.content_path.empty());
+        app.compare.ghost_content = app.compare.contacts = opt.compare;
+        if (!opt.train_folder.empty()) start_training(app, opt.train_folder, opt.train_out, opt.train_minutes, opt.train_steps);
 
         // 6. Frame loop.
         int frames_after_load = 0, frames_total = 0;
@@ -168,6 +178,7 @@ int main(int argc, char** argv) {
                                  app.slots[static_cast<size_t>(i)].label().c_str(), c->path.c_str(), c->source_frames,
                                  c->source_fps, c->mapping.rig.c_str(), c->canonical ? "canonical" : "raw FK");
                     views[static_cast<size_t>(i)].frame_clip(*c, 0);
+                    add_recent(app.settings.recent_clips, c->path);
                     range_changed = true;
                     app.synth_dirty = true;
                 }
@@ -179,8 +190,10 @@ int main(int argc, char** argv) {
                     std::fprintf(stderr, "flowstyle: model %s: %s, %lld parameters\n", app.synth.model_path().c_str(),
                                  c.name.c_str(), static_cast<long long>(app.synth.model()->model.num_trainable()));
                     app.synth_dirty = true;
+                    add_recent(app.settings.recent_models, app.synth.model_path());
                 } else if (e == Synthesizer::Event::ModelFailed) {
                     std::fprintf(stderr, "flowstyle: could not load the model: %s\n", app.synth.model_error().c_str());
+                    app.pending_errors.push_back(app.synth.model_error());
                 } else if (e == Synthesizer::Event::SynthFailed) {
                     std::fprintf(stderr, "flowstyle: synthesis failed: %s\n", app.synth.error().c_str());
                 } else if (e == Synthesizer::Event::Synthesized) {
@@ -200,6 +213,7 @@ int main(int argc, char** argv) {
                     }
                 }
             }
+            poll_training(app);
             if (app.synth_dirty && app.auto_synthesize && app.can_synthesize()) app.synthesize();
             if (range_changed) {
                 double duration = 0.0, fps = 0.0;
@@ -217,7 +231,7 @@ int main(int argc, char** argv) {
             // Screenshots hold the playhead until every clip is in, so frame N is frame N.
             // Synthesis counts as loading: the Result viewport is part of the picture.
             const bool loads_done = std::none_of(app.slots.begin(), app.slots.end(), [](const ClipSlot& s) { return s.loading(); }) &&
-                                    !app.synth.model_loading() && !app.synth.busy() &&
+                                    !app.synth.model_loading() && !app.synth.busy() && !app.model_panel.training.busy() &&
                                     !(app.synth_dirty && app.auto_synthesize && app.can_synthesize());
             const double waited = std::chrono::duration<double>(now - start).count();
             if (!screenshot || loads_done) app.timeline.advance(dt);
@@ -230,8 +244,8 @@ int main(int argc, char** argv) {
             bool reset_cameras = false;
             const float menu_h = draw_main_menu(app, reset_cameras);
             const ImVec2 display = ImGui::GetIO().DisplaySize;
-            const float timeline_h = 86.0f;
-            const float panel_w = std::clamp(display.x * 0.24f, 300.0f, 420.0f);
+            const PanelLayout layout = panel_layout(app.settings, display);
+            const float timeline_h = layout.timeline_h, panel_w = layout.panel_w;
             const float views_w = std::max(display.x - panel_w, 3.0f);
             const float views_h = std::max(display.y - menu_h - timeline_h, 1.0f);
             draw_clip_panel(app, ImVec2(0, menu_h), ImVec2(panel_w, views_h));
@@ -246,6 +260,7 @@ int main(int argc, char** argv) {
                                 : !app.synth.has_model()
                                     ? std::string("No flow model: put one at assets/models/flowstyle.fsm or load one in the Clips panel.")
                                     : std::string("Load a style and a content clip that map to the canonical skeleton.");
+            update_compare(app.compare, app.slots[kContentSlot].clip(), result, app.timeline.time_s, views[2]);
             for (size_t v = 0; v < views.size(); ++v) {
                 const LoadedClip* clip = v < kNumSlots ? app.slots[v].clip() : result_clip;
                 frames[v] = clip ? clip->display.frame_at(app.timeline.time_s) : 0;
@@ -258,6 +273,8 @@ int main(int argc, char** argv) {
                 views[v].ui(ImVec2(x0, menu_h), ImVec2(x1 - x0, views_h), clip, frames[v], app.view);
             }
             draw_timeline(app, ImVec2(0, menu_h + views_h), ImVec2(display.x, timeline_h));
+            draw_splitters(app.settings, layout, menu_h, display);
+            draw_export_dialog(app);
             draw_error_modal(app);
             handle_shortcuts(app);
 
@@ -285,7 +302,7 @@ int main(int argc, char** argv) {
                 const ImVec2 mouse = ImGui::GetIO().MousePos;
                 int next = views[kContentSlot].contains(mouse) ? kContentSlot : kStyleSlot;
                 for (const std::string& path : g_dropped) {
-                    app.request(next, path);
+                    open_dropped(app, path, next);
                     next = next == kStyleSlot ? kContentSlot : kStyleSlot;
                 }
                 g_dropped.clear();
@@ -342,7 +359,13 @@ int main(int argc, char** argv) {
                                                            : "no style and content clips");
             exit_code = 1;
         }
-        // 7. Shutdown: state for tests, then GL objects (scene, targets) while the context lives.
+        // 7. Shutdown: settings, state for tests, then GL objects (scene, targets) while the context lives.
+        {
+            int w = 0, h = 0;
+            glfwGetWindowSize(window, &w, &h);
+            if (fs::Status st = save_settings(app, w, h); !st)
+                std::fprintf(stderr, "flowstyle: settings not saved: %s\n", st.error().str().c_str());
+        }
         if (!opt.dump_state_path.empty()) {
             int w = 0, h = 0;
             glfwGetFramebufferSize(window, &w, &h);

@@ -1,6 +1,7 @@
 #include "app/gui/options.h"
 
 #include <charconv>
+#include <cstdlib>
 
 namespace fs::gui {
 
@@ -17,7 +18,8 @@ bool parse_int(const std::string& s, int& out, int lo, int hi) {
 const char* usage() {
     return "usage: flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]\n"
            "                 [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]\n"
-           "                 [--zero-init] [--export OUT.bvh]\n"
+           "                 [--zero-init] [--export OUT.bvh] [--compare]\n"
+           "                 [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]\n"
            "  --style, --content  clips to open (default: the sample clips in assets/clips)\n"
            "  --screenshot        after loading, run N frames (--frames, default 30), save the window, exit\n"
            "  --size              window size in pixels (default 1600x900)\n"
@@ -26,7 +28,10 @@ const char* usage() {
            "  --model             flow model to load (default: assets/models/flowstyle.fsm or the first *.fsm there)\n"
            "  --no-model          start without a model (the Result viewport stays empty)\n"
            "  --zero-init         start synthesis from the mean pose instead of the content's first frames\n"
-           "  --export            write the synthesized result as BVH once it is ready\n";
+           "  --export            write the synthesized result as BVH once it is ready\n"
+           "  --compare           start with the content ghosted on the result and foot contacts marked\n"
+           "  --train-folder      train a new model on DIR's clips (Model tab) into --train-out,\n"
+           "                      for --train-minutes (default 5) or --train-steps; screenshots wait for it\n";
 }
 
 Result<Options> parse_options(const std::vector<std::string>& args) {
@@ -43,6 +48,25 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
             o.no_model = true;
         } else if (a == "--zero-init") {
             o.zero_init = true;
+        } else if (a == "--compare") {
+            o.compare = true;
+        } else if (a == "--train-folder" || a == "--train-out") {
+            auto v = value("a path");
+            if (!v) return v.error();
+            (a == "--train-folder" ? o.train_folder : o.train_out) = *v;
+        } else if (a == "--train-minutes") {
+            auto v = value("minutes");
+            if (!v) return v.error();
+            char* end = nullptr;
+            o.train_minutes = std::strtod(v->c_str(), &end);
+            if (v->empty() || *end != '\0' || !(o.train_minutes > 0) || o.train_minutes > 1e6)
+                return make_error("--train-minutes: expected a positive number, found '" + *v + "'");
+        } else if (a == "--train-steps") {
+            auto v = value("a step count");
+            if (!v) return v.error();
+            int steps = 0;
+            if (!parse_int(*v, steps, 1, 100000000)) return make_error("--train-steps: expected a count >= 1, found '" + *v + "'");
+            o.train_steps = steps;
         } else if (a == "--style" || a == "--content" || a == "--screenshot" || a == "--dump-state" || a == "--model" ||
                    a == "--export") {
             auto v = value("a path");
@@ -67,11 +91,13 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
             if (x == std::string::npos || !parse_int(v->substr(0, x), o.width, 320, 16384) ||
                 !parse_int(v->substr(x + 1), o.height, 240, 16384))
                 return make_error("--size: expected WxH with W >= 320 and H >= 240, found '" + *v + "'");
+            o.size_given = true;
         } else {
             return make_error("unknown option '" + a + "'");
         }
     }
     if (o.no_model && !o.model_path.empty()) return make_error("--model and --no-model exclude each other");
+    if (o.train_folder.empty() != o.train_out.empty()) return make_error("--train-folder and --train-out go together");
     return o;
 }
 

@@ -1,12 +1,15 @@
 // Command line of the editor:
 //   flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]
 //             [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]
-//             [--zero-init] [--export OUT.bvh]
+//             [--zero-init] [--export OUT.bvh] [--compare]
+//             [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]
 // --screenshot runs N frames (default 30) once every requested clip has finished loading,
 // saves the whole window to OUT.png and exits 0. --dump-state writes the UI state (clips,
 // errors, timeline, synthesis) as JSON on exit, for tests. --model loads that model instead
 // of the shipped one (assets/models); --export writes the synthesized result when it is
-// ready (a screenshot run waits for synthesis).
+// ready (a screenshot run waits for synthesis). --compare starts with the Compare view on
+// (content ghosted on the result, foot contacts marked). --train-folder starts training a
+// new model on the Model tab (a screenshot run waits for it to finish).
 #pragma once
 
 #include "core/common/error.h"
@@ -23,8 +26,14 @@ struct Options {
     std::string dump_state_path;
     std::string model_path;
     std::string export_path;
+    std::string train_folder;
+    std::string train_out;
+    double train_minutes = 5;
+    long long train_steps = 0;   // 0 = the minutes alone
     bool zero_init = false;
     bool no_model = false;
+    bool compare = false;
+    bool size_given = false;     // --size was given (else the saved window size is used)
     int frames = 30;
     int width = 1600;
     int height = 900;

@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 namespace fs::gui {
@@ -34,7 +35,8 @@ const char* unit_name(double metres_per_unit) {
     return "custom";
 }
 
-void row(const char* label, const char* fmt, ...) IM_FMTARGS(2);
+}  // namespace
+
 void row(const char* label, const char* fmt, ...) {
     ImGui::TableNextRow();
     ImGui::TableSetColumnIndex(0);
@@ -45,6 +47,8 @@ void row(const char* label, const char* fmt, ...) {
     ImGui::TextWrappedV(fmt, args);
     va_end(args);
 }
+
+namespace {
 
 std::string join(const std::vector<std::string>& v, size_t max_items) {
     std::string s;
@@ -129,10 +133,10 @@ void slot_section(AppState& app, int index) {
         if ((ImGui::Button("Open", ImVec2(-1, 0)) || enter) && app.path_edit[static_cast<size_t>(index)][0] != '\0')
             app.request(index, app.path_edit[static_cast<size_t>(index)].data());
 
-        if (const LoadJob* job = slot.job()) {
+        if (slot.loading()) {
             const char spinner[] = "|/-\\";
             ImGui::TextColored(kWarnColor, "%c Loading %s (%.1f s)", spinner[static_cast<int>(ImGui::GetTime() * 8) % 4],
-                               job->path().c_str(), job->elapsed_s());
+                               slot.requested_path().c_str(), slot.loading_seconds());
         }
         if (!slot.error().empty()) {
             ImGui::PushStyleColor(ImGuiCol_Text, kErrorColor);
@@ -141,6 +145,7 @@ void slot_section(AppState& app, int index) {
         }
         if (const LoadedClip* c = slot.clip()) {
             clip_info(*c);
+            draw_mapping_section(app, index);
         } else if (!slot.loading()) {
             ImGui::TextDisabled("No clip. Type a path, pick one below, or drop a .bvh on the window.");
         }
@@ -341,7 +346,10 @@ void AppState::synthesize() {
 Status AppState::export_result(const std::string& path) {
     Status st = synth.export_bvh(path, export_canonical, export_restore_fps);
     export_ok = st.ok();
-    export_status = st ? "Wrote " + path : st.error().str();
+    std::error_code ec;
+    const std::filesystem::path where = std::filesystem::absolute(path, ec);
+    export_status = st ? "Wrote " + (ec ? path : where.string()) + (export_canonical ? " (canonical skeleton)" : " (on the content's rig)")
+                       : st.error().str();
     return st;
 }
 
@@ -354,6 +362,17 @@ float draw_main_menu(AppState& app, bool& reset_cameras) {
                 const std::string label = "Reload " + app.slots[static_cast<size_t>(i)].label();
                 if (ImGui::MenuItem(label.c_str(), nullptr, false, c != nullptr)) app.request(i, c->path);
             }
+            if (ImGui::MenuItem("Export result...", "Ctrl+E", false, app.synth.output() != nullptr)) open_export_dialog(app);
+            if (ImGui::BeginMenu("Recent clips", !app.settings.recent_clips.empty())) {
+                for (const std::string& p : app.settings.recent_clips) {
+                    if (ImGui::BeginMenu(p.c_str())) {
+                        if (ImGui::MenuItem("As style")) app.request(kStyleSlot, p);
+                        if (ImGui::MenuItem("As content")) app.request(kContentSlot, p);
+                        ImGui::EndMenu();
+                    }
+                }
+                ImGui::EndMenu();
+            }
             ImGui::Separator();
             if (ImGui::MenuItem("Quit", "Ctrl+Q")) app.quit = true;
             ImGui::EndMenu();
@@ -364,6 +383,9 @@ float draw_main_menu(AppState& app, bool& reset_cameras) {
             ImGui::MenuItem("Root trajectory", nullptr, &app.view.trajectory);
             ImGui::MenuItem("Link cameras", nullptr, &app.link_cameras);
             if (ImGui::MenuItem("Reset cameras")) reset_cameras = true;
+            ImGui::Separator();
+            ImGui::MenuItem("Compare: content ghosted on the result", "C", &app.compare.ghost_content);
+            ImGui::MenuItem("Foot contacts on the result", "K", &app.compare.contacts);
             ImGui::EndMenu();
         }
         if (ImGui::BeginMenu("Help")) {
@@ -395,6 +417,11 @@ void draw_clip_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
             browser_section(app);
             ImGui::EndTabItem();
         }
+        if (ImGui::BeginTabItem("Model", nullptr, app.model_panel.select_tab ? ImGuiTabItemFlags_SetSelected : 0)) {
+            draw_model_tab(app);
+            ImGui::EndTabItem();
+        }
+        app.model_panel.select_tab = false;
         ImGui::EndTabBar();
     }
     ImGui::End();
@@ -461,16 +488,16 @@ void draw_error_modal(AppState& app) {
     if (current.empty() && !app.pending_errors.empty()) {
         current = app.pending_errors.front();
         app.pending_errors.pop_front();
-        ImGui::OpenPopup("Could not load clip");
+        ImGui::OpenPopup("Could not load");
     }
     ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
     ImGui::SetNextWindowSizeConstraints(ImVec2(420, 0), ImVec2(720, 400));
-    if (ImGui::BeginPopupModal("Could not load clip", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    if (ImGui::BeginPopupModal("Could not load", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
         ImGui::PushTextWrapPos(680.0f);
         ImGui::TextColored(kErrorColor, "%s", current.c_str());
         ImGui::PopTextWrapPos();
         ImGui::Spacing();
-        ImGui::TextDisabled("The clip shown before (if any) is kept.");
+        ImGui::TextDisabled("What was shown before (if any) is kept; the editor carries on.");
         if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) ||
             ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
             current.clear();
@@ -490,6 +517,9 @@ void handle_shortcuts(AppState& app) {
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home))) t.seek_frame(0);
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_End))) t.seek_frame(t.num_frames() - 1);
     if (io.KeyCtrl && ImGui::IsKeyPressed('Q')) app.quit = true;
+    if (io.KeyCtrl && ImGui::IsKeyPressed('E', false)) open_export_dialog(app);
+    if (!io.KeyCtrl && ImGui::IsKeyPressed('C', false)) app.compare.ghost_content = !app.compare.ghost_content;
+    if (!io.KeyCtrl && ImGui::IsKeyPressed('K', false)) app.compare.contacts = !app.compare.contacts;
 }
 
 }  // namespace fs::gui

@@ -14,6 +14,8 @@ void draw_clip_panel(AppState& app, const ImVec2& pos, const ImVec2& size);
 void draw_timeline(AppState& app, const ImVec2& pos, const ImVec2& size);
 // Pops the oldest pending error into a modal; call after the other panels.
 void draw_error_modal(AppState& app);
+// One row of a two-column info table (label, formatted value wrapped); inside BeginTable.
+void row(const char* label, const char* fmt, ...) IM_FMTARGS(2);
 // Space toggles play, Left/Right step, Home/End jump (when no text field has focus).
 void handle_shortcuts(AppState& app);
 

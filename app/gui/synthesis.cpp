@@ -4,95 +4,60 @@
 #include "core/style/rig_export.h"
 
 #include <algorithm>
-#include <exception>
+#include <chrono>
 #include <filesystem>
 #include <vector>
 
 namespace fs::gui {
 
-struct Synthesizer::ModelJob {
-    std::string path;
-    std::atomic<bool> done{false};
-    std::optional<Result<flow::LoadedModel>> result;
-    std::thread thread;
+namespace {
 
-    explicit ModelJob(std::string p) : path(std::move(p)) {
-        thread = std::thread([this] {
-            try {
-                result.emplace(flow::load_model(path));
-            } catch (const std::exception& e) {
-                result.emplace(file_error(path, std::string("could not load the model: ") + e.what()));
-            }
-            done.store(true, std::memory_order_release);
-        });
-    }
-    ~ModelJob() {
-        if (thread.joinable()) thread.join();
-    }
-};
+// One transfer: encode the style, synthesize the content, detect the result's contacts.
+Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::LoadedModel& model, JobControl& control) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto enc = style::encode_style(model.model, model.stats, *request.style);
+    if (!enc) return file_error(request.style_name, enc.error().message);
+    style::TransferOptions opt;
+    opt.zero_init = request.zero_init;
+    opt.edit.temperature = request.temperature;
+    opt.progress = &control.progress;
+    opt.cancel = &control.cancel;
+    auto r = style::synthesize_content(model.model, model.stats, *enc, *request.content, opt);
+    if (!r) return r.error().cancelled() ? r.error() : file_error(request.content_name, r.error().message);
+    SynthOutput out;
+    out.result = std::move(r).value();
+    out.content = request.content;
+    out.content_clip = request.content_clip;
+    out.style_latent_frames = enc->frames;
+    out.style_nll_per_dim = enc->nll_per_dim;
+    out.zero_init = request.zero_init;
+    out.temperature = request.temperature;
+    LoadedClip& c = out.clip;
+    c.path = request.content_name;
+    const std::string content = std::filesystem::path(request.content_name).stem().string();
+    const std::string style_name = std::filesystem::path(request.style_name).stem().string();
+    c.name = "as " + style_name;   // short: the viewport overlay has one line for it
+    out.description = content + " in the style of " + style_name;
+    c.source_frames = out.result.motion.num_frames;
+    c.source_fps = out.result.motion.fps;
+    c.source_joints = kCanonicalJoints;
+    c.mapping = request.content->mapping;
+    c.units = request.content->units;
+    c.canonical = true;
+    c.display = display_from_canonical(out.result.motion);
+    // The contacts the export plants (the same detection, on the content's floor).
+    auto floor = style::foot_floor(*request.content);
+    auto locked = floor ? style::lock_feet(out.result.motion, *floor) : Result<style::FootLockResult>(floor.error());
+    if (locked)
+        out.contacts = std::move(locked->contacts);
+    else
+        out.contacts_error = locked.error().str();
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    c.load_seconds = out.seconds;
+    return out;
+}
 
-struct Synthesizer::Job {
-    SynthRequest request;
-    std::shared_ptr<flow::LoadedModel> model;
-    std::atomic<float> progress{0.0f};
-    std::atomic<bool> cancel{false};
-    std::atomic<bool> done{false};
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-    std::optional<Result<SynthOutput>> result;
-    std::thread thread;
-
-    Job(SynthRequest r, std::shared_ptr<flow::LoadedModel> m) : request(std::move(r)), model(std::move(m)) {
-        thread = std::thread([this] {
-            try {
-                result.emplace(run());
-            } catch (const std::exception& e) {
-                result.emplace(make_error(std::string("synthesis failed: ") + e.what()));
-            }
-            done.store(true, std::memory_order_release);
-        });
-    }
-    ~Job() {
-        cancel.store(true);
-        if (thread.joinable()) thread.join();
-    }
-
-    Result<SynthOutput> run() {
-        const auto t0 = std::chrono::steady_clock::now();
-        auto enc = style::encode_style(model->model, model->stats, *request.style);
-        if (!enc) return file_error(request.style_name, enc.error().message);
-        style::TransferOptions opt;
-        opt.zero_init = request.zero_init;
-        opt.edit.temperature = request.temperature;
-        opt.progress = &progress;
-        opt.cancel = &cancel;
-        auto r = style::synthesize_content(model->model, model->stats, *enc, *request.content, opt);
-        if (!r) return r.error().cancelled() ? r.error() : file_error(request.content_name, r.error().message);
-        SynthOutput out;
-        out.result = std::move(r).value();
-        out.content = request.content;
-        out.content_clip = request.content_clip;
-        out.style_latent_frames = enc->frames;
-        out.style_nll_per_dim = enc->nll_per_dim;
-        out.zero_init = request.zero_init;
-        out.temperature = request.temperature;
-        LoadedClip& c = out.clip;
-        c.path = request.content_name;
-        const std::string content = std::filesystem::path(request.content_name).stem().string();
-        const std::string style_name = std::filesystem::path(request.style_name).stem().string();
-        c.name = "as " + style_name;   // short: the viewport overlay has one line for it
-        out.description = content + " in the style of " + style_name;
-        c.source_frames = out.result.motion.num_frames;
-        c.source_fps = out.result.motion.fps;
-        c.source_joints = kCanonicalJoints;
-        c.mapping = request.content->mapping;
-        c.units = request.content->units;
-        c.canonical = true;
-        c.display = display_from_canonical(out.result.motion);
-        out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        c.load_seconds = out.seconds;
-        return out;
-    }
-};
+}  // namespace
 
 Synthesizer::Synthesizer() = default;
 Synthesizer::~Synthesizer() = default;   // jobs cancel and join in their destructors
@@ -100,22 +65,12 @@ Synthesizer::~Synthesizer() = default;   // jobs cancel and join in their destru
 void Synthesizer::request_model(const std::string& path) {
     requested_model_ = path;
     model_error_.clear();
-    // A load in flight is superseded: it finishes in retired_models_ and is dropped.
-    if (model_job_) retired_models_.push_back(std::move(model_job_));
-    model_job_ = std::make_unique<ModelJob>(path);
+    // A load in flight is superseded: it finishes on its own and is dropped.
+    model_job_.start([path](JobControl&) { return flow::load_model(path); }, path);
 }
 
 void Synthesizer::request(SynthRequest r) {
     error_.clear();
-    if (job_) {
-        job_->cancel.store(true);
-        pending_ = std::move(r);   // starts once the running job has stopped
-        return;
-    }
-    start(std::move(r));
-}
-
-void Synthesizer::start(SynthRequest r) {
     if (!model_) {
         error_ = "no model loaded";
         return;
@@ -124,50 +79,30 @@ void Synthesizer::start(SynthRequest r) {
         error_ = "synthesis needs a style and a content clip that map to the canonical skeleton";
         return;
     }
-    job_ = std::make_unique<Job>(std::move(r), model_);
+    // Queued behind a running transfer, which is cancelled; the newest request wins.
+    std::string label = r.content_name;
+    job_.start([r = std::move(r), model = model_](JobControl& control) { return run_transfer(r, *model, control); },
+               std::move(label));
 }
 
-void Synthesizer::cancel() {
-    pending_.reset();
-    if (job_) job_->cancel.store(true);
-}
-
-float Synthesizer::progress() const { return job_ ? job_->progress.load(std::memory_order_relaxed) : 0.0f; }
-
-double Synthesizer::elapsed_s() const {
-    return job_ ? std::chrono::duration<double>(std::chrono::steady_clock::now() - job_->start).count() : 0.0;
-}
+void Synthesizer::cancel() { job_.cancel(); }
 
 Synthesizer::Event Synthesizer::poll() {
-    std::erase_if(retired_models_, [](const std::unique_ptr<ModelJob>& j) { return j->done.load(std::memory_order_acquire); });
-    if (model_job_ && model_job_->done.load(std::memory_order_acquire)) {
-        std::unique_ptr<ModelJob> j = std::move(model_job_);
-        j->thread.join();
-        Result<flow::LoadedModel>& r = *j->result;
-        if (!r) {
-            model_error_ = r.error().str();
+    if (std::optional<Result<flow::LoadedModel>> r = model_job_.poll()) {
+        if (!*r) {
+            model_error_ = r->error().str();
             return Event::ModelFailed;
         }
-        model_ = std::make_shared<flow::LoadedModel>(std::move(r).value());
-        model_path_ = j->path;
+        model_ = std::make_shared<flow::LoadedModel>(std::move(*r).value());
+        model_path_ = requested_model_;
         return Event::ModelLoaded;
     }
-    if (job_ && job_->done.load(std::memory_order_acquire)) {
-        std::unique_ptr<Job> j = std::move(job_);
-        j->thread.join();
-        const bool superseded = pending_.has_value();
-        if (superseded) {
-            SynthRequest next = std::move(*pending_);
-            pending_.reset();
-            start(std::move(next));
-        }
-        Result<SynthOutput>& r = *j->result;
-        if (superseded) return Event::None;   // its result is stale either way
-        if (!r) {
-            error_ = r.error().str();
+    if (std::optional<Result<SynthOutput>> r = job_.poll()) {
+        if (!*r) {
+            error_ = r->error().str();
             return Event::SynthFailed;
         }
-        output_ = std::make_unique<SynthOutput>(std::move(r).value());
+        output_ = std::make_unique<SynthOutput>(std::move(*r).value());
         ++completed_;
         return Event::Synthesized;
     }

@@ -1,25 +1,23 @@
 // Synthesis off the UI thread: loading a model file and running style transfer.
 //
 // Synthesizer is owned by the UI thread. request_model() and request() return at once;
-// the work runs on a std::thread per job (the clip_loader pattern) and poll(), called
-// once per frame, picks up what finished. A FlowModel is not thread-safe, so at most one
-// transfer job runs at a time: a new request while one runs sets the running job's cancel
-// flag and waits (queued, not blocking) until it has stopped. The progress value is an
-// atomic the UI reads each frame.
+// each runs as a BackgroundJob (background_job.h) and poll(), called once per frame,
+// picks up what finished. Model loads supersede each other (Retire). A FlowModel is not
+// thread-safe, so at most one transfer runs at a time (Queue): a new request while one
+// runs sets the running job's cancel flag and waits (queued, not blocking) until it has
+// stopped. The progress value is an atomic the UI reads each frame.
 #pragma once
 
+#include "app/gui/background_job.h"
 #include "app/gui/clip_loader.h"
 #include "core/common/error.h"
 #include "core/flow/model_file.h"
 #include "core/rig/canonical_motion.h"
+#include "core/style/foot_lock.h"
 #include "core/style/style_transfer.h"
 
-#include <atomic>
-#include <chrono>
 #include <memory>
-#include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace fs::gui {
@@ -44,6 +42,11 @@ struct SynthOutput {
     bool zero_init = false;
     float temperature = 1.0f;
     double seconds = 0;                                // encode + synthesize, wall clock
+    // Foot contacts on the result (core/style/foot_lock.h's detection, the content's
+    // floor), in the result's frames: what the Compare view marks. Empty when the
+    // detection failed (contacts_error says why).
+    std::vector<style::FootContact> contacts;
+    std::string contacts_error;
 };
 
 class Synthesizer {
@@ -64,13 +67,13 @@ public:
     bool has_model() const { return model_ != nullptr; }
     const std::string& model_path() const { return model_path_; }
     const flow::LoadedModel* model() const { return model_.get(); }
-    bool model_loading() const { return model_job_ != nullptr; }
+    bool model_loading() const { return model_job_.running(); }
     const std::string& requested_model() const { return requested_model_; }
     const std::string& model_error() const { return model_error_; }
 
-    bool busy() const { return job_ != nullptr || pending_.has_value(); }
-    float progress() const;
-    double elapsed_s() const;
+    bool busy() const { return job_.busy(); }
+    float progress() const { return job_.progress(); }
+    double elapsed_s() const { return job_.elapsed_s(); }
     const SynthOutput* output() const { return output_.get(); }
     const std::string& error() const { return error_; }
     int completed() const { return completed_; }   // transfers finished so far
@@ -81,16 +84,10 @@ public:
     Status export_bvh(const std::string& path, bool canonical, bool restore_fps) const;
 
 private:
-    struct ModelJob;
-    struct Job;
-    void start(SynthRequest r);
-
     std::shared_ptr<flow::LoadedModel> model_;
     std::string model_path_, requested_model_, model_error_;
-    std::unique_ptr<ModelJob> model_job_;
-    std::vector<std::unique_ptr<ModelJob>> retired_models_;
-    std::unique_ptr<Job> job_;
-    std::optional<SynthRequest> pending_;
+    BackgroundJob<flow::LoadedModel> model_job_{BackgroundJob<flow::LoadedModel>::Overlap::Retire};
+    BackgroundJob<SynthOutput> job_{BackgroundJob<SynthOutput>::Overlap::Queue};
     std::unique_ptr<SynthOutput> output_;
     std::string error_;
     int completed_ = 0;

@@ -12,6 +12,8 @@ const glm::vec3 kCentreColor(0.80f, 0.80f, 0.83f);
 const glm::vec3 kLeftColor(0.96f, 0.56f, 0.24f);    // warm: left limbs
 const glm::vec3 kRightColor(0.28f, 0.62f, 0.98f);   // cool: right limbs
 const glm::vec4 kBackground(0.105f, 0.110f, 0.122f, 1.0f);
+const glm::vec3 kGhostColor(0.62f, 0.92f, 0.78f);    // the compared clip, translucent
+const glm::vec3 kMarkerColor(1.0f, 0.88f, 0.22f);    // the overlay text of the markers
 
 ImU32 to_u32(const glm::vec3& c, float a = 1.0f) { return ImGui::GetColorU32(ImVec4(c.r, c.g, c.b, a)); }
 
@@ -124,6 +126,14 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
             std::snprintf(line, sizeof(line), "mapping: %zu of 21 joints missing", clip->mapping.missing.size());
             text_with_shadow(dl, p, IM_COL32(250, 200, 90, 255), line);
         }
+        if (overlay.ghost) {
+            p.y += ImGui::GetTextLineHeightWithSpacing();
+            text_with_shadow(dl, p, to_u32(kGhostColor), ("ghost: " + overlay.ghost_label).c_str());
+        }
+        if (!overlay.marker_label.empty()) {
+            p.y += ImGui::GetTextLineHeightWithSpacing();
+            text_with_shadow(dl, p, to_u32(kMarkerColor), overlay.marker_label.c_str());
+        }
         // Legend, top right.
         const char* l = "L";
         const char* r = "R";
@@ -178,6 +188,30 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
         pose.joint_radii = d->radii;
         render::SkeletonStyle style;
         style.shadow = view.shadows;
+        scene.skeleton.draw(pose, cam, style);
+    }
+    // Overlays after the opaque skeleton: the ghost blends over it without writing depth.
+    if (const DisplayMotion* g = overlay.ghost; g && g->num_frames > 0) {
+        ghost_colors_.assign(static_cast<size_t>(g->num_joints), kGhostColor);
+        render::SkeletonPose pose;
+        pose.positions = g->frame(std::clamp(overlay.ghost_frame, 0, g->num_frames - 1));
+        pose.parents = g->parents;
+        pose.colors = ghost_colors_;
+        pose.joint_radii = g->radii;
+        render::SkeletonStyle style;
+        style.shadow = false;
+        style.opacity = 0.38f;
+        scene.skeleton.draw(pose, cam, style);
+    }
+    if (!overlay.markers.empty()) {
+        marker_parents_.assign(overlay.markers.size(), -1);
+        render::SkeletonPose pose;
+        pose.positions = overlay.markers;
+        pose.parents = marker_parents_;
+        pose.colors = overlay.marker_colors;
+        render::SkeletonStyle style;
+        style.shadow = false;
+        style.joint_radius = 0.045f;
         scene.skeleton.draw(pose, cam, style);
     }
     target_.resolve();

@@ -37,6 +37,17 @@ struct ViewSettings {
     int samples = 4;          // MSAA samples per viewport
 };
 
+// Extra things one viewport draws over its clip this frame (the Compare view, compare.h).
+struct ViewOverlay {
+    const DisplayMotion* ghost = nullptr;   // drawn translucent in one tint; null = none
+    int ghost_frame = 0;
+    std::string ghost_label;                 // named in the overlay text
+    std::vector<glm::vec3> markers;          // spheres, metres, Y up (foot contacts)
+    std::vector<glm::vec3> marker_colors;    // one per marker
+    std::string marker_label;                // e.g. "contact: L", shown while markers are drawn
+    void clear() { *this = ViewOverlay(); }
+};
+
 class Viewport {
 public:
     // `placeholder`: what the viewport says when it has nothing to draw.
@@ -56,6 +67,7 @@ public:
     render::OrbitCamera camera;
     bool follow = true;
     std::string note;   // extra line under the placeholder (e.g. why the slot is empty)
+    ViewOverlay overlay;   // set each frame before ui() by whoever owns it (compare.h)
 
 private:
     std::string title_;
@@ -64,7 +76,8 @@ private:
     ImVec2 image_min_{0, 0}, image_max_{0, 0};
     bool camera_moved_ = false;
     std::string status_;   // last render error, shown in the overlay
-    std::vector<glm::vec3> colors_;
+    std::vector<glm::vec3> colors_, ghost_colors_;
+    std::vector<int> marker_parents_;
 };
 
 }  // namespace fs::gui

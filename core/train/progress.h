@@ -16,6 +16,7 @@ struct ProgressInfo {
     double samples_per_s = 0;
     double train_nll = 0;       // per dim; NaN: none yet
     double test_nll = 0;        // per dim; NaN: none yet
+    long long test_step = -1;   // step of the held-out evaluation test_nll comes from; -1: none
 };
 
 class Progress {

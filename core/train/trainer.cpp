@@ -333,8 +333,9 @@ Result<TrainReport> Trainer::run() {
         last_row = now_s();
         return csv.append(row);
     };
-    auto progress = [&](bool force) {
-        if (!t.progress) return;
+    // `bar` false: only the on_progress observer (after the bar has finished).
+    auto progress = [&](bool force, bool bar = true) {
+        if (!(t.progress && bar) && !o.on_progress) return;
         ProgressInfo p;
         p.step = t.state.step;
         p.epoch = epoch();
@@ -343,6 +344,7 @@ Result<TrainReport> Trainer::run() {
         p.samples_per_s = steps_per_s * t.state.batch;
         p.train_nll = acc_n > 0 ? acc_loss / static_cast<double>(acc_n) / kPoseDim : last_train_nll;
         p.test_nll = t.state.last_test_nll;
+        p.test_step = t.state.last_eval_step;
         double frac = 0, eta = -1;
         auto take = [&](double f, double e) {
             frac = std::max(frac, f);
@@ -360,7 +362,8 @@ Result<TrainReport> Trainer::run() {
         if (o.max_minutes > 0) take(t.state.train_seconds / (60 * o.max_minutes), std::max(0.0, 60 * o.max_minutes - t.state.train_seconds));
         p.fraction = frac;
         p.eta_s = eta;
-        t.progress->update(p, force);
+        if (t.progress && bar) t.progress->update(p, force);
+        if (o.on_progress) o.on_progress(p);
     };
     auto eval_and_log = [&]() -> Status {
         const double e0 = now_s();
@@ -406,6 +409,7 @@ Result<TrainReport> Trainer::run() {
 
     if (!rep.interrupted && t.state.last_eval_step != t.state.step) {
         if (auto st = eval_and_log(); !st) return st.error();
+        progress(true, false);   // the final held-out point, for the observer
     } else if (acc_n > 0) {
         if (auto st = write_row(std::numeric_limits<double>::quiet_NaN()); !st) return st.error();
     }

@@ -33,11 +33,13 @@
 #include "core/train/data_parallel.h"
 #include "core/train/evaluate.h"
 #include "core/train/lr_schedule.h"
+#include "core/train/progress.h"
 #include "core/common/rng.h"
 #include "core/train/sampler.h"
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -69,6 +71,10 @@ struct TrainOptions {
     int progress_tty = -1;         // -1: isatty(stderr)
     int max_consecutive_bad = 10;  // non-finite batches in a row before giving up
     const std::atomic<bool>* interrupt = nullptr;   // set (e.g. by SIGINT): save and stop
+    // Called on the training thread after every step and at the end (whether or not
+    // `progress` is on): what the terminal bar shows, for a GUI's bar and held-out curve
+    // (a new point whenever test_step changes). Must be quick; run() waits on it.
+    std::function<void(const ProgressInfo&)> on_progress;
     // Data-parallel training (core/train/data_parallel.h); null = one process. Every rank
     // runs the same loop on the same data; rank 0 alone writes the model, checkpoints,
     // the CSV and progress. The batch is the global batch, split over the ranks.

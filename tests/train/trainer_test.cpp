@@ -233,6 +233,34 @@ TEST_CASE("an interrupt saves a checkpoint and the model and stops", "[trainer]"
     CHECK(m->model.initialized());
 }
 
+TEST_CASE("on_progress sees every step and each held-out evaluation, without the terminal bar", "[trainer][progress]") {
+    Dataset d = test::synthetic_dataset(6, 50, 10);
+    TrainOptions o = quiet(12);
+    auto t0 = Trainer::create(new_model(tiny_config()), d, o);
+    REQUIRE(t0.ok());
+    const int64_t per_epoch = t0->steps_per_epoch();
+    o.max_steps = 3 * per_epoch + 1;   // three evaluations in the loop, one at the end
+    o.eval_every_epochs = 1;
+    std::vector<ProgressInfo> seen;
+    o.on_progress = [&](const ProgressInfo& p) { seen.push_back(p); };
+    auto t = Trainer::create(new_model(tiny_config()), d, o);
+    REQUIRE(t.ok());
+    auto r = t->run();
+    REQUIRE(r.ok());
+    REQUIRE(seen.size() >= static_cast<size_t>(o.max_steps));
+    std::vector<long long> evals;
+    for (size_t i = 0; i < seen.size(); ++i) {
+        if (i > 0) CHECK(seen[i].step >= seen[i - 1].step);
+        if (seen[i].test_step >= 0 && (evals.empty() || evals.back() != seen[i].test_step)) {
+            evals.push_back(seen[i].test_step);
+            CHECK(std::isfinite(seen[i].test_nll));
+        }
+    }
+    CHECK(evals == std::vector<long long>{per_epoch, 2 * per_epoch, 3 * per_epoch, o.max_steps});
+    CHECK(seen.back().fraction == Approx(1.0));
+    CHECK(seen.back().test_nll == Approx(r->test.nll_per_dim));
+}
+
 TEST_CASE("run needs a budget", "[trainer]") {
     Dataset d = test::synthetic_dataset(4, 40, 7);
     TrainOptions o = quiet(0);

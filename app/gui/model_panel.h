@@ -1,0 +1,42 @@
+// The Model tab of the left panel: the loaded model (configuration, parameters, training
+// data and body, as `flowstyle-cli info` reads them from the model file), loading another
+// one (path field, file dialog, recent models), and training a new one on a folder in the
+// background (training_job.h): progress bar, live held-out NLL curve, cancel that keeps a
+// resumable checkpoint, then "Use it".
+#pragma once
+
+#include "app/gui/file_dialog.h"
+#include "app/gui/training_job.h"
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace fs::gui {
+
+struct AppState;
+
+struct ModelPanel {
+    FileDialog model_dialog, folder_dialog, out_dialog;
+    TrainingJob training;
+    std::array<char, 1024> train_folder{}, train_out{};
+    int config = 0;             // index into the configurations offered (compact, baseline, wen2021)
+    float minutes = 5.0f;       // training-step budget
+    float eval_every = 0.25f;   // epochs between held-out evaluations
+    long long max_steps = 0;    // > 0: a step budget as well (the command line's --train-steps)
+    bool resume = false;
+    std::string train_status;   // the last run's outcome or error
+    bool train_ok = false;
+    std::optional<TrainingOutcome> outcome;   // the last finished (or cancelled) run
+    bool select_tab = false;    // bring the Model tab to the front next frame
+};
+
+void draw_model_tab(AppState& app);
+// Once per frame, whatever tab is shown: picks up a finished training run.
+void poll_training(AppState& app);
+// Starts training with the panel's fields.
+void start_training(AppState& app);
+// Fills the fields, shows the Model tab and starts (--train-folder); steps 0 = minutes only.
+void start_training(AppState& app, const std::string& folder, const std::string& out, double minutes, long long steps);
+
+}  // namespace fs::gui

@@ -68,7 +68,7 @@ TEST_CASE("a job's result is handed out once, with its progress while it runs", 
     CHECK_FALSE(job.poll().has_value());   // once only
 }
 
-TEST_CASE("cancel stops the work; its cancelled Error is the result", "[background_job]") {
+TEST_CASE("cancel stops the work and its cancelled Error is the result", "[background_job]") {
     Gauge g;
     BackgroundJob<int> job;
     job.start(until_cancelled(g, 1));

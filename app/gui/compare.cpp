@@ -1,16 +1,32 @@
 #include "app/gui/compare.h"
 
+#include "core/rig/canonical_skeleton.h"
+
+#include <cmath>
+
 namespace fs::gui {
 
-void contact_markers(const std::vector<style::FootContact>& contacts, int frame, std::vector<glm::vec3>& positions,
-                     std::vector<glm::vec3>& colors) {
-    positions.clear();
-    colors.clear();
+void contact_markers(const std::vector<style::FootContact>& contacts, int frame, std::span<const glm::vec3> canonical_pose,
+                     ViewOverlay& out) {
+    out.markers.clear();
+    out.marker_colors.clear();
+    out.marker_radii.clear();
     for (const style::FootContact& c : contacts) {
         if (frame < c.first || frame > c.last) continue;
-        positions.emplace_back(static_cast<float>(c.planted.x()), static_cast<float>(c.planted.y()), static_cast<float>(c.planted.z()));
-        // Left warm, right cool, as the limbs; lighter so they read against the bones.
-        colors.push_back(c.side == 0 ? glm::vec3(1.0f, 0.80f, 0.35f) : glm::vec3(0.55f, 0.85f, 1.0f));
+        const int toe = c.side == 0 ? kToesL : kToesR;
+        const glm::vec3 colour = c.side == 0 ? glm::vec3(1.0f, 0.95f, 0.25f) : glm::vec3(0.85f, 1.0f, 0.25f);
+        if (toe < static_cast<int>(canonical_pose.size())) {
+            out.markers.push_back(canonical_pose[static_cast<size_t>(toe)]);
+            out.marker_colors.push_back(colour);
+            out.marker_radii.push_back(0.055f);   // engulfs the toe joint (0.032 m)
+        }
+        // Where the export holds the toe, when it is not where the toe is now.
+        const glm::vec3 held(static_cast<float>(c.planted.x()), static_cast<float>(c.planted.y()), static_cast<float>(c.planted.z()));
+        if (out.markers.empty() || glm::length(held - out.markers.back()) > 0.05f) {
+            out.markers.push_back(held);
+            out.marker_colors.push_back(colour * 0.7f);
+            out.marker_radii.push_back(0.035f);
+        }
     }
 }
 
@@ -25,8 +41,9 @@ void update_compare(const CompareSettings& settings, const LoadedClip* content, 
         o.ghost_label = content->name + " (content)";
     }
     if (settings.contacts) {
-        const int frame = result->clip.display.frame_at(time_s);
-        contact_markers(result->contacts, frame, o.markers, o.marker_colors);
+        const DisplayMotion& d = result->clip.display;
+        const int frame = d.frame_at(time_s);
+        if (d.num_frames > 0) contact_markers(result->contacts, frame, d.frame(frame), o);
         if (!result->contacts_error.empty()) {
             o.marker_label = "contacts: " + result->contacts_error;
         } else {

@@ -1,12 +1,15 @@
 // Compare: the Content clip ghosted over the Result in the Result viewport (both are on
 // the content's root trajectory and canonical body, so they line up frame for frame),
-// and the Result's foot contacts marked where the export plants them: the toe's held
-// point while a contact covers the shown frame (SynthOutput::contacts, detected by
+// and the Result's foot contacts marked: the toe while a contact covers the shown frame,
+// and the point the export holds it at (SynthOutput::contacts, detected by
 // core/style/foot_lock.h, the definition the export uses).
 #pragma once
 
 #include "app/gui/synthesis.h"
 #include "app/gui/viewport.h"
+
+#include <span>
+#include <vector>
 
 namespace fs::gui {
 
@@ -20,9 +23,11 @@ struct CompareSettings {
 void update_compare(const CompareSettings& settings, const LoadedClip* content, const SynthOutput* result, double time_s,
                     Viewport& result_view);
 
-// The contacts covering `frame`: one marker per side in contact, at the held toe point.
-// Colours: the side's limb tint, brightened. Pure, for tests.
-void contact_markers(const std::vector<style::FootContact>& contacts, int frame, std::vector<glm::vec3>& positions,
-                     std::vector<glm::vec3>& colors);
+// The contacts covering `frame` into out's markers: per side in contact a large marker on
+// the toe (`canonical_pose`: the frame's 21 canonical joints) and, when the export holds
+// the toe elsewhere (more than 5 cm away: it slides), a small one where it is held.
+// Yellow (left) and lime (right): no bone has those colours.
+void contact_markers(const std::vector<style::FootContact>& contacts, int frame, std::span<const glm::vec3> canonical_pose,
+                     ViewOverlay& out);
 
 }  // namespace fs::gui

@@ -214,6 +214,14 @@ void train_section(AppState& app) {
             ImGui::TextColored(kOk, "in use");
         }
     }
+    // The panel is taller than the window: bring the run's progress into view when it
+    // starts, when its curve appears and when it ends.
+    if ((mp.shown_points == 0) != snap.curve_nll.empty()) mp.scroll_to_end = true;
+    mp.shown_points = snap.curve_nll.size();
+    if (mp.scroll_to_end) {
+        ImGui::SetScrollHereY(1.0f);
+        mp.scroll_to_end = false;
+    }
 }
 
 }  // namespace
@@ -236,6 +244,7 @@ void start_training(AppState& app) {
     }
     mp.train_ok = true;
     mp.train_status.clear();
+    mp.scroll_to_end = true;
 }
 
 void start_training(AppState& app, const std::string& folder, const std::string& out, double minutes, long long steps) {
@@ -269,6 +278,7 @@ void poll_training(AppState& app) {
     mp.train_ok = true;
     mp.train_status = line;
     mp.outcome = o;
+    mp.scroll_to_end = true;
     std::fprintf(stderr, "flowstyle: training: %s\n", line);
 }
 

@@ -29,6 +29,8 @@ struct ModelPanel {
     bool train_ok = false;
     std::optional<TrainingOutcome> outcome;   // the last finished (or cancelled) run
     bool select_tab = false;    // bring the Model tab to the front next frame
+    size_t shown_points = 0;    // curve points drawn last frame: a new curve or outcome scrolls to it
+    bool scroll_to_end = false;
 };
 
 void draw_model_tab(AppState& app);

@@ -98,7 +98,28 @@ std::string state_json(const AppState& app, int window_width, int window_height,
                                                  : "needs style and content clips that map to the canonical skeleton";
     }
     result["export"] = {{"status", app.export_status}, {"ok", app.export_ok}};
+    if (const SynthOutput* o = sy.output()) {
+        result["contacts"] = o->contacts.size();
+        result["contacts_error"] = o->contacts_error;
+    }
     j["result"] = result;
+    j["compare"] = {{"ghost_content", app.compare.ghost_content}, {"contacts", app.compare.contacts}};
+    // The Model tab's training run.
+    const ModelPanel& mp = app.model_panel;
+    const TrainingSnapshot snap = mp.training.snapshot();
+    nlohmann::json training = {{"busy", mp.training.busy()}, {"phase", snap.phase}, {"data", snap.data},
+                               {"status", mp.train_status}, {"ok", mp.train_ok}, {"curve_steps", snap.curve_step},
+                               {"curve_nll", snap.curve_nll}, {"step", snap.progress.step}};
+    if (mp.outcome)
+        training["outcome"] = {{"model", mp.outcome->model_path}, {"checkpoint", mp.outcome->checkpoint},
+                               {"interrupted", mp.outcome->interrupted}, {"steps", mp.outcome->steps}};
+    j["training"] = training;
+    j["settings"] = {{"path", app.settings_path},
+                     {"recent_clips", app.settings.recent_clips},
+                     {"recent_models", app.settings.recent_models},
+                     {"browser_folder", app.browser.folder},
+                     {"panel_width", app.settings.panel_width},
+                     {"timeline_height", app.settings.timeline_height}};
     // Error messages quote file bytes, which need not be UTF-8.
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

@@ -209,9 +209,9 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
         pose.positions = overlay.markers;
         pose.parents = marker_parents_;
         pose.colors = overlay.marker_colors;
+        pose.joint_radii = overlay.marker_radii;
         render::SkeletonStyle style;
         style.shadow = false;
-        style.joint_radius = 0.045f;
         scene.skeleton.draw(pose, cam, style);
     }
     target_.resolve();

@@ -44,6 +44,7 @@ struct ViewOverlay {
     std::string ghost_label;                 // named in the overlay text
     std::vector<glm::vec3> markers;          // spheres, metres, Y up (foot contacts)
     std::vector<glm::vec3> marker_colors;    // one per marker
+    std::vector<float> marker_radii;         // one per marker, metres
     std::string marker_label;                // e.g. "contact: L", shown while markers are drawn
     void clear() { *this = ViewOverlay(); }
 };

@@ -2,12 +2,16 @@
 """Check a screenshot PNG without third-party modules (zlib only).
 
 usage: png_check.py FILE.png WIDTH HEIGHT [--skeleton-in X0 X1 ...] [--empty-in X0 X1]
+                    [--ghost-in X0 X1] [--marker-in X0 X1]
 
 Decodes 8-bit RGB/RGBA PNGs (all five row filters), checks the size, that the picture is
 not blank (many distinct colours, real contrast) and, for each --skeleton-in column band
 given as fractions of the width (rows 12%-85% of the height, where the 3D views are), that both limb tints are drawn there: warm orange
 (left limbs) and cool blue (right limbs). --empty-in is the control: a band that must have
 next to none of either (the world axes are also red and blue, but not these hues).
+--ghost-in: the Compare view's translucent mint skeleton is drawn in the band (green above
+red and blue, which no limb, bone, floor or axis has); --marker-in: foot-contact markers
+(yellow and lime: green as high as red, unlike the orange limbs' highlights) in the band's lower part (rows 30%-85%, below the overlay text).
 """
 import struct
 import sys
@@ -60,17 +64,23 @@ def decode(path):
 
 def main():
     path, want_w, want_h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-    bands, empty = [], []
+    bands, empty, ghost, marker = [], [], [], []
     args, target = sys.argv[4:], None
     for a in args:
         if a == "--skeleton-in":
             target = bands
         elif a == "--empty-in":
             target = empty
+        elif a == "--ghost-in":
+            target = ghost
+        elif a == "--marker-in":
+            target = marker
         else:
             target.append(float(a))
     bands = list(zip(bands[0::2], bands[1::2]))
     empty = list(zip(empty[0::2], empty[1::2]))
+    ghost = list(zip(ghost[0::2], ghost[1::2]))
+    marker = list(zip(marker[0::2], marker[1::2]))
     w, h, bpp, rows = decode(path)
     if (w, h) != (want_w, want_h):
         raise SystemExit(f"{path}: size {w}x{h}, expected {want_w}x{want_h}")
@@ -116,6 +126,27 @@ def main():
         print(f"  control band {x0f:.2f}-{x1f:.2f}: {warm} warm px, {cool} cool px")
         if warm > 30 or cool > 30:
             raise SystemExit(f"{path}: limb colours found in band {x0f:.2f}-{x1f:.2f}, which should be empty")
+
+    def count_where(x0f, x1f, y0f, y1f, test):
+        x0, x1 = int(x0f * w), int(x1f * w)
+        found = 0
+        for y in range(int(y0f * h), int(y1f * h)):
+            r = rows[y]
+            for x in range(x0, x1):
+                if test(r[x * bpp], r[x * bpp + 1], r[x * bpp + 2]):
+                    found += 1
+        return found
+
+    for x0f, x1f in ghost:
+        n = count_where(x0f, x1f, 0.12, 0.85, lambda R, G, B: G > 70 and G - R > 18 and G - B > 6)
+        print(f"  ghost band {x0f:.2f}-{x1f:.2f}: {n} mint px")
+        if n < 150:
+            raise SystemExit(f"{path}: no ghosted skeleton in band {x0f:.2f}-{x1f:.2f}")
+    for x0f, x1f in marker:
+        n = count_where(x0f, x1f, 0.30, 0.85, lambda R, G, B: G > 160 and G > R - 20 and B < 0.5 * G)
+        print(f"  marker band {x0f:.2f}-{x1f:.2f}: {n} yellow px")
+        if n < 40:
+            raise SystemExit(f"{path}: no foot-contact marker in band {x0f:.2f}-{x1f:.2f}")
 
 
 if __name__ == "__main__":

@@ -57,7 +57,8 @@ struct AppState {
     std::string settings_path;
     bool settings_corrupt = false;   // the file read at start was not valid: kept aside on save
 
-    void request(int slot, const std::string& path);
+    // `mapping`: a JSON joint mapping file for the clip's rig (empty = automatic).
+    void request(int slot, const std::string& path, const std::string& mapping = {});
     void request_model(const std::string& path);
     // Both clips canonical and a model loaded.
     bool can_synthesize() const;

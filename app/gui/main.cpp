@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
             content = sample_clip("dataset-2_walk_normal_001.bvh");
         }
         if (!style.empty()) app.request(kStyleSlot, style);
-        if (!content.empty()) app.request(kContentSlot, content);
+        if (!content.empty()) app.request(kContentSlot, content, opt.mapping_path);
         {
             std::error_code ec;
             const std::string clips_dir = std::filesystem::path(FLOWSTYLE_ASSETS_DIR) / "clips";
@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
                                  app.slots[static_cast<size_t>(i)].label().c_str(), c->path.c_str(), c->source_frames,
                                  c->source_fps, c->mapping.rig.c_str(), c->canonical ? "canonical" : "raw FK");
                     views[static_cast<size_t>(i)].frame_clip(*c, 0);
-                    add_recent(app.settings.recent_clips, c->path);
+                    remember_clip(app, c->path);
                     range_changed = true;
                     app.synth_dirty = true;
                 }
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
                     std::fprintf(stderr, "flowstyle: model %s: %s, %lld parameters\n", app.synth.model_path().c_str(),
                                  c.name.c_str(), static_cast<long long>(app.synth.model()->model.num_trainable()));
                     app.synth_dirty = true;
-                    add_recent(app.settings.recent_models, app.synth.model_path());
+                    remember_model(app, app.synth.model_path());
                 } else if (e == Synthesizer::Event::ModelFailed) {
                     std::fprintf(stderr, "flowstyle: could not load the model: %s\n", app.synth.model_error().c_str());
                     app.pending_errors.push_back(app.synth.model_error());

@@ -16,9 +16,7 @@ void apply_mapping(AppState& app, int slot, const std::string& mapping_file) {
         app.pending_errors.push_back(mapping_file + ": load a clip into the " + s.label() + " slot before its joint mapping");
         return;
     }
-    std::snprintf(app.mapping[static_cast<size_t>(slot)].path.data(), app.mapping[static_cast<size_t>(slot)].path.size(), "%s",
-                  mapping_file.c_str());
-    s.request(clip, mapping_file);
+    app.request(slot, clip, mapping_file);
 }
 
 void draw_mapping_section(AppState& app, int slot) {

@@ -125,7 +125,7 @@ void load_section(AppState& app) {
     if (const flow::LoadedModel* m = sy.model())
         model_table(*m, sy.model_path());
     else if (!sy.model_loading())
-        ImGui::TextDisabled("No model loaded. Load one, or train one below.");
+        ImGui::TextWrapped("No model loaded. Load one, or train one below.");
     ImGui::Spacing();
     ImGui::TextDisabled("Clips on the model's body");
     proportions_table(app);
@@ -149,13 +149,13 @@ void train_section(AppState& app) {
         mp.out_dialog.show("Save the new model as", FileDialog::Mode::Save, folder_of(mp.train_out.data()), {".fsm"},
                            mp.train_out[0] ? std::filesystem::path(mp.train_out.data()).filename().string() : "new_model.fsm");
     if (mp.out_dialog.draw()) copy_to(mp.train_out, mp.out_dialog.chosen());
-    ImGui::SetNextItemWidth(110.0f);
+    ImGui::SetNextItemWidth(-84.0f);
     ImGui::Combo("Config", &mp.config, kConfigs, IM_ARRAYSIZE(kConfigs));
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(-64.0f);
-    ImGui::SliderFloat("Minutes", &mp.minutes, 0.5f, 60.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
-    ImGui::SetNextItemWidth(110.0f);
-    ImGui::SliderFloat("Eval every", &mp.eval_every, 0.05f, 2.0f, "%.2f ep", ImGuiSliderFlags_Logarithmic);
+    ImGui::SetNextItemWidth(-84.0f);
+    ImGui::SliderFloat("Minutes", &mp.minutes, 0.5f, 60.0f, "%.1f min", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Time in training steps; a resumed run counts the time before it");
+    ImGui::SetNextItemWidth(-164.0f);
+    ImGui::SliderFloat("Eval every", &mp.eval_every, 0.05f, 2.0f, "%.2f epochs", ImGuiSliderFlags_Logarithmic);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Epochs between held-out evaluations: the curve's points");
     ImGui::SameLine();
     std::error_code ec;
@@ -197,8 +197,9 @@ void train_section(AppState& app) {
         char title[96];
         std::snprintf(title, sizeof(title), "held-out NLL %.4f nats/dim (step %.0f)", static_cast<double>(snap.curve_nll.back()),
                       static_cast<double>(snap.curve_step.back()));
+        // (ImGui 1.86's PlotLines takes no negative width: give the width itself.)
         ImGui::PlotLines("##heldout", snap.curve_nll.data(), static_cast<int>(snap.curve_nll.size()), 0, title, *lo - pad, *hi + pad,
-                         ImVec2(-1, 110));
+                         ImVec2(ImGui::GetContentRegionAvail().x, 120));
         ImGui::TextDisabled("%zu evaluations, from %.4f to %.4f", snap.curve_nll.size(), static_cast<double>(snap.curve_nll.front()),
                             static_cast<double>(snap.curve_nll.back()));
     } else if (busy) {
@@ -283,6 +284,11 @@ void poll_training(AppState& app) {
 }
 
 void draw_model_tab(AppState& app) {
+    // Its own scrolling region, so bringing the training into view keeps the tabs in place.
+    if (!ImGui::BeginChild("model tab", ImVec2(0, 0), false)) {
+        ImGui::EndChild();
+        return;
+    }
     if (ImGui::CollapsingHeader("Model", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::PushID("load");
         load_section(app);
@@ -294,6 +300,7 @@ void draw_model_tab(AppState& app) {
         train_section(app);
         ImGui::PopID();
     }
+    ImGui::EndChild();
 }
 
 }  // namespace fs::gui

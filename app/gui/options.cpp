@@ -18,7 +18,7 @@ bool parse_int(const std::string& s, int& out, int lo, int hi) {
 const char* usage() {
     return "usage: flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]\n"
            "                 [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]\n"
-           "                 [--zero-init] [--export OUT.bvh] [--compare]\n"
+           "                 [--zero-init] [--export OUT.bvh] [--compare] [--mapping MAP.json]\n"
            "                 [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]\n"
            "  --style, --content  clips to open (default: the sample clips in assets/clips)\n"
            "  --screenshot        after loading, run N frames (--frames, default 30), save the window, exit\n"
@@ -29,6 +29,7 @@ const char* usage() {
            "  --no-model          start without a model (the Result viewport stays empty)\n"
            "  --zero-init         start synthesis from the mean pose instead of the content's first frames\n"
            "  --export            write the synthesized result as BVH once it is ready\n"
+           "  --mapping           read the content clip with this JSON joint mapping (canonical -> source names)\n"
            "  --compare           start with the content ghosted on the result and foot contacts marked\n"
            "  --train-folder      train a new model on DIR's clips (Model tab) into --train-out,\n"
            "                      for --train-minutes (default 5) or --train-steps; screenshots wait for it\n";
@@ -50,6 +51,10 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
             o.zero_init = true;
         } else if (a == "--compare") {
             o.compare = true;
+        } else if (a == "--mapping") {
+            auto v = value("a mapping file");
+            if (!v) return v.error();
+            o.mapping_path = *v;
         } else if (a == "--train-folder" || a == "--train-out") {
             auto v = value("a path");
             if (!v) return v.error();

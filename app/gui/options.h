@@ -1,14 +1,15 @@
 // Command line of the editor:
 //   flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]
 //             [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]
-//             [--zero-init] [--export OUT.bvh] [--compare]
+//             [--zero-init] [--export OUT.bvh] [--compare] [--mapping MAP.json]
 //             [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]
 // --screenshot runs N frames (default 30) once every requested clip has finished loading,
 // saves the whole window to OUT.png and exits 0. --dump-state writes the UI state (clips,
 // errors, timeline, synthesis) as JSON on exit, for tests. --model loads that model instead
 // of the shipped one (assets/models); --export writes the synthesized result when it is
 // ready (a screenshot run waits for synthesis). --compare starts with the Compare view on
-// (content ghosted on the result, foot contacts marked). --train-folder starts training a
+// (content ghosted on the result, foot contacts marked). --mapping reads the content clip
+// with a JSON joint mapping (as flowstyle-cli's --mapping). --train-folder starts training a
 // new model on the Model tab (a screenshot run waits for it to finish).
 #pragma once
 
@@ -26,6 +27,7 @@ struct Options {
     std::string dump_state_path;
     std::string model_path;
     std::string export_path;
+    std::string mapping_path;
     std::string train_folder;
     std::string train_out;
     double train_minutes = 5;

@@ -308,9 +308,10 @@ void synthesis_section(AppState& app) {
 
 }  // namespace
 
-void AppState::request(int slot, const std::string& path) {
-    slots[static_cast<size_t>(slot)].request(path);
+void AppState::request(int slot, const std::string& path, const std::string& mapping_file) {
+    slots[static_cast<size_t>(slot)].request(path, mapping_file);
     copy_to(path_edit[static_cast<size_t>(slot)], path);
+    copy_to(mapping[static_cast<size_t>(slot)].path, mapping_file);
 }
 
 void AppState::request_model(const std::string& path) {
@@ -360,7 +361,7 @@ float draw_main_menu(AppState& app, bool& reset_cameras) {
             for (int i = 0; i < kNumSlots; ++i) {
                 const LoadedClip* c = app.slots[static_cast<size_t>(i)].clip();
                 const std::string label = "Reload " + app.slots[static_cast<size_t>(i)].label();
-                if (ImGui::MenuItem(label.c_str(), nullptr, false, c != nullptr)) app.request(i, c->path);
+                if (ImGui::MenuItem(label.c_str(), nullptr, false, c != nullptr)) app.request(i, c->path, c->mapping_file);
             }
             if (ImGui::MenuItem("Export result...", "Ctrl+E", false, app.synth.output() != nullptr)) open_export_dialog(app);
             if (ImGui::BeginMenu("Recent clips", !app.settings.recent_clips.empty())) {

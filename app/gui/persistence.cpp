@@ -33,6 +33,17 @@ void apply_settings(AppState& app, const StartupSettings& startup, bool open_bro
     }
 }
 
+namespace {
+std::string absolute_path(const std::string& path) {
+    std::error_code ec;
+    const std::filesystem::path p = std::filesystem::absolute(path, ec);
+    return ec ? path : p.lexically_normal().string();
+}
+}  // namespace
+
+void remember_clip(AppState& app, const std::string& path) { add_recent(app.settings.recent_clips, absolute_path(path)); }
+void remember_model(AppState& app, const std::string& path) { add_recent(app.settings.recent_models, absolute_path(path)); }
+
 Status save_settings(AppState& app, int window_width, int window_height) {
     Settings& s = app.settings;
     s.window_width = window_width;

@@ -20,6 +20,9 @@ StartupSettings load_startup_settings();
 // Into app.settings; a read error into the error modal; with `open_browser` the Browse
 // tab goes back to the saved folder (when it still exists).
 void apply_settings(AppState& app, const StartupSettings& startup, bool open_browser);
+// A file opened successfully, to the front of the recent list (as an absolute path).
+void remember_clip(AppState& app, const std::string& path);
+void remember_model(AppState& app, const std::string& path);
 // The window size and the browser's folder into app.settings, then written atomically.
 // A file that was corrupt at start is kept as <path>.corrupt before it is replaced.
 Status save_settings(AppState& app, int window_width, int window_height);

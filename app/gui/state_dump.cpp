@@ -36,6 +36,7 @@ std::string state_json(const AppState& app, int window_width, int window_height,
             o["display_frames"] = c->display.num_frames;
             o["display_fps"] = c->display.fps;
             o["canonical_error"] = c->canonical_error;
+            o["mapping_file"] = c->mapping_file;
             o["warnings"] = c->warnings;
         } else {
             o["loaded"] = false;

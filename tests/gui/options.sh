@@ -23,4 +23,8 @@ expect_usage_error "--size: expected WxH" --size 12x
 expect_usage_error "--size: expected WxH" --size 100x100
 expect_usage_error "--frames: expected a count" --frames 0
 expect_usage_error "--style: expected a path" --style
+expect_usage_error "--train-folder and --train-out go together" --train-folder /tmp
+expect_usage_error "--train-minutes: expected a positive number" --train-minutes -3 --train-folder a --train-out b
+expect_usage_error "--train-steps: expected a count" --train-steps 0
+expect_usage_error "--mapping: expected a mapping file" --mapping
 echo "gui options: ok"

@@ -92,7 +92,8 @@ bool FileDialog::draw() {
     accept = ImGui::Button(verb, ImVec2(140, 0)) || accept;
     ImGui::EndDisabled();
     ImGui::SameLine();
-    const bool cancel = ImGui::Button("Cancel", ImVec2(100, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape));
+    const bool cancel = ImGui::Button("Cancel", ImVec2(100, 0)) ||
+                        (!ImGui::IsPopupOpen("Replace the file?") && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)));
 
     if (accept && picked.empty()) {
         if (mode_ == Mode::Folder) {

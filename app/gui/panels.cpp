@@ -291,8 +291,9 @@ void synthesis_section(AppState& app) {
             const bool exp_enter = ImGui::InputTextWithHint("##export", "stylized.bvh", app.export_edit.data(),
                                                             app.export_edit.size(), ImGuiInputTextFlags_EnterReturnsTrue);
             ImGui::SameLine();
-            if ((ImGui::Button("Export BVH...", ImVec2(-1, 0)) || exp_enter) && app.export_edit[0] != '\0')
-                (void)app.export_result(app.export_edit.data());
+            // Through the save dialog, which asks before replacing a file.
+            if (ImGui::Button("Export BVH...", ImVec2(-1, 0)) || exp_enter) open_export_dialog(app);
+            if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ctrl+E");
             ImGui::Checkbox("Canonical 21-joint skeleton", &app.export_canonical);
             if (app.export_canonical) ImGui::Checkbox("Export at the content's frame rate", &app.export_restore_fps);
             if (!app.export_status.empty()) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# GUI end to end: a malformed BVH and a missing file must not crash the editor. It exits
+# GUI end to end: a malformed BVH, a missing file and a truncated model must not crash the editor. It exits
 # 0 after the screenshot, prints the error with file:line:col on stderr, shows it (the
 # dumped UI state has it in the slot and in the error modal) and still loads the good clip.
 # Usage: bash bad_clip.sh BIN_DIR SHARED_DIR SRC_DIR
@@ -40,5 +40,19 @@ for key, name in (("style", "nope.bvh"), ("content", "junk.bvh")):
     assert not slot["loaded"] and name in slot["error"], (key, slot)
 assert len(s["error_modal"]) == 2, s["error_modal"]
 print("state ok: missing and junk files reported")
+PYEOF
+# A truncated model file: its reader's error (naming the file) in the modal, and the
+# clips still load.
+head -c 3000 "$SRC_DIR/assets/models/flowstyle.fsm" > "$TMP/broken.fsm" 2>/dev/null || printf 'FSMODEL' > "$TMP/broken.fsm"
+"$BIN_DIR/flowstyle" --model "$TMP/broken.fsm" --style "$STYLE" --content "$GOOD" --size 800x600 --frames 3 \
+  --screenshot "$TMP/shot3.png" --dump-state "$TMP/state3.json" 2> "$TMP/stderr3.txt" || {
+  echo "flowstyle exited with $? on a broken model"; cat "$TMP/stderr3.txt"; exit 1; }
+"$PY" - "$TMP/state3.json" <<'PYEOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert not s["model"]["loaded"] and "broken.fsm" in s["model"]["error"], s["model"]
+assert any("broken.fsm" in e for e in s["error_modal"]), s["error_modal"]
+assert s["slots"]["style"]["loaded"] and s["slots"]["content"]["loaded"], s["slots"]
+print("state ok: broken model reported:", s["model"]["error"])
 PYEOF
 echo "gui bad clip: ok"

@@ -39,8 +39,9 @@ std::string folder_of(const std::string& path) {
     return p.has_parent_path() ? p.parent_path().string() : std::string();
 }
 
-// The model file's own record: configuration, size, training and body.
-void model_table(const flow::LoadedModel& m, const std::string& path) {
+}  // namespace
+
+void draw_model_table(const flow::LoadedModel& m, const std::string& path) {
     if (!ImGui::BeginTable("model file", 2, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) return;
     ImGui::TableSetupColumn("k", ImGuiTableColumnFlags_WidthFixed, 96.0f);
     ImGui::TableSetupColumn("v", ImGuiTableColumnFlags_WidthStretch);
@@ -66,6 +67,8 @@ void model_table(const flow::LoadedModel& m, const std::string& path) {
         ImGui::TreePop();
     }
 }
+
+namespace {
 
 // How the clips were brought to the canonical body (the numbers `info` prints).
 void proportions_table(const AppState& app) {
@@ -123,7 +126,7 @@ void load_section(AppState& app) {
     if (sy.model_loading()) ImGui::TextColored(kWarn, "Loading model %s ...", sy.requested_model().c_str());
     if (!sy.model_error().empty()) wrapped(kError, sy.model_error());
     if (const flow::LoadedModel* m = sy.model())
-        model_table(*m, sy.model_path());
+        draw_model_table(*m, sy.model_path());
     else if (!sy.model_loading())
         ImGui::TextWrapped("No model loaded. Load one, or train one below.");
     ImGui::Spacing();

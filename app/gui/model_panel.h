@@ -7,6 +7,7 @@
 
 #include "app/gui/file_dialog.h"
 #include "app/gui/training_job.h"
+#include "core/flow/model_file.h"
 
 #include <array>
 #include <optional>
@@ -34,6 +35,9 @@ struct ModelPanel {
 };
 
 void draw_model_tab(AppState& app);
+// The model file's own record: configuration, parameters, training (steps, time, held-out
+// NLL, the data it was trained on) and the body clips are brought to.
+void draw_model_table(const flow::LoadedModel& m, const std::string& path);
 // Once per frame, whatever tab is shown: picks up a finished training run.
 void poll_training(AppState& app);
 // Starts training with the panel's fields.

@@ -212,19 +212,6 @@ void browser_section(AppState& app) {
     ImGui::EndChild();
 }
 
-void model_info(const flow::LoadedModel& m, const std::string& path) {
-    if (!ImGui::BeginTable("model", 2, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) return;
-    ImGui::TableSetupColumn("k", ImGuiTableColumnFlags_WidthFixed, 92.0f);
-    ImGui::TableSetupColumn("v", ImGuiTableColumnFlags_WidthStretch);
-    const flow::FlowConfig& c = m.model.config();
-    row("File", "%s", path.c_str());
-    row("Config", "%s (%s, K = %d, tau = %d)", c.name.c_str(), c.conditioner.c_str(), c.steps, c.context);
-    row("Parameters", "%.2f M", static_cast<double>(m.model.num_trainable()) / 1.0e6);
-    row("Trained", "%lld steps, %.2f epochs, %.0f s", static_cast<long long>(m.meta.steps), m.meta.epochs, m.meta.train_seconds);
-    if (std::isfinite(m.meta.heldout_nll_per_dim)) row("Held-out NLL", "%.4f nats/dim", m.meta.heldout_nll_per_dim);
-    ImGui::EndTable();
-}
-
 void synthesis_section(AppState& app) {
     Synthesizer& sy = app.synth;
     ImGui::PushID("synthesis");
@@ -242,7 +229,7 @@ void synthesis_section(AppState& app) {
             ImGui::PopStyleColor();
         }
         if (const flow::LoadedModel* m = sy.model())
-            model_info(*m, sy.model_path());
+            draw_model_table(*m, sy.model_path());
         else if (!sy.model_loading())
             ImGui::TextDisabled("No model. Train one with flowstyle-cli train, or put it at assets/models/flowstyle.fsm.");
 

@@ -5,6 +5,8 @@
 
 #include "core/common/atomic_file.h"
 
+#include "gui/temp_dir.h"
+
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -16,16 +18,6 @@ using namespace fs::gui;
 namespace stdfs = std::filesystem;
 
 namespace {
-
-struct TempDir {
-    stdfs::path path;
-    TempDir() {
-        static int n = 0;
-        path = stdfs::temp_directory_path() / ("fs_settings_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-        stdfs::create_directories(path);
-    }
-    ~TempDir() { stdfs::remove_all(path); }
-};
 
 // Sets an environment variable for one scope.
 struct EnvVar {
@@ -128,7 +120,7 @@ TEST_CASE("settings: long recent lists are cut to kMaxRecent", "[settings]") {
 }
 
 TEST_CASE("settings file: missing gives defaults, write creates the folder atomically, corrupt is an error", "[settings]") {
-    TempDir dir;
+    test::TempDir dir("settings_test");
     const std::string path = (dir.path / "flowstyle" / "settings.json").string();
     auto missing = read_settings(path);
     REQUIRE(missing.ok());

@@ -6,6 +6,8 @@
 #include "core/common/atomic_file.h"
 #include "core/flow/model_file.h"
 
+#include "gui/temp_dir.h"
+
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -20,19 +22,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-struct TempDir {
-    stdfs::path path;
-    TempDir() {
-        static int n = 0;
-        path = stdfs::temp_directory_path() / ("fs_training_job_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-        stdfs::create_directories(path);
-    }
-    ~TempDir() { stdfs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
 // A folder of three sample clips and a tiny configuration file.
-TrainingRequest tiny_request(const TempDir& dir) {
+TrainingRequest tiny_request(const test::TempDir& dir) {
     const stdfs::path clips = stdfs::path(FLOWSTYLE_SOURCE_DIR) / "assets" / "clips";
     stdfs::create_directories(dir.path / "clips");
     for (const char* f : {"dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_001.bvh", "dataset-2_walk_exhausted_001.bvh"})
@@ -62,7 +53,7 @@ Result<TrainingOutcome> wait_for(TrainingJob& job) {
 }  // namespace
 
 TEST_CASE("training requests are checked before a thread starts", "[training_job]") {
-    TempDir dir;
+    test::TempDir dir("training_job_test");
     const TrainingRequest good = tiny_request(dir);
     CHECK(check_training_request(good).ok());
     auto bad = [&](auto edit, const char* says) {
@@ -88,7 +79,7 @@ TEST_CASE("training requests are checked before a thread starts", "[training_job
 }
 
 TEST_CASE("a training run writes a loadable model and a held-out curve", "[training_job]") {
-    TempDir dir;
+    test::TempDir dir("training_job_test");
     TrainingRequest r = tiny_request(dir);
     r.max_steps = 8;
     r.eval_every_epochs = 0.05;   // every step or so: several points
@@ -115,7 +106,7 @@ TEST_CASE("a training run writes a loadable model and a held-out curve", "[train
 }
 
 TEST_CASE("cancel keeps a checkpoint that a resumed run continues", "[training_job]") {
-    TempDir dir;
+    test::TempDir dir("training_job_test");
     TrainingRequest r = tiny_request(dir);
     TrainingJob job;
     REQUIRE(job.start(r).ok());

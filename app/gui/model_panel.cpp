@@ -244,6 +244,7 @@ void start_training(AppState& app) {
     if (Status st = mp.training.start(r); !st) {
         mp.train_ok = false;
         mp.train_status = st.error().str();
+        std::fprintf(stderr, "flowstyle: training: %s\n", mp.train_status.c_str());
         return;
     }
     mp.train_ok = true;

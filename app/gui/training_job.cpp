@@ -1,11 +1,13 @@
 #include "app/gui/training_job.h"
 
 #include "core/common/thread_pool.h"
+#include "core/features/dataset.h"
 #include "core/flow/flow_config.h"
 #include "core/flow/flow_model.h"
 #include "core/train/data_source.h"
 #include "core/train/trainer.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,8 +38,24 @@ Result<TrainingOutcome> run_training(const TrainingRequest& r, JobControl& contr
     DatasetOptions dopt;
     dopt.threads = std::max(r.threads, 1);
     dopt.test_fraction = r.test_fraction;
+    // A cancel while features are computed skips the remaining files (the default loader
+    // otherwise); the half-built cache is then removed, so no later run reads it.
+    std::atomic<bool> stopped{false};
+    dopt.loader = [&](const std::string& path) -> Result<CanonicalMotion> {
+        if (control.cancel.load()) {
+            stopped = true;
+            return cancelled_error();
+        }
+        return load_canonical(path);
+    };
     train::DataSourceInfo info;
-    auto data = train::load_data({r.folder}, r.out + ".features", dopt, &info);
+    const std::string cache = r.out + ".features";
+    auto data = train::load_data({r.folder}, cache, dopt, &info);
+    if (stopped.load()) {
+        std::error_code ec;
+        std::filesystem::remove_all(cache, ec);
+        return cancelled_error();
+    }
     if (!data) return data.error();
     {
         char line[160];

@@ -4,9 +4,9 @@
 // Model panel draws: the phase, the progress bar and the held-out NLL curve.
 //
 // Cancel sets the trainer's interrupt flag: run() saves the checkpoint (<out>.ckpt) and
-// the model so far and returns; a later start with `resume` continues it exactly. The
-// feature computation before training is not interruptible (a folder of the Bandai set
-// takes about a minute); a cancel during it stops before the first step.
+// the model so far and returns; a later start with `resume` continues it exactly. A
+// cancel while the features are computed (a folder of the Bandai set takes about a
+// minute) stops after the clips being read and leaves no features cache behind.
 // No GL or ImGui here (tests/gui/training_job_test.cpp).
 #pragma once
 

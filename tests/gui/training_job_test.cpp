@@ -105,6 +105,24 @@ TEST_CASE("a training run writes a loadable model and a held-out curve", "[train
     CHECK(stdfs::exists(r.out + ".features"));   // the cache load_data keeps
 }
 
+TEST_CASE("a cancel while the features are computed stops early and leaves a usable cache state", "[training_job]") {
+    test::TempDir dir("training_job_test");
+    TrainingRequest r = tiny_request(dir);
+    r.max_steps = 2;
+    TrainingJob job;
+    REQUIRE(job.start(r).ok());
+    job.cancel();   // microseconds in: the job is checking or reading clips
+    auto first = wait_for(job);
+    REQUIRE_FALSE(first.ok());
+    CHECK(first.error().cancelled());
+    // Whatever the cancel left, the next run reads all three clips.
+    REQUIRE(job.start(r).ok());
+    auto second = wait_for(job);
+    REQUIRE(second.ok());
+    CHECK(second->steps == 2);
+    CHECK(job.snapshot().data.find("3 clips") != std::string::npos);
+}
+
 TEST_CASE("cancel keeps a checkpoint that a resumed run continues", "[training_job]") {
     test::TempDir dir("training_job_test");
     TrainingRequest r = tiny_request(dir);

@@ -56,7 +56,9 @@ void draw_mapping_section(AppState& app, int slot) {
         m.dialog.show("Open a joint mapping", FileDialog::Mode::Open, std::filesystem::path(c->path).parent_path().string(), {".json"});
     if (m.dialog.draw()) apply_mapping(app, slot, m.dialog.chosen());
     if (!c->mapping_file.empty() && ImGui::SmallButton("Automatic mapping")) apply_mapping(app, slot, {});
-    ImGui::TextDisabled("{\"Hips\": \"pelvis\", \"Spine\": \"spine_01\", ...}: canonical -> source");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("A JSON file {\"Hips\": \"pelvis\", \"Spine\": \"spine_01\", ...}: canonical -> source joint names.");
+    ImGui::PopStyleColor();
     ImGui::TreePop();
 }
 

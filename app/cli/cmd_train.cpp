@@ -196,7 +196,7 @@ int train_ranks(const std::vector<std::string>& argv, MpiCommunicator* comm) {
 }
 
 const Register reg({"train",
-                    "--data PATH... --out model.fsm [--config compact|wen2021|baseline|FILE.json] "
+                    "--data PATH... --out model.fsm [--config compact|wen2021|baseline|lstm|FILE.json] "
                     "[--minutes M | --epochs E | --steps S] [--resume] [--seed S] [--threads N] [--log train.csv] "
                     "[--checkpoint PATH] [--checkpoint-every SEC] [--batch B] [--lr X] [--warmup N] [--noam-decay] "
                     "[--eval-every EPOCHS] [--features-cache DIR] [--test-fraction F] [--grad-shards R] [--json] [--quiet]",

@@ -2,6 +2,7 @@
 
 #include "core/flow/baseline_conditioner.h"
 #include "core/flow/compact_conditioner.h"
+#include "core/flow/lstm_conditioner.h"
 #include "core/flow/compact_synthesis.h"
 #include "core/flow/flow_layers.h"
 #include "core/flow/wen2021_conditioner.h"
@@ -74,8 +75,9 @@ struct BasicFlowModel<T>::Impl {
 
     // wen2021: windows are causal sequences, chunks split only between them.
     bool causal() const { return cfg.causal_sequences(); }
-    // compact packs context tokens [x; c]; wen2021 and baseline the flat context (663).
-    bool flat_context() const { return cfg.kind() != ConditionerKind::compact; }
+    // compact and lstm read context tokens [x; c] and c_t; wen2021 and baseline the flat
+    // context (663).
+    bool flat_context() const { return cfg.kind() == ConditionerKind::wen2021 || cfg.kind() == ConditionerKind::baseline; }
     int K() const { return static_cast<int>(steps.size()); }
     int threads() const { return pool ? pool->size() : 1; }
 
@@ -346,6 +348,9 @@ Result<BasicFlowModel<T>> BasicFlowModel<T>::create(const FlowConfig& config, ui
         case ConditionerKind::baseline:
             s.cond = std::make_unique<BaselineConditioner<T>>(ps, cp, config.layers, config.d_ff);
             break;
+        case ConditionerKind::lstm:
+            s.cond = std::make_unique<LstmConditioner<T>>(ps, cp, config.d_model, config.d_ff);
+            break;
         }
         impl->steps.push_back(std::move(s));
     }
@@ -553,6 +558,7 @@ void BasicFlowModel<T>::synthesize(const T* z, int Tn, const T* init_poses, cons
         if (I.synth_compact(z, Tn, init_poses, controls, out)) return;
         break;
     case ConditionerKind::baseline:
+    case ConditionerKind::lstm:
         break;
     }
     synthesize_uncached(z, Tn, init_poses, controls, out);

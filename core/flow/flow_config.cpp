@@ -17,11 +17,12 @@ std::optional<ConditionerKind> parse_conditioner(const std::string& name) {
     if (name == "compact") return ConditionerKind::compact;
     if (name == "wen2021") return ConditionerKind::wen2021;
     if (name == "baseline") return ConditionerKind::baseline;
+    if (name == "lstm") return ConditionerKind::lstm;
     return std::nullopt;
 }
 
 ConditionerKind FlowConfig::kind() const {
-    // from_json and named() admit only the three names; a hand-made config is checked
+    // from_json and named() admit only the four names; a hand-made config is checked
     // again by FlowModel::create.
     return parse_conditioner(conditioner).value_or(ConditionerKind::compact);
 }
@@ -48,6 +49,15 @@ static FlowConfig defaults_for(const std::string& conditioner) {
         c.heads = 0;
         c.layers = 2;      // hidden layers
         c.d_ff = 512;      // hidden width
+    } else if (kind == ConditionerKind::lstm) {
+        // Sized against compact for the same CPU budget (Table 1 trains every row for the
+        // same time): hidden 128 and head 256 give 2.6 M parameters and 2.0 MFLOP per frame
+        // and flow step, against compact's 1.3 M and 1.1 MFLOP (hidden 256 would be 5.6 MFLOP,
+        // so a third of compact's updates in the same time; MoGlow's 512 x 2 layers more).
+        c.d_model = 128;   // LSTM hidden size
+        c.heads = 0;       // unused
+        c.layers = 1;      // one LSTM layer
+        c.d_ff = 256;      // head hidden width
     }
     return c;
 }
@@ -61,7 +71,7 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
     }
     const std::optional<ConditionerKind> kind = parse_conditioner(cond);
     if (!kind)
-        return make_error("flow config: unknown conditioner '" + cond + "' (compact, wen2021, baseline)");
+        return make_error("flow config: unknown conditioner '" + cond + "' (compact, wen2021, baseline, lstm)");
     FlowConfig c = defaults_for(cond);
     for (auto it = j.begin(); it != j.end(); ++it) {
         const std::string& k = it.key();
@@ -110,6 +120,9 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
     } else if (*kind == ConditionerKind::wen2021) {
         if (c.d_model != 694) return make_error("flow config: wen2021 has d_model 694 ([a' (31); cond (663)])");
         if (c.heads < 1 || c.d_model % c.heads != 0) return make_error("flow config: wen2021 needs heads dividing 694");
+    } else if (*kind == ConditionerKind::lstm) {
+        if (c.d_model < 1) return make_error("flow config: lstm needs d_model (the hidden size) >= 1");
+        if (c.layers != 1) return make_error("flow config: lstm has one LSTM layer (layers 1)");
     }
     return c;
 }
@@ -117,7 +130,7 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
 Result<FlowConfig> FlowConfig::named(const std::string& name_or_path) {
     if (parse_conditioner(name_or_path)) return defaults_for(name_or_path);
     std::ifstream in(name_or_path);
-    if (!in) return file_error(name_or_path, "cannot open flow config (not compact, wen2021, baseline or a readable file)");
+    if (!in) return file_error(name_or_path, "cannot open flow config (not compact, wen2021, baseline, lstm or a readable file)");
     std::stringstream ss;
     ss << in.rdbuf();
     nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);

@@ -1,8 +1,8 @@
 // Configuration of a flow model: data, not code branches. Stored as JSON in model files.
 //
 // The named configurations are those of ../shared/spec/reference-model.md ("wen2021",
-// "compact") plus "baseline" (an MLP conditioner on [a'; flattened context], the paper's
-// Table 1 ablation).
+// "compact") plus the paper's Table 1 rows: "baseline" (an MLP conditioner on [a'; flattened
+// context], no autoregressive conditioner) and "lstm" (MoGlow's recurrent coupling).
 #pragma once
 
 #include "core/common/error.h"
@@ -19,8 +19,9 @@ enum class ConditionerKind {
     compact,    // Transformer over 11 tokens: 10 context frames and the query [a'; c_t]
     wen2021,    // the paper's: causal Transformer over a window's predicted frames (band W)
     baseline,   // MLP on [a'; flattened context]
+    lstm,       // LSTM over the 10 context frames, its last hidden state and [a'; c_t] into an MLP head
 };
-// The JSON spelling: "compact" | "wen2021" | "baseline"; nullopt for anything else.
+// The JSON spelling: "compact" | "wen2021" | "baseline" | "lstm"; nullopt for anything else.
 std::optional<ConditionerKind> parse_conditioner(const std::string& name);
 
 struct FlowConfig {
@@ -30,10 +31,10 @@ struct FlowConfig {
     std::string conditioner = "compact";
     int steps = 16;                      // K flow steps
     int context = kContextFrames;        // tau: frames of pose context; the layout fixes it (from_json checks)
-    int d_model = 64;
+    int d_model = 64;                    // lstm: the LSTM's hidden size
     int heads = 4;
-    int layers = 2;
-    int d_ff = 128;                      // feed-forward width (baseline: hidden width)
+    int layers = 2;                      // lstm: 1 (one LSTM layer)
+    int d_ff = 128;                      // feed-forward width (baseline: hidden width; lstm: the head's hidden width)
     int window = 22;                     // wen2021: attention band W (= predicted frames per training window)
 
     // Training defaults (the spec's), used by core/train unless overridden.
@@ -59,7 +60,7 @@ struct FlowConfig {
 
     nlohmann::json to_json() const;
     static Result<FlowConfig> from_json(const nlohmann::json& j);
-    // "compact", "wen2021", "baseline", or a path to a JSON file.
+    // "compact", "wen2021", "baseline", "lstm", or a path to a JSON file.
     static Result<FlowConfig> named(const std::string& name_or_path);
 };
 

@@ -13,6 +13,7 @@ TEST_CASE("the conditioner is parsed once, callers ask capabilities", "[flow][co
     CHECK(parse_conditioner("compact") == ConditionerKind::compact);
     CHECK(parse_conditioner("wen2021") == ConditionerKind::wen2021);
     CHECK(parse_conditioner("baseline") == ConditionerKind::baseline);
+    CHECK(parse_conditioner("lstm") == ConditionerKind::lstm);
     CHECK(!parse_conditioner("Wen2021"));
     CHECK(!parse_conditioner(""));
 
@@ -21,7 +22,7 @@ TEST_CASE("the conditioner is parsed once, callers ask capabilities", "[flow][co
     CHECK(wen.causal_sequences());
     CHECK(wen.frames_per_sample() == 32);
     CHECK(!wen.synthesis_chunkable());
-    for (const char* name : {"compact", "baseline"}) {
+    for (const char* name : {"compact", "baseline", "lstm"}) {
         const FlowConfig c = *FlowConfig::named(name);
         CHECK(!c.causal_sequences());
         CHECK(c.frames_per_sample() == c.context + 1);

@@ -48,7 +48,7 @@ SynthCase synth_case(const FlowConfig& fc, uint64_t model_seed, uint64_t data_se
 }  // namespace
 
 TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
-    for (std::string name : {"compact", "baseline", "wen2021"}) {
+    for (std::string name : {"compact", "baseline", "lstm", "wen2021"}) {
         DYNAMIC_SECTION(name) {
             const int K = name == "wen2021" ? (sanitized() ? 2 : 4) : 16;
             auto m = BasicFlowModel<float>::create(cfg(name, K), 2).value();
@@ -81,7 +81,7 @@ TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
 }
 
 TEST_CASE("log-det matches a numerical Jacobian (double)", "[flow][logdet]") {
-    for (std::string name : {"compact", "baseline", "wen2021"}) {
+    for (std::string name : {"compact", "baseline", "lstm", "wen2021"}) {
         for (int K : {1, 2}) {
             if (K == 2 && name == "wen2021" && sanitized()) continue;   // too slow sanitized; K = 1 still runs
             DYNAMIC_SECTION(name << " K=" << K) {
@@ -146,8 +146,8 @@ TEST_CASE("wen2021 cached synthesis equals recomputation; encode(synthesize(z)) 
     CHECK(dz < 1e-10);
 }
 
-TEST_CASE("compact and baseline: encode(synthesize(z)) = z in float32", "[flow][synth]") {
-    for (std::string name : {"compact", "baseline"}) {
+TEST_CASE("compact, baseline and lstm: encode(synthesize(z)) = z in float32", "[flow][synth]") {
+    for (std::string name : {"compact", "baseline", "lstm"}) {
         auto [m, x, c, z] = synth_case(cfg(name, 16), 7, 13, 30);
         const int Tn = 30, N = kTau + Tn;
         std::mt19937_64 g(14);
@@ -263,7 +263,7 @@ TEST_CASE("nll and gradients are deterministic for a thread count and agree acro
 }
 
 TEST_CASE("configurations are data: JSON round trip, named, errors", "[flow][config]") {
-    for (std::string n : {"compact", "wen2021", "baseline"}) {
+    for (std::string n : {"compact", "wen2021", "baseline", "lstm"}) {
         auto c = FlowConfig::named(n);
         REQUIRE(c.ok());
         auto back = FlowConfig::from_json(c->to_json());
@@ -273,12 +273,16 @@ TEST_CASE("configurations are data: JSON round trip, named, errors", "[flow][con
     CHECK(FlowConfig::named("wen2021")->batch == 100);
     CHECK(FlowConfig::named("wen2021")->train_frames == 32);
     CHECK(FlowConfig::named("compact")->lr == 1e-3);
-    CHECK(!FlowConfig::from_json({{"conditioner", "lstm"}}).ok());
+    CHECK(!FlowConfig::from_json({{"conditioner", "gru"}}).ok());
+    CHECK(!FlowConfig::from_json({{"conditioner", "lstm"}, {"layers", 2}}).ok());
+    CHECK(!FlowConfig::from_json({{"conditioner", "lstm"}, {"d_model", 0}}).ok());
     CHECK(!FlowConfig::from_json({{"steps", "many"}}).ok());
     CHECK(!FlowConfig::from_json({{"bogus", 1}}).ok());
     CHECK(!FlowConfig::named("/nonexistent/config.json").ok());
     // parameter counts as the peer's
     CHECK(FlowModel::create(*FlowConfig::named("compact"), 0)->num_trainable() == 1320944);
+    // lstm, per step: LSTM 4H x (66 + H) + 4H, head (H + 34) x F + F, F x 64 + 64 (H 128, F 256)
+    CHECK(FlowModel::create(*FlowConfig::named("lstm"), 0)->num_trainable() == 16 * (158016 + 4095));
 }
 
 TEST_CASE("thread pool splits deterministically", "[common][threads]") {

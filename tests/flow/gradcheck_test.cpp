@@ -128,6 +128,7 @@ FlowConfig small_config(const std::string& name, int K) {
     c.steps = K;
     if (name == "wen2021") c.window = 3;
     if (name == "baseline") c.d_ff = 16;
+    if (name == "lstm") c.d_model = 8, c.d_ff = 8;
     return c;
 }
 
@@ -139,7 +140,7 @@ using test::randomize_heads;
 }  // namespace
 
 TEST_CASE("whole-flow NLL gradient matches finite differences (K = 2, double)", "[flow][grad]") {
-    for (std::string name : {"compact", "baseline", "wen2021"}) {
+    for (std::string name : {"compact", "baseline", "lstm", "wen2021"}) {
         DYNAMIC_SECTION(name) {
             // sanitized builds (slow): wen2021 with one step; everything else as normal
             const int K = (name == "wen2021" && std::getenv("FLOWSTYLE_SANITIZED")) ? 1 : 2;

@@ -29,8 +29,10 @@ struct TempDir {
     std::string file(const std::string& name) const { return (path / name).string(); }
 };
 
-FlowConfig tiny_config() {
-    auto c = FlowConfig::from_json({{"conditioner", "compact"}, {"steps", 2}, {"d_model", 16}, {"heads", 2}, {"d_ff", 32}});
+FlowConfig tiny_config(const std::string& conditioner = "compact") {
+    auto c = conditioner == "lstm"
+                 ? FlowConfig::from_json({{"conditioner", "lstm"}, {"steps", 2}, {"d_model", 16}, {"d_ff", 32}})
+                 : FlowConfig::from_json({{"conditioner", conditioner}, {"steps", 2}, {"d_model", 16}, {"heads", 2}, {"d_ff", 32}});
     REQUIRE(c.ok());
     return *c;
 }
@@ -44,8 +46,8 @@ FeatureStats some_stats() {
 }
 
 // A model whose every tensor (buffers too) holds distinct non-default values.
-FlowModel perturbed_model(uint64_t seed) {
-    auto m = FlowModel::create(tiny_config(), seed);
+FlowModel perturbed_model(uint64_t seed, const std::string& conditioner = "compact") {
+    auto m = FlowModel::create(tiny_config(conditioner), seed);
     REQUIRE(m.ok());
     fs::Rng rng(seed);
     for (Parameter* p : m->parameters()) {
@@ -87,65 +89,69 @@ std::string load_error(const std::string& bytes, const TempDir& dir, const std::
 }  // namespace
 
 TEST_CASE("model file round trip is bit-identical", "[model_file]") {
-    TempDir dir;
-    FlowModel m = perturbed_model(3);
-    TrainingMeta meta;
-    meta.steps = 42;
-    meta.epochs = 1.25;
-    meta.heldout_nll_per_dim = -1.5;
-    meta.heldout_frames = 321;
-    meta.seed = 9;
-    meta.train_seconds = 12.5;
-    meta.note = "round trip";
-    const std::string path = dir.file("m.fsm");
-    REQUIRE(save_model(path, m, some_stats(), meta).ok());
-    auto loaded = load_model(path);
-    REQUIRE(loaded.ok());
-    CHECK(loaded->model.config().to_json() == m.config().to_json());
-    CHECK(loaded->model.initialized());
-    auto a = m.parameters();
-    auto b = loaded->model.parameters();
-    REQUIRE(a.size() == b.size());
-    for (size_t i = 0; i < a.size(); ++i) {
-        CHECK(a[i]->name == b[i]->name);
-        CHECK(a[i]->shape == b[i]->shape);
-        CHECK(a[i]->trainable == b[i]->trainable);
-        REQUIRE(a[i]->value.size() == b[i]->value.size());
-        CHECK(std::memcmp(a[i]->value.data(), b[i]->value.data(), a[i]->value.size() * sizeof(float)) == 0);
+    for (std::string conditioner : {"compact", "lstm"}) {
+        DYNAMIC_SECTION(conditioner) {
+            TempDir dir;
+            FlowModel m = perturbed_model(3, conditioner);
+            TrainingMeta meta;
+            meta.steps = 42;
+            meta.epochs = 1.25;
+            meta.heldout_nll_per_dim = -1.5;
+            meta.heldout_frames = 321;
+            meta.seed = 9;
+            meta.train_seconds = 12.5;
+            meta.note = "round trip";
+            const std::string path = dir.file("m.fsm");
+            REQUIRE(save_model(path, m, some_stats(), meta).ok());
+            auto loaded = load_model(path);
+            REQUIRE(loaded.ok());
+            CHECK(loaded->model.config().to_json() == m.config().to_json());
+            CHECK(loaded->model.initialized());
+            auto a = m.parameters();
+            auto b = loaded->model.parameters();
+            REQUIRE(a.size() == b.size());
+            for (size_t i = 0; i < a.size(); ++i) {
+                CHECK(a[i]->name == b[i]->name);
+                CHECK(a[i]->shape == b[i]->shape);
+                CHECK(a[i]->trainable == b[i]->trainable);
+                REQUIRE(a[i]->value.size() == b[i]->value.size());
+                CHECK(std::memcmp(a[i]->value.data(), b[i]->value.data(), a[i]->value.size() * sizeof(float)) == 0);
+            }
+            const FeatureStats s = some_stats();
+            CHECK(loaded->stats.pose_mean == s.pose_mean);
+            CHECK(loaded->stats.pose_std == s.pose_std);
+            CHECK(loaded->stats.control_mean == s.control_mean);
+            CHECK(loaded->stats.control_std == s.control_std);
+            CHECK(loaded->meta.steps == 42);
+            CHECK(loaded->meta.epochs == 1.25);
+            CHECK(loaded->meta.heldout_nll_per_dim == -1.5);
+            CHECK(loaded->meta.heldout_frames == 321);
+            CHECK(loaded->meta.seed == 9);
+            CHECK(loaded->meta.train_seconds == 12.5);
+            CHECK(loaded->meta.note == "round trip");
+
+            // The loaded model computes the same thing.
+            std::vector<float> poses(2 * 11 * 63), controls(2 * 11 * 3);
+            fs::Rng rng(5);
+            for (float& v : poses) v = static_cast<float>(rng.uniform() * 2 - 1);
+            for (float& v : controls) v = static_cast<float>(rng.uniform() * 2 - 1);
+            WindowBatch wb{2, 11, poses.data(), controls.data()};
+            CHECK(loaded->model.nll(wb, false) == m.nll(wb, false));
+
+            // Encoding the loaded model again gives the same bytes.
+            auto bytes = fs::read_file(path);
+            REQUIRE(bytes.ok());
+            CHECK(encode_model_file(contents_of(loaded->model, loaded->stats, loaded->meta)) == *bytes);
+
+            // The skeleton is the canonical one.
+            auto c = decode_model_file(*bytes, path);
+            REQUIRE(c.ok());
+            REQUIRE(c->skeleton.names.size() == 21);
+            CHECK(c->skeleton.names[0] == "Hips");
+            CHECK(c->skeleton.parents[0] == -1);
+            CHECK(c->skeleton.names[20] == "Toes_R");
+        }
     }
-    const FeatureStats s = some_stats();
-    CHECK(loaded->stats.pose_mean == s.pose_mean);
-    CHECK(loaded->stats.pose_std == s.pose_std);
-    CHECK(loaded->stats.control_mean == s.control_mean);
-    CHECK(loaded->stats.control_std == s.control_std);
-    CHECK(loaded->meta.steps == 42);
-    CHECK(loaded->meta.epochs == 1.25);
-    CHECK(loaded->meta.heldout_nll_per_dim == -1.5);
-    CHECK(loaded->meta.heldout_frames == 321);
-    CHECK(loaded->meta.seed == 9);
-    CHECK(loaded->meta.train_seconds == 12.5);
-    CHECK(loaded->meta.note == "round trip");
-
-    // The loaded model computes the same thing.
-    std::vector<float> poses(2 * 11 * 63), controls(2 * 11 * 3);
-    fs::Rng rng(5);
-    for (float& v : poses) v = static_cast<float>(rng.uniform() * 2 - 1);
-    for (float& v : controls) v = static_cast<float>(rng.uniform() * 2 - 1);
-    WindowBatch wb{2, 11, poses.data(), controls.data()};
-    CHECK(loaded->model.nll(wb, false) == m.nll(wb, false));
-
-    // Encoding the loaded model again gives the same bytes.
-    auto bytes = fs::read_file(path);
-    REQUIRE(bytes.ok());
-    CHECK(encode_model_file(contents_of(loaded->model, loaded->stats, loaded->meta)) == *bytes);
-
-    // The skeleton is the canonical one.
-    auto c = decode_model_file(*bytes, path);
-    REQUIRE(c.ok());
-    REQUIRE(c->skeleton.names.size() == 21);
-    CHECK(c->skeleton.names[0] == "Hips");
-    CHECK(c->skeleton.parents[0] == -1);
-    CHECK(c->skeleton.names[20] == "Toes_R");
 }
 
 TEST_CASE("a truncated model file is a clear error", "[model_file]") {

@@ -2,13 +2,14 @@
 """PyTorch reference for the `lstm` coupling conditioner (core/flow/lstm_conditioner.h).
 
 torch.nn.LSTM over the 10 context frames [x; c] (66 each), its last hidden state with the
-query [a'_t; c_t] (34) into head.0 (Linear + ReLU) and head.1 (Linear -> 64). Everything in
+query [a'_t; c_t] (34) into mlp (Linear + ReLU) and head (Linear -> 64). Everything in
 float64 with random (non-zero) heads; the loss is sum(R * mus) for a random R, so the
 gradients are those of a random upstream dL/dmus.
 
 Writes DIR/<name>.npy (float64) for the inputs ctx (n, 10, 66), a (n, 31), ct (n, 3),
 R (n, 64), the output mus (n, 64), dL/da (n, 31), every parameter under the C++ names
-(lstm.weight_ih, lstm.weight_hh, lstm.bias = b_ih + b_hh, head.{0,1}.{weight,bias}) and its
+(lstm.weight_ih, lstm.weight_hh, lstm.bias = b_ih + b_hh, mlp.{weight,bias} for the
+ReLU layer, head.{weight,bias}) and its
 gradient (grad.<name>), plus DIR/meta.json ({"rows", "hidden", "head"}).
 
     /usr/bin/python3 bench/lstm_reference/lstm_reference.py --out DIR [--seed S]
@@ -59,10 +60,10 @@ params = {
     "lstm.weight_hh": (lstm.weight_hh_l0, lstm.weight_hh_l0.grad),
     # one bias in C++: b_ih + b_hh (their gradients are equal)
     "lstm.bias": (lstm.bias_ih_l0 + lstm.bias_hh_l0, lstm.bias_ih_l0.grad),
-    "head.0.weight": (head0.weight, head0.weight.grad),
-    "head.0.bias": (head0.bias, head0.bias.grad),
-    "head.1.weight": (head1.weight, head1.weight.grad),
-    "head.1.bias": (head1.bias, head1.bias.grad),
+    "mlp.weight": (head0.weight, head0.weight.grad),
+    "mlp.bias": (head0.bias, head0.bias.grad),
+    "head.weight": (head1.weight, head1.weight.grad),
+    "head.bias": (head1.bias, head1.bias.grad),
 }
 for name, (v, g) in params.items():
     save(name, v)

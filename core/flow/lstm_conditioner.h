@@ -6,11 +6,11 @@
 //
 //   gates_j = u_j W_ih^T + h_{j-1} W_hh^T + b      (4H, PyTorch's order i | f | g | o)
 //   c_j = sigmoid(f) * c_{j-1} + sigmoid(i) * tanh(g),  h_j = sigmoid(o) * tanh(c_j)
-//   mus = head.1(relu(head.0([h_9; a'_t; c_t])))
+//   mus = head(relu(mlp([h_9; a'_t; c_t])))
 //
 // Rows are independent (every row carries its own 10 frames), so training samples and
 // synthesis are as compact's. One bias per gate (PyTorch's b_ih + b_hh). H = d_model,
-// F = d_ff. Parameter names: lstm.{weight_ih,weight_hh,bias}, head.{0,1}.{weight,bias}.
+// F = d_ff. Parameter names: lstm.{weight_ih,weight_hh,bias}, mlp.{weight,bias}, head.{weight,bias}.
 //
 // Activations (per row, row-major, the 10 steps of a row consecutive): the gates after
 // their nonlinearities (10 x 4H), c_j and h_j (10 x H each); then the head's input, its
@@ -34,10 +34,10 @@ public:
         w_ih = ps.add(prefix + "lstm.weight_ih", {4 * H_, kCtxIn});
         w_hh = ps.add(prefix + "lstm.weight_hh", {4 * H_, H_});
         b = ps.add(prefix + "lstm.bias", {4 * H_});
-        h0_w = ps.add(prefix + "head.0.weight", {F_, H_ + kQuery});
-        h0_b = ps.add(prefix + "head.0.bias", {F_});
-        h1_w = ps.add(prefix + "head.1.weight", {2 * kDB, F_});
-        h1_b = ps.add(prefix + "head.1.bias", {2 * kDB});
+        h0_w = ps.add(prefix + "mlp.weight", {F_, H_ + kQuery});
+        h0_b = ps.add(prefix + "mlp.bias", {F_});
+        h1_w = ps.add(prefix + "head.weight", {2 * kDB, F_});
+        h1_b = ps.add(prefix + "head.bias", {2 * kDB});
     }
 
     void init(Rng& rng, ParamStore<T>& ps) override {
@@ -46,7 +46,7 @@ public:
         for (int id : {w_ih, w_hh, b})
             for (int64_t i = 0; i < ps.size(id); ++i) ps.val(id)[i] = T((2 * rng.uniform() - 1) * bound);
         init_linear(rng, ps.val(h0_w), ps.val(h0_b), F_, H_ + kQuery);
-        // head.1 stays zero: every coupling starts as the identity up to sigmoid(2).
+        // head stays zero: every coupling starts as the identity up to sigmoid(2).
     }
 
     size_t acts_size(const Rows<T>& r) const override { return layout(nullptr, r.n).c.used; }

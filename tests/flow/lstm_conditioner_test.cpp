@@ -65,7 +65,7 @@ Case make_case(int64_t n, int H, int F, uint64_t seed) {
     std::mt19937_64 g(seed);
     // a non-zero head, so the head's input (and the LSTM) get gradients
     for (size_t i = 0; i < c.ps.list.size(); ++i)
-        if (c.ps.list[i].name.rfind("head.1.", 0) == 0) c.ps.list[i].value = test::randn<double>(g, c.ps.list[i].value.size(), 0.3);
+        if (c.ps.list[i].name.rfind("head.", 0) == 0) c.ps.list[i].value = test::randn<double>(g, c.ps.list[i].value.size(), 0.3);
     c.ctx = test::randn<double>(g, size_t(n) * kTau * kCtxIn);
     c.a = test::randn<double>(g, size_t(n) * kDA);
     c.ct = test::randn<double>(g, size_t(n) * kDC);

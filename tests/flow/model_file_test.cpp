@@ -244,7 +244,7 @@ TEST_CASE("a tensor whose shape does not match the configuration is rejected", "
         CHECK(load_error(encode_model_file(c), dir, "nan.fsm").find("non-finite") != std::string::npos);
     }
     SECTION("unknown conditioner") {
-        c.config["conditioner"] = "lstm";
+        c.config["conditioner"] = "gru";
         CHECK(load_error(encode_model_file(c), dir, "cond.fsm").find("unknown conditioner") != std::string::npos);
     }
     SECTION("bad statistics") {

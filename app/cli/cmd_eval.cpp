@@ -11,7 +11,9 @@
 //   judges trained on the real held-out locomotion clips, by default again for every pair
 //   without the pair's own S and C (--judges all: once, on all of them);
 //   every figure for the flow transfer (the transfer options as in `transfer`) and for the
-//   baselines content / style / match_mean_spread / match_mean on the same pairs.
+//   baselines content / style / match_mean_spread / match_mean on the same pairs;
+//   the style space: silhouette and CHI by style label of the held-out locomotion clips'
+//   style codes, beside those of their posture statistics (core/eval/style_space_scores.h).
 // --max-pairs N keeps at most N pairs of each group, drawn with --seed (which also seeds
 // --latents sampled). --max-frames N cuts every held-out clip to its first N frames at
 // 30 fps (judges, pairs and NLL alike) to bound the synthesis time.
@@ -21,6 +23,7 @@
 #include "core/common/rng.h"
 #include "core/common/thread_pool.h"
 #include "core/eval/judge.h"
+#include "core/eval/style_space_scores.h"
 #include "core/eval/transfer_eval.h"
 #include "core/features/dataset.h"
 #include "core/flow/model_file.h"
@@ -188,6 +191,9 @@ int run_eval(const std::vector<std::string>& argv) {
     auto loo_content = eval::leave_one_out_accuracy(rows, contents, eopt.judge);
     if (!loo_content) return fail("eval: content judge: " + loo_content.error().message);
 
+    auto space = eval::score_style_space(loaded->model, loaded->stats, clips);
+    if (!space) return fail("eval: style space: " + space.error().str());
+
     if (!json) eopt.progress = [](int done, int total) { std::fprintf(stderr, "\r%d / %d pairs", done, total); if (done == total) std::fprintf(stderr, "\n"); };
     auto results = eval::evaluate_pairs(loaded->model, loaded->stats, clips, judge_clips, pairs, eopt);
     if (!results) return fail(results.error().str());
@@ -209,6 +215,11 @@ int run_eval(const std::vector<std::string>& argv) {
         j["judges"] = {{"training", judges_s}, {"clips", clips.size()}, {"styles", style_set},
                        {"style_loo_accuracy", *loo_style}, {"content_loo_accuracy", *loo_content},
                        {"features", "per-clip mean, std, mean |frame-to-frame change| of the 63 facing-frame coordinates"}};
+        j["style_space"] = {{"clips", space->clips}, {"styles", space->styles},
+                            {"code", "style code (embed): mean and std of the neutral-context latents"},
+                            {"silhouette", space->silhouette}, {"chi", space->chi},
+                            {"statistics_silhouette", space->statistics_silhouette},
+                            {"statistics_chi", space->statistics_chi}};
         j["max_pairs_per_group"] = max_pairs;
         j["max_frames"] = max_frames;
         j["summary"] = nlohmann::json::array();
@@ -234,6 +245,10 @@ int run_eval(const std::vector<std::string>& argv) {
                     loaded->model.config().name.c_str(), nll_sum / static_cast<double>(nll_frames), nll_frames);
         std::printf("judges: %zu real held-out clips, leave-one-out accuracy style %.3f, content %.3f (%s)\n", clips.size(),
                     *loo_style, *loo_content, judges_s.c_str());
+        std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f; "
+                    "posture statistics silhouette %.3f CHI %.2f\n",
+                    space->clips, space->styles, space->silhouette, space->chi, space->statistics_silhouette,
+                    space->statistics_chi);
         std::printf("%-7s %-18s %5s %6s %6s %6s %6s %8s %8s %8s\n", "group", "method", "pairs", "SRA", "cont", "SC", "CC",
                     "slide/C", "jitter/C", "NLL");
         for (const auto& s : summary)

@@ -1,6 +1,9 @@
 // flowstyle-cli features PATH... --out DIR [--test-fraction F] [--min-frames N] [--threads N]
+//     [--exclude-style NAME]
 // Builds the canonical-feature dataset of every BVH under PATH... and writes the .npy export
-// train.py reads (core/features/dataset.h), then prints a summary.
+// train.py reads (core/features/dataset.h), then prints a summary. --exclude-style leaves the
+// labeled clips of a style out (train without it, then embed it: the unseen-style test); the
+// split of the other clips stays the same.
 #include "app/cli/command.h"
 #include "core/features/dataset.h"
 
@@ -29,6 +32,7 @@ int run_features(const std::vector<std::string>& argv) {
     const std::string fraction = args.value("test-fraction", "0.1");
     const std::string min_frames = args.value("min-frames", "32");
     const std::string threads = args.value("threads", "2");
+    const std::string exclude = args.value("exclude-style");
     if (!args.error.empty()) return fail(args.error, 2);
     const std::vector<std::string> paths = args.positional();
     for (const auto& p : paths)
@@ -43,6 +47,7 @@ int run_features(const std::vector<std::string>& argv) {
         return fail("--min-frames must be a positive integer, got '" + min_frames + "'", 2);
     if (!parse_int(threads, options.threads) || options.threads < 1 || options.threads > 64)
         return fail("--threads must be an integer in [1, 64], got '" + threads + "'", 2);
+    if (!exclude.empty()) options.exclude_styles = {exclude};
 
     const auto t0 = std::chrono::steady_clock::now();
     auto data = build_dataset(paths, options);
@@ -70,12 +75,13 @@ int run_features(const std::vector<std::string>& argv) {
     std::printf("windows (32, overlap 8): %lld\n", static_cast<long long>(count_windows(d)));
     std::printf("skipped: %zu\n", d.skipped.size());
     for (const auto& s : d.skipped) std::printf("  %s\n", s.c_str());
+    if (!exclude.empty()) std::printf("excluded: %zu clips of style '%s'\n", d.excluded.size(), exclude.c_str());
     std::printf("time: %.2f s features (%d threads), %.2f s writing\n", build_s, options.threads, write_s);
     std::printf("wrote %s\n", out.c_str());
     return 0;
 }
 
-Register reg({"features", "PATH... --out DIR [--test-fraction F] [--min-frames N] [--threads N]",
+Register reg({"features", "PATH... --out DIR [--test-fraction F] [--min-frames N] [--threads N] [--exclude-style NAME]",
               "canonical pose + control features of every BVH under PATH..., .npy export for training", run_features});
 
 }  // namespace

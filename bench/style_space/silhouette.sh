@@ -7,17 +7,22 @@
 #   3. sklearn scores the codes, and the baseline: raw posture statistics (per-clip mean and
 #      std of the facing-frame pose features, metres, and in the export's standardized units).
 #
-#   bench/style_space/silhouette.sh [--model M.fsm] [--features DIR] [--cli PATH]
+#   bench/style_space/silhouette.sh [--model M.fsm] [--features DIR] [--cli PATH] [--unseen STYLE]
 # Prints one JSON line per code ({"what": "style_silhouette", "code", "clips", "silhouette",
-# "chi", "per_content": {content: silhouette}}).
+# "chi", "per_content": {content: silhouette}}). --unseen STYLE (the unseen-style test: a
+# model trained without STYLE, `features --exclude-style`) adds per code
+# {"what": "unseen_style", "style", "silhouette_vs_rest", "chi_vs_rest"} (two labels: STYLE
+# and every other style) and "style_silhouette_samples": the mean silhouette of STYLE's clips
+# under the all-styles labelling.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/../.." && pwd)"
-model="$here/assets/models/flowstyle.fsm" feats="" cli=""
+model="$here/assets/models/flowstyle.fsm" feats="" cli="" unseen=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --model) model="$2"; shift 2 ;;
     --features) feats="$2"; shift 2 ;;
     --cli) cli="$2"; shift 2 ;;
+    --unseen) unseen="$2"; shift 2 ;;
     *) echo "unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -42,11 +47,11 @@ print(f"{len(sel)} held-out locomotion clips", file=sys.stderr)
 PY
 mapfile -t files <"$out/files.txt"
 "$cli" embed --model "$model" "${files[@]}" --out "$out/codes.npy" >&2
-/usr/bin/python3 - "$feats" "$out" "$model" <<'PY'
+/usr/bin/python3 - "$feats" "$out" "$model" "$unseen" <<'PY'
 import json, sys
 import numpy as np
-from sklearn.metrics import silhouette_score, calinski_harabasz_score
-feats, out, model = sys.argv[1:4]
+from sklearn.metrics import silhouette_score, silhouette_samples, calinski_harabasz_score
+feats, out, model, unseen = sys.argv[1:5]
 lab = json.load(open(f"{feats}/labels.json"))
 sel = json.load(open(f"{out}/selected.json"))
 poses = np.load(f"{feats}/poses.npy").astype(np.float64)
@@ -71,4 +76,12 @@ for name, c in codes.items():
     print(json.dumps({"what": "style_silhouette", "code": name, "model": model, "clips": len(sel), "dim": c.shape[1],
                       "styles": len(set(styles)), "silhouette": round(float(silhouette_score(c, styles)), 4),
                       "chi": round(float(calinski_harabasz_score(c, styles)), 3), "per_content": per}), flush=True)
+    if unseen:
+        m = styles == unseen
+        if not m.any(): sys.exit(f"--unseen {unseen}: no held-out clip of that style")
+        two = np.where(m, unseen, "rest")
+        print(json.dumps({"what": "unseen_style", "code": name, "model": model, "style": unseen, "clips": int(m.sum()),
+                          "silhouette_vs_rest": round(float(silhouette_score(c, two)), 4),
+                          "chi_vs_rest": round(float(calinski_harabasz_score(c, two)), 3),
+                          "style_silhouette_samples": round(float(silhouette_samples(c, styles)[m].mean()), 4)}), flush=True)
 PY

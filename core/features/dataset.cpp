@@ -287,6 +287,26 @@ Result<Dataset> build_dataset(const std::vector<std::string>& paths, const Datas
     auto files = find_bvh_files(paths);
     if (!files) return files.error();
     if (files->empty()) return make_error("no .bvh files found");
+    std::vector<std::string> excluded;
+    if (!options.exclude_styles.empty()) {
+        std::vector<std::string> kept;
+        std::vector<int> hits(options.exclude_styles.size(), 0);
+        for (const std::string& f : *files) {
+            const ClipLabel label = parse_label(f);
+            const auto it = std::find(options.exclude_styles.begin(), options.exclude_styles.end(), label.style);
+            if (label.labeled() && it != options.exclude_styles.end()) {
+                ++hits[static_cast<size_t>(it - options.exclude_styles.begin())];
+                excluded.push_back(f);
+            } else {
+                kept.push_back(f);
+            }
+        }
+        for (size_t i = 0; i < hits.size(); ++i)
+            if (hits[i] == 0)
+                return make_error("exclude style '" + options.exclude_styles[i] + "': no labeled clip has this style");
+        if (kept.empty()) return make_error("every clip is of an excluded style");
+        *files = std::move(kept);
+    }
 
     // Workers take files by index from a shared counter; results land by index, so the
     // order (and everything downstream) does not depend on the thread count or timing.
@@ -302,6 +322,7 @@ Result<Dataset> build_dataset(const std::vector<std::string>& paths, const Datas
     for (auto& t : pool) t.join();
 
     Dataset data;
+    data.excluded = std::move(excluded);
     std::vector<double> hashes;
     int64_t rows = 0;
     for (size_t i = 0; i < files->size(); ++i) {

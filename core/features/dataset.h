@@ -47,6 +47,7 @@ struct Dataset {
     std::vector<float> controls;        // total_frames x 3, standardized
     Standardization stats;              // of the training split
     std::vector<std::string> skipped;   // "path: reason" for files that were left out
+    std::vector<std::string> excluded;  // paths left out by DatasetOptions::exclude_styles (not exported)
 
     int64_t num_frames() const { return static_cast<int64_t>(controls.size() / kControlDim); }
     int num_clips() const { return static_cast<int>(clip_starts.size()); }
@@ -68,6 +69,10 @@ struct DatasetOptions {
     int min_frames = 32;          // shorter clips (at 30 fps) are skipped
     int threads = 2;              // loader threads; results keep the sorted file order
     ClipLoader loader;            // empty: read_bvh + to_canonical
+    // Labeled clips of these styles (parse_label) are left out before loading, listed in
+    // Dataset::excluded; an unseen-style experiment trains on the rest. A style no file
+    // carries is an error (a misspelling would exclude nothing).
+    std::vector<std::string> exclude_styles;
 };
 
 // Recursively lists *.bvh / *.BVH under each path (a path may also be a file, taken as
@@ -84,7 +89,9 @@ bool is_test_clip(const std::string& path, double test_fraction);
 
 // `paths` are files or folders (searched with find_bvh_files). Clips that fail to load,
 // are shorter than options.min_frames or give non-finite features are skipped and listed
-// in Dataset::skipped. Fails only when a path is missing or no clip is left.
+// in Dataset::skipped; clips of an excluded style are listed in Dataset::excluded. Fails when a path is missing, an
+// excluded style matches no file, or no clip is left. The split of the clips kept is
+// unchanged by exclusions (it hashes each file name alone).
 Result<Dataset> build_dataset(const std::vector<std::string>& paths, const DatasetOptions& options = {});
 
 // Per-channel mean and population standard deviation (floored at kStdFloor) of the raw

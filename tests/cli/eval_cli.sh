@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End to end: transfer with --strength, --latents and --style blends on shared clips (the
 # end points reproduce the plain forms), and `eval` on a few held-out shared clips: JSON
-# with every figure for the flow and the four baselines; usage errors exit 2.
+# with every figure for the flow and the four baselines and the style space's silhouette and
+# CHI; usage errors exit 2.
 # Usage: eval_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
 set -u
 BIN="$1/flowstyle-cli"
@@ -109,12 +110,17 @@ for g in ('same', 'across', 'all'):
         for k in ('sliding', 'jitter', 'nll_per_dim'):
             assert math.isfinite(s[k]), (k, s)
 assert groups[('all', 'content')]['sliding_ratio'] == 1.0
+sp = j['style_space']
+assert sp['clips'] == 6 and sp['styles'] == 3, sp
+for k in ('silhouette', 'statistics_silhouette'): assert -1 <= sp[k] <= 1, (k, sp)
+for k in ('chi', 'statistics_chi'): assert sp[k] > 0, (k, sp)
 assert len(j['pairs']) == 2 and set(j['pairs'][0]['methods']) == {'flow', 'content', 'style', 'match_mean_spread', 'match_mean'}
 print('eval ok:', j['seconds'], 's')
 " || fail "eval JSON"
 "$BIN" eval --data "$T/data" --max-pairs 1 --max-frames 60 --threads 1 --judges all --latents statistics >"$T/eval.txt" 2>/dev/null \
   || fail "eval --judges all (text)"
 grep -q "match_mean_spread" "$T/eval.txt" || fail "eval text lacks the baselines"
+grep -q "style space (6 clips, 3 styles): style codes silhouette" "$T/eval.txt" || fail "eval text lacks the style space"
 "$BIN" eval 2>/dev/null; [ $? -eq 2 ] || fail "eval without --data should exit 2"
 "$BIN" eval --data "$T/data" --judges maybe 2>/dev/null; [ $? -eq 2 ] || fail "eval --judges maybe should exit 2"
 "$BIN" eval --data "$T/nowhere" 2>"$T/e.err"; [ $? -eq 1 ] || fail "eval on a missing folder should fail"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End to end: flowstyle-cli features on a handful of real Bandai clips (plus a broken and a
 # too-short file), checking the summary, the skipped reasons, the export's shapes and
-# standardization, and the refusals of bad arguments.
+# standardization, --exclude-style, and the refusals of bad arguments.
 #   bash features_cli.sh BIN_DIR SHARED_DIR SRC_DIR
 set -u
 BIN="$1/flowstyle-cli"
@@ -97,4 +97,13 @@ grep -q "nowhere" "$TMP/e2" || fail "missing input not named"
 grep -q -- '--test-fraction' "$TMP/e3" || fail "bad --test-fraction message"
 "$BIN" features "$TMP/extra/sub" --out "$TMP/o4" 2> "$TMP/e4" && fail "no usable clip should fail"
 grep -q "no usable clip" "$TMP/e4" || fail "no usable clip message"
+
+# --exclude-style leaves one style out; the other clips keep their split.
+"$BIN" features "${FILES[@]}" --out "$TMP/ex" --exclude-style elderly > "$TMP/ex.txt" 2>&1 || { cat "$TMP/ex.txt"; fail "--exclude-style run"; }
+grep -q '^clips: 5 (5 labeled)$' "$TMP/ex.txt" || fail "--exclude-style elderly should keep 5 clips"
+grep -q "^excluded: 1 clips of style 'elderly'$" "$TMP/ex.txt" || fail "--exclude-style summary line"
+grep -q 'elderly' "$TMP/ex/labels.json" && fail "labels.json still lists the excluded style"
+"$BIN" features "${FILES[@]}" --out "$TMP/o5" --exclude-style eldery 2> "$TMP/e5" && fail "an unknown excluded style should fail"
+grep -q "'eldery'" "$TMP/e5" || fail "unknown excluded style not named"
+"$BIN" features "${FILES[0]}" --out "$TMP/o6" --exclude-style 2> /dev/null; [ $? -eq 2 ] || fail "--exclude-style without a name should exit 2"
 echo "features_cli: ok"

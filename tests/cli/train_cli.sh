@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End to end: train on a few Bandai clips (features computed and cached), nll prints JSON
 # (the same on the features directory and on the BVH files), --resume continues, Ctrl+C
-# saves a checkpoint, corrupted and truncated model files give a clean error.
+# saves a checkpoint, corrupted and truncated model files give a clean error; the lstm
+# configuration trains, saves, loads, encodes and synthesizes.
 # Usage: train_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
 set -u
 BIN="$1/flowstyle-cli"
@@ -87,5 +88,24 @@ grep -q "short.fsm" "$T/short.err" || fail "truncated model: the error does not 
 [ $? = 1 ] && grep -q "no checkpoint" "$T/nock.err" || fail "--resume without a checkpoint"
 "$BIN" train --data "$T/m.fsm.features" --out "$T/x.fsm" --config nosuch --steps 1 2>/dev/null
 [ $? = 2 ] || fail "unknown config should exit 2"
+
+# 6. --config lstm: train, save, load (nll = the trainer's held-out figure), encode (embed),
+#    synthesize (transfer), resume.
+"$BIN" train --data "$T/m.fsm.features" --out "$T/l.fsm" --config lstm --steps 4 $COMMON --json \
+  >"$T/l1.json" 2>"$T/l1.err" || { cat "$T/l1.err"; fail "train --config lstm"; }
+[ "$(json "['config']" <"$T/l1.json")" = lstm ] || fail "lstm: config name"
+"$BIN" nll --model "$T/l.fsm" --data "$T/m.fsm.features" --json >"$T/l_nll.json" || fail "lstm: nll"
+[ "$(json "['nll_per_dim']" <"$T/l_nll.json")" = "$(json "['test_nll_per_dim']" <"$T/l1.json")" ] \
+  || fail "lstm: nll of the saved model differs from the trainer's held-out figure"
+"$BIN" embed --model "$T/l.fsm" $CLIPS --out "$T/l_codes.npy" >/dev/null || fail "lstm: embed"
+/usr/bin/python3 -c "
+import numpy as np, sys; c = np.load(sys.argv[1]); assert c.shape == (6, 126) and np.isfinite(c).all(), c.shape" "$T/l_codes.npy" \
+  || fail "lstm: embed output"
+set -- $CLIPS
+"$BIN" transfer --model "$T/l.fsm" --style "$1" --content "$4" --out "$T/l_out.bvh" --canonical >/dev/null || fail "lstm: transfer"
+grep -q '^MOTION' "$T/l_out.bvh" || fail "lstm: transfer wrote no BVH"
+"$BIN" train --data "$T/m.fsm.features" --out "$T/l.fsm" --steps 6 $COMMON --resume --json --quiet >"$T/l2.json" \
+  || fail "lstm: resume"
+[ "$(json "['steps']" <"$T/l2.json")" = 6 ] || fail "lstm: resumed steps"
 
 echo "train_cli: ok (held-out NLL after 12 steps $N1 nats/dim over $FR frames)"

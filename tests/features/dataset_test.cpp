@@ -257,6 +257,37 @@ TEST_CASE("build_dataset: one-sided splits are fixed, nothing usable is an error
     CHECK_FALSE(build_dataset({empty.path.string()}, synthetic_options()).ok());
 }
 
+TEST_CASE("build_dataset: exclude_styles leaves a style out, keeps the others' split, refuses unknown styles") {
+    TempDir dir;
+    make_files(dir, 40);
+    dir.touch("b/unlabeled_elderly.bvh");   // not a Bandai name: never excluded by style
+    DatasetOptions o = synthetic_options();
+    auto all = build_dataset({dir.path.string()}, o);
+    REQUIRE(all.ok());
+    o.exclude_styles = {"elderly"};
+    auto some = build_dataset({dir.path.string()}, o);
+    REQUIRE(some.ok());
+    CHECK(some->excluded.size() == 10);   // styles cycle over 4: files 1, 5, 9, ...
+    CHECK(some->num_clips() == all->num_clips() - 10);
+    for (const auto& p : some->excluded) CHECK(parse_label(p).style == "elderly");
+    for (int c = 0; c < some->num_clips(); ++c) {
+        CHECK(some->labels[c].style != "elderly");
+        CHECK(some->split[c] == (is_test_clip(some->paths[c], 0.1) ? 1 : 0));
+    }
+    CHECK(std::find(some->paths.begin(), some->paths.end(), (dir.path / "b/unlabeled_elderly.bvh").string()) !=
+          some->paths.end());
+    CHECK(all->excluded.empty());
+
+    o.exclude_styles = {"Elderly"};   // styles are matched exactly
+    auto typo = build_dataset({dir.path.string()}, o);
+    REQUIRE_FALSE(typo.ok());
+    CHECK(typo.error().message.find("'Elderly'") != std::string::npos);
+    TempDir one;
+    one.touch("dataset-2_walk_elderly_001.bvh");
+    o.exclude_styles = {"elderly"};
+    CHECK_FALSE(build_dataset({one.path.string()}, o).ok());
+}
+
 TEST_CASE("count_windows: 32 frames, overlap 8, inside clips") {
     Dataset d;
     d.clip_starts = {0, 100, 120, 176};

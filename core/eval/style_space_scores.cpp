@@ -1,0 +1,42 @@
+#include "core/eval/style_space_scores.h"
+
+#include "core/analysis/cluster_scores.h"
+#include "core/style/style_code.h"
+
+#include <map>
+#include <string>
+
+namespace fs::eval {
+
+Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const flow::FeatureStats& stats,
+                                           const std::vector<EvalClip>& clips) {
+    std::map<std::string, int> ids;
+    std::vector<int> labels;
+    for (const EvalClip& c : clips) {
+        if (!c.label.labeled()) return file_error(c.path, "style space scores: the clip has no style label");
+        labels.push_back(ids.emplace(c.label.style, static_cast<int>(ids.size())).first->second);
+    }
+    const int n = static_cast<int>(clips.size()), k = static_cast<int>(ids.size());
+    if (k < 2 || k > n - 1)
+        return make_error("style space scores: need between 2 and (clips - 1) styles, got " + std::to_string(k) +
+                          " over " + std::to_string(n) + " clips");
+    std::vector<float> codes, statistics;
+    const size_t sd = clips[0].statistics.size();
+    for (const EvalClip& c : clips) {
+        auto code = style::embed_clip(model, stats, c.motion);
+        if (!code) return file_error(c.path, code.error().message);
+        codes.insert(codes.end(), code->begin(), code->end());
+        if (c.statistics.size() != sd || sd == 0) return file_error(c.path, "style space scores: malformed clip statistics");
+        statistics.insert(statistics.end(), c.statistics.begin(), c.statistics.end());
+    }
+    StyleSpaceScores s;
+    s.clips = n;
+    s.styles = k;
+    s.silhouette = analysis::silhouette(codes.data(), n, style::kStyleCodeDim, labels);
+    s.chi = analysis::calinski_harabasz(codes.data(), n, style::kStyleCodeDim, labels);
+    s.statistics_silhouette = analysis::silhouette(statistics.data(), n, static_cast<int>(sd), labels);
+    s.statistics_chi = analysis::calinski_harabasz(statistics.data(), n, static_cast<int>(sd), labels);
+    return s;
+}
+
+}  // namespace fs::eval

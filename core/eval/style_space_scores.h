@@ -1,0 +1,29 @@
+// How well the model's style space separates the real clips by style (issue 12, section 1,
+// reported by `flowstyle-cli eval` as section 2 asks): the style code of every clip
+// (core/style/style_code.h, 126 numbers from the neutral-context latents) scored by its
+// style label with the silhouette and the Calinski-Harabasz index
+// (core/analysis/cluster_scores.h, scikit-learn's definitions), beside the same scores of
+// the clips' posture statistics (EvalClip::statistics: the judges' features), the model-free
+// reference the codes have to beat. Labels are used only to score.
+#pragma once
+
+#include "core/common/error.h"
+#include "core/eval/transfer_eval.h"
+
+#include <vector>
+
+namespace fs::eval {
+
+struct StyleSpaceScores {
+    int clips = 0, styles = 0;
+    double silhouette = 0, chi = 0;                        // style codes
+    double statistics_silhouette = 0, statistics_chi = 0;  // posture statistics (EvalClip::statistics)
+};
+
+// Every clip must be labeled; fails when fewer than 2 styles are present, when every clip
+// has its own style (the scores need 2 <= styles <= clips - 1) or a clip cannot be embedded
+// (the error names its file).
+Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const flow::FeatureStats& stats,
+                                           const std::vector<EvalClip>& clips);
+
+}  // namespace fs::eval

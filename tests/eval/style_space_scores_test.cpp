@@ -17,10 +17,7 @@ std::vector<fs::eval::EvalClip> clips_for(const style_test::Fixture& fx) {
     for (int s = 0; s < 3; ++s)
         for (int start : {0, 60}) {
             const fs::CanonicalMotion m = style_test::load_canonical(std::string("dataset-2_walk_") + styles[s] + "_001.bvh");
-            fs::CanonicalMotion cut = m;
-            cut.num_frames = 60;
-            cut.positions.assign(m.positions.begin() + start * fs::kCanonicalJoints,
-                                 m.positions.begin() + (start + 60) * fs::kCanonicalJoints);
+            const fs::CanonicalMotion cut = style_test::segment_of(m, start, 60);
             const std::string path = std::string("/nowhere/dataset-2_walk_") + styles[s] + "_00" + (start ? "2" : "1") + ".bvh";
             auto c = fs::eval::prepare_clip(fx.model, fx.stats, path, cut);
             REQUIRE(c.ok());

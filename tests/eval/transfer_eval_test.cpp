@@ -19,10 +19,7 @@ std::vector<fs::eval::EvalClip> clips_for(const style_test::Fixture& fx) {
             // The "run" copies start later in the clip: a different motion, same style.
             fs::CanonicalMotion m = style_test::load_canonical(files[s]);
             const int start = std::string(content) == "run" ? 60 : 0;
-            fs::CanonicalMotion cut = m;
-            cut.num_frames = 60;
-            cut.positions.assign(m.positions.begin() + start * fs::kCanonicalJoints,
-                                 m.positions.begin() + (start + 60) * fs::kCanonicalJoints);
+            const fs::CanonicalMotion cut = style_test::segment_of(m, start, 60);
             const std::string path = std::string("/nowhere/dataset-2_") + content + "_" + styles[s] + "_001.bvh";
             auto c = fs::eval::prepare_clip(fx.model, fx.stats, path, cut);
             REQUIRE(c.ok());

@@ -36,6 +36,15 @@ inline fs::CanonicalMotion head_of(const fs::CanonicalMotion& m, int frames) {
     return out;
 }
 
+// Frames [start, start + frames) of a motion.
+inline fs::CanonicalMotion segment_of(const fs::CanonicalMotion& m, int start, int frames) {
+    fs::CanonicalMotion out = m;
+    out.num_frames = frames;
+    out.positions.assign(m.positions.begin() + static_cast<ptrdiff_t>(start) * fs::kCanonicalJoints,
+                         m.positions.begin() + static_cast<ptrdiff_t>(start + frames) * fs::kCanonicalJoints);
+    return out;
+}
+
 inline fs::flow::FeatureStats stats_of(const fs::PoseFeatures& f) {
     fs::flow::FeatureStats s;
     auto fill = [&](const std::vector<float>& v, int dim, std::vector<float>& mean, std::vector<float>& sd) {

@@ -32,7 +32,7 @@ void check(bool ok, const char* what) {
 
 // Small enough to build on every input in well under a millisecond.
 bool small(const fs::flow::FlowConfig& c) {
-    return c.steps <= 2 && c.d_model <= 16 && c.d_ff <= 32 && c.layers <= 2 && c.heads <= 4 && c.context <= 12 &&
+    return c.steps <= 2 && c.d_model <= 16 && c.d_ff <= 32 && c.layers <= 2 && c.heads <= 4 &&
            c.window <= 32;
 }
 
@@ -45,7 +45,7 @@ void write_seed(const char* dir) {
     c.d_ff = 16;
     auto model = fs::flow::FlowModel::create(c, 1);
     if (!model) return;
-    fs::flow::FeatureStats stats{std::vector<float>(63, 0.0f), std::vector<float>(63, 1.0f), std::vector<float>(3, 0.0f),
+    fs::Standardization stats{std::vector<float>(63, 0.0f), std::vector<float>(63, 1.0f), std::vector<float>(3, 0.0f),
                                  std::vector<float>(3, 1.0f)};
     const std::string bytes = fs::flow::encode_model_file(fs::flow::contents_of(*model, stats, {}));
     std::ofstream(std::string(dir) + "/tiny-compact.fsm", std::ios::binary) << bytes;
@@ -81,6 +81,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         check(!loaded.error().message.empty(), "a refused model has a message");
         return 0;
     }
-    check(fs::flow::validate_stats(loaded->stats, "fuzz.fsm").ok(), "a loaded model has valid statistics");
+    check(loaded->stats.validate("fuzz.fsm").ok(), "a loaded model has valid statistics");
     return 0;
 }

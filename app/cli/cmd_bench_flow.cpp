@@ -106,7 +106,7 @@ int run_bench_flow(const std::vector<std::string>& argv) {
     }
 
     if (only.empty() || only == "train") {
-        const int B = c.batch, N = c.frames_per_sample(), P = N - c.context;
+        const int B = c.batch, N = c.frames_per_sample(), P = N - kContextFrames;
         std::vector<std::vector<float>> xs, us;
         for (int i = 0; i < (seq ? 2 : 4); ++i) {
             xs.push_back(randn(g, size_t(B) * N * 63));
@@ -148,7 +148,7 @@ int run_bench_flow(const std::vector<std::string>& argv) {
                 for (auto& v : p->value) v = s * d(g);
             }
         m.parameters_changed();
-        const int F = quick ? 100 : 300, N = F + c.context;
+        const int F = quick ? 100 : 300, N = F + kContextFrames;
         auto x = randn(g, size_t(N) * 63), u = randn(g, size_t(N) * 3), z = randn(g, size_t(F) * 63);
         std::vector<float> zo(size_t(F) * 63), xo(size_t(N) * 63);
         std::vector<float> lp(static_cast<size_t>(F));

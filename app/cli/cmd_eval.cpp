@@ -117,7 +117,7 @@ int run_eval(const std::vector<std::string>& argv) {
     if (!loaded) return fail(loaded.error().str());
     ThreadPool pool(threads);
     loaded->model.set_thread_pool(&pool);
-    const int tau = loaded->model.config().context;
+    const int tau = kContextFrames;
     auto files = find_bvh_files(data_paths);
     if (!files) return fail(files.error().str());
 

@@ -8,7 +8,6 @@
 #include "core/flow/model_file.h"
 #include "core/train/data_source.h"
 #include "core/train/evaluate.h"
-#include "core/train/feature_stats.h"
 
 #include <nlohmann/json.hpp>
 
@@ -57,7 +56,7 @@ int run_nll(const std::vector<std::string>& argv) {
     }
     auto data = train::load_data(data_paths, cache, dopt);
     if (!data) return fail(data.error().str());
-    train::restandardize(data->poses, data->controls, data->stats, loaded->stats);
+    restandardize(data->poses, data->controls, data->stats, loaded->stats);
 
     const auto clips = train::clips_of_split(data->clip_starts, data->num_frames(), data->split, all ? -1 : 1);
     if (clips.empty()) return fail("nll: the data has no held-out (test) clips; use --all to evaluate every clip");
@@ -68,7 +67,7 @@ int run_nll(const std::vector<std::string>& argv) {
         train::mean_nll_per_dim(loaded->model, data->poses.data(), data->controls.data(), clips, batch);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r.frames == 0) return fail("nll: no clip is longer than the model's context of " +
-                                   std::to_string(loaded->model.config().context) + " frames");
+                                   std::to_string(kContextFrames) + " frames");
     if (!std::isfinite(r.nll_per_dim)) return fail("nll: the likelihood is not finite on this data");
     if (json) {
         nlohmann::json j = {{"nll_per_dim", r.nll_per_dim}, {"frames", r.frames},        {"clips", r.clips},

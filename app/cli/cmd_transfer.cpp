@@ -115,7 +115,7 @@ int run_transfer(const std::vector<std::string>& argv) {
     Clip content_clip;
     auto content = load_canonical(content_path, &content_clip);
     if (!content) return fail(content.error().str());
-    const int tau = loaded->model.config().context;
+    const int tau = kContextFrames;
 
     style::StyleEncoding enc;
     if (random_style) {

@@ -213,7 +213,7 @@ void model_info(const flow::LoadedModel& m, const std::string& path) {
     ImGui::TableSetupColumn("v", ImGuiTableColumnFlags_WidthStretch);
     const flow::FlowConfig& c = m.model.config();
     row("File", "%s", path.c_str());
-    row("Config", "%s (%s, K = %d, tau = %d)", c.name.c_str(), c.conditioner.c_str(), c.steps, c.context);
+    row("Config", "%s (%s, K = %d, tau = %d)", c.name.c_str(), c.conditioner.c_str(), c.steps, kContextFrames);
     row("Parameters", "%.2f M", static_cast<double>(m.model.num_trainable()) / 1.0e6);
     row("Trained", "%lld steps, %.2f epochs, %.0f s", static_cast<long long>(m.meta.steps), m.meta.epochs, m.meta.train_seconds);
     if (std::isfinite(m.meta.heldout_nll_per_dim)) row("Held-out NLL", "%.4f nats/dim", m.meta.heldout_nll_per_dim);

@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
         // Baselines: posture statistics of the facing-frame pose features.
         PoseFeatures feat = compute_features(*canon);
         std::vector<float> ps = feat.poses, cs = feat.controls;
-        style::standardize(loaded->stats, ps.data(), cs.data(), feat.num_frames);
+        loaded->stats.standardize(ps.data(), cs.data(), feat.num_frames);
 
         // The neutral-context latents (style::encode_neutral): the code embed_clip uses.
         {

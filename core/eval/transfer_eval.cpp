@@ -21,7 +21,7 @@ struct Figures {
     double sliding = 0, jitter = 0, nll = 0;
 };
 
-Result<Figures> figures_of(const flow::FlowModel& model, const flow::FeatureStats& stats, const CanonicalMotion& m,
+Result<Figures> figures_of(const flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& m,
                            const ContactOptions& contact) {
     Figures f;
     auto s = clip_statistics(compute_features(m));
@@ -55,7 +55,7 @@ OutputFigures judged(const Figures& f, const Judge& style_judge, const Judge& co
 
 }  // namespace
 
-Result<EvalClip> prepare_clip(const flow::FlowModel& model, const flow::FeatureStats& stats, const std::string& path,
+Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardization& stats, const std::string& path,
                               CanonicalMotion motion, const ContactOptions& contact) {
     auto f = figures_of(model, stats, motion, contact);
     if (!f) return about(path, f.error());
@@ -70,7 +70,7 @@ Result<EvalClip> prepare_clip(const flow::FlowModel& model, const flow::FeatureS
     return c;
 }
 
-Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, const Standardization& stats,
                                                const std::vector<EvalClip>& clips, const std::vector<int>& judge_clips,
                                                const std::vector<EvalPair>& pairs, const EvalOptions& opt) {
     const int nc = static_cast<int>(clips.size());

@@ -46,7 +46,7 @@ struct EvalClip {
     double sliding = 0, jitter = 0, nll = 0;
 };
 
-Result<EvalClip> prepare_clip(const flow::FlowModel& model, const flow::FeatureStats& stats, const std::string& path,
+Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardization& stats, const std::string& path,
                               CanonicalMotion motion, const ContactOptions& contact = {});
 
 struct EvalPair {
@@ -77,7 +77,7 @@ struct EvalOptions {
 // `judge_clips`: indices of the clips the judges learn from (real clips only). Fails when
 // an index is out of range, a judge cannot be trained (fewer than 2 labels left) or a
 // transfer fails (the error names the pair's files).
-Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, const Standardization& stats,
                                                const std::vector<EvalClip>& clips, const std::vector<int>& judge_clips,
                                                const std::vector<EvalPair>& pairs, const EvalOptions& options = {});
 

@@ -210,26 +210,6 @@ Standardization compute_standardization(const std::vector<float>& poses, const s
     return s;
 }
 
-void standardize(const Standardization& s, float* poses, float* controls, int64_t frames) {
-    for (int64_t r = 0; r < frames; ++r) {
-        if (poses)
-            for (int k = 0; k < kPoseDim; ++k) poses[r * kPoseDim + k] = (poses[r * kPoseDim + k] - s.pose_mean[k]) / s.pose_std[k];
-        if (controls)
-            for (int k = 0; k < kControlDim; ++k)
-                controls[r * kControlDim + k] = (controls[r * kControlDim + k] - s.control_mean[k]) / s.control_std[k];
-    }
-}
-
-void destandardize(const Standardization& s, float* poses, float* controls, int64_t frames) {
-    for (int64_t r = 0; r < frames; ++r) {
-        if (poses)
-            for (int k = 0; k < kPoseDim; ++k) poses[r * kPoseDim + k] = poses[r * kPoseDim + k] * s.pose_std[k] + s.pose_mean[k];
-        if (controls)
-            for (int k = 0; k < kControlDim; ++k)
-                controls[r * kControlDim + k] = controls[r * kControlDim + k] * s.control_std[k] + s.control_mean[k];
-    }
-}
-
 // ---------------------------------------------------------------------------------------
 // Building
 
@@ -338,7 +318,7 @@ Result<Dataset> build_dataset(const std::vector<std::string>& paths, const Datas
         data.split[std::max_element(hashes.begin(), hashes.end()) - hashes.begin()] = 0;
 
     data.stats = compute_standardization(data.poses, data.controls, data.clip_starts, data.split);
-    standardize(data.stats, data.poses.data(), data.controls.data(), data.num_frames());
+    data.stats.standardize(data.poses.data(), data.controls.data(), data.num_frames());
     return data;
 }
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "core/common/error.h"
+#include "core/common/standardization.h"
 #include "core/features/pose_features.h"
 
 #include <cstdint>
@@ -32,11 +33,6 @@ struct ClipLabel {
 ClipLabel parse_label(const std::string& path);
 
 constexpr float kStdFloor = 1e-5f;   // standard deviations below this (constant channels) are floored
-
-struct Standardization {
-    std::vector<float> pose_mean, pose_std;         // 63 each
-    std::vector<float> control_mean, control_std;   // 3 each
-};
 
 struct Dataset {
     std::vector<std::string> paths;     // per clip
@@ -91,9 +87,6 @@ Result<Dataset> build_dataset(const std::vector<std::string>& paths, const Datas
 // frames of the training clips (split == 0). `poses` is frames x 63, `controls` frames x 3.
 Standardization compute_standardization(const std::vector<float>& poses, const std::vector<float>& controls,
                                         const std::vector<int64_t>& clip_starts, const std::vector<uint8_t>& split);
-// In place, `frames` rows: x <- (x - mean) / std, and back.
-void standardize(const Standardization& stats, float* poses, float* controls, int64_t frames);
-void destandardize(const Standardization& stats, float* poses, float* controls, int64_t frames);
 
 // How many windows of `length` frames fit inside the clips with consecutive windows
 // sharing `overlap` frames (stride length - overlap; a clip's tail shorter than a stride

@@ -7,7 +7,7 @@ namespace fs::flow {
 
 nlohmann::json FlowConfig::to_json() const {
     return {{"name", name},       {"conditioner", conditioner}, {"steps", steps},
-            {"context", context}, {"d_model", d_model},         {"heads", heads},
+            {"context", kContextFrames}, {"d_model", d_model},         {"heads", heads},
             {"layers", layers},   {"d_ff", d_ff},               {"window", window},
             {"batch", batch},     {"train_frames", train_frames}, {"lr", lr},
             {"warmup_steps", warmup_steps}, {"clip_value", clip_value}, {"clip_norm", clip_norm}};
@@ -85,7 +85,13 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
             c.name = v.get<std::string>();
         } else if (k == "conditioner") {
         } else if (k == "steps") st = need_int(c.steps, 1);
-        else if (k == "context") st = need_int(c.context, 1);
+        else if (k == "context") {
+            // Written into every model file; the feature layout fixes it.
+            int context = 0;
+            st = need_int(context, 1);
+            if (st && context != kContextFrames)
+                return make_error("flow config: context must be " + std::to_string(kContextFrames) + " (the feature layout fixes it)");
+        }
         else if (k == "d_model") st = need_int(c.d_model, 0);
         else if (k == "heads") st = need_int(c.heads, 0);
         else if (k == "layers") st = need_int(c.layers, 1);
@@ -100,10 +106,8 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
         else return make_error("flow config: unknown key '" + k + "'");
         if (!st) return st.error();
     }
-    // The pose/control layout (63 + 3, split 31/32) is fixed by the features.
-    if (c.context != kContextFrames)
-        return make_error("flow config: context must be " + std::to_string(kContextFrames) + " (the feature layout fixes it)");
-    if (c.train_frames <= c.context) return make_error("flow config: train_frames must exceed context");
+    // The pose/control layout (63 + 3, split 31/32) and the context are fixed by the features.
+    if (c.train_frames <= kContextFrames) return make_error("flow config: train_frames must exceed context");
     if (*kind == ConditionerKind::compact) {
         if (c.d_model < 1 || c.heads < 1 || c.d_model % c.heads != 0)
             return make_error("flow config: compact needs d_model divisible by heads");

@@ -29,7 +29,6 @@ struct FlowConfig {
     // named() check it); kind() is its parsed form.
     std::string conditioner = "compact";
     int steps = 16;                      // K flow steps
-    int context = kContextFrames;        // tau: frames of pose context; the layout fixes it (from_json checks)
     int d_model = 64;
     int heads = 4;
     int layers = 2;
@@ -50,11 +49,12 @@ struct FlowConfig {
     // A window (or an encoded clip) is one causal sequence whose predicted frames attend
     // to earlier predicted frames (wen2021), not independent rows of tau + 1 frames.
     bool causal_sequences() const { return kind() == ConditionerKind::wen2021; }
-    // Frames of one training sample: context + predicted.
-    int frames_per_sample() const { return causal_sequences() ? train_frames : context + 1; }
+    // Frames of one training sample: context (kContextFrames, fixed by the feature layout)
+    // + predicted.
+    int frames_per_sample() const { return causal_sequences() ? train_frames : kContextFrames + 1; }
     // Whether synthesizing a long clip in chunks (each seeded with the previous chunk's
     // last tau poses) is the same computation as one call: when every frame sees only its
-    // tau frames of context.
+    // kContextFrames of context.
     bool synthesis_chunkable() const { return !causal_sequences(); }
 
     nlohmann::json to_json() const;

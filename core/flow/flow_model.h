@@ -3,7 +3,7 @@
 // exact inverse, autoregressive synthesis.
 //
 // Shapes (row-major, batch first, all standardized feature units):
-//   pose x_t (63), control c_t (3), context tau = config.context (10).
+//   pose x_t (63), control c_t (3), context tau = kContextFrames (10, core/common/feature_layout.h).
 //   A WindowBatch is B windows of N consecutive frames; frames tau..N-1 are predicted,
 //   each conditioned on x_{t-tau..t-1} and c_{t-tau..t}. compact/baseline training uses
 //   N = tau + 1 (one predicted frame per sample); wen2021 uses N = 32 (22 predicted frames,

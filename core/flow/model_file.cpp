@@ -233,7 +233,7 @@ Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::s
     return c;
 }
 
-ModelFileContents contents_of(FlowModel& model, const FeatureStats& stats, const TrainingMeta& meta) {
+ModelFileContents contents_of(FlowModel& model, const Standardization& stats, const TrainingMeta& meta) {
     ModelFileContents c;
     c.config = model.config().to_json();
     c.stats = stats;
@@ -244,31 +244,10 @@ ModelFileContents contents_of(FlowModel& model, const FeatureStats& stats, const
     return c;
 }
 
-Status validate_stats(const FeatureStats& s, const std::string& path) {
-    struct Part { const char* name; const std::vector<float>* v; size_t n; bool positive; };
-    const Part parts[] = {{"pose_mean", &s.pose_mean, 63, false},
-                          {"pose_std", &s.pose_std, 63, true},
-                          {"control_mean", &s.control_mean, 3, false},
-                          {"control_std", &s.control_std, 3, true}};
-    for (const auto& p : parts) {
-        if (p.v->size() != p.n)
-            return file_error(path, std::string("feature statistics: ") + p.name + " has " +
-                                        std::to_string(p.v->size()) + " values, expected " + std::to_string(p.n));
-        for (size_t i = 0; i < p.n; ++i) {
-            float x = (*p.v)[i];
-            if (!std::isfinite(x) || (p.positive && !(x > 0)))
-                return file_error(path, std::string("feature statistics: ") + p.name + "[" + std::to_string(i) +
-                                            "] = " + std::to_string(x) + " is not " +
-                                            (p.positive ? "a positive finite number" : "finite"));
-        }
-    }
-    return ok_status();
-}
-
 Result<LoadedModel> model_from_contents(const ModelFileContents& c, const std::string& path) {
     auto config = FlowConfig::from_json(c.config);
     if (!config) return file_error(path, "model configuration: " + config.error().str());
-    if (auto st = validate_stats(c.stats, path); !st) return st.error();
+    if (auto st = c.stats.validate(path); !st) return st.error();
     SkeletonDesc canon = SkeletonDesc::canonical();
     if (c.skeleton.names != canon.names || c.skeleton.parents != canon.parents)
         return file_error(path, "the model's skeleton (" + std::to_string(c.skeleton.names.size()) +
@@ -304,8 +283,8 @@ Result<LoadedModel> model_from_contents(const ModelFileContents& c, const std::s
     return LoadedModel{std::move(*model), c.stats, c.meta, c.skeleton};
 }
 
-Status save_model(const std::string& path, FlowModel& model, const FeatureStats& stats, const TrainingMeta& meta) {
-    if (auto st = validate_stats(stats, path); !st) return st.error();
+Status save_model(const std::string& path, FlowModel& model, const Standardization& stats, const TrainingMeta& meta) {
+    if (auto st = stats.validate(path); !st) return st.error();
     for (Parameter* p : model.parameters())
         for (float v : p->value)
             if (!std::isfinite(v)) return file_error(path, "refusing to save: parameter '" + p->name + "' is not finite");

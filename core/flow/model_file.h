@@ -26,6 +26,7 @@
 #pragma once
 
 #include "core/common/error.h"
+#include "core/common/standardization.h"
 #include "core/flow/flow_model.h"
 
 #include <nlohmann/json.hpp>
@@ -41,13 +42,6 @@ namespace fs::flow {
 constexpr char kModelFileMagic[8] = {'F', 'S', 'M', 'O', 'D', 'E', 'L', '\0'};
 constexpr uint32_t kModelFileVersion = 2;
 constexpr uint32_t kOldestModelFileVersion = 1;   // still read: gets the Bandai body
-
-// Per-channel standardization of the features the model was trained on:
-// standardized = (raw - mean) / std.
-struct FeatureStats {
-    std::vector<float> pose_mean, pose_std;         // 63 each
-    std::vector<float> control_mean, control_std;   // 3 each
-};
 
 struct TrainingMeta {
     int64_t steps = 0;                 // optimiser steps taken
@@ -79,7 +73,7 @@ struct NamedTensor {
 // Everything in a model file, before it is turned into a FlowModel.
 struct ModelFileContents {
     nlohmann::json config;
-    FeatureStats stats;
+    Standardization stats;   // of the features the model was trained on
     SkeletonDesc skeleton;
     TrainingMeta meta;
     std::vector<NamedTensor> tensors;
@@ -90,11 +84,11 @@ std::string encode_model_file(const ModelFileContents& contents);
 Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::string& path);
 
 // Snapshot of a model's parameters (values, shapes, names, buffers included).
-ModelFileContents contents_of(FlowModel& model, const FeatureStats& stats, const TrainingMeta& meta);
+ModelFileContents contents_of(FlowModel& model, const Standardization& stats, const TrainingMeta& meta);
 
 struct LoadedModel {
     FlowModel model;
-    FeatureStats stats;
+    Standardization stats;   // of the features the model was trained on
     TrainingMeta meta;
     SkeletonDesc skeleton;             // what the model was trained on (pass its body to to_canonical)
 };
@@ -106,12 +100,9 @@ struct LoadedModel {
 Result<LoadedModel> model_from_contents(const ModelFileContents& contents, const std::string& path);
 
 // Written atomically (fs::write_file_atomic).
-Status save_model(const std::string& path, FlowModel& model, const FeatureStats& stats,
+Status save_model(const std::string& path, FlowModel& model, const Standardization& stats,
                   const TrainingMeta& meta);
 Result<LoadedModel> load_model(const std::string& path);   // errors name `path`
-
-// Checks sizes (63/63/3/3) and that every value is finite and every std > 0.
-Status validate_stats(const FeatureStats& stats, const std::string& path);
 
 // Little-endian byte writer / bounds-checked reader, shared with core/train/checkpoint.
 uint64_t fnv1a64(std::string_view bytes);

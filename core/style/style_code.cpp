@@ -27,17 +27,17 @@ std::vector<float> style_code(const StyleEncoding& enc) {
     return code;
 }
 
-Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standardization& stats,
                                      const CanonicalMotion& clip) {
-    if (Status st = flow::validate_stats(stats, ""); !st) return st.error();
-    const int tau = model.config().context;
+    if (Status st = stats.validate(); !st) return st.error();
+    const int tau = kContextFrames;
     PoseFeatures f = compute_features(clip);
     const int n = f.num_frames;
     if (n <= tau)
         return make_error("the clip has " + std::to_string(n) + " frames at 30 fps; the model needs more than " + std::to_string(tau));
     const auto finite = [](const std::vector<float>& v) { return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }); };
     if (!finite(f.poses) || !finite(f.controls)) return make_error("the clip's features are not finite");
-    standardize(stats, f.poses.data(), f.controls.data(), n);
+    stats.standardize(f.poses.data(), f.controls.data(), n);
 
     StyleEncoding enc;
     enc.frames = n - tau;
@@ -60,9 +60,9 @@ Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const flow::F
     return enc;
 }
 
-Result<std::vector<float>> embed_clip(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<std::vector<float>> embed_clip(const flow::FlowModel& model, const Standardization& stats,
                                       const CanonicalMotion& clip) {
-    const int need = model.config().context + kMinCodeFrames;
+    const int need = kContextFrames + kMinCodeFrames;
     if (clip.num_frames < need)
         return make_error("the clip is too short to embed: " + std::to_string(clip.num_frames) +
                           " frames at 30 fps, the model needs at least " + std::to_string(need));

@@ -51,13 +51,13 @@ std::vector<float> style_code(const StyleEncoding& enc);
 // are those of the poses under that context. Fails when the clip has <= tau frames (at
 // 30 fps), the statistics are malformed or the features are not finite. The clip's file
 // is not known here: callers name it.
-Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standardization& stats,
                                      const CanonicalMotion& clip);
 
 // The clip's style code: style_code(encode_neutral(clip)). Fails when the clip has fewer
 // than tau + kMinCodeFrames frames at 30 fps (the message gives both counts) or the
 // encoding fails.
-Result<std::vector<float>> embed_clip(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<std::vector<float>> embed_clip(const flow::FlowModel& model, const Standardization& stats,
                                       const CanonicalMotion& clip);
 
 }  // namespace fs::style

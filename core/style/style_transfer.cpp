@@ -11,19 +11,6 @@
 namespace fs::style {
 namespace {
 
-Status check_stats(const flow::FeatureStats& s) {
-    if (s.pose_mean.size() != kPoseDim || s.pose_std.size() != kPoseDim || s.control_mean.size() != kControlDim ||
-        s.control_std.size() != kControlDim)
-        return make_error("model statistics have the wrong sizes (want 63/63/3/3)");
-    for (const auto* v : {&s.pose_mean, &s.pose_std, &s.control_mean, &s.control_std})
-        for (float x : *v)
-            if (!std::isfinite(x)) return make_error("model statistics hold a non-finite value");
-    for (const auto* v : {&s.pose_std, &s.control_std})
-        for (float x : *v)
-            if (!(x > 0)) return make_error("model statistics hold a standard deviation <= 0");
-    return ok_status();
-}
-
 bool all_finite(const std::vector<float>& v) {
     return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
 }
@@ -58,43 +45,16 @@ bool latent_source_from_name(const std::string& name, LatentSource& out) {
 
 void set_latent_statistics(StyleEncoding& enc) { row_statistics(enc.z.data(), enc.frames, enc.mean, enc.spread); }
 
-void standardize(const flow::FeatureStats& s, float* poses, float* controls, int64_t frames) {
-    for (int64_t t = 0; t < frames; ++t) {
-        for (int d = 0; d < kPoseDim; ++d) {
-            float& x = poses[t * kPoseDim + d];
-            x = (x - s.pose_mean[d]) / s.pose_std[d];
-        }
-        for (int d = 0; d < kControlDim; ++d) {
-            float& x = controls[t * kControlDim + d];
-            x = (x - s.control_mean[d]) / s.control_std[d];
-        }
-    }
-}
-
-void destandardize(const flow::FeatureStats& s, float* poses, float* controls, int64_t frames) {
-    for (int64_t t = 0; t < frames; ++t) {
-        for (int d = 0; d < kPoseDim; ++d) {
-            float& x = poses[t * kPoseDim + d];
-            x = x * s.pose_std[d] + s.pose_mean[d];
-        }
-        if (controls)
-            for (int d = 0; d < kControlDim; ++d) {
-                float& x = controls[t * kControlDim + d];
-                x = x * s.control_std[d] + s.control_mean[d];
-            }
-    }
-}
-
-Result<StyleEncoding> encode_style(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleEncoding> encode_style(const flow::FlowModel& model, const Standardization& stats,
                                    const CanonicalMotion& style) {
-    if (Status st = check_stats(stats); !st) return st.error();
-    const int tau = model.config().context;
+    if (Status st = stats.validate(); !st) return st.error();
+    const int tau = kContextFrames;
     PoseFeatures f = compute_features(style);
     if (f.num_frames <= tau)
         return make_error("the style clip has " + std::to_string(f.num_frames) + " frames at 30 fps; the model needs more than " +
                           std::to_string(tau));
     if (!all_finite(f.poses) || !all_finite(f.controls)) return make_error("the style clip's features are not finite");
-    standardize(stats, f.poses.data(), f.controls.data(), f.num_frames);
+    stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
 
     StyleEncoding enc;
     enc.frames = f.num_frames - tau;
@@ -110,12 +70,12 @@ Result<StyleEncoding> encode_style(const flow::FlowModel& model, const flow::Fea
     return enc;
 }
 
-Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleResult> synthesize_content(const flow::FlowModel& model, const Standardization& stats,
                                        const StyleEncoding& style, const CanonicalMotion& content,
                                        const TransferOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (Status st = check_stats(stats); !st) return st.error();
-    const int tau = model.config().context;
+    if (Status st = stats.validate(); !st) return st.error();
+    const int tau = kContextFrames;
     if (style.frames <= 0 || style.z.size() != static_cast<size_t>(style.frames) * kPoseDim)
         return make_error("the style encoding is empty");
     const LatentEdit& edit = options.edit;
@@ -134,7 +94,7 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
                           std::to_string(tau));
     if (!all_finite(raw.poses) || !all_finite(raw.controls)) return make_error("the content clip's features are not finite");
     std::vector<float> poses_in = raw.poses, controls = raw.controls;
-    standardize(stats, poses_in.data(), controls.data(), n);
+    stats.standardize(poses_in.data(), controls.data(), n);
 
     // Latents for frames tau..n-1 (see the header), then edited.
     const int steps = n - tau;
@@ -222,7 +182,7 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
 
     out.features = raw;   // C's raw controls and start state: the content's root trajectory
     out.features.poses = out.poses_std;
-    destandardize(stats, out.features.poses.data(), nullptr, n);
+    stats.destandardize(out.features.poses.data(), nullptr, n);
     out.motion.num_frames = n;
     out.motion.fps = kCanonicalFps;
     out.motion.positions = features_to_world(out.features);
@@ -236,7 +196,7 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
     return out;
 }
 
-Result<StyleResult> transfer_style(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleResult> transfer_style(const flow::FlowModel& model, const Standardization& stats,
                                    const CanonicalMotion& style, const CanonicalMotion& content,
                                    const TransferOptions& options) {
     auto enc = encode_style(model, stats, style);
@@ -311,7 +271,7 @@ Result<StyleEncoding> blend_styles(const std::vector<StyleEncoding>& styles, con
     return out;
 }
 
-Result<double> motion_nll_per_dim(const flow::FlowModel& model, const flow::FeatureStats& stats, const CanonicalMotion& motion) {
+Result<double> motion_nll_per_dim(const flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& motion) {
     auto enc = encode_style(model, stats, motion);
     if (!enc) return enc.error();
     return enc->nll_per_dim;

@@ -86,23 +86,19 @@ struct StyleResult {
     double seconds = 0;             // wall clock of synthesis
 };
 
-// Standardize with the model's statistics, in place (frames rows), and back.
-void standardize(const flow::FeatureStats& stats, float* poses, float* controls, int64_t frames);
-void destandardize(const flow::FeatureStats& stats, float* poses, float* controls, int64_t frames);
-
 // Fails when S has <= tau frames (nothing to encode) or the stats are malformed. The
 // clip's file is not known here: callers name it.
-Result<StyleEncoding> encode_style(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleEncoding> encode_style(const flow::FlowModel& model, const Standardization& stats,
                                    const CanonicalMotion& style);
 
 // Fails when C has <= tau frames, the encoding is empty or an edit has the wrong size;
 // returns a cancelled Error (Error::cancelled()) when options.cancel was set.
-Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleResult> synthesize_content(const flow::FlowModel& model, const Standardization& stats,
                                        const StyleEncoding& style, const CanonicalMotion& content,
                                        const TransferOptions& options = {});
 
 // encode_style + synthesize_content.
-Result<StyleResult> transfer_style(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleResult> transfer_style(const flow::FlowModel& model, const Standardization& stats,
                                    const CanonicalMotion& style, const CanonicalMotion& content,
                                    const TransferOptions& options = {});
 
@@ -120,6 +116,6 @@ Result<StyleEncoding> blend_styles(const std::vector<StyleEncoding>& styles, con
 
 // log p of a motion under the model: the clip encoded like a style clip (encode_style),
 // returned as NLL nats per dimension (the naturalness figure of an output).
-Result<double> motion_nll_per_dim(const flow::FlowModel& model, const flow::FeatureStats& stats, const CanonicalMotion& motion);
+Result<double> motion_nll_per_dim(const flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& motion);
 
 }  // namespace fs::style

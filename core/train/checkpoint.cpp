@@ -87,7 +87,7 @@ Result<Checkpoint> decode_checkpoint(std::string_view bytes, const std::string& 
     return c;
 }
 
-Status save_checkpoint(const std::string& path, flow::FlowModel& model, const flow::FeatureStats& stats,
+Status save_checkpoint(const std::string& path, flow::FlowModel& model, const Standardization& stats,
                        const flow::TrainingMeta& meta, const TrainState& state, const Adam& adam) {
     return write_file_atomic(path, encode_checkpoint(flow::contents_of(model, stats, meta), state, adam));
 }

@@ -52,7 +52,7 @@ struct Checkpoint {
 std::string encode_checkpoint(const flow::ModelFileContents& model, const TrainState& state, const Adam& adam);
 Result<Checkpoint> decode_checkpoint(std::string_view bytes, const std::string& path);
 
-Status save_checkpoint(const std::string& path, flow::FlowModel& model, const flow::FeatureStats& stats,
+Status save_checkpoint(const std::string& path, flow::FlowModel& model, const Standardization& stats,
                        const flow::TrainingMeta& meta, const TrainState& state, const Adam& adam);
 Result<Checkpoint> load_checkpoint(const std::string& path);
 

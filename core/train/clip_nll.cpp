@@ -1,17 +1,16 @@
 #include "core/train/clip_nll.h"
 
 #include "core/features/pose_features.h"
-#include "core/train/feature_stats.h"
 
 #include <cmath>
 #include <cstdio>
 
 namespace fs::train {
 
-Result<NllResult> clip_nll_per_dim(flow::FlowModel& model, const flow::FeatureStats& stats, const CanonicalMotion& clip,
+Result<NllResult> clip_nll_per_dim(flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& clip,
                                    const std::string& path) {
-    if (auto st = flow::validate_stats(stats, path); !st) return st.error();
-    const int tau = model.config().context;
+    if (auto st = stats.validate(path); !st) return st.error();
+    const int tau = kContextFrames;
     if (clip.num_frames <= tau) {
         char source[64] = "";
         if (std::abs(clip.source_fps - kCanonicalFps) > 1e-4 * kCanonicalFps)
@@ -20,7 +19,7 @@ Result<NllResult> clip_nll_per_dim(flow::FlowModel& model, const flow::FeatureSt
                                     source + "; the model needs more than its context of " + std::to_string(tau) + " frames");
     }
     PoseFeatures f = compute_features(clip);
-    standardize(to_standardization(stats), f.poses.data(), f.controls.data(), f.num_frames);
+    stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
     const NllResult r = mean_nll_per_dim(model, f.poses.data(), f.controls.data(), {ClipRange{0, f.num_frames}});
     if (r.frames == 0 || !std::isfinite(r.nll_per_dim))
         return file_error(path, "the clip's likelihood under the model is not finite");

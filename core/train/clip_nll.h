@@ -15,7 +15,7 @@ namespace fs::train {
 
 // Fails, naming `path`, when the clip has no more than tau frames at 30 fps (nothing to
 // predict) or the likelihood is not finite.
-Result<NllResult> clip_nll_per_dim(flow::FlowModel& model, const flow::FeatureStats& stats, const CanonicalMotion& clip,
+Result<NllResult> clip_nll_per_dim(flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& clip,
                                    const std::string& path);
 
 }  // namespace fs::train

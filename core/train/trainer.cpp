@@ -1,6 +1,6 @@
 #include "core/train/trainer.h"
 
-#include "core/train/feature_stats.h"
+#include "core/train/data_fingerprint.h"
 #include "core/train/progress.h"
 
 #include <chrono>
@@ -27,7 +27,7 @@ struct Trainer::Impl {
     flow::FlowModel model;
     const Dataset* data = nullptr;
     TrainOptions opt;
-    flow::FeatureStats stats;
+    Standardization stats;
     Adam adam;
     LrSchedule schedule;
     WindowSampler sampler;
@@ -43,7 +43,7 @@ struct Trainer::Impl {
     explicit Impl(flow::FlowModel m) : model(std::move(m)) {}
     Status prepare(const Dataset& data, const TrainOptions& options, int batch);
 
-    int tau() const { return model.config().context; }
+    int tau() const { return kContextFrames; }
     int rank() const { return opt.comm ? opt.comm->rank() : 0; }
     int ranks() const { return opt.comm ? opt.comm->size() : 1; }
     int frames() const { return sampler.length(); }
@@ -82,13 +82,13 @@ Status Trainer::Impl::prepare(const Dataset& data, const TrainOptions& opt, int 
         return make_error("the training data's poses and controls have different frame counts");
     if (data.split.size() != static_cast<size_t>(data.num_clips()))
         return make_error("the training data's split does not have one entry per clip");
-    t.stats = to_feature_stats(data.stats);
-    if (auto st = flow::validate_stats(t.stats, "training data"); !st) return st.error();
+    t.stats = data.stats;
+    if (auto st = t.stats.validate("training data"); !st) return st.error();
 
     const int n = cfg.frames_per_sample();
-    if (n <= cfg.context)
+    if (n <= kContextFrames)
         return make_error("config.train_frames (" + std::to_string(n) + ") must exceed the context (" +
-                          std::to_string(cfg.context) + ")");
+                          std::to_string(kContextFrames) + ")");
     t.sampler = WindowSampler(clips_of_split(data.clip_starts, data.num_frames(), data.split, 0), n);
     if (t.sampler.num_windows() == 0)
         return make_error("no training clip has the " + std::to_string(n) + " frames one training sample needs (" +
@@ -103,8 +103,8 @@ Status Trainer::Impl::prepare(const Dataset& data, const TrainOptions& opt, int 
     int64_t predictable = 0;
     for (int c = 0; c < data.num_clips(); ++c)
         if (data.split[static_cast<size_t>(c)] == 0)
-            predictable += std::max<int64_t>(0, data.clip_end(c) - data.clip_starts[static_cast<size_t>(c)] - cfg.context);
-    const int64_t per_step = static_cast<int64_t>(batch) * (n - cfg.context);
+            predictable += std::max<int64_t>(0, data.clip_end(c) - data.clip_starts[static_cast<size_t>(c)] - kContextFrames);
+    const int64_t per_step = static_cast<int64_t>(batch) * (n - kContextFrames);
     t.steps_per_epoch = std::max<int64_t>(1, (predictable + per_step - 1) / per_step);
 
     t.schedule.base = opt.lr > 0 ? opt.lr : cfg.lr;

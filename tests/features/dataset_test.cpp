@@ -226,7 +226,7 @@ TEST_CASE("build_dataset: deterministic for any thread count, skips with reasons
     const PoseFeatures raw = compute_features(*synthetic_loader(d.paths[c]));
     std::vector<float> p(d.poses.begin() + d.clip_starts[c] * kPoseDim, d.poses.begin() + d.clip_end(c) * kPoseDim);
     std::vector<float> q(d.controls.begin() + d.clip_starts[c] * kControlDim, d.controls.begin() + d.clip_end(c) * kControlDim);
-    destandardize(d.stats, p.data(), q.data(), d.clip_end(c) - d.clip_starts[c]);
+    d.stats.destandardize(p.data(), q.data(), d.clip_end(c) - d.clip_starts[c]);
     for (size_t i = 0; i < p.size(); ++i) CHECK(p[i] == Approx(raw.poses[i]).margin(1e-5));
     for (size_t i = 0; i < q.size(); ++i) CHECK(q[i] == Approx(raw.controls[i]).margin(1e-4));
 }

@@ -24,7 +24,7 @@ TEST_CASE("the conditioner is parsed once, callers ask capabilities", "[flow][co
     for (const char* name : {"compact", "baseline"}) {
         const FlowConfig c = *FlowConfig::named(name);
         CHECK(!c.causal_sequences());
-        CHECK(c.frames_per_sample() == c.context + 1);
+        CHECK(c.frames_per_sample() == fs::kContextFrames + 1);
         CHECK(c.synthesis_chunkable());
     }
     // the JSON spelling is what the file keeps
@@ -34,7 +34,7 @@ TEST_CASE("the conditioner is parsed once, callers ask capabilities", "[flow][co
 
 TEST_CASE("FlowModel entry points return errors for bad sizes", "[flow][errors]") {
     auto m = FlowModel::create(*FlowConfig::named("compact"), 1).value();
-    const int tau = m.config().context;
+    const int tau = fs::kContextFrames;
     std::vector<float> x(size_t(tau + 5) * 63, 0.1f), c(size_t(tau + 5) * 3, 0.0f), z(5 * 63), lp(5);
     CHECK(!m.data_init({0, tau + 1, x.data(), c.data()}));          // empty batch
     CHECK(!m.data_init({1, tau, x.data(), c.data()}));              // no predicted frame
@@ -55,4 +55,19 @@ TEST_CASE("FlowModel entry points return errors for bad sizes", "[flow][errors]"
     std::vector<float> init(out.begin(), out.begin() + tau * 63), out0(size_t(tau) * 63, -1.0f);
     CHECK(m.synthesize(nullptr, 0, init.data(), c.data(), out0.data()));
     CHECK(out0 == init);
+}
+
+TEST_CASE("the context is the feature layout's: files state it, a config cannot change it", "[flow][config]") {
+    const nlohmann::json j = FlowConfig::named("compact")->to_json();
+    CHECK(j.at("context") == fs::kContextFrames);
+    CHECK(FlowConfig::from_json(j).ok());
+    nlohmann::json other = j;
+    other["context"] = fs::kContextFrames + 1;
+    auto r = FlowConfig::from_json(other);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().message.find("context must be 10") != std::string::npos);
+    other["context"] = "ten";
+    CHECK_FALSE(FlowConfig::from_json(other).ok());
+    other.erase("context");
+    CHECK(FlowConfig::from_json(other).ok());
 }

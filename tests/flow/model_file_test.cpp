@@ -35,8 +35,8 @@ FlowConfig tiny_config() {
     return *c;
 }
 
-FeatureStats some_stats() {
-    FeatureStats s;
+fs::Standardization some_stats() {
+    fs::Standardization s;
     for (int i = 0; i < 63; ++i) s.pose_mean.push_back(0.01f * i), s.pose_std.push_back(0.5f + 0.01f * i);
     s.control_mean = {1.f, -0.1f, 0.2f};
     s.control_std = {0.3f, 0.4f, 0.5f};
@@ -113,7 +113,7 @@ TEST_CASE("model file round trip is bit-identical", "[model_file]") {
         REQUIRE(a[i]->value.size() == b[i]->value.size());
         CHECK(std::memcmp(a[i]->value.data(), b[i]->value.data(), a[i]->value.size() * sizeof(float)) == 0);
     }
-    const FeatureStats s = some_stats();
+    const fs::Standardization s = some_stats();
     CHECK(loaded->stats.pose_mean == s.pose_mean);
     CHECK(loaded->stats.pose_std == s.pose_std);
     CHECK(loaded->stats.control_mean == s.control_mean);

@@ -11,14 +11,14 @@ namespace {
 // Standardized features of a motion, as the model sees them.
 fs::PoseFeatures standardized(const Fixture& fx, const fs::CanonicalMotion& m) {
     fs::PoseFeatures f = fs::compute_features(m);
-    fs::style::standardize(fx.stats, f.poses.data(), f.controls.data(), f.num_frames);
+    fx.stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
     return f;
 }
 
 // z of synthesized poses under the content's controls: must equal the latents fed in.
 std::vector<float> reencode(const Fixture& fx, const fs::style::StyleResult& r, const fs::CanonicalMotion& content) {
     fs::PoseFeatures c = standardized(fx, content);
-    const int tau = fx.model.config().context, n = c.num_frames;
+    const int tau = fs::kContextFrames, n = c.num_frames;
     std::vector<float> z(static_cast<size_t>(n - tau) * kPoseDim), lp(static_cast<size_t>(n - tau));
     REQUIRE(fx.model.encode(r.poses_std.data(), c.controls.data(), n, z.data(), lp.data()));
     return z;
@@ -52,7 +52,7 @@ TEST_CASE("self-transfer with init from the clip reproduces the clip", "[style]"
 
 TEST_CASE("a shorter style clip's latents are cycled", "[style]") {
     Fixture fx = make_fixture();
-    const int tau = fx.model.config().context, L = 23;
+    const int tau = fs::kContextFrames, L = 23;
     const fs::CanonicalMotion style = head_of(fx.clip, tau + L);
     auto enc = fs::style::encode_style(fx.model, fx.stats, style);
     REQUIRE(enc.ok());
@@ -84,7 +84,7 @@ TEST_CASE("zero initialise gives finite output starting from the mean pose", "[s
     auto r = fs::style::transfer_style(fx.model, fx.stats, style, fx.clip, opt);
     REQUIRE(r.ok());
     CHECK(progress.load() == 1.0f);
-    const int tau = fx.model.config().context;
+    const int tau = fs::kContextFrames;
     for (int i = 0; i < tau * kPoseDim; ++i) REQUIRE(r->poses_std[static_cast<size_t>(i)] == 0.0f);
     for (const auto& p : r->motion.positions) REQUIRE(p.allFinite());
     // The root floor point follows the content's trajectory.
@@ -131,7 +131,7 @@ TEST_CASE("cancel stops synthesis; short clips are refused", "[style]") {
     REQUIRE_FALSE(r.ok());
     CHECK(r.error().cancelled());
 
-    const int tau = fx.model.config().context;
+    const int tau = fs::kContextFrames;
     auto short_style = fs::style::encode_style(fx.model, fx.stats, head_of(fx.clip, tau));
     REQUIRE_FALSE(short_style.ok());
     CHECK(short_style.error().message.find("style clip") != std::string::npos);

@@ -36,8 +36,8 @@ inline fs::CanonicalMotion head_of(const fs::CanonicalMotion& m, int frames) {
     return out;
 }
 
-inline fs::flow::FeatureStats stats_of(const fs::PoseFeatures& f) {
-    fs::flow::FeatureStats s;
+inline fs::Standardization stats_of(const fs::PoseFeatures& f) {
+    fs::Standardization s;
     auto fill = [&](const std::vector<float>& v, int dim, std::vector<float>& mean, std::vector<float>& sd) {
         mean.assign(static_cast<size_t>(dim), 0.0f);
         sd.assign(static_cast<size_t>(dim), 0.0f);
@@ -58,7 +58,7 @@ inline fs::flow::FeatureStats stats_of(const fs::PoseFeatures& f) {
 
 struct Fixture {
     fs::CanonicalMotion clip;
-    fs::flow::FeatureStats stats;
+    fs::Standardization stats;
     fs::flow::FlowModel model;
 };
 
@@ -67,16 +67,16 @@ inline Fixture make_fixture(uint64_t seed = 7) {
     // Sanitized builds run the flow ~20x slower: a shorter clip, the same assertions.
     if (std::getenv("FLOWSTYLE_SANITIZED")) clip = head_of(clip, 120);
     fs::PoseFeatures f = fs::compute_features(clip);
-    fs::flow::FeatureStats stats = stats_of(f);
+    fs::Standardization stats = stats_of(f);
     auto cfg = fs::flow::FlowConfig::named("compact");
     REQUIRE(cfg.ok());
     cfg->steps = 4;   // plumbing, not capacity: a short flow keeps the sanitized run fast
     auto model = fs::flow::FlowModel::create(*cfg, seed);
     REQUIRE(model.ok());
     // data_init on every (tau + 1)-frame window of the clip.
-    const int tau = cfg->context, n = f.num_frames, w = tau + 1, b = n - tau;
+    const int tau = fs::kContextFrames, n = f.num_frames, w = tau + 1, b = n - tau;
     std::vector<float> poses = f.poses, controls = f.controls;
-    fs::style::standardize(stats, poses.data(), controls.data(), n);
+    stats.standardize(poses.data(), controls.data(), n);
     std::vector<float> bp, bc;
     for (int s = 0; s < b; ++s) {
         bp.insert(bp.end(), poses.begin() + s * fs::kPoseDim, poses.begin() + (s + w) * fs::kPoseDim);

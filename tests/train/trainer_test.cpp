@@ -2,7 +2,6 @@
 // checkpoint corruption, and a short real run that lowers the held-out NLL.
 #include "core/common/atomic_file.h"
 #include "core/train/evaluate.h"
-#include "core/train/feature_stats.h"
 #include "core/train/trainer.h"
 #include "synthetic_data.h"
 
@@ -270,19 +269,4 @@ TEST_CASE("a short training run lowers the held-out NLL", "[trainer][learn]") {
     const NllResult again = mean_nll_per_dim(m->model, d.poses.data(), d.controls.data(), clips, 64);
     CHECK(again.nll_per_dim == Approx(r->test.nll_per_dim).epsilon(1e-9));
     CHECK(m->meta.heldout_nll_per_dim == r->test.nll_per_dim);
-}
-
-TEST_CASE("restandardize maps one standardization into another", "[stats]") {
-    Standardization from{std::vector<float>(63, 1.f), std::vector<float>(63, 2.f), {0.f, 0.f, 0.f}, {1.f, 1.f, 1.f}};
-    flow::FeatureStats to{std::vector<float>(63, 0.f), std::vector<float>(63, 4.f), {1.f, 1.f, 1.f}, {2.f, 2.f, 2.f}};
-    std::vector<float> poses(2 * 63, 0.5f), controls(2 * 3, 3.f);
-    restandardize(poses, controls, from, to);
-    // raw = 0.5 * 2 + 1 = 2 -> (2 - 0) / 4 = 0.5; raw control 3 -> (3 - 1) / 2 = 1.
-    CHECK(poses[70] == Approx(0.5f));
-    CHECK(controls[4] == Approx(1.f));
-    // Identical statistics: unchanged, bit for bit.
-    std::vector<float> p2 = poses, c2 = controls;
-    restandardize(p2, c2, to_standardization(to), to);
-    CHECK(p2 == poses);
-    CHECK(c2 == controls);
 }

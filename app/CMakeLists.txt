@@ -1,7 +1,7 @@
 # flowstyle-cli: the command-line front end (core only).
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(flowstyle-cli ${CLI_SOURCES})
-target_link_libraries(flowstyle-cli PRIVATE flowstyle_core)
+target_link_libraries(flowstyle-cli PRIVATE flowstyle_core CLI11::CLI11)
 # Data-parallel training under mpirun (app/cli/mpi_communicator.cpp); without MPI the CLI
 # trains in one process and says so when an MPI launcher starts it.
 if(FLOWSTYLE_MPI)

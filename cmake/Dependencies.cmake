@@ -14,6 +14,10 @@ flowstyle_require(Eigen3_FOUND libeigen3-dev "Eigen 3.4")
 find_package(nlohmann_json 3 QUIET)
 flowstyle_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann JSON")
 
+# flowstyle-cli's command line (header-only).
+find_package(CLI11 2 QUIET CONFIG)
+flowstyle_require(CLI11_FOUND libcli11-dev "CLI11")
+
 if(FLOWSTYLE_GUI)
   find_package(OpenGL QUIET)
   flowstyle_require(OPENGL_FOUND "libgl-dev" "OpenGL (Mesa)")

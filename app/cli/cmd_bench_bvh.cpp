@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 namespace fs::cli {
@@ -50,27 +51,28 @@ void report(bool json, const char* what, const std::vector<double>& seconds, con
     }
 }
 
-int run_bench_bvh(const std::vector<std::string>& argv) {
-    Args args(argv);
-    bool json = args.flag("json");
-    int repeats = std::atoi(args.value("repeats", "5").c_str());
-    if (!args.error.empty()) return fail(args.error);
-    std::vector<std::string> pos = args.positional();
-    if (pos.size() != 1 || repeats < 1) return fail("usage: flowstyle-cli bench bvh DIR [--json] [--repeats N]", 2);
+struct Options {
+    std::string dir;
+    int repeats = 5;
+    bool json = false;
+};
 
+int run_bench_bvh(const Options& o) {
+    const bool json = o.json;
+    const int repeats = o.repeats;
     std::vector<std::string> paths;
     std::error_code ec;
-    std::filesystem::recursive_directory_iterator it(pos[0], ec), end;
-    if (ec) return fail(pos[0] + ": " + ec.message());
+    std::filesystem::recursive_directory_iterator it(o.dir, ec), end;
+    if (ec) return fail(o.dir + ": " + ec.message());
     for (; it != end; it.increment(ec)) {
-        if (ec) return fail(pos[0] + ": " + ec.message());
+        if (ec) return fail(o.dir + ": " + ec.message());
         if (!it->is_regular_file()) continue;
         std::string ext = it->path().extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
         if (ext == ".bvh") paths.push_back(it->path().string());
     }
     std::sort(paths.begin(), paths.end());
-    if (paths.empty()) return fail("no .bvh files under " + pos[0]);
+    if (paths.empty()) return fail("no .bvh files under " + o.dir);
 
     // Load once: warms the page cache, counts bytes, and fails early on a bad file.
     std::vector<std::string> texts;
@@ -116,8 +118,14 @@ int run_bench_bvh(const std::vector<std::string>& argv) {
     return 0;
 }
 
-Register reg({"bench bvh", "DIR [--json] [--repeats N]",
-              "BVH reader throughput over every .bvh under DIR: MB/s and files/s, min/median/max", run_bench_bvh});
+const Register reg({"bench bvh", "BVH reader throughput over every .bvh under DIR: MB/s and files/s, min/median/max",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("DIR", o->dir, "folder searched recursively for .bvh files")->required();
+                        app.add_flag("--json", o->json, "one JSON object per line");
+                        app.add_option("--repeats", o->repeats, "timed passes")->check(integer_in(1, 1000000))->capture_default_str();
+                        return [o] { return run_bench_bvh(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

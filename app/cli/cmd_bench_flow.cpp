@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <ctime>
 #include <functional>
+#include <memory>
 #include <random>
 
 namespace fs::cli {
@@ -77,16 +78,18 @@ std::vector<float> randn(std::mt19937_64& g, size_t n) {
     return v;
 }
 
-int run_bench_flow(const std::vector<std::string>& argv) {
-    Args a(argv);
-    const bool json = a.flag("json"), quick = a.flag("quick");
-    const std::string name = a.value("config", "compact");
-    const int threads = std::max(1, std::atoi(a.value("threads", "2").c_str()));
-    const std::string only = a.value("only", "");
-    if (!a.error.empty()) return fail(a.error, 2);
-    if (!a.positional().empty()) return fail("usage: flowstyle-cli bench flow [--config NAME] [--threads N] [--quick] [--only train|inference] [--json]", 2);
-    auto cfg = flow::FlowConfig::named(name);
-    if (!cfg) return fail(cfg.error().str());
+struct Options {
+    std::string config = "compact", only;
+    int threads = 2;
+    bool json = false, quick = false;
+};
+
+int run_bench_flow(const Options& o) {
+    const bool json = o.json, quick = o.quick;
+    const int threads = o.threads;
+    const std::string& only = o.only;
+    auto cfg = flow::FlowConfig::named(o.config);
+    if (!cfg) return usage_error(cfg.error().str());
     const flow::FlowConfig& c = cfg.value();
     // Sequence configurations (wen2021) train on windows of train_frames: fewer, heavier
     // samples and repeats.
@@ -172,8 +175,17 @@ int run_bench_flow(const std::vector<std::string>& argv) {
     return 0;
 }
 
-Register reg({"bench flow", "[--config NAME] [--threads N] [--quick] [--only train|inference] [--json]",
-              "flow speed (train_step, encode, synthesize frames/s) with the peer's bench.py names", run_bench_flow});
+const Register reg({"bench flow", "flow speed (train_step, encode, synthesize frames/s) with the peer's bench.py names",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("--config", o->config, "compact|wen2021|baseline|FILE.json")->capture_default_str();
+                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
+                        app.add_flag("--quick", o->quick, "fewer repeats, 100 inference frames");
+                        app.add_option("--only", o->only, "one half of the benchmark (default: both)")
+                            ->check(CLI::IsMember({"train", "inference"}));
+                        app.add_flag("--json", o->json, "one JSON object per line");
+                        return [o] { return run_bench_flow(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

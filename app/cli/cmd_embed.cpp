@@ -6,7 +6,6 @@
 // naming it, and nothing is written. --json prints the model and the file of every row.
 #include "app/cli/command.h"
 #include "app/cli/default_model.h"
-#include "app/cli/inputs.h"
 
 #include "core/common/npy.h"
 #include "core/common/thread_pool.h"
@@ -20,34 +19,32 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 namespace fs::cli {
 namespace {
 
-int run_embed(const std::vector<std::string>& argv) {
-    Args args(argv);
-    std::string model_path = args.value("model");
-    const std::string out_path = args.value("out");
-    const std::string threads_s = args.value("threads", "2");
-    const bool json = args.flag("json");
-    if (!args.error.empty()) return fail(args.error, 2);
-    const std::vector<std::string> inputs = args.positional();
-    for (const auto& p : inputs)
-        if (p.rfind("--", 0) == 0) return fail("embed: unknown option '" + p + "'", 2);
-    if (inputs.empty()) return fail("embed: give at least one FILE.bvh", 2);
-    if (out_path.empty()) return fail("embed: --out codes.npy is required", 2);
-    int64_t threads = 2;
-    if (!parse_int(threads_s, 1, 256, threads)) return fail("--threads must be an integer in [1, 256], got '" + threads_s + "'", 2);
+struct Options {
+    std::vector<std::string> inputs;
+    std::string model_path, out_path;
+    int threads = 2;
+    bool json = false;
+};
+
+int run_embed(const Options& o) {
+    std::string model_path = o.model_path;
+    const std::string& out_path = o.out_path;
+    const bool json = o.json;
     if (model_path.empty()) {
         model_path = default_model_path();
         std::error_code ec;
         if (!std::filesystem::is_regular_file(model_path, ec))
-            return fail("embed: no --model given and the shipped model is not at " + model_path, 2);
+            return usage_error("embed: no --model given and the shipped model is not at " + model_path);
     }
 
     // Folders expand in place, so rows stay in argument order.
     std::vector<std::string> files;
-    for (const auto& p : inputs) {
+    for (const auto& p : o.inputs) {
         std::error_code ec;
         if (std::filesystem::is_directory(p, ec)) {
             auto found = find_bvh_files({p});
@@ -62,7 +59,7 @@ int run_embed(const std::vector<std::string>& argv) {
     const auto t0 = std::chrono::steady_clock::now();
     auto loaded = flow::load_model(model_path);
     if (!loaded) return fail(loaded.error().str());
-    ThreadPool pool(static_cast<int>(threads));
+    ThreadPool pool(o.threads);
     loaded->model.set_thread_pool(&pool);
 
     std::vector<float> codes;
@@ -103,8 +100,16 @@ int run_embed(const std::vector<std::string>& argv) {
     return 0;
 }
 
-const Register reg({"embed", "[--model M.fsm] FILE.bvh... --out codes.npy [--threads N] [--json]",
-                    "style codes of clips (mean and spread of their latents), one float32 row per file", run_embed});
+const Register reg({"embed", "style codes of clips (mean and spread of their latents), one float32 row per file",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("FILE.bvh", o->inputs, "clips (a folder stands for its *.bvh files, sorted)")->required();
+                        app.add_option("--out", o->out_path, "codes.npy: float32 (files, code dim)")->required();
+                        app.add_option("--model", o->model_path, "M.fsm (default: the shipped model)");
+                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
+                        app.add_flag("--json", o->json, "the model and the file of every row as JSON");
+                        return [o] { return run_embed(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

@@ -30,12 +30,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <set>
 
 namespace fs::cli {
@@ -43,18 +43,6 @@ namespace {
 
 bool is_locomotion(const std::string& content) {
     return content == "walk" || content == "walk-turn-left" || content == "walk-turn-right" || content == "run";
-}
-
-bool parse_double(const std::string& s, double& v) {
-    char* end = nullptr;
-    v = std::strtod(s.c_str(), &end);
-    return !s.empty() && *end == '\0' && std::isfinite(v);
-}
-
-template <class T>
-bool parse_int(const std::string& s, T& v) {
-    auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
 nlohmann::json summary_json(const eval::MethodSummary& s) {
@@ -74,39 +62,26 @@ nlohmann::json summary_json(const eval::MethodSummary& s) {
             {"nll_per_dim", s.nll}};
 }
 
-int run_eval(const std::vector<std::string>& argv) {
-    Args args(argv);
-    const std::string model_path = args.value("model", default_model_path());
-    const std::vector<std::string> data_paths = args.values("data");
-    const bool json = args.flag("json");
-    const bool zero_init = args.flag("zero-init");
-    const std::string max_pairs_s = args.value("max-pairs", "0");
-    const std::string seed_s = args.value("seed", "0");
-    const std::string strength_s = args.value("strength", "1");
-    const std::string latents_s = args.value("latents", "sequence");
-    const std::string temp_s = args.value("temperature", "1");
-    const std::string judges_s = args.value("judges", "leave-pair-out");
-    const std::string test_fraction_s = args.value("test-fraction", "0.1");
-    const std::string threads_s = args.value("threads", "2");
-    const std::string max_frames_s = args.value("max-frames", "0");
-    if (!args.error.empty()) return fail(args.error, 2);
-    for (const auto& p : args.positional()) return fail("eval: unexpected argument '" + p + "'", 2);
-    int max_frames = 0;
-    if (!parse_int(max_frames_s, max_frames) || max_frames < 0) return fail("--max-frames must be an integer >= 0, got '" + max_frames_s + "'", 2);
-    if (data_paths.empty()) return fail("eval: --data PATH... is required", 2);
-    int max_pairs = 0, threads = 2;
+struct Options {
+    std::string model_path = default_model_path(), latents_s = "sequence", judges_s = "leave-pair-out";
+    std::vector<std::string> data_paths;
+    bool json = false, zero_init = false;
+    int max_pairs = 0, threads = 2, max_frames = 0;
     uint64_t seed = 0;
     double strength = 1, temperature = 1, test_fraction = 0.1;
-    if (!parse_int(max_pairs_s, max_pairs) || max_pairs < 0) return fail("--max-pairs must be an integer >= 0, got '" + max_pairs_s + "'", 2);
-    if (!parse_int(seed_s, seed)) return fail("--seed must be a non-negative integer, got '" + seed_s + "'", 2);
-    if (!parse_int(threads_s, threads) || threads < 1 || threads > 256) return fail("--threads must be an integer in [1, 256], got '" + threads_s + "'", 2);
-    if (!parse_double(strength_s, strength) || strength < 0 || strength > 2) return fail("--strength must be a number in [0, 2], got '" + strength_s + "'", 2);
-    if (!parse_double(temp_s, temperature) || temperature < 0) return fail("--temperature must be a number >= 0, got '" + temp_s + "'", 2);
-    if (!parse_double(test_fraction_s, test_fraction) || !(test_fraction > 0 && test_fraction < 1))
-        return fail("--test-fraction must be in (0, 1), got '" + test_fraction_s + "'", 2);
+};
+
+int run_eval(const Options& o) {
+    const std::string& model_path = o.model_path;
+    const std::vector<std::string>& data_paths = o.data_paths;
+    const bool json = o.json, zero_init = o.zero_init;
+    const std::string& latents_s = o.latents_s;
+    const std::string& judges_s = o.judges_s;
+    const int max_frames = o.max_frames, max_pairs = o.max_pairs, threads = o.threads;
+    const uint64_t seed = o.seed;
+    const double strength = o.strength, temperature = o.temperature, test_fraction = o.test_fraction;
     style::TransferOptions topt;
-    if (!style::latent_source_from_name(latents_s, topt.latents)) return fail("--latents must be sequence, statistics or sampled, got '" + latents_s + "'", 2);
-    if (judges_s != "leave-pair-out" && judges_s != "all") return fail("--judges must be leave-pair-out or all, got '" + judges_s + "'", 2);
+    style::latent_source_from_name(latents_s, topt.latents);   // the option admits only the names
     topt.zero_init = zero_init;
     topt.strength = static_cast<float>(strength);
     topt.seed = seed;
@@ -244,12 +219,32 @@ int run_eval(const std::vector<std::string>& argv) {
     return 0;
 }
 
-const Register reg({"eval",
-                    "--data PATH... [--model M] [--json] [--max-pairs N] [--seed N] [--strength A] "
-                    "[--latents sequence|statistics|sampled] [--temperature T] [--zero-init] [--judges leave-pair-out|all] "
-                    "[--test-fraction F] [--threads N] [--max-frames N]",
-                    "style transfer quality on held-out pairs: SRA, content accuracy, sliding, jitter, CC/SC, NLL, with baselines",
-                    run_eval});
+const Register reg({"eval", "style transfer quality on held-out pairs: SRA, content accuracy, sliding, jitter, CC/SC, NLL, with baselines",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        const double inf = std::numeric_limits<double>::infinity();
+                        app.add_option("--data", o->data_paths, "BVH files or folders")->required();
+                        app.add_option("--model", o->model_path, "M.fsm")->capture_default_str();
+                        app.add_flag("--json", o->json, "the report as JSON on stdout");
+                        app.add_option("--max-pairs", o->max_pairs, "at most N pairs per group, drawn with --seed (0: all)")
+                            ->check(integer_in(0, 1 << 30))->capture_default_str();
+                        app.add_option("--seed", o->seed, "seed of the pair draw and --latents sampled")->check(unsigned_integer())
+                            ->capture_default_str();
+                        app.add_option("--strength", o->strength, "transfer strength alpha")->check(number_in(0, 2))->capture_default_str();
+                        app.add_option("--latents", o->latents_s, "sequence|statistics|sampled")
+                            ->check(CLI::IsMember({"sequence", "statistics", "sampled"}))->capture_default_str();
+                        app.add_option("--temperature", o->temperature, "latent temperature")
+                            ->check(number_in(0, inf, false, true))->capture_default_str();
+                        app.add_flag("--zero-init", o->zero_init, "start from zero poses");
+                        app.add_option("--judges", o->judges_s, "train the judges without each pair's clips, or once on all")
+                            ->check(CLI::IsMember({"leave-pair-out", "all"}))->capture_default_str();
+                        app.add_option("--test-fraction", o->test_fraction, "the held-out split (is_test_clip)")
+                            ->check(number_in(0, 1, true, true))->capture_default_str();
+                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
+                        app.add_option("--max-frames", o->max_frames, "cut every held-out clip to its first N frames at 30 fps (0: whole)")
+                            ->check(integer_in(0, 1 << 30))->capture_default_str();
+                        return [o] { return run_eval(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

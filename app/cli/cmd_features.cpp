@@ -5,45 +5,22 @@
 #include "core/features/dataset.h"
 
 #include <chrono>
-#include <charconv>
 #include <cstdio>
+#include <memory>
 
 namespace fs::cli {
 namespace {
 
-bool parse_double(const std::string& s, double& out) {
-    const char* end = s.data() + s.size();
-    auto r = std::from_chars(s.data(), end, out);
-    return r.ec == std::errc() && r.ptr == end;
-}
+struct Options {
+    std::vector<std::string> paths;
+    std::string out;
+    DatasetOptions dataset;
+};
 
-bool parse_int(const std::string& s, int& out) {
-    const char* end = s.data() + s.size();
-    auto r = std::from_chars(s.data(), end, out);
-    return r.ec == std::errc() && r.ptr == end;
-}
-
-int run_features(const std::vector<std::string>& argv) {
-    Args args(argv);
-    const std::string out = args.value("out");
-    const std::string fraction = args.value("test-fraction", "0.1");
-    const std::string min_frames = args.value("min-frames", "32");
-    const std::string threads = args.value("threads", "2");
-    if (!args.error.empty()) return fail(args.error, 2);
-    const std::vector<std::string> paths = args.positional();
-    for (const auto& p : paths)
-        if (p.rfind("--", 0) == 0) return fail("unknown option " + p, 2);
-    if (paths.empty()) return fail("features: give at least one file or folder", 2);
-    if (out.empty()) return fail("features: --out DIR is required", 2);
-
-    DatasetOptions options;
-    if (!parse_double(fraction, options.test_fraction) || !(options.test_fraction >= 0 && options.test_fraction <= 1))
-        return fail("--test-fraction must be a number in [0, 1], got '" + fraction + "'", 2);
-    if (!parse_int(min_frames, options.min_frames) || options.min_frames < 1)
-        return fail("--min-frames must be a positive integer, got '" + min_frames + "'", 2);
-    if (!parse_int(threads, options.threads) || options.threads < 1 || options.threads > 64)
-        return fail("--threads must be an integer in [1, 64], got '" + threads + "'", 2);
-
+int run_features(const Options& o) {
+    const std::vector<std::string>& paths = o.paths;
+    const std::string& out = o.out;
+    const DatasetOptions& options = o.dataset;
     const auto t0 = std::chrono::steady_clock::now();
     auto data = build_dataset(paths, options);
     if (!data) return fail(data.error().str());
@@ -75,8 +52,18 @@ int run_features(const std::vector<std::string>& argv) {
     return 0;
 }
 
-Register reg({"features", "PATH... --out DIR [--test-fraction F] [--min-frames N] [--threads N]",
-              "canonical pose + control features of every BVH under PATH..., .npy export for training", run_features});
+const Register reg({"features", "canonical pose + control features of every BVH under PATH..., .npy export for training",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("PATH", o->paths, "BVH files or folders (searched recursively)")->required();
+                        app.add_option("--out", o->out, "DIR: the .npy export")->required();
+                        app.add_option("--test-fraction", o->dataset.test_fraction, "fraction of clips held out (by a hash of the name)")
+                            ->check(number_in(0, 1))->capture_default_str();
+                        app.add_option("--min-frames", o->dataset.min_frames, "shorter clips (at 30 fps) are skipped")
+                            ->check(integer_in(1, 1 << 30))->capture_default_str();
+                        app.add_option("--threads", o->dataset.threads, "loader threads")->check(integer_in(1, 64))->capture_default_str();
+                        return [o] { return run_features(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

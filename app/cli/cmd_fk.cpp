@@ -8,17 +8,17 @@
 #include "core/motion/forward_kinematics.h"
 
 #include <cstdio>
+#include <memory>
 
 namespace fs::cli {
 namespace {
 
-int run_fk(const std::vector<std::string>& argv) {
-    Args args(argv);
-    std::string out = args.value("out");
-    if (!args.error.empty()) return fail(args.error);
-    std::vector<std::string> pos = args.positional();
-    if (pos.size() != 1 || out.empty()) return fail("usage: flowstyle-cli fk FILE.bvh --out P.npy", 2);
-    auto clip = read_bvh(pos[0]);
+struct Options {
+    std::string in, out;
+};
+
+int run_fk(const Options& o) {
+    auto clip = read_bvh(o.in);
     if (!clip) return fail(clip.error().str());
     for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
 
@@ -35,13 +35,18 @@ int run_fk(const std::vector<std::string>& argv) {
         for (int j : kept)
             for (int a = 0; a < 3; ++a) data[k++] = static_cast<float>(pose.positions[static_cast<size_t>(j)][a]);
     }
-    Status s = write_npy(out, {frames, static_cast<int64_t>(kept.size()), 3}, data.data());
+    Status s = write_npy(o.out, {frames, static_cast<int64_t>(kept.size()), 3}, data.data());
     if (!s) return fail(s.error().str());
     return 0;
 }
 
-Register reg({"fk", "FILE.bvh --out P.npy",
-              "world positions of every joint (End Sites excluded), float32 (frames, joints, 3), file units", run_fk});
+const Register reg({"fk", "world positions of every joint (End Sites excluded), float32 (frames, joints, 3), file units",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("FILE.bvh", o->in, "the BVH file to read")->required();
+                        app.add_option("--out", o->out, "P.npy: float32 (frames, joints, 3)")->required();
+                        return [o] { return run_fk(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

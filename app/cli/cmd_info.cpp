@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
 
 namespace fs::cli {
@@ -70,16 +71,16 @@ std::string joined(const std::vector<std::string>& v) {
     return s.empty() ? "none" : s;
 }
 
-int run_info(const std::vector<std::string>& argv) {
-    Args args(argv);
-    const bool json = args.flag("json");
-    const std::string mapping_path = args.value("mapping");
-    const std::string model_path = args.value("model", default_model_path());
-    if (!args.error.empty()) return fail(args.error);
-    const std::vector<std::string> pos = args.positional();
-    if (pos.size() != 1) return fail("usage: flowstyle-cli info FILE.bvh [--json] [--mapping MAP.json] [--model M.fsm]", 2);
+struct Options {
+    std::string file, mapping_path, model_path = default_model_path();
+    bool json = false;
+};
 
-    auto clip = read_bvh(pos[0]);
+int run_info(const Options& o) {
+    const std::string& mapping_path = o.mapping_path;
+    const std::string& model_path = o.model_path;
+    const bool json = o.json;
+    auto clip = read_bvh(o.file);
     if (!clip) return fail(clip.error().str());
     for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
 
@@ -90,7 +91,7 @@ int run_info(const std::vector<std::string>& argv) {
         override_map = std::move(o.value());
     }
     auto mapping = map_joints(clip->skeleton, mapping_path.empty() ? nullptr : &override_map);
-    if (!mapping) return fail((mapping_path.empty() ? pos[0] : mapping_path) + ": " + mapping.error().str());
+    if (!mapping) return fail((mapping_path.empty() ? o.file : mapping_path) + ": " + mapping.error().str());
     const JointMapping& m = *mapping;
     const UnitsAxes u = detect_units_axes(clip->skeleton, clip->motion, m);
     const Skeleton& sk = clip->skeleton;
@@ -102,7 +103,7 @@ int run_info(const std::vector<std::string>& argv) {
 
     if (json) {
         nlohmann::ordered_json j;
-        j["file"] = pos[0];
+        j["file"] = o.file;
         j["joints"] = sk.num_joints_without_end_sites();
         j["end_sites"] = static_cast<int>(sk.joints.size()) - sk.num_joints_without_end_sites();
         j["frames"] = mo.num_frames;
@@ -168,7 +169,7 @@ int run_info(const std::vector<std::string>& argv) {
         return 0;
     }
 
-    std::printf("file:      %s\n", pos[0].c_str());
+    std::printf("file:      %s\n", o.file.c_str());
     std::printf("joints:    %d (+%d End Sites), %d channels\n", sk.num_joints_without_end_sites(),
                 static_cast<int>(sk.joints.size()) - sk.num_joints_without_end_sites(), sk.num_channels);
     std::printf("frames:    %d at %g fps (frame time %g s), %.3f s\n", mo.num_frames, fps, mo.frame_time, duration);
@@ -200,9 +201,17 @@ int run_info(const std::vector<std::string>& argv) {
     return 0;
 }
 
-Register reg({"info", "FILE.bvh [--json] [--mapping MAP.json] [--model M.fsm]",
-              "joints, frames, fps, channels, detected rig and joint mapping, missing/unmapped joints, up axis, unit scale, "
-              "proportion scale and NLL under the model (default: the shipped one)", run_info});
+const Register reg({"info",
+                    "joints, frames, fps, channels, detected rig and joint mapping, missing/unmapped joints, up axis, unit scale, "
+                    "proportion scale and NLL under the model (default: the shipped one)",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("FILE.bvh", o->file, "the BVH file to describe")->required();
+                        app.add_flag("--json", o->json, "the report as JSON on stdout");
+                        app.add_option("--mapping", o->mapping_path, "MAP.json: joint names that override the detected mapping");
+                        app.add_option("--model", o->model_path, "M.fsm: the model for the proportions and the NLL")->capture_default_str();
+                        return [o] { return run_info(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

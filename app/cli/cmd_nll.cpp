@@ -11,50 +11,30 @@
 
 #include <nlohmann/json.hpp>
 
-#include <charconv>
 #include <cmath>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
+#include <memory>
 
 namespace fs::cli {
 namespace {
 
-int run_nll(const std::vector<std::string>& argv) {
-    Args args(argv);
-    const std::string model_path = args.value("model");
-    std::vector<std::string> data_paths = args.values("data");
-    const bool all = args.flag("all");
-    const bool json = args.flag("json");
-    const std::string threads_s = args.value("threads", "2");
-    const std::string batch_s = args.value("batch", "1024");
-    const std::string cache = args.value("features-cache");
-    const std::string test_fraction_s = args.value("test-fraction", "0.1");
-    if (!args.error.empty()) return fail(args.error, 2);
-    for (const auto& p : args.positional()) return fail("nll: unexpected argument '" + p + "'", 2);
-    if (model_path.empty()) return fail("nll: --model M is required", 2);
-    if (data_paths.empty()) return fail("nll: --data PATH... is required", 2);
-    int threads = 2, batch = 1024;
-    {
-        auto r = std::from_chars(threads_s.data(), threads_s.data() + threads_s.size(), threads);
-        if (r.ec != std::errc() || r.ptr != threads_s.data() + threads_s.size() || threads < 1 || threads > 256)
-            return fail("--threads must be an integer in [1, 256], got '" + threads_s + "'", 2);
-        auto b = std::from_chars(batch_s.data(), batch_s.data() + batch_s.size(), batch);
-        if (b.ec != std::errc() || b.ptr != batch_s.data() + batch_s.size() || batch < 1)
-            return fail("--batch must be a positive integer, got '" + batch_s + "'", 2);
-    }
+struct Options {
+    std::string model_path;
+    std::vector<std::string> data_paths;
+    bool all = false, json = false;
+    int batch = 1024;
+    std::string cache;
+    DatasetOptions dataset;
+};
 
+int run_nll(const Options& o) {
+    const std::string& model_path = o.model_path;
+    const bool all = o.all, json = o.json;
+    const int threads = o.dataset.threads;
     auto loaded = flow::load_model(model_path);
     if (!loaded) return fail(loaded.error().str());
-    DatasetOptions dopt;
-    dopt.threads = threads;
-    {
-        char* end = nullptr;
-        dopt.test_fraction = std::strtod(test_fraction_s.c_str(), &end);
-        if (test_fraction_s.empty() || *end != '\0' || !(dopt.test_fraction >= 0 && dopt.test_fraction < 1))
-            return fail("--test-fraction must be in [0, 1), got '" + test_fraction_s + "'", 2);
-    }
-    auto data = train::load_data(data_paths, cache, dopt);
+    auto data = train::load_data(o.data_paths, o.cache, o.dataset);
     if (!data) return fail(data.error().str());
     restandardize(data->poses, data->controls, data->stats, loaded->stats);
 
@@ -64,7 +44,7 @@ int run_nll(const std::vector<std::string>& argv) {
     loaded->model.set_thread_pool(&pool);
     const auto t0 = std::chrono::steady_clock::now();
     const train::NllResult r =
-        train::mean_nll_per_dim(loaded->model, data->poses.data(), data->controls.data(), clips, batch);
+        train::mean_nll_per_dim(loaded->model, data->poses.data(), data->controls.data(), clips, o.batch);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r.frames == 0) return fail("nll: no clip is longer than the model's context of " +
                                    std::to_string(kContextFrames) + " frames");
@@ -81,9 +61,20 @@ int run_nll(const std::vector<std::string>& argv) {
     return 0;
 }
 
-const Register reg({"nll", "--model M --data PATH... [--all] [--json] [--threads N] [--batch N] [--features-cache DIR] [--test-fraction F (BVH input)]",
-                    "held-out negative log-likelihood (nats/dim) of a model on BVH files or a features directory",
-                    run_nll});
+const Register reg({"nll", "held-out negative log-likelihood (nats/dim) of a model on BVH files or a features directory",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("--model", o->model_path, "M.fsm: the model file")->required();
+                        app.add_option("--data", o->data_paths, "BVH files or folders, or one features directory")->required();
+                        app.add_flag("--all", o->all, "evaluate every clip, not only the held-out (test) ones");
+                        app.add_flag("--json", o->json, "one JSON object on stdout");
+                        app.add_option("--threads", o->dataset.threads, "threads")->check(integer_in(1, 256))->capture_default_str();
+                        app.add_option("--batch", o->batch, "frames per batch")->check(integer_in(1, 1 << 30))->capture_default_str();
+                        app.add_option("--features-cache", o->cache, "DIR: cache of the BVH input's features");
+                        app.add_option("--test-fraction", o->dataset.test_fraction, "held-out fraction of BVH input")
+                            ->check(number_in(0, 1, false, true))->capture_default_str();
+                        return [o] { return run_nll(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

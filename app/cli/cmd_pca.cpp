@@ -18,29 +18,26 @@
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 namespace fs::cli {
 namespace {
 
-int run_pca(const std::vector<std::string>& argv) {
-    Args args(argv);
-    const std::string out_path = args.value("out");
-    const std::string k_s = args.value("k", "8");
-    const std::string scores_path = args.value("scores");
-    const bool json = args.flag("json");
-    if (!args.error.empty()) return fail(args.error, 2);
-    const std::vector<std::string> pos = args.positional();
-    for (const auto& p : pos)
-        if (p.rfind("--", 0) == 0) return fail("pca: unknown option '" + p + "'", 2);
-    if (pos.size() != 1) return fail("pca: give exactly one codes.npy", 2);
-    if (out_path.empty()) return fail("pca: --out pca.json is required", 2);
-    int64_t k = 8;
-    if (!parse_int(k_s, 1, 65536, k)) return fail("--k must be an integer in [1, 65536], got '" + k_s + "'", 2);
+struct Options {
+    std::string codes_path, out_path, scores_path;
+    int k = 8;
+    bool json = false;
+};
 
-    const std::string& codes_path = pos[0];
+int run_pca(const Options& o) {
+    const std::string& out_path = o.out_path;
+    const std::string& scores_path = o.scores_path;
+    const bool json = o.json;
+    const int k = o.k;
+    const std::string& codes_path = o.codes_path;
     auto codes = read_codes(codes_path, 2);
     if (!codes) return fail(codes.error().str());
-    auto p = analysis::fit_pca(codes->values.data(), codes->rows, codes->dim, static_cast<int>(k));
+    auto p = analysis::fit_pca(codes->values.data(), codes->rows, codes->dim, k);
     if (!p) return fail(file_error(codes_path, p.error().message).str());
     const std::vector<float> scores = analysis::pca_project(*p, codes->values.data(), codes->rows);
 
@@ -87,8 +84,15 @@ int run_pca(const std::vector<std::string>& argv) {
     return 0;
 }
 
-const Register reg({"pca", "codes.npy --out pca.json [--k K] [--scores S.npy] [--json]",
-                    "principal axes of a codes file (the GUI's latent sliders), as JSON", run_pca});
+const Register reg({"pca", "principal axes of a codes file (the GUI's latent sliders), as JSON", [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("codes.npy", o->codes_path, "codes: float32 (N, D)")->required();
+                        app.add_option("--out", o->out_path, "pca.json (atomic)")->required();
+                        app.add_option("--k", o->k, "axes (at most min(N, D))")->check(integer_in(1, 65536))->capture_default_str();
+                        app.add_option("--scores", o->scores_path, "S.npy: the scores as float32 (N, K)");
+                        app.add_flag("--json", o->json, "the summary as JSON on stdout");
+                        return [o] { return run_pca(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

@@ -18,11 +18,12 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
-#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -34,95 +35,56 @@ extern "C" void on_sigint(int) {
     std::signal(SIGINT, SIG_DFL);   // a second Ctrl+C kills at once
 }
 
-template <class T>
-bool parse(const std::string& s, T& out) {
-    const char* end = s.data() + s.size();
-    auto r = std::from_chars(s.data(), end, out);
-    return !s.empty() && r.ec == std::errc() && r.ptr == end;
-}
-
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-int train_ranks(const std::vector<std::string>& argv, MpiCommunicator* mpi);
+struct Options {
+    std::vector<std::string> data_paths;
+    std::string out, config_name = "compact", log_path, checkpoint, cache;
+    bool config_given = false, budget_given = false;
+    bool resume = false, json = false, quiet = false;
+    int threads = 2;
+    uint64_t seed = 0;
+    train::TrainOptions train;
+    DatasetOptions dataset;
+};
 
-int run_train(const std::vector<std::string>& argv) {
+int train_ranks(const Options& o, MpiCommunicator* mpi);
+
+int run_train(const Options& o) {
     auto mpi = start_mpi();
     if (!mpi) return fail("train: " + mpi.error().str());
     MpiCommunicator* comm = mpi->get();
-    const int status = train_ranks(argv, comm);
+    const int status = train_ranks(o, comm);
     // One rank's failure must not leave the others waiting in an all-reduce.
     if (status != 0 && status != 130 && comm && comm->size() > 1) comm->abort_all(status);
     return status;
 }
 
-int train_ranks(const std::vector<std::string>& argv, MpiCommunicator* comm) {
-    Args args(argv);
-    const std::vector<std::string> data_paths = args.values("data");
-    const std::string out = args.value("out");
-    const std::string config_name = args.value("config", "compact");
-    const std::string minutes_s = args.value("minutes"), epochs_s = args.value("epochs"), steps_s = args.value("steps");
-    const bool resume = args.flag("resume");
-    const std::string seed_s = args.value("seed", "0");
-    const std::string threads_s = args.value("threads", "2");
-    const std::string log_path = args.value("log");
-    const std::string ckpt_arg = args.value("checkpoint");
-    const std::string ckpt_every_s = args.value("checkpoint-every", "300");
-    const std::string batch_s = args.value("batch"), lr_s = args.value("lr"), warmup_s = args.value("warmup");
-    const bool noam_decay = args.flag("noam-decay");
-    const std::string eval_every_s = args.value("eval-every", "1");
-    const std::string cache_arg = args.value("features-cache");
-    const std::string test_fraction_s = args.value("test-fraction", "0.1");
-    const std::string grad_shards_s = args.value("grad-shards", "0");
-    const bool json = args.flag("json");
-    const bool quiet = args.flag("quiet") || (comm && comm->rank() != 0);
-    if (!args.error.empty()) return fail(args.error, 2);
-    for (const auto& p : args.positional()) return fail("train: unexpected argument '" + p + "'", 2);
-    if (data_paths.empty()) return fail("train: --data PATH... is required", 2);
-    if (out.empty()) return fail("train: --out model.fsm is required", 2);
-
-    train::TrainOptions opt;
-    uint64_t seed = 0;
-    int threads = 2;
-    if (!parse(seed_s, seed)) return fail("--seed must be a non-negative integer, got '" + seed_s + "'", 2);
-    if (!parse(threads_s, threads) || threads < 1 || threads > 256)
-        return fail("--threads must be an integer in [1, 256], got '" + threads_s + "'", 2);
-    if (!minutes_s.empty() && (!parse(minutes_s, opt.max_minutes) || !(opt.max_minutes > 0)))
-        return fail("--minutes must be a positive number, got '" + minutes_s + "'", 2);
-    if (!epochs_s.empty() && (!parse(epochs_s, opt.max_epochs) || !(opt.max_epochs > 0)))
-        return fail("--epochs must be a positive number, got '" + epochs_s + "'", 2);
-    if (!steps_s.empty() && (!parse(steps_s, opt.max_steps) || opt.max_steps < 1))
-        return fail("--steps must be a positive integer, got '" + steps_s + "'", 2);
-    if (minutes_s.empty() && epochs_s.empty() && steps_s.empty()) opt.max_minutes = 10;   // the peer's default
-    if (!parse(ckpt_every_s, opt.checkpoint_every_s) || opt.checkpoint_every_s < 0)
-        return fail("--checkpoint-every must be seconds >= 0, got '" + ckpt_every_s + "'", 2);
-    if (!batch_s.empty() && (!parse(batch_s, opt.batch) || opt.batch < 1))
-        return fail("--batch must be a positive integer, got '" + batch_s + "'", 2);
-    if (!lr_s.empty() && (!parse(lr_s, opt.lr) || !(opt.lr > 0)))
-        return fail("--lr must be a positive number, got '" + lr_s + "'", 2);
-    if (!warmup_s.empty() && (!parse(warmup_s, opt.warmup) || opt.warmup < 0))
-        return fail("--warmup must be an integer >= 0, got '" + warmup_s + "'", 2);
-    if (!parse(eval_every_s, opt.eval_every_epochs) || opt.eval_every_epochs < 0)
-        return fail("--eval-every must be epochs >= 0, got '" + eval_every_s + "'", 2);
-    if (!parse(grad_shards_s, opt.grad_shards) || opt.grad_shards < 0)
-        return fail("--grad-shards must be an integer >= 0, got '" + grad_shards_s + "'", 2);
-    DatasetOptions dopt;
+int train_ranks(const Options& o, MpiCommunicator* comm) {
+    const std::vector<std::string>& data_paths = o.data_paths;
+    const std::string& out = o.out;
+    const std::string& config_name = o.config_name;
+    const bool resume = o.resume, json = o.json;
+    const bool quiet = o.quiet || (comm && comm->rank() != 0);
+    const uint64_t seed = o.seed;
+    const int threads = o.threads;
+    train::TrainOptions opt = o.train;
+    if (!o.budget_given) opt.max_minutes = 10;   // the peer's default
+    DatasetOptions dopt = o.dataset;
     dopt.threads = threads;
-    if (!parse(test_fraction_s, dopt.test_fraction) || !(dopt.test_fraction >= 0 && dopt.test_fraction < 1))
-        return fail("--test-fraction must be in [0, 1), got '" + test_fraction_s + "'", 2);
-    opt.noam_decay = noam_decay;
     opt.seed = seed;
     opt.model_out = out;
-    opt.checkpoint = ckpt_arg.empty() ? out + ".ckpt" : ckpt_arg;
-    opt.log_csv = log_path;
+    opt.checkpoint = o.checkpoint.empty() ? out + ".ckpt" : o.checkpoint;
+    opt.log_csv = o.log_path;
     opt.progress = !quiet;
     opt.interrupt = &g_interrupt;
     if (comm && comm->size() > 1) opt.comm = comm;
 
     auto config = flow::FlowConfig::named(config_name);
-    if (!config) return fail(config.error().str(), 2);
+    if (!config) return usage_error(config.error().str());
 
     // Data.
-    const std::string cache = cache_arg.empty() ? out + ".features" : cache_arg;
+    const std::string cache = o.cache.empty() ? out + ".features" : o.cache;
     train::DataSourceInfo info;
     auto data = train::load_data(data_paths, cache, dopt, &info);
     if (!data) return fail(data.error().str());
@@ -153,7 +115,7 @@ int train_ranks(const std::vector<std::string>& argv, MpiCommunicator* comm) {
         return train::Trainer::create(std::move(model).value(), *data, opt);
     }();
     if (!trainer) return fail(trainer.error().str());
-    if (resume && args.has("config") && trainer->model().config().to_json() != config->to_json() && !quiet)
+    if (resume && o.config_given && trainer->model().config().to_json() != config->to_json() && !quiet)
         std::fprintf(stderr, "note: --resume continues the checkpoint's configuration '%s'; --config is ignored\n",
                      trainer->model().config().name.c_str());
     trainer->model().set_thread_pool(&pool);
@@ -195,13 +157,49 @@ int train_ranks(const std::vector<std::string>& argv, MpiCommunicator* comm) {
     return r.interrupted ? 130 : 0;
 }
 
-const Register reg({"train",
-                    "--data PATH... --out model.fsm [--config compact|wen2021|baseline|FILE.json] "
-                    "[--minutes M | --epochs E | --steps S] [--resume] [--seed S] [--threads N] [--log train.csv] "
-                    "[--checkpoint PATH] [--checkpoint-every SEC] [--batch B] [--lr X] [--warmup N] [--noam-decay] "
-                    "[--eval-every EPOCHS] [--features-cache DIR] [--test-fraction F] [--grad-shards R] [--json] [--quiet]",
-                    "train a flow model on BVH folders/files or a features directory (Ctrl+C saves a checkpoint)",
-                    run_train});
+const Register reg({"train", "train a flow model on BVH folders/files or a features directory (Ctrl+C saves a checkpoint)",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        const double inf = std::numeric_limits<double>::infinity();
+                        app.add_option("--data", o->data_paths, "BVH files or folders, or one features directory")->required();
+                        app.add_option("--out", o->out, "model.fsm: the trained model (atomic)")->required();
+                        CLI::Option* config = app.add_option("--config", o->config_name, "compact|wen2021|baseline|FILE.json")
+                                                  ->capture_default_str();
+                        CLI::Option* budget[] = {
+                            app.add_option("--minutes", o->train.max_minutes, "budget in training minutes (default: 10)")
+                                ->check(number_in(0, inf, true, true)),
+                            app.add_option("--epochs", o->train.max_epochs, "budget in epochs")->check(number_in(0, inf, true, true)),
+                            app.add_option("--steps", o->train.max_steps, "budget in optimiser steps")
+                                ->check(integer_in(1, std::numeric_limits<int64_t>::max()))};
+                        app.add_flag("--resume", o->resume, "continue from the checkpoint");
+                        app.add_option("--seed", o->seed, "seed of the initialisation and sampling")->check(unsigned_integer())
+                            ->capture_default_str();
+                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
+                        app.add_option("--log", o->log_path, "train.csv: the training curve");
+                        app.add_option("--checkpoint", o->checkpoint, "PATH (default: OUT.ckpt)");
+                        app.add_option("--checkpoint-every", o->train.checkpoint_every_s, "seconds between checkpoints; 0: only at the end")
+                            ->check(number_in(0, inf, false, true))->capture_default_str();
+                        app.add_option("--batch", o->train.batch, "batch (global under MPI; default: the configuration's)")
+                            ->check(integer_in(1, 1 << 30));
+                        app.add_option("--lr", o->train.lr, "learning rate (default: the configuration's)")->check(number_in(0, inf, true, true));
+                        app.add_option("--warmup", o->train.warmup, "Noam warm-up steps (default: the configuration's)")
+                            ->check(integer_in(0, 1 << 30));
+                        app.add_flag("--noam-decay", o->train.noam_decay, "decay as 1/sqrt(step) after the warm-up");
+                        app.add_option("--eval-every", o->train.eval_every_epochs, "epochs between held-out evaluations; 0: only at the end")
+                            ->check(number_in(0, inf, false, true))->capture_default_str();
+                        app.add_option("--features-cache", o->cache, "DIR (default: OUT.features)");
+                        app.add_option("--test-fraction", o->dataset.test_fraction, "held-out fraction of BVH input")
+                            ->check(number_in(0, 1, false, true))->capture_default_str();
+                        app.add_option("--grad-shards", o->train.grad_shards, "fix the gradient's summation order over R shards")
+                            ->check(integer_in(0, 1 << 20))->capture_default_str();
+                        app.add_flag("--json", o->json, "the final report as one JSON object");
+                        app.add_flag("--quiet", o->quiet, "no progress on stderr");
+                        return [o, config, budget] {
+                            o->config_given = config->count() > 0;
+                            o->budget_given = budget[0]->count() + budget[1]->count() + budget[2]->count() > 0;
+                            return run_train(*o);
+                        };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

@@ -25,12 +25,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
+#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -41,27 +42,26 @@ Error named(const std::string& path, const Error& e) {
     return out;
 }
 
-int run_transfer(const std::vector<std::string>& argv) {
-    Args args(argv);
-    const std::string model_path = args.value("model", default_model_path());
-    const std::vector<std::string> style_args = args.values("style");
-    const std::string strength_s = args.value("strength", "1");
-    const std::string latents_s = args.value("latents", "sequence");
-    const std::string content_path = args.value("content");
-    const std::string out_path = args.value("out");
-    const bool zero_init = args.flag("zero-init");
-    const bool random_style = args.flag("random-style");
-    const bool keep30 = args.flag("keep-30fps");
-    const bool canonical = args.flag("canonical");
-    const bool json = args.flag("json");
-    const std::string seed_s = args.value("seed", "0");
-    const std::string temp_s = args.value("temperature", "1");
-    const std::string threads_s = args.value("threads", "2");
-    if (!args.error.empty()) return fail(args.error, 2);
-    for (const auto& p : args.positional()) return fail("transfer: unexpected argument '" + p + "'", 2);
-    if (args.has("style") && style_args.empty()) return fail("transfer: --style needs a value", 2);
-    if (style_args.empty() && !random_style) return fail("transfer: --style S.bvh (or --random-style) is required", 2);
-    if (!style_args.empty() && random_style) return fail("transfer: give --style or --random-style, not both", 2);
+struct Options {
+    std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence";
+    std::vector<std::string> style_args;
+    double strength = 1, temperature = 1;
+    bool zero_init = false, random_style = false, keep30 = false, canonical = false, json = false;
+    uint64_t seed = 0;
+    int threads = 2;
+};
+
+int run_transfer(const Options& o) {
+    const std::string& model_path = o.model_path;
+    const std::vector<std::string>& style_args = o.style_args;
+    const std::string& latents_s = o.latents_s;
+    const std::string& content_path = o.content_path;
+    const std::string& out_path = o.out_path;
+    const bool zero_init = o.zero_init, random_style = o.random_style, keep30 = o.keep30, canonical = o.canonical, json = o.json;
+    const uint64_t seed = o.seed;
+    const double strength = o.strength, temperature = o.temperature;
+    if (style_args.empty() && !random_style) return usage_error("transfer: --style S.bvh (or --random-style) is required");
+    if (!style_args.empty() && random_style) return usage_error("transfer: give --style or --random-style, not both");
     // --style PATH or PATH:WEIGHT (the weight is the text after the last ':', when it is a number).
     std::vector<std::string> style_paths;
     std::vector<float> style_weights;
@@ -74,7 +74,7 @@ int run_transfer(const std::vector<std::string>& argv) {
             char* wend = nullptr;
             const double v = std::strtod(ws.c_str(), &wend);
             if (*wend == '\0') {
-                if (!std::isfinite(v) || v < 0) return fail("--style " + a + ": the weight must be a number >= 0", 2);
+                if (!std::isfinite(v) || v < 0) return usage_error("--style " + a + ": the weight must be a number >= 0");
                 path = a.substr(0, colon);
                 w = v;
             }
@@ -84,33 +84,14 @@ int run_transfer(const std::vector<std::string>& argv) {
     }
     const std::string style_path = style_paths.empty() ? std::string() : style_paths.front();
     style::LatentSource latents = style::LatentSource::sequence;
-    if (!style::latent_source_from_name(latents_s, latents)) return fail("--latents must be sequence, statistics or sampled, got '" + latents_s + "'", 2);
-    if (random_style && latents != style::LatentSource::sequence) return fail("transfer: --latents needs a --style clip", 2);
-    if (content_path.empty()) return fail("transfer: --content C.bvh is required", 2);
-    if (out_path.empty()) return fail("transfer: --out OUT.bvh is required", 2);
-    if (keep30 && !canonical) return fail("transfer: --keep-30fps applies to --canonical (the content's rig keeps its own frame rate)", 2);
-    uint64_t seed = 0;
-    int threads = 2;
-    {
-        auto r = std::from_chars(seed_s.data(), seed_s.data() + seed_s.size(), seed);
-        if (r.ec != std::errc() || r.ptr != seed_s.data() + seed_s.size())
-            return fail("--seed must be a non-negative integer, got '" + seed_s + "'", 2);
-        auto t = std::from_chars(threads_s.data(), threads_s.data() + threads_s.size(), threads);
-        if (t.ec != std::errc() || t.ptr != threads_s.data() + threads_s.size() || threads < 1 || threads > 256)
-            return fail("--threads must be an integer in [1, 256], got '" + threads_s + "'", 2);
-    }
-    char* end = nullptr;
-    const double temperature = std::strtod(temp_s.c_str(), &end);
-    if (temp_s.empty() || *end != '\0' || !std::isfinite(temperature) || temperature < 0)
-        return fail("--temperature must be a number >= 0, got '" + temp_s + "'", 2);
-    const double strength = std::strtod(strength_s.c_str(), &end);
-    if (strength_s.empty() || *end != '\0' || !(strength >= 0 && strength <= 2))
-        return fail("--strength must be a number in [0, 2], got '" + strength_s + "'", 2);
+    style::latent_source_from_name(latents_s, latents);   // the option admits only the names
+    if (random_style && latents != style::LatentSource::sequence) return usage_error("transfer: --latents needs a --style clip");
+    if (keep30 && !canonical) return usage_error("transfer: --keep-30fps applies to --canonical (the content's rig keeps its own frame rate)");
 
     const auto t0 = std::chrono::steady_clock::now();
     auto loaded = flow::load_model(model_path);
     if (!loaded) return fail(loaded.error().str());
-    ThreadPool pool(threads);
+    ThreadPool pool(o.threads);
     loaded->model.set_thread_pool(&pool);
     Clip content_clip;
     auto content = load_canonical(content_path, &content_clip);
@@ -208,11 +189,30 @@ int run_transfer(const std::vector<std::string>& argv) {
     return 0;
 }
 
-const Register reg({"transfer",
-                    "(--style S.bvh[:W] [--style S2.bvh:W2 ...] | --random-style) --content C.bvh --out OUT.bvh [--model M.fsm] "
-                    "[--strength A] [--latents sequence|statistics|sampled] [--seed N] [--temperature T] [--zero-init] "
-                    "[--canonical [--keep-30fps]] [--threads N] [--json]",
-                    "restyle a content clip with a style clip's latents and export the result as BVH", run_transfer});
+const Register reg({"transfer", "restyle a content clip with a style clip's latents and export the result as BVH",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        const double inf = std::numeric_limits<double>::infinity();
+                        app.add_option("--style", o->style_args, "S.bvh[:W]: style clips, blended with weights W (default 1)");
+                        app.add_flag("--random-style", o->random_style, "latents drawn from N(0, T^2) with --seed instead of a style clip");
+                        app.add_option("--content", o->content_path, "C.bvh: the clip to restyle")->required();
+                        app.add_option("--out", o->out_path, "OUT.bvh (atomic)")->required();
+                        app.add_option("--model", o->model_path, "M.fsm")->capture_default_str();
+                        app.add_option("--strength", o->strength, "alpha: 0 = C's own latents, 1 = the style's")
+                            ->check(number_in(0, 2))->capture_default_str();
+                        app.add_option("--latents", o->latents_s, "the style latents: S's sequence, C's at S's statistics, or drawn")
+                            ->check(CLI::IsMember({"sequence", "statistics", "sampled"}))->capture_default_str();
+                        app.add_option("--seed", o->seed, "seed of --latents sampled and --random-style")->check(unsigned_integer())
+                            ->capture_default_str();
+                        app.add_option("--temperature", o->temperature, "T: latent temperature")
+                            ->check(number_in(0, inf, false, true))->capture_default_str();
+                        app.add_flag("--zero-init", o->zero_init, "start from zero poses, not C's first frames");
+                        app.add_flag("--canonical", o->canonical, "write the 21-joint canonical skeleton, not the content's rig");
+                        app.add_flag("--keep-30fps", o->keep30, "with --canonical: keep the model's 30 fps");
+                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
+                        app.add_flag("--json", o->json, "the report as JSON on stdout");
+                        return [o] { return run_transfer(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

@@ -17,45 +17,35 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 namespace fs::cli {
 namespace {
 
-int run_tsne(const std::vector<std::string>& argv) {
-    Args args(argv);
-    const std::string out_path = args.value("out");
-    const std::string perplexity_s = args.value("perplexity", "30");
-    const std::string seed_s = args.value("seed", "0");
-    const std::string init = args.value("init", "pca");
-    const std::string iterations_s = args.value("iterations", "1000");
-    const std::string theta_s = args.value("theta", "0.5");
-    const std::string threads_s = args.value("threads", "2");
-    const bool json = args.flag("json");
-    if (!args.error.empty()) return fail(args.error, 2);
-    const std::vector<std::string> pos = args.positional();
-    for (const auto& p : pos)
-        if (p.rfind("--", 0) == 0) return fail("tsne: unknown option '" + p + "'", 2);
-    if (pos.size() != 1) return fail("tsne: give exactly one codes.npy", 2);
-    if (out_path.empty()) return fail("tsne: --out xy.npy is required", 2);
-    analysis::TsneOptions opt;
-    int64_t seed = 0, iterations = 0, threads = 2;
-    if (!parse_number(perplexity_s, 1e-6, 1e6, opt.perplexity))
-        return fail("--perplexity must be a number > 0, got '" + perplexity_s + "'", 2);
-    if (!parse_int(seed_s, 0, INT64_MAX, seed)) return fail("--seed must be a non-negative integer, got '" + seed_s + "'", 2);
-    if (!parse_int(iterations_s, 1, 1000000, iterations))
-        return fail("--iterations must be an integer in [1, 1000000], got '" + iterations_s + "'", 2);
-    if (!parse_number(theta_s, 0, 10, opt.theta)) return fail("--theta must be a number in [0, 10], got '" + theta_s + "'", 2);
-    if (!parse_int(threads_s, 1, 256, threads)) return fail("--threads must be an integer in [1, 256], got '" + threads_s + "'", 2);
-    if (init != "pca" && init != "random") return fail("--init must be pca or random, got '" + init + "'", 2);
-    opt.seed = static_cast<uint64_t>(seed);
-    opt.iterations = static_cast<int>(iterations);
+struct Options {
+    std::string codes_path, out_path, init = "pca";
+    uint64_t seed = 0;
+    int iterations = 1000, threads = 2;
+    bool json = false;
+    analysis::TsneOptions tsne;
+};
+
+int run_tsne(const Options& o) {
+    const std::string& out_path = o.out_path;
+    const std::string& init = o.init;
+    const bool json = o.json;
+    const uint64_t seed = o.seed;
+    const int threads = o.threads;
+    analysis::TsneOptions opt = o.tsne;
+    opt.seed = seed;
+    opt.iterations = o.iterations;
     opt.exaggeration_iterations = std::min(opt.exaggeration_iterations, opt.iterations);
     opt.pca_init = init == "pca";
 
-    const std::string& codes_path = pos[0];
+    const std::string& codes_path = o.codes_path;
     auto codes = read_codes(codes_path, 2);
     if (!codes) return fail(codes.error().str());
-    ThreadPool pool(static_cast<int>(threads));
+    ThreadPool pool(threads);
     opt.pool = &pool;
     const auto t0 = std::chrono::steady_clock::now();
     auto r = analysis::tsne(codes->values.data(), codes->rows, codes->dim, opt);
@@ -92,10 +82,23 @@ int run_tsne(const std::vector<std::string>& argv) {
     return 0;
 }
 
-const Register reg({"tsne",
-                    "codes.npy --out xy.npy [--perplexity P] [--seed S] [--init pca|random] [--iterations N] [--theta T] "
-                    "[--threads N] [--json]",
-                    "t-SNE map (N, 2) of a codes file, Barnes-Hut (exact below 200 codes), deterministic", run_tsne});
+const Register reg({"tsne", "t-SNE map (N, 2) of a codes file, Barnes-Hut (exact below 200 codes), deterministic",
+                    [](CLI::App& app) -> Runner {
+                        auto o = std::make_shared<Options>();
+                        app.add_option("codes.npy", o->codes_path, "codes: float32 (N, D)")->required();
+                        app.add_option("--out", o->out_path, "xy.npy: float32 (N, 2)")->required();
+                        app.add_option("--perplexity", o->tsne.perplexity, "lowered to (N - 1) / 3 when larger")
+                            ->check(number_in(1e-6, 1e6))->capture_default_str();
+                        app.add_option("--seed", o->seed, "seed of --init random")
+                            ->check(unsigned_integer())->capture_default_str();
+                        app.add_option("--init", o->init, "initialisation")->check(CLI::IsMember({"pca", "random"}))->capture_default_str();
+                        app.add_option("--iterations", o->iterations, "gradient steps")->check(integer_in(1, 1000000))->capture_default_str();
+                        app.add_option("--theta", o->tsne.theta, "Barnes-Hut accuracy (0: exact)")->check(number_in(0, 10))->capture_default_str();
+                        app.add_option("--threads", o->threads, "threads (the result does not depend on them)")
+                            ->check(integer_in(1, 256))->capture_default_str();
+                        app.add_flag("--json", o->json, "the summary as JSON on stdout");
+                        return [o] { return run_tsne(*o); };
+                    }});
 
 }  // namespace
 }  // namespace fs::cli

@@ -1,17 +1,33 @@
-// flowstyle-cli subcommands register themselves here; main() dispatches by name.
-// A two-word name ("bench bvh") is matched before a one-word one.
+// flowstyle-cli subcommands register themselves here; main() builds one CLI11 app from
+// them. A two-word name ("bench bvh") is a member of a group ("bench").
+//
+// A command declares its arguments and options on its own CLI::App (types, ranges,
+// required ones): `--help` and every usage error come from those declarations. What
+// cannot be declared (options that exclude each other, a value that needs a file) the
+// command checks when it runs and reports with usage_error().
+//
+// Exit status: 0 done, 1 the job failed (the message names the file), 2 a usage error,
+// 3 an internal error, 130 interrupted (train).
 #pragma once
 
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace fs::cli {
 
+// What runs once the command line parsed; returns the exit status.
+using Runner = std::function<int()>;
+
 struct Command {
-    std::string name;       // "info", "bench bvh", ...
-    std::string usage;      // one line: arguments
-    std::string summary;    // one line: what it does
-    int (*run)(const std::vector<std::string>& args);   // args after the name; returns exit status
+    std::string name;      // "info", "bench bvh", ...
+    std::string summary;   // one line: what it does
+    // Declares the arguments on the command's app (options bound to state the runner
+    // owns) and returns the runner.
+    std::function<Runner(CLI::App&)> declare;
 };
 
 std::vector<Command>& registry();
@@ -20,22 +36,17 @@ struct Register {
     explicit Register(Command c) { registry().push_back(std::move(c)); }
 };
 
-// Tiny argument reader: positional arguments, --flag, --key value.
-class Args {
-public:
-    explicit Args(const std::vector<std::string>& args) : args_(args), used_(args.size(), false) {}
-    bool flag(const std::string& name);                                   // --name present?
-    std::string value(const std::string& name, const std::string& fallback = "");   // --name V
-    std::vector<std::string> values(const std::string& name);            // --name V1 V2 ... (up to next --)
-    std::vector<std::string> positional();                                // everything not consumed
-    bool has(const std::string& name) const;
-    std::string error;                                                    // set when a --key lacks its value
-private:
-    const std::vector<std::string>& args_;
-    std::vector<bool> used_;
-};
-
-// "flowstyle-cli: <message>" on stderr; returns 1 (or `status`).
+// "flowstyle-cli: <message>" on stderr; returns `status` (1: the job failed).
 int fail(const std::string& message, int status = 1);
+// The same for a command line that cannot run: status 2.
+int usage_error(const std::string& message);
+
+// Validators with one wording ("--k: expected an integer in [1, 65536], got '0'"):
+// a finite number in the interval, its ends excluded where `*_open` says so;
+CLI::Validator number_in(double lo, double hi, bool lo_open = false, bool hi_open = false);
+// a whole number (decimal digits, a leading '-' only when lo < 0) in [lo, hi];
+CLI::Validator integer_in(int64_t lo, int64_t hi);
+// any unsigned 64-bit integer (seeds).
+CLI::Validator unsigned_integer();
 
 }  // namespace fs::cli

@@ -3,11 +3,8 @@
 #include "core/common/npy.h"
 #include "core/motion/bvh.h"
 
-#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <system_error>
 
 namespace fs::cli {
 
@@ -35,22 +32,6 @@ Result<Codes> read_codes(const std::string& path, int min_rows) {
             return file_error(path, "code " + std::to_string(i / static_cast<size_t>(c.dim)) + " holds a non-finite value in column " +
                                         std::to_string(i % static_cast<size_t>(c.dim)));
     return c;
-}
-
-bool parse_int(const std::string& s, int64_t lo, int64_t hi, int64_t& out) {
-    int64_t v = 0;
-    auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi) return false;
-    out = v;
-    return true;
-}
-
-bool parse_number(const std::string& s, double lo, double hi, double& out) {
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) return false;
-    out = v;
-    return true;
 }
 
 }  // namespace fs::cli

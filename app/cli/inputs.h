@@ -1,5 +1,6 @@
-// Inputs shared by several subcommands: codes files, numbers. (Clips: fs::load_canonical in
-// core/features/dataset.h; the shipped model: app/cli/default_model.h.)
+// Inputs shared by several subcommands: codes files. (Numbers: the validators in
+// app/cli/command.h; clips: fs::load_canonical in core/features/dataset.h; the shipped
+// model: app/cli/default_model.h.)
 // Every error names the file it is about.
 #pragma once
 
@@ -18,9 +19,5 @@ struct Codes {
     std::vector<float> values;
 };
 Result<Codes> read_codes(const std::string& path, int min_rows);
-
-// Whole-string numbers; false when `s` is not one or is outside [lo, hi].
-bool parse_int(const std::string& s, int64_t lo, int64_t hi, int64_t& out);
-bool parse_number(const std::string& s, double lo, double hi, double& out);
 
 }  // namespace fs::cli

@@ -1,10 +1,16 @@
 // flowstyle-cli: the command-line front end over core. Each subcommand lives in its own
-// cmd_*.cpp and registers itself; this file only dispatches.
+// cmd_*.cpp and registers itself (app/cli/command.h); this file builds the CLI11 app
+// from them, parses, reports usage errors in one format and runs the chosen command.
 #include "app/cli/command.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <system_error>
 
 namespace fs::cli {
 
@@ -13,93 +19,144 @@ std::vector<Command>& registry() {
     return commands;
 }
 
-bool Args::has(const std::string& name) const {
-    return std::find(args_.begin(), args_.end(), "--" + name) != args_.end();
-}
-
-bool Args::flag(const std::string& name) {
-    bool found = false;
-    for (size_t i = 0; i < args_.size(); ++i)
-        if (args_[i] == "--" + name) used_[i] = found = true;
-    return found;
-}
-
-std::string Args::value(const std::string& name, const std::string& fallback) {
-    for (size_t i = 0; i < args_.size(); ++i) {
-        if (args_[i] != "--" + name) continue;
-        used_[i] = true;
-        if (i + 1 >= args_.size() || (args_[i + 1].rfind("--", 0) == 0 && args_[i + 1].size() > 2)) {
-            error = "--" + name + " needs a value";
-            return fallback;
-        }
-        used_[i + 1] = true;
-        return args_[i + 1];
-    }
-    return fallback;
-}
-
-std::vector<std::string> Args::values(const std::string& name) {
-    std::vector<std::string> out;
-    for (size_t i = 0; i < args_.size(); ++i) {
-        if (args_[i] != "--" + name) continue;
-        used_[i] = true;
-        for (size_t j = i + 1; j < args_.size() && args_[j].rfind("--", 0) != 0; ++j) {
-            used_[j] = true;
-            out.push_back(args_[j]);
-        }
-    }
-    return out;
-}
-
-std::vector<std::string> Args::positional() {
-    std::vector<std::string> out;
-    for (size_t i = 0; i < args_.size(); ++i)
-        if (!used_[i]) out.push_back(args_[i]);
-    return out;
-}
-
 int fail(const std::string& message, int status) {
     std::fprintf(stderr, "flowstyle-cli: %s\n", message.c_str());
     return status;
 }
 
-static void usage() {
-    std::printf("usage: flowstyle-cli COMMAND [ARGS]\n\ncommands:\n");
-    auto cmds = registry();
-    std::sort(cmds.begin(), cmds.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
-    for (const auto& c : cmds) std::printf("  %-12s %s\n      %s\n", c.name.c_str(), c.usage.c_str(), c.summary.c_str());
+int usage_error(const std::string& message) { return fail(message, 2); }
+
+namespace {
+
+std::string number_text(double v) {
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+}
+
+// The chosen command: the deepest subcommand the parser entered (for help and hints).
+const CLI::App* chosen(const CLI::App& app) {
+    for (const CLI::App* sub : app.get_subcommands())
+        if (sub->parsed()) return chosen(*sub);
+    return &app;
+}
+
+std::string path_of(const CLI::App* a) {
+    std::string p;
+    for (; a && a->get_parent(); a = a->get_parent()) p = a->get_name() + (p.empty() ? "" : " " + p);
+    return p;
+}
+
+}  // namespace
+
+CLI::Validator number_in(double lo, double hi, bool lo_open, bool hi_open) {
+    const std::string range = std::string(lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + (hi_open ? ")" : "]");
+    return CLI::Validator(
+        [=](std::string& s) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(s.c_str(), &end);
+            const bool ok = !s.empty() && *end == '\0' && std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+            return ok ? std::string() : "expected a number in " + range + ", got '" + s + "'";
+        },
+        range);
+}
+
+CLI::Validator integer_in(int64_t lo, int64_t hi) {
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    return CLI::Validator(
+        [=](std::string& s) -> std::string {
+            int64_t v = 0;
+            const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+            const bool ok = !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size() && v >= lo && v <= hi;
+            return ok ? std::string() : "expected an integer in " + range + ", got '" + s + "'";
+        },
+        range);
+}
+
+CLI::Validator unsigned_integer() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
+            uint64_t v = 0;
+            const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+            const bool ok = !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+            return ok ? std::string() : "expected a non-negative integer, got '" + s + "'";
+        },
+        "");
 }
 
 }  // namespace fs::cli
 
 int main(int argc, char** argv) {
     using namespace fs::cli;
-    std::vector<std::string> args(argv + 1, argv + argc);
-    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-        usage();
-        return args.empty() ? 2 : 0;
+    CLI::App app{"flowstyle-cli: restyle human motion with a normalizing flow (BVH in, BVH out)", "flowstyle-cli"};
+    app.require_subcommand(1);
+    app.footer("Run 'flowstyle-cli COMMAND --help' for a command's arguments and options.");
+    app.get_formatter()->column_width(34);
+
+    std::vector<Command> commands = registry();
+    std::sort(commands.begin(), commands.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
+    std::vector<std::pair<CLI::App*, Runner>> runners;
+    std::map<std::string, CLI::App*> groups;
+    for (const Command& c : commands) {
+        CLI::App* parent = &app;
+        std::string name = c.name;
+        if (const size_t space = name.find(' '); space != std::string::npos) {
+            const std::string group = name.substr(0, space);
+            name = name.substr(space + 1);
+            CLI::App*& g = groups[group];
+            if (!g) {
+                g = app.add_subcommand(group);
+                g->footer("");
+                g->require_subcommand(1);
+            }
+            parent = g;
+        }
+        CLI::App* sub = parent->add_subcommand(name, c.summary);
+        sub->footer("");
+        runners.emplace_back(sub, c.declare(*sub));
     }
-    const Command* chosen = nullptr;
-    size_t words = 0;
-    for (const auto& c : registry()) {
-        if (args.size() >= 2 && c.name == args[0] + " " + args[1]) { chosen = &c; words = 2; break; }
+    for (auto& [group, g] : groups) {
+        std::string members;
+        for (const CLI::App* m : g->get_subcommands([](const CLI::App*) { return true; }))
+            members += (members.empty() ? "" : ", ") + group + " " + m->get_name();
+        g->description(members);
     }
-    if (!chosen)
-        for (const auto& c : registry())
-            if (c.name == args[0]) { chosen = &c; words = 1; break; }
-    if (!chosen) {
-        std::fprintf(stderr, "flowstyle-cli: unknown command '%s'\n\n", args[0].c_str());
-        usage();
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty()) {
+        std::cout << app.help();
         return 2;
     }
-    std::vector<std::string> rest(args.begin() + static_cast<long>(words), args.end());
-    if (std::find(rest.begin(), rest.end(), "--help") != rest.end()) {
-        std::printf("usage: flowstyle-cli %s %s\n%s\n", chosen->name.c_str(), chosen->usage.c_str(), chosen->summary.c_str());
+    if (args[0] == "help") {
+        std::cout << app.help();
         return 0;
     }
     try {
-        return chosen->run(rest);
-    } catch (const std::exception& e) {
-        return fail(std::string("internal error: ") + e.what(), 3);
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app.help();   // the chosen command's, named in full
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        const CLI::App* at = chosen(app);
+        const std::string where = path_of(at);
+        // A first word that is no command (or a group member that does not exist).
+        const size_t depth = where.empty() ? 0 : static_cast<size_t>(std::count(where.begin(), where.end(), ' ') + 1);
+        if (depth < args.size() && at->get_require_subcommand_min() > 0 && args[depth].rfind('-', 0) != 0) {
+            fail("unknown command '" + (where.empty() ? "" : where + " ") + args[depth] + "'");
+            std::cerr << "\n" << app.help();
+            return 2;
+        }
+        fail((where.empty() ? "" : where + ": ") + e.what());
+        std::fprintf(stderr, "(flowstyle-cli %s%s--help lists the arguments)\n", where.c_str(), where.empty() ? "" : " ");
+        return 2;
     }
+    for (auto& [sub, run] : runners) {
+        if (!sub->parsed()) continue;
+        try {
+            return run();
+        } catch (const std::exception& e) {
+            return fail(std::string("internal error: ") + e.what(), 3);
+        }
+    }
+    return usage_error("no command given");
 }

@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <sstream>
 
 namespace fs::cli {
@@ -118,14 +117,13 @@ int run_bench_bvh(const Options& o) {
     return 0;
 }
 
-const Register reg({"bench bvh", "BVH reader throughput over every .bvh under DIR: MB/s and files/s, min/median/max",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("DIR", o->dir, "folder searched recursively for .bvh files")->required();
-                        app.add_flag("--json", o->json, "one JSON object per line");
-                        app.add_option("--repeats", o->repeats, "timed passes")->check(integer_in(1, 1000000))->capture_default_str();
-                        return [o] { return run_bench_bvh(*o); };
-                    }});
+void declare_bench_bvh(CLI::App& app, Options& o) {
+    app.add_option("DIR", o.dir, "folder searched recursively for .bvh files")->required();
+    add_json(app, o.json, "one JSON object per line");
+    app.add_option("--repeats", o.repeats, "timed passes")->check(integer_in(1, 1000000))->capture_default_str();
+}
+
+const Register reg(command<Options>("bench bvh", "BVH reader throughput over every .bvh under DIR: MB/s and files/s, min/median/max", declare_bench_bvh, run_bench_bvh));
 
 }  // namespace
 }  // namespace fs::cli

@@ -22,7 +22,6 @@
 #include <cstdio>
 #include <ctime>
 #include <functional>
-#include <memory>
 #include <random>
 
 namespace fs::cli {
@@ -175,17 +174,16 @@ int run_bench_flow(const Options& o) {
     return 0;
 }
 
-const Register reg({"bench flow", "flow speed (train_step, encode, synthesize frames/s) with the peer's bench.py names",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("--config", o->config, "compact|wen2021|baseline|FILE.json")->capture_default_str();
-                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
-                        app.add_flag("--quick", o->quick, "fewer repeats, 100 inference frames");
-                        app.add_option("--only", o->only, "one half of the benchmark (default: both)")
-                            ->check(CLI::IsMember({"train", "inference"}));
-                        app.add_flag("--json", o->json, "one JSON object per line");
-                        return [o] { return run_bench_flow(*o); };
-                    }});
+void declare_bench_flow(CLI::App& app, Options& o) {
+    app.add_option("--config", o.config, "compact|wen2021|baseline|FILE.json")->capture_default_str();
+    add_threads(app, o.threads);
+    app.add_flag("--quick", o.quick, "fewer repeats, 100 inference frames");
+    app.add_option("--only", o.only, "one half of the benchmark (default: both)")
+        ->check(CLI::IsMember({"train", "inference"}));
+    add_json(app, o.json, "one JSON object per line");
+}
+
+const Register reg(command<Options>("bench flow", "flow speed (train_step, encode, synthesize frames/s) with the peer's bench.py names", declare_bench_flow, run_bench_flow));
 
 }  // namespace
 }  // namespace fs::cli

@@ -8,7 +8,6 @@
 #include "core/motion/resample.h"
 
 #include <cstdio>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -30,14 +29,14 @@ int run_convert(const Options& o) {
     return 0;
 }
 
-const Register reg({"convert", "read, optionally resample to another frame rate, write (atomic)", [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("IN.bvh", o->in, "the BVH file to read")->required();
-                        app.add_option("--out", o->out, "OUT.bvh, written atomically")->required();
-                        app.add_option("--fps", o->fps, "resample to this frame rate (default: keep the file's)")
-                            ->check(number_in(0, 10000, true));
-                        return [o] { return run_convert(*o); };
-                    }});
+void declare_convert(CLI::App& app, Options& o) {
+    app.add_option("IN.bvh", o.in, "the BVH file to read")->required();
+    add_out(app, o.out, "OUT.bvh, written atomically");
+    app.add_option("--fps", o.fps, "resample to this frame rate (default: keep the file's)")
+        ->check(number_in(0, 10000, true));
+}
+
+const Register reg(command<Options>("convert", "read, optionally resample to another frame rate, write (atomic)", declare_convert, run_convert));
 
 }  // namespace
 }  // namespace fs::cli

@@ -19,7 +19,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -100,16 +99,15 @@ int run_embed(const Options& o) {
     return 0;
 }
 
-const Register reg({"embed", "style codes of clips (mean and spread of their latents), one float32 row per file",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("FILE.bvh", o->inputs, "clips (a folder stands for its *.bvh files, sorted)")->required();
-                        app.add_option("--out", o->out_path, "codes.npy: float32 (files, code dim)")->required();
-                        app.add_option("--model", o->model_path, "M.fsm (default: the shipped model)");
-                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
-                        app.add_flag("--json", o->json, "the model and the file of every row as JSON");
-                        return [o] { return run_embed(*o); };
-                    }});
+void declare_embed(CLI::App& app, Options& o) {
+    app.add_option("FILE.bvh", o.inputs, "clips (a folder stands for its *.bvh files, sorted)")->required();
+    add_out(app, o.out_path, "codes.npy: float32 (files, code dim)");
+    app.add_option("--model", o.model_path, "M.fsm (default: the shipped model)");
+    add_threads(app, o.threads);
+    add_json(app, o.json, "the model and the file of every row as JSON");
+}
+
+const Register reg(command<Options>("embed", "style codes of clips (mean and spread of their latents), one float32 row per file", declare_embed, run_embed));
 
 }  // namespace
 }  // namespace fs::cli

@@ -35,7 +35,6 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
-#include <memory>
 #include <set>
 
 namespace fs::cli {
@@ -219,32 +218,30 @@ int run_eval(const Options& o) {
     return 0;
 }
 
-const Register reg({"eval", "style transfer quality on held-out pairs: SRA, content accuracy, sliding, jitter, CC/SC, NLL, with baselines",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        const double inf = std::numeric_limits<double>::infinity();
-                        app.add_option("--data", o->data_paths, "BVH files or folders")->required();
-                        app.add_option("--model", o->model_path, "M.fsm")->capture_default_str();
-                        app.add_flag("--json", o->json, "the report as JSON on stdout");
-                        app.add_option("--max-pairs", o->max_pairs, "at most N pairs per group, drawn with --seed (0: all)")
-                            ->check(integer_in(0, 1 << 30))->capture_default_str();
-                        app.add_option("--seed", o->seed, "seed of the pair draw and --latents sampled")->check(unsigned_integer())
-                            ->capture_default_str();
-                        app.add_option("--strength", o->strength, "transfer strength alpha")->check(number_in(0, 2))->capture_default_str();
-                        app.add_option("--latents", o->latents_s, "sequence|statistics|sampled")
-                            ->check(CLI::IsMember({"sequence", "statistics", "sampled"}))->capture_default_str();
-                        app.add_option("--temperature", o->temperature, "latent temperature")
-                            ->check(number_in(0, inf, false, true))->capture_default_str();
-                        app.add_flag("--zero-init", o->zero_init, "start from zero poses");
-                        app.add_option("--judges", o->judges_s, "train the judges without each pair's clips, or once on all")
-                            ->check(CLI::IsMember({"leave-pair-out", "all"}))->capture_default_str();
-                        app.add_option("--test-fraction", o->test_fraction, "the held-out split (is_test_clip)")
-                            ->check(number_in(0, 1, true, true))->capture_default_str();
-                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
-                        app.add_option("--max-frames", o->max_frames, "cut every held-out clip to its first N frames at 30 fps (0: whole)")
-                            ->check(integer_in(0, 1 << 30))->capture_default_str();
-                        return [o] { return run_eval(*o); };
-                    }});
+void declare_eval(CLI::App& app, Options& o) {
+    const double inf = std::numeric_limits<double>::infinity();
+    app.add_option("--data", o.data_paths, "BVH files or folders")->required();
+    app.add_option("--model", o.model_path, "M.fsm")->capture_default_str();
+    add_json(app, o.json);
+    app.add_option("--max-pairs", o.max_pairs, "at most N pairs per group, drawn with --seed (0: all)")
+        ->check(integer_in(0, 1 << 30))->capture_default_str();
+    add_seed(app, o.seed, "seed of the pair draw and --latents sampled");
+    app.add_option("--strength", o.strength, "transfer strength alpha")->check(number_in(0, 2))->capture_default_str();
+    app.add_option("--latents", o.latents_s, "sequence|statistics|sampled")
+        ->check(CLI::IsMember({"sequence", "statistics", "sampled"}))->capture_default_str();
+    app.add_option("--temperature", o.temperature, "latent temperature")
+        ->check(number_in(0, inf, false, true))->capture_default_str();
+    app.add_flag("--zero-init", o.zero_init, "start from zero poses");
+    app.add_option("--judges", o.judges_s, "train the judges without each pair's clips, or once on all")
+        ->check(CLI::IsMember({"leave-pair-out", "all"}))->capture_default_str();
+    app.add_option("--test-fraction", o.test_fraction, "the held-out split (is_test_clip)")
+        ->check(number_in(0, 1, true, true))->capture_default_str();
+    add_threads(app, o.threads);
+    app.add_option("--max-frames", o.max_frames, "cut every held-out clip to its first N frames at 30 fps (0: whole)")
+        ->check(integer_in(0, 1 << 30))->capture_default_str();
+}
+
+const Register reg(command<Options>("eval", "style transfer quality on held-out pairs: SRA, content accuracy, sliding, jitter, CC/SC, NLL, with baselines", declare_eval, run_eval));
 
 }  // namespace
 }  // namespace fs::cli

@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -52,18 +51,17 @@ int run_features(const Options& o) {
     return 0;
 }
 
-const Register reg({"features", "canonical pose + control features of every BVH under PATH..., .npy export for training",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("PATH", o->paths, "BVH files or folders (searched recursively)")->required();
-                        app.add_option("--out", o->out, "DIR: the .npy export")->required();
-                        app.add_option("--test-fraction", o->dataset.test_fraction, "fraction of clips held out (by a hash of the name)")
-                            ->check(number_in(0, 1))->capture_default_str();
-                        app.add_option("--min-frames", o->dataset.min_frames, "shorter clips (at 30 fps) are skipped")
-                            ->check(integer_in(1, 1 << 30))->capture_default_str();
-                        app.add_option("--threads", o->dataset.threads, "loader threads")->check(integer_in(1, 64))->capture_default_str();
-                        return [o] { return run_features(*o); };
-                    }});
+void declare_features(CLI::App& app, Options& o) {
+    app.add_option("PATH", o.paths, "BVH files or folders (searched recursively)")->required();
+    add_out(app, o.out, "DIR: the .npy export");
+    app.add_option("--test-fraction", o.dataset.test_fraction, "fraction of clips held out (by a hash of the name)")
+        ->check(number_in(0, 1))->capture_default_str();
+    app.add_option("--min-frames", o.dataset.min_frames, "shorter clips (at 30 fps) are skipped")
+        ->check(integer_in(1, 1 << 30))->capture_default_str();
+    add_threads(app, o.dataset.threads, 64);
+}
+
+const Register reg(command<Options>("features", "canonical pose + control features of every BVH under PATH..., .npy export for training", declare_features, run_features));
 
 }  // namespace
 }  // namespace fs::cli

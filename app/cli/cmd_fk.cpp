@@ -8,7 +8,6 @@
 #include "core/motion/forward_kinematics.h"
 
 #include <cstdio>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -40,13 +39,12 @@ int run_fk(const Options& o) {
     return 0;
 }
 
-const Register reg({"fk", "world positions of every joint (End Sites excluded), float32 (frames, joints, 3), file units",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("FILE.bvh", o->in, "the BVH file to read")->required();
-                        app.add_option("--out", o->out, "P.npy: float32 (frames, joints, 3)")->required();
-                        return [o] { return run_fk(*o); };
-                    }});
+void declare_fk(CLI::App& app, Options& o) {
+    app.add_option("FILE.bvh", o.in, "the BVH file to read")->required();
+    add_out(app, o.out, "P.npy: float32 (frames, joints, 3)");
+}
+
+const Register reg(command<Options>("fk", "world positions of every joint (End Sites excluded), float32 (frames, joints, 3), file units", declare_fk, run_fk));
 
 }  // namespace
 }  // namespace fs::cli

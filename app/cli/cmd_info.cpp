@@ -24,7 +24,6 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <memory>
 #include <optional>
 
 namespace fs::cli {
@@ -201,17 +200,17 @@ int run_info(const Options& o) {
     return 0;
 }
 
-const Register reg({"info",
-                    "joints, frames, fps, channels, detected rig and joint mapping, missing/unmapped joints, up axis, unit scale, "
-                    "proportion scale and NLL under the model (default: the shipped one)",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("FILE.bvh", o->file, "the BVH file to describe")->required();
-                        app.add_flag("--json", o->json, "the report as JSON on stdout");
-                        app.add_option("--mapping", o->mapping_path, "MAP.json: joint names that override the detected mapping");
-                        app.add_option("--model", o->model_path, "M.fsm: the model for the proportions and the NLL")->capture_default_str();
-                        return [o] { return run_info(*o); };
-                    }});
+void declare_info(CLI::App& app, Options& o) {
+    app.add_option("FILE.bvh", o.file, "the BVH file to describe")->required();
+    add_json(app, o.json);
+    app.add_option("--mapping", o.mapping_path, "MAP.json: joint names that override the detected mapping");
+    app.add_option("--model", o.model_path, "M.fsm: the model for the proportions and the NLL")->capture_default_str();
+}
+
+const Register reg(command<Options>("info",
+                                    "joints, frames, fps, channels, detected rig and joint mapping, missing/unmapped joints, up axis, "
+                                    "unit scale, proportion scale and NLL under the model (default: the shipped one)",
+                                    declare_info, run_info));
 
 }  // namespace
 }  // namespace fs::cli

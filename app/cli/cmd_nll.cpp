@@ -14,7 +14,6 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -61,20 +60,19 @@ int run_nll(const Options& o) {
     return 0;
 }
 
-const Register reg({"nll", "held-out negative log-likelihood (nats/dim) of a model on BVH files or a features directory",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("--model", o->model_path, "M.fsm: the model file")->required();
-                        app.add_option("--data", o->data_paths, "BVH files or folders, or one features directory")->required();
-                        app.add_flag("--all", o->all, "evaluate every clip, not only the held-out (test) ones");
-                        app.add_flag("--json", o->json, "one JSON object on stdout");
-                        app.add_option("--threads", o->dataset.threads, "threads")->check(integer_in(1, 256))->capture_default_str();
-                        app.add_option("--batch", o->batch, "frames per batch")->check(integer_in(1, 1 << 30))->capture_default_str();
-                        app.add_option("--features-cache", o->cache, "DIR: cache of the BVH input's features");
-                        app.add_option("--test-fraction", o->dataset.test_fraction, "held-out fraction of BVH input")
-                            ->check(number_in(0, 1, false, true))->capture_default_str();
-                        return [o] { return run_nll(*o); };
-                    }});
+void declare_nll(CLI::App& app, Options& o) {
+    app.add_option("--model", o.model_path, "M.fsm: the model file")->required();
+    app.add_option("--data", o.data_paths, "BVH files or folders, or one features directory")->required();
+    app.add_flag("--all", o.all, "evaluate every clip, not only the held-out (test) ones");
+    add_json(app, o.json, "one JSON object on stdout");
+    add_threads(app, o.dataset.threads);
+    app.add_option("--batch", o.batch, "frames per batch")->check(integer_in(1, 1 << 30))->capture_default_str();
+    app.add_option("--features-cache", o.cache, "DIR: cache of the BVH input's features");
+    app.add_option("--test-fraction", o.dataset.test_fraction, "held-out fraction of BVH input")
+        ->check(number_in(0, 1, false, true))->capture_default_str();
+}
+
+const Register reg(command<Options>("nll", "held-out negative log-likelihood (nats/dim) of a model on BVH files or a features directory", declare_nll, run_nll));
 
 }  // namespace
 }  // namespace fs::cli

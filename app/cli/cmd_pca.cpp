@@ -18,7 +18,6 @@
 
 #include <cstdio>
 #include <iostream>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -84,15 +83,15 @@ int run_pca(const Options& o) {
     return 0;
 }
 
-const Register reg({"pca", "principal axes of a codes file (the GUI's latent sliders), as JSON", [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("codes.npy", o->codes_path, "codes: float32 (N, D)")->required();
-                        app.add_option("--out", o->out_path, "pca.json (atomic)")->required();
-                        app.add_option("--k", o->k, "axes (at most min(N, D))")->check(integer_in(1, 65536))->capture_default_str();
-                        app.add_option("--scores", o->scores_path, "S.npy: the scores as float32 (N, K)");
-                        app.add_flag("--json", o->json, "the summary as JSON on stdout");
-                        return [o] { return run_pca(*o); };
-                    }});
+void declare_pca(CLI::App& app, Options& o) {
+    app.add_option("codes.npy", o.codes_path, "codes: float32 (N, D)")->required();
+    add_out(app, o.out_path, "pca.json (atomic)");
+    app.add_option("--k", o.k, "axes (at most min(N, D))")->check(integer_in(1, 65536))->capture_default_str();
+    app.add_option("--scores", o.scores_path, "S.npy: the scores as float32 (N, K)");
+    add_json(app, o.json, "the summary as JSON on stdout");
+}
+
+const Register reg(command<Options>("pca", "principal axes of a codes file (the GUI's latent sliders), as JSON", declare_pca, run_pca));
 
 }  // namespace
 }  // namespace fs::cli

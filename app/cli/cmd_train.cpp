@@ -17,13 +17,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -40,7 +40,9 @@ nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 struct Options {
     std::vector<std::string> data_paths;
     std::string out, config_name = "compact", log_path, checkpoint, cache;
-    bool config_given = false, budget_given = false;
+    // Set by the declarations: whether --config and a budget (--minutes, --epochs, --steps) were given.
+    const CLI::Option* config_option = nullptr;
+    std::vector<const CLI::Option*> budget_options;
     bool resume = false, json = false, quiet = false;
     int threads = 2;
     uint64_t seed = 0;
@@ -69,7 +71,8 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
     const uint64_t seed = o.seed;
     const int threads = o.threads;
     train::TrainOptions opt = o.train;
-    if (!o.budget_given) opt.max_minutes = 10;   // the peer's default
+    if (std::all_of(o.budget_options.begin(), o.budget_options.end(), [](const CLI::Option* b) { return b->count() == 0; }))
+        opt.max_minutes = 10;   // the peer's default
     DatasetOptions dopt = o.dataset;
     dopt.threads = threads;
     opt.seed = seed;
@@ -115,7 +118,7 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
         return train::Trainer::create(std::move(model).value(), *data, opt);
     }();
     if (!trainer) return fail(trainer.error().str());
-    if (resume && o.config_given && trainer->model().config().to_json() != config->to_json() && !quiet)
+    if (resume && o.config_option->count() > 0 && trainer->model().config().to_json() != config->to_json() && !quiet)
         std::fprintf(stderr, "note: --resume continues the checkpoint's configuration '%s'; --config is ignored\n",
                      trainer->model().config().name.c_str());
     trainer->model().set_thread_pool(&pool);
@@ -157,49 +160,39 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
     return r.interrupted ? 130 : 0;
 }
 
-const Register reg({"train", "train a flow model on BVH folders/files or a features directory (Ctrl+C saves a checkpoint)",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        const double inf = std::numeric_limits<double>::infinity();
-                        app.add_option("--data", o->data_paths, "BVH files or folders, or one features directory")->required();
-                        app.add_option("--out", o->out, "model.fsm: the trained model (atomic)")->required();
-                        CLI::Option* config = app.add_option("--config", o->config_name, "compact|wen2021|baseline|FILE.json")
-                                                  ->capture_default_str();
-                        CLI::Option* budget[] = {
-                            app.add_option("--minutes", o->train.max_minutes, "budget in training minutes (default: 10)")
-                                ->check(number_in(0, inf, true, true)),
-                            app.add_option("--epochs", o->train.max_epochs, "budget in epochs")->check(number_in(0, inf, true, true)),
-                            app.add_option("--steps", o->train.max_steps, "budget in optimiser steps")
-                                ->check(integer_in(1, std::numeric_limits<int64_t>::max()))};
-                        app.add_flag("--resume", o->resume, "continue from the checkpoint");
-                        app.add_option("--seed", o->seed, "seed of the initialisation and sampling")->check(unsigned_integer())
-                            ->capture_default_str();
-                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
-                        app.add_option("--log", o->log_path, "train.csv: the training curve");
-                        app.add_option("--checkpoint", o->checkpoint, "PATH (default: OUT.ckpt)");
-                        app.add_option("--checkpoint-every", o->train.checkpoint_every_s, "seconds between checkpoints; 0: only at the end")
-                            ->check(number_in(0, inf, false, true))->capture_default_str();
-                        app.add_option("--batch", o->train.batch, "batch (global under MPI; default: the configuration's)")
-                            ->check(integer_in(1, 1 << 30));
-                        app.add_option("--lr", o->train.lr, "learning rate (default: the configuration's)")->check(number_in(0, inf, true, true));
-                        app.add_option("--warmup", o->train.warmup, "Noam warm-up steps (default: the configuration's)")
-                            ->check(integer_in(0, 1 << 30));
-                        app.add_flag("--noam-decay", o->train.noam_decay, "decay as 1/sqrt(step) after the warm-up");
-                        app.add_option("--eval-every", o->train.eval_every_epochs, "epochs between held-out evaluations; 0: only at the end")
-                            ->check(number_in(0, inf, false, true))->capture_default_str();
-                        app.add_option("--features-cache", o->cache, "DIR (default: OUT.features)");
-                        app.add_option("--test-fraction", o->dataset.test_fraction, "held-out fraction of BVH input")
-                            ->check(number_in(0, 1, false, true))->capture_default_str();
-                        app.add_option("--grad-shards", o->train.grad_shards, "fix the gradient's summation order over R shards")
-                            ->check(integer_in(0, 1 << 20))->capture_default_str();
-                        app.add_flag("--json", o->json, "the final report as one JSON object");
-                        app.add_flag("--quiet", o->quiet, "no progress on stderr");
-                        return [o, config, budget] {
-                            o->config_given = config->count() > 0;
-                            o->budget_given = budget[0]->count() + budget[1]->count() + budget[2]->count() > 0;
-                            return run_train(*o);
-                        };
-                    }});
+void declare_train(CLI::App& app, Options& o) {
+    const double inf = std::numeric_limits<double>::infinity();
+    app.add_option("--data", o.data_paths, "BVH files or folders, or one features directory")->required();
+    add_out(app, o.out, "model.fsm: the trained model (atomic)");
+    o.config_option = app.add_option("--config", o.config_name, "compact|wen2021|baseline|FILE.json")->capture_default_str();
+    o.budget_options = {
+        app.add_option("--minutes", o.train.max_minutes, "budget in training minutes (default: 10)")->check(number_in(0, inf, true, true)),
+        app.add_option("--epochs", o.train.max_epochs, "budget in epochs")->check(number_in(0, inf, true, true)),
+        app.add_option("--steps", o.train.max_steps, "budget in optimiser steps")->check(integer_in(1, std::numeric_limits<int64_t>::max()))};
+    app.add_flag("--resume", o.resume, "continue from the checkpoint");
+    add_seed(app, o.seed, "seed of the initialisation and sampling");
+    add_threads(app, o.threads);
+    app.add_option("--log", o.log_path, "train.csv: the training curve");
+    app.add_option("--checkpoint", o.checkpoint, "PATH (default: OUT.ckpt)");
+    app.add_option("--checkpoint-every", o.train.checkpoint_every_s, "seconds between checkpoints; 0: only at the end")
+        ->check(number_in(0, inf, false, true))->capture_default_str();
+    app.add_option("--batch", o.train.batch, "batch (global under MPI; default: the configuration's)")->check(integer_in(1, 1 << 30));
+    app.add_option("--lr", o.train.lr, "learning rate (default: the configuration's)")->check(number_in(0, inf, true, true));
+    app.add_option("--warmup", o.train.warmup, "Noam warm-up steps (default: the configuration's)")->check(integer_in(0, 1 << 30));
+    app.add_flag("--noam-decay", o.train.noam_decay, "decay as 1/sqrt(step) after the warm-up");
+    app.add_option("--eval-every", o.train.eval_every_epochs, "epochs between held-out evaluations; 0: only at the end")
+        ->check(number_in(0, inf, false, true))->capture_default_str();
+    app.add_option("--features-cache", o.cache, "DIR (default: OUT.features)");
+    app.add_option("--test-fraction", o.dataset.test_fraction, "held-out fraction of BVH input")
+        ->check(number_in(0, 1, false, true))->capture_default_str();
+    app.add_option("--grad-shards", o.train.grad_shards, "fix the gradient's summation order over R shards")
+        ->check(integer_in(0, 1 << 20))->capture_default_str();
+    add_json(app, o.json, "the final report as one JSON object");
+    app.add_flag("--quiet", o.quiet, "no progress on stderr");
+}
+
+const Register reg(command<Options>("train", "train a flow model on BVH folders/files or a features directory (Ctrl+C saves a checkpoint)",
+                                    declare_train, run_train));
 
 }  // namespace
 }  // namespace fs::cli

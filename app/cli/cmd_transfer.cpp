@@ -31,7 +31,6 @@
 #include <cstdlib>
 #include <iostream>
 #include <limits>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -189,30 +188,28 @@ int run_transfer(const Options& o) {
     return 0;
 }
 
-const Register reg({"transfer", "restyle a content clip with a style clip's latents and export the result as BVH",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        const double inf = std::numeric_limits<double>::infinity();
-                        app.add_option("--style", o->style_args, "S.bvh[:W]: style clips, blended with weights W (default 1)");
-                        app.add_flag("--random-style", o->random_style, "latents drawn from N(0, T^2) with --seed instead of a style clip");
-                        app.add_option("--content", o->content_path, "C.bvh: the clip to restyle")->required();
-                        app.add_option("--out", o->out_path, "OUT.bvh (atomic)")->required();
-                        app.add_option("--model", o->model_path, "M.fsm")->capture_default_str();
-                        app.add_option("--strength", o->strength, "alpha: 0 = C's own latents, 1 = the style's")
-                            ->check(number_in(0, 2))->capture_default_str();
-                        app.add_option("--latents", o->latents_s, "the style latents: S's sequence, C's at S's statistics, or drawn")
-                            ->check(CLI::IsMember({"sequence", "statistics", "sampled"}))->capture_default_str();
-                        app.add_option("--seed", o->seed, "seed of --latents sampled and --random-style")->check(unsigned_integer())
-                            ->capture_default_str();
-                        app.add_option("--temperature", o->temperature, "T: latent temperature")
-                            ->check(number_in(0, inf, false, true))->capture_default_str();
-                        app.add_flag("--zero-init", o->zero_init, "start from zero poses, not C's first frames");
-                        app.add_flag("--canonical", o->canonical, "write the 21-joint canonical skeleton, not the content's rig");
-                        app.add_flag("--keep-30fps", o->keep30, "with --canonical: keep the model's 30 fps");
-                        app.add_option("--threads", o->threads, "threads")->check(integer_in(1, 256))->capture_default_str();
-                        app.add_flag("--json", o->json, "the report as JSON on stdout");
-                        return [o] { return run_transfer(*o); };
-                    }});
+void declare_transfer(CLI::App& app, Options& o) {
+    const double inf = std::numeric_limits<double>::infinity();
+    app.add_option("--style", o.style_args, "S.bvh[:W]: style clips, blended with weights W (default 1)");
+    app.add_flag("--random-style", o.random_style, "latents drawn from N(0, T^2) with --seed instead of a style clip");
+    app.add_option("--content", o.content_path, "C.bvh: the clip to restyle")->required();
+    add_out(app, o.out_path, "OUT.bvh (atomic)");
+    app.add_option("--model", o.model_path, "M.fsm")->capture_default_str();
+    app.add_option("--strength", o.strength, "alpha: 0 = C's own latents, 1 = the style's")
+        ->check(number_in(0, 2))->capture_default_str();
+    app.add_option("--latents", o.latents_s, "the style latents: S's sequence, C's at S's statistics, or drawn")
+        ->check(CLI::IsMember({"sequence", "statistics", "sampled"}))->capture_default_str();
+    add_seed(app, o.seed, "seed of --latents sampled and --random-style");
+    app.add_option("--temperature", o.temperature, "T: latent temperature")
+        ->check(number_in(0, inf, false, true))->capture_default_str();
+    app.add_flag("--zero-init", o.zero_init, "start from zero poses, not C's first frames");
+    app.add_flag("--canonical", o.canonical, "write the 21-joint canonical skeleton, not the content's rig");
+    app.add_flag("--keep-30fps", o.keep30, "with --canonical: keep the model's 30 fps");
+    add_threads(app, o.threads);
+    add_json(app, o.json);
+}
+
+const Register reg(command<Options>("transfer", "restyle a content clip with a style clip's latents and export the result as BVH", declare_transfer, run_transfer));
 
 }  // namespace
 }  // namespace fs::cli

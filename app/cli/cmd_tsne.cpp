@@ -17,7 +17,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <memory>
 
 namespace fs::cli {
 namespace {
@@ -82,23 +81,20 @@ int run_tsne(const Options& o) {
     return 0;
 }
 
-const Register reg({"tsne", "t-SNE map (N, 2) of a codes file, Barnes-Hut (exact below 200 codes), deterministic",
-                    [](CLI::App& app) -> Runner {
-                        auto o = std::make_shared<Options>();
-                        app.add_option("codes.npy", o->codes_path, "codes: float32 (N, D)")->required();
-                        app.add_option("--out", o->out_path, "xy.npy: float32 (N, 2)")->required();
-                        app.add_option("--perplexity", o->tsne.perplexity, "lowered to (N - 1) / 3 when larger")
-                            ->check(number_in(1e-6, 1e6))->capture_default_str();
-                        app.add_option("--seed", o->seed, "seed of --init random")
-                            ->check(unsigned_integer())->capture_default_str();
-                        app.add_option("--init", o->init, "initialisation")->check(CLI::IsMember({"pca", "random"}))->capture_default_str();
-                        app.add_option("--iterations", o->iterations, "gradient steps")->check(integer_in(1, 1000000))->capture_default_str();
-                        app.add_option("--theta", o->tsne.theta, "Barnes-Hut accuracy (0: exact)")->check(number_in(0, 10))->capture_default_str();
-                        app.add_option("--threads", o->threads, "threads (the result does not depend on them)")
-                            ->check(integer_in(1, 256))->capture_default_str();
-                        app.add_flag("--json", o->json, "the summary as JSON on stdout");
-                        return [o] { return run_tsne(*o); };
-                    }});
+void declare_tsne(CLI::App& app, Options& o) {
+    app.add_option("codes.npy", o.codes_path, "codes: float32 (N, D)")->required();
+    add_out(app, o.out_path, "xy.npy: float32 (N, 2)");
+    app.add_option("--perplexity", o.tsne.perplexity, "lowered to (N - 1) / 3 when larger")
+        ->check(number_in(1e-6, 1e6))->capture_default_str();
+    add_seed(app, o.seed, "seed of --init random");
+    app.add_option("--init", o.init, "initialisation")->check(CLI::IsMember({"pca", "random"}))->capture_default_str();
+    app.add_option("--iterations", o.iterations, "gradient steps")->check(integer_in(1, 1000000))->capture_default_str();
+    app.add_option("--theta", o.tsne.theta, "Barnes-Hut accuracy (0: exact)")->check(number_in(0, 10))->capture_default_str();
+    add_threads(app, o.threads);   // the result does not depend on them
+    add_json(app, o.json, "the summary as JSON on stdout");
+}
+
+const Register reg(command<Options>("tsne", "t-SNE map (N, 2) of a codes file, Barnes-Hut (exact below 200 codes), deterministic", declare_tsne, run_tsne));
 
 }  // namespace
 }  // namespace fs::cli

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,17 @@ struct Register {
     explicit Register(Command c) { registry().push_back(std::move(c)); }
 };
 
+// The usual shape of a command: `declare` binds the arguments to an Options the command
+// owns; `run` gets it once they parsed.
+template <class Options>
+Command command(std::string name, std::string summary, void (*declare)(CLI::App&, Options&), int (*run)(const Options&)) {
+    return {std::move(name), std::move(summary), [declare, run](CLI::App& app) -> Runner {
+                auto options = std::make_shared<Options>();
+                declare(app, *options);
+                return [options, run] { return run(*options); };
+            }};
+}
+
 // "flowstyle-cli: <message>" on stderr; returns `status` (1: the job failed).
 int fail(const std::string& message, int status = 1);
 // The same for a command line that cannot run: status 2.
@@ -48,5 +60,11 @@ CLI::Validator number_in(double lo, double hi, bool lo_open = false, bool hi_ope
 CLI::Validator integer_in(int64_t lo, int64_t hi);
 // any unsigned 64-bit integer (seeds).
 CLI::Validator unsigned_integer();
+
+// Options several commands share, declared with one wording.
+CLI::Option* add_out(CLI::App& app, std::string& out, const std::string& what);   // --out, required
+CLI::Option* add_threads(CLI::App& app, int& threads, int max = 256);              // --threads N, default as bound
+CLI::Option* add_json(CLI::App& app, bool& json, const std::string& what = "the report as JSON on stdout");
+CLI::Option* add_seed(CLI::App& app, uint64_t& seed, const std::string& what);    // --seed S >= 0
 
 }  // namespace fs::cli

@@ -85,6 +85,20 @@ CLI::Validator unsigned_integer() {
         "");
 }
 
+CLI::Option* add_out(CLI::App& app, std::string& out, const std::string& what) {
+    return app.add_option("--out", out, what)->required();
+}
+
+CLI::Option* add_threads(CLI::App& app, int& threads, int max) {
+    return app.add_option("--threads", threads, "worker threads")->check(integer_in(1, max))->capture_default_str();
+}
+
+CLI::Option* add_json(CLI::App& app, bool& json, const std::string& what) { return app.add_flag("--json", json, what); }
+
+CLI::Option* add_seed(CLI::App& app, uint64_t& seed, const std::string& what) {
+    return app.add_option("--seed", seed, what)->check(unsigned_integer())->capture_default_str();
+}
+
 }  // namespace fs::cli
 
 int main(int argc, char** argv) {

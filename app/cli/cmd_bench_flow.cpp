@@ -77,16 +77,18 @@ std::vector<float> randn(std::mt19937_64& g, size_t n) {
     return v;
 }
 
-int run_bench_flow(const std::vector<std::string>& argv) {
-    Args a(argv);
-    const bool json = a.flag("json"), quick = a.flag("quick");
-    const std::string name = a.value("config", "compact");
-    const int threads = std::max(1, std::atoi(a.value("threads", "2").c_str()));
-    const std::string only = a.value("only", "");
-    if (!a.error.empty()) return fail(a.error, 2);
-    if (!a.positional().empty()) return fail("usage: flowstyle-cli bench flow [--config NAME] [--threads N] [--quick] [--only train|inference] [--json]", 2);
-    auto cfg = flow::FlowConfig::named(name);
-    if (!cfg) return fail(cfg.error().str());
+struct Options {
+    std::string config = "compact", only;
+    int threads = 2;
+    bool json = false, quick = false;
+};
+
+int run_bench_flow(const Options& o) {
+    const bool json = o.json, quick = o.quick;
+    const int threads = o.threads;
+    const std::string& only = o.only;
+    auto cfg = flow::FlowConfig::named(o.config);
+    if (!cfg) return usage_error(cfg.error().str());
     const flow::FlowConfig& c = cfg.value();
     // Sequence configurations (wen2021) train on windows of train_frames: fewer, heavier
     // samples and repeats.
@@ -106,7 +108,7 @@ int run_bench_flow(const std::vector<std::string>& argv) {
     }
 
     if (only.empty() || only == "train") {
-        const int B = c.batch, N = c.frames_per_sample(), P = N - c.context;
+        const int B = c.batch, N = c.frames_per_sample(), P = N - kContextFrames;
         std::vector<std::vector<float>> xs, us;
         for (int i = 0; i < (seq ? 2 : 4); ++i) {
             xs.push_back(randn(g, size_t(B) * N * 63));
@@ -148,7 +150,7 @@ int run_bench_flow(const std::vector<std::string>& argv) {
                 for (auto& v : p->value) v = s * d(g);
             }
         m.parameters_changed();
-        const int F = quick ? 100 : 300, N = F + c.context;
+        const int F = quick ? 100 : 300, N = F + kContextFrames;
         auto x = randn(g, size_t(N) * 63), u = randn(g, size_t(N) * 3), z = randn(g, size_t(F) * 63);
         std::vector<float> zo(size_t(F) * 63), xo(size_t(N) * 63);
         std::vector<float> lp(static_cast<size_t>(F));
@@ -172,8 +174,16 @@ int run_bench_flow(const std::vector<std::string>& argv) {
     return 0;
 }
 
-Register reg({"bench flow", "[--config NAME] [--threads N] [--quick] [--only train|inference] [--json]",
-              "flow speed (train_step, encode, synthesize frames/s) with the peer's bench.py names", run_bench_flow});
+void declare_bench_flow(CLI::App& app, Options& o) {
+    app.add_option("--config", o.config, "compact|wen2021|baseline|FILE.json")->capture_default_str();
+    add_threads(app, o.threads);
+    app.add_flag("--quick", o.quick, "fewer repeats, 100 inference frames");
+    app.add_option("--only", o.only, "one half of the benchmark (default: both)")
+        ->check(CLI::IsMember({"train", "inference"}));
+    add_json(app, o.json, "one JSON object per line");
+}
+
+const Register reg(command<Options>("bench flow", "flow speed (train_step, encode, synthesize frames/s) with the peer's bench.py names", declare_bench_flow, run_bench_flow));
 
 }  // namespace
 }  // namespace fs::cli

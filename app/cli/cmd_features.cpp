@@ -8,47 +8,21 @@
 #include "core/features/dataset.h"
 
 #include <chrono>
-#include <charconv>
 #include <cstdio>
 
 namespace fs::cli {
 namespace {
 
-bool parse_double(const std::string& s, double& out) {
-    const char* end = s.data() + s.size();
-    auto r = std::from_chars(s.data(), end, out);
-    return r.ec == std::errc() && r.ptr == end;
-}
+struct Options {
+    std::vector<std::string> paths;
+    std::string out;
+    DatasetOptions dataset;
+};
 
-bool parse_int(const std::string& s, int& out) {
-    const char* end = s.data() + s.size();
-    auto r = std::from_chars(s.data(), end, out);
-    return r.ec == std::errc() && r.ptr == end;
-}
-
-int run_features(const std::vector<std::string>& argv) {
-    Args args(argv);
-    const std::string out = args.value("out");
-    const std::string fraction = args.value("test-fraction", "0.1");
-    const std::string min_frames = args.value("min-frames", "32");
-    const std::string threads = args.value("threads", "2");
-    const std::string exclude = args.value("exclude-style");
-    if (!args.error.empty()) return fail(args.error, 2);
-    const std::vector<std::string> paths = args.positional();
-    for (const auto& p : paths)
-        if (p.rfind("--", 0) == 0) return fail("unknown option " + p, 2);
-    if (paths.empty()) return fail("features: give at least one file or folder", 2);
-    if (out.empty()) return fail("features: --out DIR is required", 2);
-
-    DatasetOptions options;
-    if (!parse_double(fraction, options.test_fraction) || !(options.test_fraction >= 0 && options.test_fraction <= 1))
-        return fail("--test-fraction must be a number in [0, 1], got '" + fraction + "'", 2);
-    if (!parse_int(min_frames, options.min_frames) || options.min_frames < 1)
-        return fail("--min-frames must be a positive integer, got '" + min_frames + "'", 2);
-    if (!parse_int(threads, options.threads) || options.threads < 1 || options.threads > 64)
-        return fail("--threads must be an integer in [1, 64], got '" + threads + "'", 2);
-    if (!exclude.empty()) options.exclude_styles = {exclude};
-
+int run_features(const Options& o) {
+    const std::vector<std::string>& paths = o.paths;
+    const std::string& out = o.out;
+    const DatasetOptions& options = o.dataset;
     const auto t0 = std::chrono::steady_clock::now();
     auto data = build_dataset(paths, options);
     if (!data) return fail(data.error().str());
@@ -75,14 +49,28 @@ int run_features(const std::vector<std::string>& argv) {
     std::printf("windows (32, overlap 8): %lld\n", static_cast<long long>(count_windows(d)));
     std::printf("skipped: %zu\n", d.skipped.size());
     for (const auto& s : d.skipped) std::printf("  %s\n", s.c_str());
-    if (!exclude.empty()) std::printf("excluded: %zu clips of style '%s'\n", d.excluded.size(), exclude.c_str());
+    if (!options.exclude_styles.empty()) {
+        std::string names;
+        for (const auto& style : options.exclude_styles) names += (names.empty() ? "'" : ", '") + style + "'";
+        std::printf("excluded: %zu clips of style %s\n", d.excluded.size(), names.c_str());
+    }
     std::printf("time: %.2f s features (%d threads), %.2f s writing\n", build_s, options.threads, write_s);
     std::printf("wrote %s\n", out.c_str());
     return 0;
 }
 
-Register reg({"features", "PATH... --out DIR [--test-fraction F] [--min-frames N] [--threads N] [--exclude-style NAME]",
-              "canonical pose + control features of every BVH under PATH..., .npy export for training", run_features});
+void declare_features(CLI::App& app, Options& o) {
+    app.add_option("PATH", o.paths, "BVH files or folders (searched recursively)")->required();
+    add_out(app, o.out, "DIR: the .npy export");
+    app.add_option("--test-fraction", o.dataset.test_fraction, "fraction of clips held out (by a hash of the name)")
+        ->check(number_in(0, 1))->capture_default_str();
+    app.add_option("--min-frames", o.dataset.min_frames, "shorter clips (at 30 fps) are skipped")
+        ->check(integer_in(1, 1 << 30))->capture_default_str();
+    add_threads(app, o.dataset.threads, 64);
+    app.add_option("--exclude-style", o.dataset.exclude_styles, "leave out every clip of this style (the unseen-style test); repeatable");
+}
+
+const Register reg(command<Options>("features", "canonical pose + control features of every BVH under PATH..., .npy export for training", declare_features, run_features));
 
 }  // namespace
 }  // namespace fs::cli

@@ -12,13 +12,12 @@
 namespace fs::cli {
 namespace {
 
-int run_fk(const std::vector<std::string>& argv) {
-    Args args(argv);
-    std::string out = args.value("out");
-    if (!args.error.empty()) return fail(args.error);
-    std::vector<std::string> pos = args.positional();
-    if (pos.size() != 1 || out.empty()) return fail("usage: flowstyle-cli fk FILE.bvh --out P.npy", 2);
-    auto clip = read_bvh(pos[0]);
+struct Options {
+    std::string in, out;
+};
+
+int run_fk(const Options& o) {
+    auto clip = read_bvh(o.in);
     if (!clip) return fail(clip.error().str());
     for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
 
@@ -35,13 +34,17 @@ int run_fk(const std::vector<std::string>& argv) {
         for (int j : kept)
             for (int a = 0; a < 3; ++a) data[k++] = static_cast<float>(pose.positions[static_cast<size_t>(j)][a]);
     }
-    Status s = write_npy(out, {frames, static_cast<int64_t>(kept.size()), 3}, data.data());
+    Status s = write_npy(o.out, {frames, static_cast<int64_t>(kept.size()), 3}, data.data());
     if (!s) return fail(s.error().str());
     return 0;
 }
 
-Register reg({"fk", "FILE.bvh --out P.npy",
-              "world positions of every joint (End Sites excluded), float32 (frames, joints, 3), file units", run_fk});
+void declare_fk(CLI::App& app, Options& o) {
+    app.add_option("FILE.bvh", o.in, "the BVH file to read")->required();
+    add_out(app, o.out, "P.npy: float32 (frames, joints, 3)");
+}
+
+const Register reg(command<Options>("fk", "world positions of every joint (End Sites excluded), float32 (frames, joints, 3), file units", declare_fk, run_fk));
 
 }  // namespace
 }  // namespace fs::cli

@@ -8,7 +8,7 @@
 
 namespace fs::eval {
 
-Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const Standardization& stats,
                                            const std::vector<EvalClip>& clips) {
     std::map<std::string, int> ids;
     std::vector<int> labels;

@@ -23,7 +23,7 @@ struct StyleSpaceScores {
 // Every clip must be labeled; fails when fewer than 2 styles are present, when every clip
 // has its own style (the scores need 2 <= styles <= clips - 1) or a clip cannot be embedded
 // (the error names its file).
-Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const Standardization& stats,
                                            const std::vector<EvalClip>& clips);
 
 }  // namespace fs::eval

@@ -47,7 +47,7 @@ struct EvalClip {
     double sliding = 0, jitter = 0, nll = 0;
 };
 
-Result<EvalClip> prepare_clip(const flow::FlowModel& model, const flow::FeatureStats& stats, const std::string& path,
+Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardization& stats, const std::string& path,
                               CanonicalMotion motion, const ContactOptions& contact = {});
 
 struct EvalPair {
@@ -88,7 +88,7 @@ struct EvalOptions {
 // transfer that fails is a failed output (OutputFigures::failed, naming the pair's files),
 // not an error: a model that diverges on some pairs is measured, not refused. Cancellation
 // (EvalOptions::transfer.cancel) is an error.
-Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, const flow::FeatureStats& stats,
+Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, const Standardization& stats,
                                                const std::vector<EvalClip>& clips, const std::vector<int>& judge_clips,
                                                const std::vector<EvalPair>& pairs, const EvalOptions& options = {});
 

@@ -26,9 +26,18 @@ if(FLOWSTYLE_GUI)
     target_compile_options(imgui_backends PRIVATE -fno-sanitize=all)
   endif()
 
+  # The editor's logic that needs neither GL nor ImGui (undo history, file-name labels, map
+  # interpolation, slider edits, script parsing, the code cache): a library of its own, so
+  # tests/gui's unit tests link it without a window.
+  set(GUI_LOGIC_SOURCES clip_labels.cpp code_cache.cpp edit_history.cpp latent_directions.cpp script.cpp style_map.cpp)
+  list(TRANSFORM GUI_LOGIC_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/gui/)
+  add_library(fs_gui_logic STATIC ${GUI_LOGIC_SOURCES})
+  target_link_libraries(fs_gui_logic PUBLIC flowstyle_core)
+
   file(GLOB GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
+  list(REMOVE_ITEM GUI_SOURCES ${GUI_LOGIC_SOURCES})
   add_executable(flowstyle ${GUI_SOURCES})
   # The editor drives synthesis (core/style), so it links the whole core.
-  target_link_libraries(flowstyle PRIVATE flowstyle_render flowstyle_core imgui_backends)
+  target_link_libraries(flowstyle PRIVATE fs_gui_logic flowstyle_render flowstyle_core imgui_backends)
   target_compile_definitions(flowstyle PRIVATE FLOWSTYLE_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
 endif()

@@ -23,6 +23,20 @@ foreach(module common motion rig features flow train style analysis eval)
   endif()
 endforeach()
 
+# The editor's window-free logic (app/CMakeLists.txt's fs_gui_logic): tests/gui/*_test.cpp.
+if(TARGET fs_gui_logic)
+  file(GLOB GUI_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*_test.cpp)
+  add_executable(test_gui ${GUI_UNIT_TESTS} $<TARGET_OBJECTS:catch_main>)
+  target_link_libraries(test_gui PRIVATE fs_gui_logic Catch2::Catch2)
+  target_compile_definitions(test_gui PRIVATE FLOWSTYLE_SHARED_DIR="${FLOWSTYLE_SHARED_DIR}"
+    FLOWSTYLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" FLOWSTYLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  catch_discover_tests(test_gui TEST_PREFIX "gui: " PROPERTIES LABELS "unit;gui")
+  # The malformed BVH corpus (motion/bvh_malformed_cases.h) as files, for the GUI's
+  # scripted-load test (tests/gui/malformed_load.sh); lands in bin/ beside the apps.
+  add_executable(write_malformed_corpus gui/write_malformed_corpus.cpp)
+  target_include_directories(write_malformed_corpus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
 # End-to-end tests of the front ends: shell scripts tests/cli/*.sh and tests/gui/*.sh,
 # each called with the bin dir, the shared dir and the source dir.
 foreach(kind cli gui)

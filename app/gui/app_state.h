@@ -1,9 +1,18 @@
 // AppState: everything the editor's panels read and change, owned by main() on the UI
 // thread. Viewports own their GL targets and cameras; this owns clips and choices.
+//
+// Every choice that changes the result goes through apply() (the mouse, the keyboard, the
+// script and undo alike): it diffs the new Choices against the current ones, starts the
+// loads that a new clip needs and marks the result for resynthesis. commit() records the
+// current choices in the undo history; a drag applies every step and commits once.
 #pragma once
 
+#include "app/gui/choices.h"
 #include "app/gui/clip_slot.h"
+#include "app/gui/edit_history.h"
 #include "app/gui/file_browser.h"
+#include "app/gui/library.h"
+#include "app/gui/style_map.h"
 #include "app/gui/synthesis.h"
 #include "app/gui/timeline.h"
 #include "app/gui/viewport.h"
@@ -30,12 +39,20 @@ struct AppState {
     std::string shown_error;                  // the one in the modal now
     bool quit = false;
 
+    // The library, its map and the choices over them (undoable).
+    Library library;
+    std::array<char, 1024> folder_edit{};     // File > Add folder's path
+    std::array<char, 256> library_filter{};
+    bool open_add_folder = false;             // File > Add folder asks for the popup
+    Choices choices;
+    EditHistory history;
+    bool map_dragging = false;
+
     // Synthesis: the model, the transfer job and its result (the Result viewport).
     Synthesizer synth;
     std::array<char, 1024> model_edit{};
     std::array<char, 1024> export_edit{};
     bool zero_init = false;
-    float temperature = 1.0f;        // latent temperature (1 = the style as encoded)
     bool auto_synthesize = true;     // resynthesize when a clip, the model or an option changes
     bool synth_dirty = false;        // inputs changed since the last request
     bool export_canonical = false;   // export on the 21-joint canonical skeleton instead of the content's rig
@@ -43,13 +60,27 @@ struct AppState {
     std::string export_status;       // last export: "wrote ..." or the error
     bool export_ok = false;
 
+    // The user picks `path` for a slot: a choice (undoable) and a library entry.
     void request(int slot, const std::string& path);
     void request_model(const std::string& path);
-    // Both clips canonical and a model loaded.
+    // Makes `next` the current choices: loads what changed, marks the result dirty.
+    void apply(const Choices& next);
+    void commit() { history.commit(choices); }
+    void undo() { apply(history.undo()); }
+    void redo() { apply(history.redo()); }
+    // The map cursor at (x, y) in 0..1 (scrubbing); commit on release.
+    void set_map_cursor(float x, float y);
+    // A map point clicked: its clip becomes the style (committed).
+    void pick_map_style(int entry);
+    // The library clips near the map cursor and their weights (style_map.h); empty without a map.
+    MapWeights map_weights() const;
+    // A content clip and a style (a clip, or the map cursor over a map) and a model.
     bool can_synthesize() const;
-    // Starts a transfer of the current clips (cancelling one in flight).
+    // Starts a transfer of the current choices (cancelling one in flight).
     void synthesize();
     Status export_result(const std::string& path);
+    // The Result viewport's clip: the finished result, else the frames of the one running.
+    const LoadedClip* result_clip() const;
 };
 
 }  // namespace fs::gui

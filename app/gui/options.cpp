@@ -17,7 +17,7 @@ bool parse_int(const std::string& s, int& out, int lo, int hi) {
 const char* usage() {
     return "usage: flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]\n"
            "                 [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]\n"
-           "                 [--zero-init] [--export OUT.bvh]\n"
+           "                 [--zero-init] [--export OUT.bvh] [--script FILE] [--stats]\n"
            "  --style, --content  clips to open (default: the sample clips in assets/clips)\n"
            "  --screenshot        after loading, run N frames (--frames, default 30), save the window, exit\n"
            "  --size              window size in pixels (default 1600x900)\n"
@@ -26,7 +26,11 @@ const char* usage() {
            "  --model             flow model to load (default: assets/models/flowstyle.fsm or the first *.fsm there)\n"
            "  --no-model          start without a model (the Result viewport stays empty)\n"
            "  --zero-init         start synthesis from the mean pose instead of the content's first frames\n"
-           "  --export            write the synthesized result as BVH once it is ready\n";
+           "  --export            write the synthesized result as BVH once it is ready\n"
+           "  --script            run the commands in FILE (load, style, content, map X Y, slider K V, strength A,\n"
+           "                      temperature T, seed N, blend PATH W, undo, redo, wait, frame N, export PATH,\n"
+           "                      screenshot PATH.png, quit), one line each; exits 1 on the first failure\n"
+           "  --stats             print frame and synthesis timings as one JSON line at exit\n";
 }
 
 Result<Options> parse_options(const std::vector<std::string>& args) {
@@ -43,14 +47,17 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
             o.no_model = true;
         } else if (a == "--zero-init") {
             o.zero_init = true;
+        } else if (a == "--stats") {
+            o.stats = true;
         } else if (a == "--style" || a == "--content" || a == "--screenshot" || a == "--dump-state" || a == "--model" ||
-                   a == "--export") {
+                   a == "--export" || a == "--script") {
             auto v = value("a path");
             if (!v) return v.error();
             (a == "--style" ? o.style_path : a == "--content" ? o.content_path
                               : a == "--screenshot"         ? o.screenshot_path
                               : a == "--model"              ? o.model_path
                               : a == "--export"             ? o.export_path
+                              : a == "--script"             ? o.script_path
                                                             : o.dump_state_path) = *v;
         } else if (a == "--frames") {
             auto v = value("a frame count");
@@ -72,6 +79,8 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
         }
     }
     if (o.no_model && !o.model_path.empty()) return make_error("--model and --no-model exclude each other");
+    if (!o.script_path.empty() && !o.screenshot_path.empty())
+        return make_error("--script and --screenshot exclude each other (the script has its own screenshot command)");
     return o;
 }
 

@@ -1,12 +1,14 @@
 // Command line of the editor:
 //   flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]
 //             [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]
-//             [--zero-init] [--export OUT.bvh]
+//             [--zero-init] [--export OUT.bvh] [--script FILE] [--stats]
 // --screenshot runs N frames (default 30) once every requested clip has finished loading,
 // saves the whole window to OUT.png and exits 0. --dump-state writes the UI state (clips,
 // errors, timeline, synthesis) as JSON on exit, for tests. --model loads that model instead
 // of the shipped one (assets/models); --export writes the synthesized result when it is
-// ready (a screenshot run waits for synthesis).
+// ready (a screenshot run waits for synthesis). --script runs the commands of FILE
+// (script.h) and exits with the script's status; --stats prints timing as one JSON line at
+// exit (stats.h).
 #pragma once
 
 #include "core/common/error.h"
@@ -23,6 +25,8 @@ struct Options {
     std::string dump_state_path;
     std::string model_path;
     std::string export_path;
+    std::string script_path;
+    bool stats = false;
     bool zero_init = false;
     bool no_model = false;
     int frames = 30;

@@ -1,5 +1,7 @@
 #include "app/gui/panels.h"
 
+#include "app/gui/library_panel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
@@ -23,15 +25,6 @@ void copy_to(std::array<char, 1024>& buf, const std::string& s) {
     const size_t n = std::min(s.size(), buf.size() - 1);
     std::memcpy(buf.data(), s.data(), n);
     buf[n] = '\0';
-}
-
-const char* unit_name(double metres_per_unit) {
-    struct U { double m; const char* name; };
-    static const U units[] = {{1.0, "metres"}, {0.01, "centimetres"}, {0.001, "millimetres"},
-                              {0.0254, "inches"}, {0.3048, "feet"}, {0.1, "decimetres"}};
-    for (const U& u : units)
-        if (std::abs(metres_per_unit / u.m - 1.0) < 0.02) return u.name;
-    return "custom";
 }
 
 void row(const char* label, const char* fmt, ...) IM_FMTARGS(2);
@@ -85,7 +78,7 @@ void clip_info(const LoadedClip& c) {
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", join(c.mapping.unmapped, 40).c_str());
     }
     row("Up axis", "%s", up_axis_name(c.units).c_str());
-    row("Units", "%s (%.4g m/unit)", unit_name(c.units.metres_per_unit), c.units.metres_per_unit);
+    row("Units", "%s (%.4g m/unit)", c.units.unit.c_str(), c.units.metres_per_unit);
     if (c.canonical) {
         row("Shown as", "canonical, %d frames @ %.0f fps", c.display.num_frames, c.display.fps);
     } else {
@@ -247,10 +240,6 @@ void synthesis_section(AppState& app) {
         ImGui::SameLine();
         ImGui::Checkbox("Auto", &app.auto_synthesize);
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Synthesize again whenever a clip, the model or an option changes");
-        ImGui::SetNextItemWidth(-96.0f);
-        ImGui::SliderFloat("Temperature", &app.temperature, 0.0f, 1.5f, "%.2f");
-        if (ImGui::IsItemDeactivatedAfterEdit()) app.synth_dirty = true;   // on release, not every drag step
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Scales the style's latent codes: below 1 calms the motion, 0 gives the mode");
         ImGui::BeginDisabled(!app.can_synthesize());
         if (ImGui::Button("Synthesize", ImVec2(120, 0))) app.synthesize();
         ImGui::EndDisabled();
@@ -303,48 +292,6 @@ void synthesis_section(AppState& app) {
 
 }  // namespace
 
-void AppState::request(int slot, const std::string& path) {
-    slots[static_cast<size_t>(slot)].request(path);
-    copy_to(path_edit[static_cast<size_t>(slot)], path);
-}
-
-void AppState::request_model(const std::string& path) {
-    synth.request_model(path);
-    copy_to(model_edit, path);
-}
-
-bool AppState::can_synthesize() const {
-    const LoadedClip* s = slots[kStyleSlot].clip();
-    const LoadedClip* c = slots[kContentSlot].clip();
-    return synth.has_model() && s && c && s->motion && c->motion;
-}
-
-void AppState::synthesize() {
-    synth_dirty = false;
-    if (!can_synthesize()) return;
-    const LoadedClip* s = slots[kStyleSlot].clip();
-    const LoadedClip* c = slots[kContentSlot].clip();
-    SynthRequest r;
-    r.style = s->motion;
-    r.content = c->motion;
-    r.content_clip = c->source;
-    r.style_name = s->path;
-    r.content_name = c->path;
-    r.zero_init = zero_init;
-    r.temperature = temperature;
-    synth.request(std::move(r));
-    // Default export name in the working folder (never next to the inputs, which may be
-    // read-only or the app's own sample clips).
-    if (export_edit[0] == '\0') copy_to(export_edit, c->name + "_as_" + s->name + ".bvh");
-}
-
-Status AppState::export_result(const std::string& path) {
-    Status st = synth.export_bvh(path, export_canonical, export_restore_fps);
-    export_ok = st.ok();
-    export_status = st ? "Wrote " + path : st.error().str();
-    return st;
-}
-
 float draw_main_menu(AppState& app, bool& reset_cameras) {
     float height = 0.0f;
     if (ImGui::BeginMainMenuBar()) {
@@ -354,8 +301,14 @@ float draw_main_menu(AppState& app, bool& reset_cameras) {
                 const std::string label = "Reload " + app.slots[static_cast<size_t>(i)].label();
                 if (ImGui::MenuItem(label.c_str(), nullptr, false, c != nullptr)) app.request(i, c->path);
             }
+            if (ImGui::MenuItem("Add folder...")) app.open_add_folder = true;
             ImGui::Separator();
             if (ImGui::MenuItem("Quit", "Ctrl+Q")) app.quit = true;
+            ImGui::EndMenu();
+        }
+        if (ImGui::BeginMenu("Edit")) {
+            if (ImGui::MenuItem("Undo", "Ctrl+Z", false, app.history.can_undo())) app.undo();
+            if (ImGui::MenuItem("Redo", "Ctrl+Y", false, app.history.can_redo())) app.redo();
             ImGui::EndMenu();
         }
         if (ImGui::BeginMenu("View")) {
@@ -369,7 +322,8 @@ float draw_main_menu(AppState& app, bool& reset_cameras) {
         if (ImGui::BeginMenu("Help")) {
             ImGui::TextUnformatted("Viewports: left drag orbit, right/middle drag pan, wheel zoom,\n"
                                    "double-click or F reframe. Timeline: Space play/pause, Left/Right step,\n"
-                                   "Home/End jump. Drop .bvh files on a viewport to load them.");
+                                   "Home/End jump. Drop .bvh files on a viewport to load them, a folder\n"
+                                   "anywhere to add it to the library. Ctrl+Z / Ctrl+Y undo and redo.");
             ImGui::EndMenu();
         }
         ImGui::SameLine(ImGui::GetWindowWidth() - 260.0f);
@@ -385,6 +339,10 @@ void draw_clip_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     ImGui::SetNextWindowSize(size);
     ImGui::Begin("Clips", nullptr, kPanelFlags);
     if (ImGui::BeginTabBar("clip tabs")) {
+        if (ImGui::BeginTabItem("Library")) {
+            draw_library_panel(app);
+            ImGui::EndTabItem();
+        }
         if (ImGui::BeginTabItem("Clips")) {
             synthesis_section(app);
             slot_section(app, kStyleSlot);
@@ -490,6 +448,8 @@ void handle_shortcuts(AppState& app) {
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Home))) t.seek_frame(0);
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_End))) t.seek_frame(t.num_frames() - 1);
     if (io.KeyCtrl && ImGui::IsKeyPressed('Q')) app.quit = true;
+    if (io.KeyCtrl && !io.KeyShift && ImGui::IsKeyPressed('Z')) app.undo();
+    if (io.KeyCtrl && (ImGui::IsKeyPressed('Y') || (io.KeyShift && ImGui::IsKeyPressed('Z')))) app.redo();
 }
 
 }  // namespace fs::gui

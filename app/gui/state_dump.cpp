@@ -98,7 +98,23 @@ std::string state_json(const AppState& app, int window_width, int window_height,
                                                  : "needs style and content clips that map to the canonical skeleton";
     }
     result["export"] = {{"status", app.export_status}, {"ok", app.export_ok}};
+    result["strength"] = sy.output() ? sy.output()->strength : 0.0f;
+    result["styles_blended"] = sy.output() ? sy.output()->styles_blended : 0;
     j["result"] = result;
+    const Choices& c = app.choices;
+    j["choices"] = {{"style", c.style_path},   {"content", c.content_path}, {"map_active", c.map_active},
+                    {"map_x", c.map_x},         {"map_y", c.map_y},           {"sliders", c.sliders},
+                    {"strength", c.strength},   {"temperature", c.temperature}, {"latents", c.latents},
+                    {"seed", c.seed},           {"blend", c.blend_path},      {"blend_weight", c.blend_weight}};
+    j["history"] = {{"entries", app.history.size()}, {"can_undo", app.history.can_undo()}, {"can_redo", app.history.can_redo()}};
+    nlohmann::json lib = nlohmann::json::array();
+    for (const LibraryEntry& e : app.library.entries())
+        lib.push_back({{"path", e.path}, {"style", e.labels.style}, {"content", e.labels.content}, {"rig", e.rig},
+                       {"state", e.state == LibraryEntry::State::Embedded ? "embedded" : e.state == LibraryEntry::State::Failed ? "failed" : "waiting"},
+                       {"error", e.error}, {"from_cache", e.from_cache}});
+    const LibraryMap& m = app.library.map();
+    j["library"] = {{"clips", lib}, {"map_points", m.entries.size()}, {"map_error", m.error}, {"pca_k", m.pca.k},
+                    {"cache", app.library.cache_path()}};
     // Error messages quote file bytes, which need not be UTF-8.
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

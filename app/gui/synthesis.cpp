@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <exception>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <vector>
 
 namespace fs::gui {
@@ -31,17 +33,29 @@ struct Synthesizer::ModelJob {
     }
 };
 
+// Encodings by clip path; shared by the jobs of one model (one job runs at a time, the
+// mutex only guards against a job finishing while the next starts).
+struct Synthesizer::EncodingCache {
+    std::mutex mutex;
+    std::map<std::string, std::shared_ptr<const style::StyleEncoding>> by_path;
+};
+
 struct Synthesizer::Job {
     SynthRequest request;
     std::shared_ptr<flow::LoadedModel> model;
+    std::shared_ptr<EncodingCache> encodings;
     std::atomic<float> progress{0.0f};
     std::atomic<bool> cancel{false};
     std::atomic<bool> done{false};
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     std::optional<Result<SynthOutput>> result;
+    std::mutex partial_mutex;
+    std::shared_ptr<const LoadedClip> partial;   // guarded by partial_mutex
+    int partial_count = 0;                        // guarded by partial_mutex
     std::thread thread;
 
-    Job(SynthRequest r, std::shared_ptr<flow::LoadedModel> m) : request(std::move(r)), model(std::move(m)) {
+    Job(SynthRequest r, std::shared_ptr<flow::LoadedModel> m, std::shared_ptr<EncodingCache> e)
+        : request(std::move(r)), model(std::move(m)), encodings(std::move(e)) {
         thread = std::thread([this] {
             try {
                 result.emplace(run());
@@ -56,45 +70,97 @@ struct Synthesizer::Job {
         if (thread.joinable()) thread.join();
     }
 
+    // The clip's encoding: from the cache, else encoded (reading the file when the UI has
+    // not loaded it).
+    Result<std::shared_ptr<const style::StyleEncoding>> encoding_of(const StyleSource& src) {
+        {
+            std::lock_guard<std::mutex> lock(encodings->mutex);
+            if (auto it = encodings->by_path.find(src.path); it != encodings->by_path.end()) return it->second;
+        }
+        std::shared_ptr<const CanonicalMotion> motion = src.motion;
+        if (!motion) {
+            auto clip = load_clip(src.path);
+            if (!clip) return clip.error();
+            if (!clip->motion) return file_error(src.path, "does not map to the canonical skeleton: " + clip->canonical_error);
+            motion = clip->motion;
+        }
+        auto enc = style::encode_style(model->model, model->stats, *motion);
+        if (!enc) return file_error(src.path, enc.error().message);
+        auto shared = std::make_shared<const style::StyleEncoding>(std::move(enc).value());
+        std::lock_guard<std::mutex> lock(encodings->mutex);
+        encodings->by_path[src.path] = shared;
+        return shared;
+    }
+
+    LoadedClip result_clip(const CanonicalMotion& motion) const {
+        LoadedClip c;
+        c.path = request.content_name;
+        const std::string style_name = std::filesystem::path(request.style_name).stem().string();
+        c.name = request.styles.size() > 1 ? "as a blend of " + std::to_string(request.styles.size()) + " styles" : "as " + style_name;
+        c.source_frames = motion.num_frames;
+        c.source_fps = motion.fps;
+        c.source_joints = kCanonicalJoints;
+        c.mapping = request.content->mapping;
+        c.units = request.content->units;
+        c.canonical = true;
+        c.display = display_from_canonical(motion);
+        return c;
+    }
+
     Result<SynthOutput> run() {
         const auto t0 = std::chrono::steady_clock::now();
-        auto enc = style::encode_style(model->model, model->stats, *request.style);
-        if (!enc) return file_error(request.style_name, enc.error().message);
+        std::vector<style::StyleEncoding> encs;
+        std::vector<float> weights;
+        for (const StyleSource& src : request.styles) {
+            if (cancel.load(std::memory_order_relaxed)) return cancelled_error();
+            auto enc = encoding_of(src);
+            if (!enc) return enc.error();
+            encs.push_back(**enc);
+            weights.push_back(src.weight);
+        }
+        if (encs.empty()) return make_error("synthesis needs at least one style clip");
+        auto blended = encs.size() == 1 ? Result<style::StyleEncoding>(std::move(encs[0])) : style::blend_styles(encs, weights);
+        if (!blended) return file_error(request.style_name, blended.error().message);
         style::TransferOptions opt;
         opt.zero_init = request.zero_init;
+        opt.edit = request.edit;
         opt.edit.temperature = request.temperature;
+        opt.strength = request.strength;
+        opt.latents = request.latents;
+        opt.seed = request.seed;
         opt.progress = &progress;
         opt.cancel = &cancel;
-        auto r = style::synthesize_content(model->model, model->stats, *enc, *request.content, opt);
+        opt.chunk_frames = 8;   // small chunks: the first frames show within a few ms
+        opt.on_frames = [this](const CanonicalMotion& m) {
+            auto clip = std::make_shared<const LoadedClip>(result_clip(m));
+            std::lock_guard<std::mutex> lock(partial_mutex);
+            partial = std::move(clip);
+            ++partial_count;
+        };
+        auto r = style::synthesize_content(model->model, model->stats, *blended, *request.content, opt);
         if (!r) return r.error().cancelled() ? r.error() : file_error(request.content_name, r.error().message);
         SynthOutput out;
         out.result = std::move(r).value();
         out.content = request.content;
         out.content_clip = request.content_clip;
-        out.style_latent_frames = enc->frames;
-        out.style_nll_per_dim = enc->nll_per_dim;
+        out.style_latent_frames = blended->frames;
+        out.style_nll_per_dim = blended->nll_per_dim;
         out.zero_init = request.zero_init;
         out.temperature = request.temperature;
-        LoadedClip& c = out.clip;
-        c.path = request.content_name;
+        out.strength = request.strength;
+        out.styles_blended = static_cast<int>(request.styles.size());
         const std::string content = std::filesystem::path(request.content_name).stem().string();
         const std::string style_name = std::filesystem::path(request.style_name).stem().string();
-        c.name = "as " + style_name;   // short: the viewport overlay has one line for it
-        out.description = content + " in the style of " + style_name;
-        c.source_frames = out.result.motion.num_frames;
-        c.source_fps = out.result.motion.fps;
-        c.source_joints = kCanonicalJoints;
-        c.mapping = request.content->mapping;
-        c.units = request.content->units;
-        c.canonical = true;
-        c.display = display_from_canonical(out.result.motion);
+        out.description = content + " in the style of " +
+                          (request.styles.size() > 1 ? "a blend of " + std::to_string(request.styles.size()) + " clips" : style_name);
+        out.clip = result_clip(out.result.motion);
         out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        c.load_seconds = out.seconds;
+        out.clip.load_seconds = out.seconds;
         return out;
     }
 };
 
-Synthesizer::Synthesizer() = default;
+Synthesizer::Synthesizer() : encodings_(std::make_shared<EncodingCache>()) {}
 Synthesizer::~Synthesizer() = default;   // jobs cancel and join in their destructors
 
 void Synthesizer::request_model(const std::string& path) {
@@ -107,6 +173,8 @@ void Synthesizer::request_model(const std::string& path) {
 
 void Synthesizer::request(SynthRequest r) {
     error_.clear();
+    first_frame_ms_ = complete_ms_ = -1;
+    last_edit_ = r.edit_time;
     if (job_) {
         job_->cancel.store(true);
         pending_ = std::move(r);   // starts once the running job has stopped
@@ -120,11 +188,13 @@ void Synthesizer::start(SynthRequest r) {
         error_ = "no model loaded";
         return;
     }
-    if (!r.style || !r.content) {
+    if (r.styles.empty() || !r.content) {
         error_ = "synthesis needs a style and a content clip that map to the canonical skeleton";
         return;
     }
-    job_ = std::make_unique<Job>(std::move(r), model_);
+    job_ = std::make_unique<Job>(std::move(r), model_, encodings_);
+    partial_.reset();
+    partial_seen_ = 0;
 }
 
 void Synthesizer::cancel() {
@@ -150,7 +220,20 @@ Synthesizer::Event Synthesizer::poll() {
         }
         model_ = std::make_shared<flow::LoadedModel>(std::move(r).value());
         model_path_ = j->path;
+        encodings_ = std::make_shared<EncodingCache>();   // the old model's latents mean nothing to this one
         return Event::ModelLoaded;
+    }
+    auto since_edit_ms = [this] {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - last_edit_).count();
+    };
+    if (job_ && !job_->done.load(std::memory_order_acquire) && !pending_) {
+        std::lock_guard<std::mutex> lock(job_->partial_mutex);
+        if (job_->partial_count != partial_seen_) {
+            partial_seen_ = job_->partial_count;
+            partial_ = job_->partial;
+            if (first_frame_ms_ < 0) first_frame_ms_ = since_edit_ms();
+            return Event::Partial;
+        }
     }
     if (job_ && job_->done.load(std::memory_order_acquire)) {
         std::unique_ptr<Job> j = std::move(job_);
@@ -168,7 +251,10 @@ Synthesizer::Event Synthesizer::poll() {
             return Event::SynthFailed;
         }
         output_ = std::make_unique<SynthOutput>(std::move(r).value());
+        partial_.reset();
         ++completed_;
+        complete_ms_ = since_edit_ms();
+        if (first_frame_ms_ < 0) first_frame_ms_ = complete_ms_;
         return Event::Synthesized;
     }
     return Event::None;

@@ -4,8 +4,11 @@
 // the work runs on a std::thread per job (the clip_loader pattern) and poll(), called
 // once per frame, picks up what finished. A FlowModel is not thread-safe, so at most one
 // transfer job runs at a time: a new request while one runs sets the running job's cancel
-// flag and waits (queued, not blocking) until it has stopped. The progress value is an
-// atomic the UI reads each frame.
+// flag and waits (queued, not blocking) until it has stopped; a newer request replaces a
+// queued one. The progress value is an atomic the UI reads each frame; finished chunks of
+// frames come back as partial results (Event::Partial). Style encodings are kept per clip
+// path for the loaded model, so moving a slider or the map over known clips does not
+// encode them again.
 #pragma once
 
 #include "app/gui/clip_loader.h"
@@ -24,13 +27,28 @@
 
 namespace fs::gui {
 
+// One style clip of a transfer: its encoding is blended with the others' by weight
+// (style::blend_styles; one clip of any weight is that clip). `motion` is the clip as
+// loaded by the UI; null means the job reads `path` itself (the style map's neighbours).
+struct StyleSource {
+    std::string path;
+    std::shared_ptr<const CanonicalMotion> motion;
+    float weight = 1.0f;
+};
+
 // What one transfer needs; the clips and the model are shared with the UI (read-only).
 struct SynthRequest {
-    std::shared_ptr<const CanonicalMotion> style, content;
+    std::vector<StyleSource> styles;
+    std::shared_ptr<const CanonicalMotion> content;
     std::shared_ptr<const Clip> content_clip;   // C as read: the export writes on its rig
-    std::string style_name, content_name;
+    std::string style_name, content_name;       // for messages: the main style's and the content's paths
     bool zero_init = false;
     float temperature = 1.0f;   // scales the style's latents (LatentEdit::temperature)
+    float strength = 1.0f;      // TransferOptions::strength
+    style::LatentSource latents = style::LatentSource::sequence;
+    uint64_t seed = 0;
+    style::LatentEdit edit;     // the latent sliders' offset and scale (latent_directions.h); temperature set from above
+    std::chrono::steady_clock::time_point edit_time = std::chrono::steady_clock::now();   // the edit that asked (stats)
 };
 
 struct SynthOutput {
@@ -43,12 +61,15 @@ struct SynthOutput {
     double style_nll_per_dim = 0;
     bool zero_init = false;
     float temperature = 1.0f;
+    float strength = 1.0f;
+    int styles_blended = 1;                            // clips in the style blend
     double seconds = 0;                                // encode + synthesize, wall clock
 };
 
 class Synthesizer {
 public:
-    enum class Event { None, ModelLoaded, ModelFailed, Synthesized, SynthFailed };
+    // Partial: more frames of the running transfer are ready (partial()).
+    enum class Event { None, ModelLoaded, ModelFailed, Partial, Synthesized, SynthFailed };
 
     Synthesizer();
     ~Synthesizer();
@@ -72,6 +93,13 @@ public:
     float progress() const;
     double elapsed_s() const;
     const SynthOutput* output() const { return output_.get(); }
+    // The frames [0, n) the running transfer has finished (what the Result viewport shows
+    // while it runs); null when the job has none yet or none runs.
+    const LoadedClip* partial() const { return busy() ? partial_.get() : nullptr; }
+    // Timing of the newest request (ms from its edit_time; < 0 until it happened).
+    double edit_to_first_frame_ms() const { return first_frame_ms_; }
+    double edit_to_complete_ms() const { return complete_ms_; }
+    int result_frames() const { return output_ ? output_->result.motion.num_frames : 0; }
     const std::string& error() const { return error_; }
     int completed() const { return completed_; }   // transfers finished so far
 
@@ -92,8 +120,14 @@ private:
     std::unique_ptr<Job> job_;
     std::optional<SynthRequest> pending_;
     std::unique_ptr<SynthOutput> output_;
+    std::shared_ptr<const LoadedClip> partial_;
+    int partial_seen_ = 0;
     std::string error_;
     int completed_ = 0;
+    double first_frame_ms_ = -1, complete_ms_ = -1;
+    std::chrono::steady_clock::time_point last_edit_;
+    struct EncodingCache;
+    std::shared_ptr<EncodingCache> encodings_;   // style encodings by clip path, for this model
 };
 
 // The shipped model: assets/models/flowstyle.fsm, else the first *.fsm there (sorted);

@@ -6,6 +6,18 @@
 
 namespace fs::gui {
 
+Result<Scene> make_scene() {
+    auto backdrop = render::Backdrop::create();
+    if (!backdrop) return backdrop.error();
+    auto grid = render::FloorGrid::create();
+    if (!grid) return grid.error();
+    auto path = render::FloorPath::create();
+    if (!path) return path.error();
+    auto skeleton = render::SkeletonRenderer::create();
+    if (!skeleton) return skeleton.error();
+    return Scene{std::move(backdrop).value(), std::move(grid).value(), std::move(path).value(), std::move(skeleton).value()};
+}
+
 namespace {
 
 const glm::vec3 kCentreColor(0.80f, 0.80f, 0.83f);

@@ -30,6 +30,9 @@ struct Scene {
     render::SkeletonRenderer skeleton;
 };
 
+// Compiles the scene's shaders and buffers (needs the GL context); the first failure.
+Result<Scene> make_scene();
+
 struct ViewSettings {
     bool shadows = true;
     bool axes = true;

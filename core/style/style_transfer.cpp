@@ -46,6 +46,32 @@ void row_statistics(const float* z, int frames, std::vector<float>& mean, std::v
     }
 }
 
+// The first `frames` frames of a result's features: C's raw controls and start state (the
+// content's root trajectory) with the synthesized poses un-standardized.
+PoseFeatures result_features(const flow::FeatureStats& stats, const PoseFeatures& raw, const std::vector<float>& poses_std,
+                             int frames) {
+    PoseFeatures f;
+    f.num_frames = frames;
+    f.fps = raw.fps;
+    f.start = raw.start;
+    f.poses.assign(poses_std.begin(), poses_std.begin() + static_cast<ptrdiff_t>(frames) * kPoseDim);
+    f.controls.assign(raw.controls.begin(), raw.controls.begin() + static_cast<ptrdiff_t>(frames) * kControlDim);
+    destandardize(stats, f.poses.data(), nullptr, frames);
+    return f;
+}
+
+// Those features in the world, carrying C's mapping and units (export restores them).
+CanonicalMotion result_motion(const PoseFeatures& features, const CanonicalMotion& content) {
+    CanonicalMotion m;
+    m.num_frames = features.num_frames;
+    m.fps = kCanonicalFps;
+    m.positions = features_to_world(features);
+    m.mapping = content.mapping;
+    m.units = content.units;
+    m.source_fps = content.source_fps;
+    return m;
+}
+
 }  // namespace
 
 bool latent_source_from_name(const std::string& name, LatentSource& out) {
@@ -217,18 +243,12 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
                   out.poses_std.begin() + static_cast<ptrdiff_t>(done + tau) * kPoseDim);
         done += len;
         if (options.progress) options.progress->store(static_cast<float>(done) / static_cast<float>(steps), std::memory_order_relaxed);
+        if (options.on_frames && done < steps) options.on_frames(result_motion(result_features(stats, raw, out.poses_std, tau + done), content));
     }
     if (!all_finite(out.poses_std)) return make_error("synthesis produced non-finite poses (the latents or model are out of range)");
 
-    out.features = raw;   // C's raw controls and start state: the content's root trajectory
-    out.features.poses = out.poses_std;
-    destandardize(stats, out.features.poses.data(), nullptr, n);
-    out.motion.num_frames = n;
-    out.motion.fps = kCanonicalFps;
-    out.motion.positions = features_to_world(out.features);
-    out.motion.mapping = content.mapping;
-    out.motion.units = content.units;
-    out.motion.source_fps = content.source_fps;
+    out.features = result_features(stats, raw, out.poses_std, n);
+    out.motion = result_motion(out.features, content);
     const bool from_sequence = options.latents == LatentSource::sequence && alpha != 0.0f;
     out.style_frames_used = from_sequence ? std::min(style.frames, steps) : 0;
     out.cycled = from_sequence && style.frames < steps;

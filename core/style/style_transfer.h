@@ -33,6 +33,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,12 @@ struct TransferOptions {
     std::atomic<float>* progress = nullptr;
     const std::atomic<bool>* cancel = nullptr;
     int chunk_frames = 16;          // frames per synthesize() call between progress updates
+    // Partial output (the GUI's progressive Result viewport): called on the synthesizing
+    // thread after every chunk with the frames finished so far, frames [0, ready) of the
+    // result's motion (world positions, bit-identical to those frames of the final
+    // StyleResult::motion: the root trajectory is integrated causally). Null: no calls.
+    // Costs one features_to_world of `ready` frames per chunk.
+    std::function<void(const CanonicalMotion& partial)> on_frames;
 };
 
 struct StyleResult {

@@ -263,3 +263,29 @@ TEST_CASE("a blend with one weight 1 equals that style; weights are normalised",
     CHECK_FALSE(fs::style::blend_styles({*ea, *eb}, {-1.0f, 2.0f}).ok());
     CHECK_FALSE(fs::style::blend_styles({*ea, fs::style::StyleEncoding{}}, {1.0f, 1.0f}).ok());
 }
+
+TEST_CASE("partial frames arrive per chunk, growing, equal to the final motion's first frames", "[style][partial]") {
+    Fixture fx = make_fixture();
+    auto enc = fs::style::encode_style(fx.model, fx.stats, fx.clip);
+    REQUIRE(enc.ok());
+    std::vector<fs::CanonicalMotion> parts;
+    fs::style::TransferOptions opt;
+    opt.chunk_frames = 7;
+    opt.on_frames = [&](const fs::CanonicalMotion& m) { parts.push_back(m); };
+    auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
+    REQUIRE(r.ok());
+    const int tau = fx.model.config().context, steps = fx.clip.num_frames - tau;
+    const bool chunked = fx.model.config().synthesis_chunkable();
+    // One call per chunk but the last (that one is the result itself).
+    REQUIRE(static_cast<int>(parts.size()) == (chunked ? (steps + 6) / 7 - 1 : 0));
+    int prev = tau;
+    for (const fs::CanonicalMotion& m : parts) {
+        CHECK(m.num_frames > prev);
+        prev = m.num_frames;
+        REQUIRE(m.positions.size() == static_cast<size_t>(m.num_frames) * fs::kCanonicalJoints);
+        double err = 0;
+        for (size_t i = 0; i < m.positions.size(); ++i) err = std::max(err, (m.positions[i] - r->motion.positions[i]).norm());
+        CHECK(err == 0.0);
+        CHECK(m.mapping.rig == r->motion.mapping.rig);
+    }
+}

@@ -1,0 +1,136 @@
+#include "app/gui/app_state.h"
+
+#include "app/gui/latent_directions.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace fs::gui {
+
+namespace {
+void copy_to(std::array<char, 1024>& buf, const std::string& s) {
+    const size_t n = std::min(s.size(), buf.size() - 1);
+    std::memcpy(buf.data(), s.data(), n);
+    buf[n] = '\0';
+}
+}  // namespace
+
+void AppState::request(int slot, const std::string& path) {
+    Choices next = choices;
+    (slot == kStyleSlot ? next.style_path : next.content_path) = Library::normal_path(path);
+    if (slot == kStyleSlot) next.map_active = false;   // a clip chosen outright ends the scrub
+    library.add_file(path);
+    apply(next);
+    commit();
+}
+
+void AppState::request_model(const std::string& path) {
+    synth.request_model(path);
+    library.set_model(path);
+    copy_to(model_edit, path);
+}
+
+void AppState::apply(const Choices& next) {
+    const Choices prev = choices;
+    choices = next;
+    if (next.style_path != prev.style_path && !next.style_path.empty()) {
+        slots[kStyleSlot].request(next.style_path);
+        copy_to(path_edit[kStyleSlot], next.style_path);
+    }
+    if (next.content_path != prev.content_path && !next.content_path.empty()) {
+        slots[kContentSlot].request(next.content_path);
+        copy_to(path_edit[kContentSlot], next.content_path);
+    }
+    if (!(next == prev)) synth_dirty = true;
+}
+
+void AppState::set_map_cursor(float x, float y) {
+    Choices next = choices;
+    next.map_active = true;
+    next.map_x = std::clamp(x, 0.0f, 1.0f);
+    next.map_y = std::clamp(y, 0.0f, 1.0f);
+    apply(next);
+}
+
+void AppState::pick_map_style(int entry) {
+    const LibraryMap& m = library.map();
+    Choices next = choices;
+    next.style_path = library.entries()[static_cast<size_t>(entry)].path;
+    next.map_active = false;
+    for (size_t i = 0; i < m.entries.size(); ++i)
+        if (m.entries[i] == entry) {
+            next.map_x = m.xy[2 * i];
+            next.map_y = m.xy[2 * i + 1];
+        }
+    apply(next);
+    commit();
+}
+
+MapWeights AppState::map_weights() const {
+    const LibraryMap& m = library.map();
+    if (m.xy.empty()) return {};
+    MapWeights w = kernel_weights(m.xy, choices.map_x, choices.map_y, default_bandwidth(static_cast<int>(m.entries.size())));
+    for (int& i : w.index) i = m.entries[static_cast<size_t>(i)];   // points -> library entries
+    return w;
+}
+
+bool AppState::can_synthesize() const {
+    const LoadedClip* s = slots[kStyleSlot].clip();
+    const LoadedClip* c = slots[kContentSlot].clip();
+    const bool style = choices.map_active ? !library.map().xy.empty() : (s && s->motion);
+    return synth.has_model() && c && c->motion && style;
+}
+
+void AppState::synthesize() {
+    synth_dirty = false;
+    if (!can_synthesize()) return;
+    const LoadedClip* s = slots[kStyleSlot].clip();
+    const LoadedClip* c = slots[kContentSlot].clip();
+    // The UI's own copy of a clip when it has one (no second read).
+    auto source = [&](const std::string& path, float w) {
+        StyleSource src{path, nullptr, w};
+        for (const ClipSlot& slot : slots)
+            if (slot.clip() && slot.clip()->motion && Library::normal_path(slot.clip()->path) == path) src.motion = slot.clip()->motion;
+        return src;
+    };
+    SynthRequest r;
+    if (choices.map_active) {
+        const MapWeights w = map_weights();
+        for (size_t i = 0; i < w.index.size(); ++i)
+            r.styles.push_back(source(library.entries()[static_cast<size_t>(w.index[i])].path, w.weight[i]));
+    } else {
+        r.styles.push_back(source(Library::normal_path(s->path), 1.0f));
+    }
+    r.style_name = r.styles.front().path;
+    if (!choices.blend_path.empty() && choices.blend_weight > 0.0f) {
+        for (StyleSource& src : r.styles) src.weight *= 1.0f - choices.blend_weight;
+        r.styles.push_back(source(choices.blend_path, choices.blend_weight));
+    }
+    r.content = c->motion;
+    r.content_clip = c->source;
+    r.content_name = c->path;
+    r.zero_init = zero_init;
+    r.temperature = choices.temperature;
+    r.strength = choices.strength;
+    r.latents = static_cast<style::LatentSource>(std::clamp(choices.latents, 0, 2));
+    r.seed = choices.seed;
+    r.edit = sliders_to_edit(library.map().pca, choices.sliders);
+    synth.request(std::move(r));
+    // Default export name in the working folder (never next to the inputs, which may be
+    // read-only or the app's own sample clips).
+    if (export_edit[0] == '\0') copy_to(export_edit, c->name + "_as_" + (s ? s->name : std::string("map")) + ".bvh");
+}
+
+Status AppState::export_result(const std::string& path) {
+    Status st = synth.export_bvh(path, export_canonical, export_restore_fps);
+    export_ok = st.ok();
+    export_status = st ? "Wrote " + path : st.error().str();
+    return st;
+}
+
+const LoadedClip* AppState::result_clip() const {
+    if (const LoadedClip* p = synth.partial()) return p;
+    return synth.output() ? &synth.output()->clip : nullptr;
+}
+
+}  // namespace fs::gui

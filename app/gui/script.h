@@ -1,0 +1,37 @@
+// The scripted mode's commands (`flowstyle --script FILE`), one per line:
+//   load PATH          a clip into the library
+//   style PATH         content PATH
+//   map X Y            the style map's cursor, X and Y in 0..1 over the map's extent
+//   slider K VALUE     latent slider K (1-based) at VALUE standard deviations
+//   strength A         temperature T        seed N        blend PATH W
+//   undo               redo
+//   wait               until every load, the library and synthesis are done
+//   frame N            the playhead to frame N (pauses playback)
+//   export PATH        screenshot PATH.png        quit
+// Blank lines and lines starting with '#' are skipped. A PATH is the rest of the line
+// (spaces allowed; blend's weight is the last word). Parsing checks the whole file first:
+// an unknown command or a bad argument is an error naming FILE:LINE before anything runs.
+// Running them is script_runner.h.
+#pragma once
+
+#include "core/common/error.h"
+
+#include <string>
+#include <vector>
+
+namespace fs::gui {
+
+struct ScriptCommand {
+    enum class Kind { Load, Style, Content, Map, Slider, Strength, Temperature, Seed, Blend, Undo, Redo, Wait, Frame, Export, Screenshot, Quit };
+    Kind kind = Kind::Quit;
+    int line = 0;           // 1-based line in the file
+    std::string text;       // the line as written (trimmed), for the printed report
+    std::string path;       // load, style, content, blend, export, screenshot
+    double a = 0, b = 0;    // map X Y; slider VALUE (a) and K (b); strength; temperature; seed; blend W; frame N
+};
+
+// `source` names the script in errors.
+Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const std::string& source);
+Result<std::vector<ScriptCommand>> read_script(const std::string& path);
+
+}  // namespace fs::gui

@@ -286,7 +286,8 @@ void Editor::capture(int fb_w, int fb_h) {
 
 void Editor::frame_done(std::chrono::steady_clock::time_point frame_start) {
     if (frames_total_++ == 0) stats_.first_frame_drawn();
-    stats_.frame(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count(), app_.timeline.playing);
+    stats_.frame(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count(), app_.timeline.playing,
+                 !loads_done() || app_.library.busy());
 }
 
 int Editor::finish(int fb_w, int fb_h) {

@@ -29,6 +29,7 @@ void draw_latent_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     const analysis::Pca& pca = app.library.map().pca;
     Choices next = app.choices;
     const float label_w = 118.0f;
+    ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(6.0f, 3.0f));   // compact: every control fits at 900 px
     ImGui::PushItemWidth(-label_w);
 
     if (pca.k == 0) ImGui::TextDisabled("Principal directions appear once the library is embedded.");
@@ -44,14 +45,11 @@ void draw_latent_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
         follow(app, ch, next);
         ImGui::PopID();
     }
-    if (pca.k > 0) {
-        if (ImGui::SmallButton("Reset sliders")) {
-            next.sliders.fill(0.0f);
-            app.apply(next);
-            app.commit();
-        }
+    if (pca.k > 0 && ImGui::SmallButton("Reset sliders")) {
+        next.sliders.fill(0.0f);
+        app.apply(next);
+        app.commit();
     }
-    ImGui::Separator();
     follow(app, ImGui::SliderFloat("Strength", &next.strength, 0.0f, 2.0f, "%.2f"), next);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("0 = the content's own latents (the content unchanged), 1 = the style's, > 1 exaggerates");
     follow(app, ImGui::SliderFloat("Temperature", &next.temperature, 0.0f, 1.5f, "%.2f"), next);
@@ -79,9 +77,9 @@ void draw_latent_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
         app.apply(next);
         app.commit();
     }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("A new seed in the sampled mode: the model is probabilistic, every seed is another take");
     ImGui::SameLine();
     ImGui::TextUnformatted("Seed");
-    if (next.latents != 2) ImGui::TextDisabled("The seed draws takes in the sampled mode.");
 
     ImGui::Separator();
     const std::string blend_name = next.blend_path.empty() ? std::string("none") : std::filesystem::path(next.blend_path).stem().string();
@@ -106,6 +104,7 @@ void draw_latent_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     follow(app, ImGui::SliderFloat("Blend weight", &next.blend_weight, 0.0f, 1.0f, "%.2f"), next);
     ImGui::EndDisabled();
     ImGui::PopItemWidth();
+    ImGui::PopStyleVar();
 
     // Where the job is: the Result fills in as frames arrive.
     const Synthesizer& sy = app.synth;

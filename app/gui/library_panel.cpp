@@ -21,6 +21,13 @@ bool matches(const LibraryEntry& e, const std::string& filter) {
     return lower(e.name + " " + e.labels.style + " " + e.labels.content + " " + e.rig).find(filter) != std::string::npos;
 }
 
+// "dataset-2_walk_elderly_001" -> "dataset-2 #001"; other names as they are.
+std::string short_name(const LibraryEntry& e) {
+    if (!e.labels.labelled()) return e.name;
+    const size_t first = e.name.find('_'), last = e.name.rfind('_');
+    return e.name.substr(0, first) + " #" + e.name.substr(last + 1);
+}
+
 }  // namespace
 
 void add_library_folder(AppState& app, const std::string& folder) {
@@ -76,12 +83,11 @@ void draw_library_panel(AppState& app) {
     const std::string filter = lower(app.library_filter.data());
     constexpr ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV |
                                       ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_Resizable;
-    if (!ImGui::BeginTable("library", 5, flags, ImVec2(0, std::max(ImGui::GetContentRegionAvail().y, 120.0f)))) return;
+    if (!ImGui::BeginTable("library", 4, flags, ImVec2(0, std::max(ImGui::GetContentRegionAvail().y, 120.0f)))) return;
     ImGui::TableSetupScrollFreeze(0, 1);
-    ImGui::TableSetupColumn("Clip", ImGuiTableColumnFlags_WidthStretch, 3.0f);
-    ImGui::TableSetupColumn("Style", ImGuiTableColumnFlags_WidthStretch, 1.4f);
-    ImGui::TableSetupColumn("Content", ImGuiTableColumnFlags_WidthStretch, 1.6f);
-    ImGui::TableSetupColumn("Rig", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    ImGui::TableSetupColumn("Clip", ImGuiTableColumnFlags_WidthStretch, 1.3f);
+    ImGui::TableSetupColumn("Style / content", ImGuiTableColumnFlags_WidthStretch, 2.2f);
+    ImGui::TableSetupColumn("Rig", ImGuiTableColumnFlags_WidthStretch, 0.8f);
     ImGui::TableSetupColumn("Use as", ImGuiTableColumnFlags_WidthFixed, 48.0f);
     ImGui::TableHeadersRow();
     const std::string& style_path = app.choices.style_path;
@@ -94,31 +100,35 @@ void draw_library_panel(AppState& app) {
         ImGui::TableSetColumnIndex(0);
         const bool failed = e.state == LibraryEntry::State::Failed;
         const bool current = e.path == style_path || e.path == content_path;
+        // Labelled clips show the rest of their name (set and take): the labels have columns.
+        const std::string shown = short_name(e);
         if (failed)
-            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", e.name.c_str());
+            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", shown.c_str());
         else if (current)
-            ImGui::TextColored(ImVec4(0.98f, 0.78f, 0.35f, 1.0f), "%s", e.name.c_str());
+            ImGui::TextColored(ImVec4(0.98f, 0.78f, 0.35f, 1.0f), "%s", shown.c_str());
         else
-            ImGui::TextUnformatted(e.name.c_str());
+            ImGui::TextUnformatted(shown.c_str());
         if (ImGui::IsItemHovered()) {
             ImGui::BeginTooltip();
             ImGui::PushTextWrapPos(520.0f);
-            ImGui::TextUnformatted(e.path.c_str());
+            ImGui::TextUnformatted(e.name.c_str());
+            ImGui::TextDisabled("%s", e.path.c_str());
             if (failed) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", e.error.c_str());
             if (e.frames > 0) ImGui::Text("%d frames", e.frames);
             ImGui::PopTextWrapPos();
             ImGui::EndTooltip();
         }
         ImGui::TableSetColumnIndex(1);
-        ImGui::TextUnformatted(e.labels.style.empty() ? "-" : e.labels.style.c_str());
+        if (e.labels.labelled())
+            ImGui::Text("%s  %s", e.labels.style.c_str(), e.labels.content.c_str());
+        else
+            ImGui::TextDisabled("unlabelled");
         ImGui::TableSetColumnIndex(2);
-        ImGui::TextUnformatted(e.labels.content.empty() ? "-" : e.labels.content.c_str());
-        ImGui::TableSetColumnIndex(3);
         if (e.state == LibraryEntry::State::Waiting)
             ImGui::TextDisabled("...");
         else
             ImGui::TextUnformatted(e.rig.empty() ? "?" : e.rig.c_str());
-        ImGui::TableSetColumnIndex(4);
+        ImGui::TableSetColumnIndex(3);
         ImGui::BeginDisabled(failed);
         if (ImGui::SmallButton("S")) app.request(kStyleSlot, e.path);
         if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Use as the style");

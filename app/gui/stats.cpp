@@ -29,8 +29,10 @@ double ms_since_process_start() {
     return -1;
 }
 
-void FrameStats::frame(double ms, bool playing) {
-    if (frames_++ > 0 && playing) playing_ms_.push_back(ms);
+void FrameStats::frame(double ms, bool playing, bool background_work) {
+    if (frames_++ == 0 || !playing) return;
+    playing_ms_.push_back(ms);
+    if (!background_work) idle_ms_.push_back(ms);
 }
 
 void FrameStats::first_frame_drawn() {
@@ -40,15 +42,19 @@ void FrameStats::first_frame_drawn() {
 std::string FrameStats::json(const Synthesizer& synth) const {
     nlohmann::json j;
     auto or_null = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
-    if (playing_ms_.empty()) {
-        j["frame_ms_mean"] = nullptr;
-        j["frame_ms_p95"] = nullptr;
-    } else {
-        std::vector<double> v = playing_ms_;
+    auto summarise = [&](std::vector<double> v, const char* mean, const char* p95) {
+        if (v.empty()) {
+            j[mean] = nullptr;
+            j[p95] = nullptr;
+            return;
+        }
         std::sort(v.begin(), v.end());
-        j["frame_ms_mean"] = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-        j["frame_ms_p95"] = v[std::min(v.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(v.size())))];
-    }
+        j[mean] = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+        j[p95] = v[std::min(v.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(v.size())))];
+    };
+    summarise(playing_ms_, "frame_ms_mean", "frame_ms_p95");
+    summarise(idle_ms_, "frame_ms_idle_mean", "frame_ms_idle_p95");
+    j["frames_idle"] = idle_ms_.size();
     j["frames_playing"] = playing_ms_.size();
     j["edit_to_first_frame_ms"] = or_null(synth.edit_to_first_frame_ms());
     j["edit_to_complete_ms"] = or_null(synth.edit_to_complete_ms());

@@ -2,7 +2,10 @@
 // one JSON line:
 //   frame_ms_mean, frame_ms_p95   wall time of one loop iteration (events, UI, three
 //                                 viewports, ImGui, swap) over the frames drawn while the
-//                                 timeline played, the first drawn frame excluded
+//                                 timeline played, the first drawn frame excluded;
+//                                 frame_ms_idle_mean / _p95 over those of them drawn while no
+//                                 load, embedding or synthesis ran (the drawing alone: on a
+//                                 small machine the workers share the cores with llvmpipe)
 //   edit_to_first_frame_ms        the last edit (a synthesis request) to its first frames
 //                                 arriving in the Result viewport (Synthesizer)
 //   edit_to_complete_ms           the last edit to its complete result
@@ -21,12 +24,12 @@ class Synthesizer;
 
 class FrameStats {
 public:
-    void frame(double ms, bool playing);
+    void frame(double ms, bool playing, bool background_work);
     void first_frame_drawn();   // once, after the first swap
     std::string json(const Synthesizer& synth) const;
 
 private:
-    std::vector<double> playing_ms_;
+    std::vector<double> playing_ms_, idle_ms_;
     int frames_ = 0;
     double startup_ms_ = -1;
 };

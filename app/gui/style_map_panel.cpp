@@ -109,7 +109,7 @@ void draw_style_map_panel(AppState& app, const ImVec2& pos, const ImVec2& size) 
                     dl->AddLine(cursor, to_screen(m.xy[2 * static_cast<size_t>(i)], m.xy[2 * static_cast<size_t>(i) + 1]),
                                 IM_COL32(255, 255, 255, static_cast<int>(40 + 200 * w.weight[j])), 1.0f + 2.0f * w.weight[j]);
     }
-    const float r = std::clamp(side / 90.0f, 3.0f, 6.0f);
+    const float r = std::clamp(side / 60.0f, 4.0f, 7.0f);
     for (int i = 0; i < n; ++i) {
         const ImVec2 s = to_screen(m.xy[2 * static_cast<size_t>(i)], m.xy[2 * static_cast<size_t>(i) + 1]);
         dl->AddCircleFilled(s, i == hover_point ? r + 2.0f : r, colour_of(m.entries[static_cast<size_t>(i)]));

@@ -165,7 +165,12 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
     if (target_.texture() == 0) return;
     const DisplayMotion* d = clip && clip->display.num_frames > 0 ? &clip->display : nullptr;
     const int f = d ? std::clamp(frame, 0, d->num_frames - 1) : 0;
-    if (d && follow) camera.follow(d->root_position(f), dt_s);
+    if (d && follow) {
+        // A jump of the playhead (a seek, a new clip) snaps; playback glides.
+        const glm::vec3 root = d->root_position(f);
+        const float gap = glm::length(glm::vec2(root.x - camera.target.x, root.z - camera.target.z));
+        camera.follow(root, dt_s, gap > 0.35f * camera.distance ? 0.0f : 0.25f);
+    }
 
     target_.bind();
     glClearColor(kBackground.r, kBackground.g, kBackground.b, kBackground.a);

@@ -2,13 +2,18 @@
 """Check a screenshot PNG without third-party modules (zlib only).
 
 usage: png_check.py FILE.png WIDTH HEIGHT [--skeleton-in X0 X1 ...] [--empty-in X0 X1]
+                    [--map-in X0 X1 Y0 Y1]
 
 Decodes 8-bit RGB/RGBA PNGs (all five row filters), checks the size, that the picture is
 not blank (many distinct colours, real contrast) and, for each --skeleton-in column band
 given as fractions of the width (rows 12%-85% of the height, where the 3D views are), that both limb tints are drawn there: warm orange
 (left limbs) and cool blue (right limbs). --empty-in is the control: a band that must have
 next to none of either (the world axes are also red and blue, but not these hues).
+--map-in is the style map's rectangle (fractions of width and height): it must show points
+of at least three label colours (saturated pixels in three of twelve hue sectors, each
+sector at least 12 pixels: three dots of radius 4 or more).
 """
+import colorsys
 import struct
 import sys
 import zlib
@@ -60,13 +65,15 @@ def decode(path):
 
 def main():
     path, want_w, want_h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-    bands, empty = [], []
+    bands, empty, map_rect = [], [], []
     args, target = sys.argv[4:], None
     for a in args:
         if a == "--skeleton-in":
             target = bands
         elif a == "--empty-in":
             target = empty
+        elif a == "--map-in":
+            target = map_rect
         else:
             target.append(float(a))
     bands = list(zip(bands[0::2], bands[1::2]))
@@ -116,6 +123,21 @@ def main():
         print(f"  control band {x0f:.2f}-{x1f:.2f}: {warm} warm px, {cool} cool px")
         if warm > 30 or cool > 30:
             raise SystemExit(f"{path}: limb colours found in band {x0f:.2f}-{x1f:.2f}, which should be empty")
+
+    if map_rect:
+        x0, x1, y0, y1 = int(map_rect[0] * w), int(map_rect[1] * w), int(map_rect[2] * h), int(map_rect[3] * h)
+        sectors = [0] * 12
+        for y in range(y0, y1):
+            r = rows[y]
+            for x in range(x0, x1):
+                R, G, B = r[x * bpp], r[x * bpp + 1], r[x * bpp + 2]
+                if max(R, G, B) > 120 and max(R, G, B) - min(R, G, B) > 70:
+                    hue = colorsys.rgb_to_hsv(R / 255, G / 255, B / 255)[0]
+                    sectors[int(hue * 12) % 12] += 1
+        filled = sum(1 for c in sectors if c >= 12)
+        print(f"  map {map_rect}: saturated px per hue sector {sectors}, {filled} sectors with points")
+        if filled < 3:
+            raise SystemExit(f"{path}: the style map shows fewer than three label colours")
 
 
 if __name__ == "__main__":

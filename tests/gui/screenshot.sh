@@ -13,7 +13,7 @@ cat "$TMP/stderr.txt"
 
 # Layout: clips panel is the left 24% (>= 300 px), then three equal viewports; the style
 # and content viewports are the first two; the result viewport (no model yet) is the control.
-"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1200 700 --skeleton-in 0.26 0.50 0.51 0.75 --empty-in 0.76 1.0
+"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1200 700 --skeleton-in 0.24 0.41 0.42 0.59 --empty-in 0.61 0.78
 
 "$PY" - "$TMP/state.json" <<'PYEOF'
 import json, sys

@@ -44,7 +44,7 @@ TEST_CASE("every command of the scripted mode parses", "[gui][script]") {
     CHECK(c[12].a == 12);
     CHECK(c[14].path == "shot.png");
     CHECK(c[15].kind == K::Quit);
-    CHECK(c[15].line == 19);
+    CHECK(c[15].line == 18);
 }
 
 TEST_CASE("bad scripts name the file and line", "[gui][script]") {

@@ -24,7 +24,7 @@ cat "$TMP/stderr.txt"
 [ -s "$TMP/result.bvh" ] || { echo "no exported result"; exit 1; }
 
 # All three viewports (style, content, result) show a skeleton with both limb tints.
-"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1200 700 --skeleton-in 0.26 0.50 0.51 0.75 0.76 1.0
+"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1200 700 --skeleton-in 0.24 0.41 0.42 0.59 0.61 0.78
 
 "$BIN_DIR/flowstyle-cli" info "$TMP/result.bvh" --json > "$TMP/info.json"
 "$BIN_DIR/flowstyle-cli" info "$CONTENT" --json > "$TMP/info_c.json"

@@ -1,5 +1,5 @@
 // The scripted mode's commands (`flowstyle --script FILE`), one per line:
-//   load PATH          a clip into the library
+//   load PATH          a clip into the library (a folder: every .bvh under it, as if dropped)
 //   style PATH         content PATH
 //   map X Y            the style map's cursor, X and Y in 0..1 over the map's extent
 //   slider K VALUE     latent slider K (1-based) at VALUE standard deviations

@@ -100,6 +100,28 @@ void ScriptRunner::step(AppState& app) {
 void ScriptRunner::run(AppState& app, const ScriptCommand& c) {
     switch (c.kind) {
     case K::Load: {
+        std::error_code ec;
+        if (std::filesystem::is_directory(c.path, ec)) {   // a folder, as if dropped on the window
+            if (!issued_) {
+                auto added = app.library.add_folder(c.path);
+                if (!added) return fail(app, c, added.error().str());
+                issued_ = true;
+                return;
+            }
+            if (app.library.busy()) return;
+            const auto& es = app.library.entries();
+            const std::string dir = Library::normal_path(c.path);
+            int clips = 0, failed = 0, cached = 0;
+            for (const LibraryEntry& e : es)
+                if (e.folder == dir) {
+                    ++clips;
+                    failed += e.state == LibraryEntry::State::Failed;
+                    cached += e.from_cache;
+                }
+            return ok(c, std::to_string(clips) + " clips in the library, " + std::to_string(failed) + " refused, " +
+                             std::to_string(cached) + " codes from the cache, " + std::to_string(app.library.map().entries.size()) +
+                             " on the map");
+        }
         const int i = app.library.add_file(c.path);
         const LibraryEntry& e = app.library.entries()[static_cast<size_t>(i)];
         if (!app.library.has_model()) {

@@ -14,6 +14,11 @@ bool all_of(const std::string& s, int (*pred)(int)) {
 
 int is_word(int c) { return std::islower(c) || c == '-'; }
 
+// Lower-case words joined by single hyphens: "walk", "walk-turn-left", "not-confident".
+bool hyphenated(const std::string& s) {
+    return all_of(s, is_word) && s.front() != '-' && s.back() != '-' && s.find("--") == std::string::npos;
+}
+
 }  // namespace
 
 ClipLabels parse_clip_labels(const std::string& file_name) {
@@ -32,7 +37,7 @@ ClipLabels parse_clip_labels(const std::string& file_name) {
     }
     ClipLabels out;
     if (parts.size() != 4 || parts[0].rfind("dataset-", 0) != 0 || !all_of(parts[0].substr(8), std::isdigit) ||
-        !all_of(parts[1], is_word) || parts[1].front() == '-' || parts[1].back() == '-' || !all_of(parts[2], std::islower) ||
+        !hyphenated(parts[1]) || !hyphenated(parts[2]) ||
         !all_of(parts[3], std::isdigit))
         return out;
     out.content = parts[1];

@@ -1,6 +1,6 @@
 // Style and content labels of a clip, from its file name where it follows the Bandai
-// Namco dataset's pattern "dataset-<N>_<content>_<style>_<take>.bvh" (content may hold
-// hyphens, e.g. "walk-turn-left"; style is one word; take is digits). Other names give
+// Namco dataset's pattern "dataset-<N>_<content>_<style>_<take>.bvh": content and style
+// are lower-case words joined by hyphens ("walk-turn-left", "not-confident"), take is digits. Other names give
 // empty labels: the Library shows them unlabelled and the map colours them grey.
 #pragma once
 

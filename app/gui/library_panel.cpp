@@ -21,11 +21,11 @@ bool matches(const LibraryEntry& e, const std::string& filter) {
     return lower(e.name + " " + e.labels.style + " " + e.labels.content + " " + e.rig).find(filter) != std::string::npos;
 }
 
-// "dataset-2_walk_elderly_001" -> "dataset-2 #001"; other names as they are.
+// "dataset-2_walk_elderly_001" -> "2 #001" (the set and the take); other names as they are.
 std::string short_name(const LibraryEntry& e) {
     if (!e.labels.labelled()) return e.name;
     const size_t first = e.name.find('_'), last = e.name.rfind('_');
-    return e.name.substr(0, first) + " #" + e.name.substr(last + 1);
+    return e.name.substr(8, first - 8) + " #" + e.name.substr(last + 1);
 }
 
 }  // namespace
@@ -85,7 +85,7 @@ void draw_library_panel(AppState& app) {
                                       ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_Resizable;
     if (!ImGui::BeginTable("library", 4, flags, ImVec2(0, std::max(ImGui::GetContentRegionAvail().y, 120.0f)))) return;
     ImGui::TableSetupScrollFreeze(0, 1);
-    ImGui::TableSetupColumn("Clip", ImGuiTableColumnFlags_WidthStretch, 1.3f);
+    ImGui::TableSetupColumn("Set/take", ImGuiTableColumnFlags_WidthStretch, 1.1f);
     ImGui::TableSetupColumn("Style / content", ImGuiTableColumnFlags_WidthStretch, 2.2f);
     ImGui::TableSetupColumn("Rig", ImGuiTableColumnFlags_WidthStretch, 0.8f);
     ImGui::TableSetupColumn("Use as", ImGuiTableColumnFlags_WidthFixed, 48.0f);

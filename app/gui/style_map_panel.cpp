@@ -10,12 +10,15 @@ namespace fs::gui {
 
 namespace {
 
-// Distinct hues for up to 12 labels (Tableau-like), then repeats; unlabelled clips are grey.
+// Distinct colours for up to 20 labels (Tableau 20: ten hues, dark and light), then
+// repeats; unlabelled clips are grey.
 ImU32 label_colour(int i) {
-    static const ImU32 palette[] = {IM_COL32(78, 161, 255, 255), IM_COL32(255, 158, 74, 255),  IM_COL32(103, 201, 97, 255),
-                                    IM_COL32(237, 102, 93, 255), IM_COL32(173, 139, 224, 255), IM_COL32(196, 156, 118, 255),
-                                    IM_COL32(237, 151, 202, 255), IM_COL32(205, 204, 93, 255), IM_COL32(109, 204, 218, 255),
-                                    IM_COL32(160, 160, 160, 255), IM_COL32(255, 214, 102, 255), IM_COL32(120, 230, 180, 255)};
+    static const ImU32 palette[] = {
+        IM_COL32(78, 161, 255, 255),  IM_COL32(255, 158, 74, 255),  IM_COL32(103, 201, 97, 255),  IM_COL32(237, 82, 83, 255),
+        IM_COL32(173, 139, 224, 255), IM_COL32(196, 140, 100, 255), IM_COL32(240, 130, 200, 255), IM_COL32(205, 204, 73, 255),
+        IM_COL32(70, 210, 220, 255),  IM_COL32(255, 214, 102, 255), IM_COL32(174, 199, 232, 255), IM_COL32(255, 187, 120, 255),
+        IM_COL32(152, 223, 138, 255), IM_COL32(255, 152, 150, 255), IM_COL32(210, 190, 240, 255), IM_COL32(140, 86, 75, 255),
+        IM_COL32(247, 182, 210, 255), IM_COL32(140, 140, 40, 255),  IM_COL32(23, 140, 160, 255),  IM_COL32(120, 90, 200, 255)};
     return i < 0 ? IM_COL32(150, 150, 150, 255) : palette[static_cast<size_t>(i) % (sizeof(palette) / sizeof(palette[0]))];
 }
 

@@ -25,14 +25,7 @@ Result<CanonicalMotion> match_posture_statistics(const CanonicalMotion& content,
                 x = mu_s + sd_s * (x - mu_c) / sd_c;
             }
         }
-    CanonicalMotion out;
-    out.num_frames = fc.num_frames;
-    out.fps = kCanonicalFps;
-    out.positions = features_to_world(fc);
-    out.mapping = content.mapping;
-    out.units = content.units;
-    out.source_fps = content.source_fps;
-    return out;
+    return features_to_motion(fc, content);
 }
 
 }  // namespace fs::eval

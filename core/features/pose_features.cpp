@@ -156,4 +156,15 @@ std::vector<Eigen::Vector3d> features_to_world(const PoseFeatures& features) {
     return world;
 }
 
+CanonicalMotion features_to_motion(const PoseFeatures& features, const CanonicalMotion& like) {
+    CanonicalMotion m;
+    m.num_frames = features.num_frames;
+    m.fps = kCanonicalFps;
+    m.positions = features_to_world(features);
+    m.mapping = like.mapping;
+    m.units = like.units;
+    m.source_fps = like.source_fps;
+    return m;
+}
+
 }  // namespace fs

@@ -71,4 +71,8 @@ std::vector<RootState> integrate_controls(const PoseFeatures& features);
 // Returns positions num_frames x 21 (metres, Y up), row-major like CanonicalMotion.
 std::vector<Eigen::Vector3d> features_to_world(const PoseFeatures& features);
 
+// features_to_world as a canonical motion (30 fps) carrying `like`'s mapping, units and
+// source frame rate, so an export of it restores that clip's rig conventions.
+CanonicalMotion features_to_motion(const PoseFeatures& features, const CanonicalMotion& like);
+
 }  // namespace fs

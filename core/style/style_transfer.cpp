@@ -60,18 +60,6 @@ PoseFeatures result_features(const flow::FeatureStats& stats, const PoseFeatures
     return f;
 }
 
-// Those features in the world, carrying C's mapping and units (export restores them).
-CanonicalMotion result_motion(const PoseFeatures& features, const CanonicalMotion& content) {
-    CanonicalMotion m;
-    m.num_frames = features.num_frames;
-    m.fps = kCanonicalFps;
-    m.positions = features_to_world(features);
-    m.mapping = content.mapping;
-    m.units = content.units;
-    m.source_fps = content.source_fps;
-    return m;
-}
-
 }  // namespace
 
 bool latent_source_from_name(const std::string& name, LatentSource& out) {
@@ -243,12 +231,12 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const flow:
                   out.poses_std.begin() + static_cast<ptrdiff_t>(done + tau) * kPoseDim);
         done += len;
         if (options.progress) options.progress->store(static_cast<float>(done) / static_cast<float>(steps), std::memory_order_relaxed);
-        if (options.on_frames && done < steps) options.on_frames(result_motion(result_features(stats, raw, out.poses_std, tau + done), content));
+        if (options.on_frames && done < steps) options.on_frames(features_to_motion(result_features(stats, raw, out.poses_std, tau + done), content));
     }
     if (!all_finite(out.poses_std)) return make_error("synthesis produced non-finite poses (the latents or model are out of range)");
 
     out.features = result_features(stats, raw, out.poses_std, n);
-    out.motion = result_motion(out.features, content);
+    out.motion = features_to_motion(out.features, content);
     const bool from_sequence = options.latents == LatentSource::sequence && alpha != 0.0f;
     out.style_frames_used = from_sequence ? std::min(style.frames, steps) : 0;
     out.cycled = from_sequence && style.frames < steps;

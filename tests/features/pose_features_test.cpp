@@ -188,3 +188,20 @@ TEST_CASE("forward -> inverse on real Bandai clips is exact to float rounding") 
     }
     CHECK(tested > 0);
 }
+
+TEST_CASE("features_to_motion is features_to_world carrying the reference clip's rig conventions") {
+    CanonicalMotion like = test::straight_walker(40, 1.3, 0.0);
+    like.mapping.rig = "mixamo";
+    like.units.unit = "inch";
+    like.units.metres_per_unit = 0.0254;
+    like.source_fps = 24.0;
+    const PoseFeatures f = compute_features(like);
+    const CanonicalMotion m = features_to_motion(f, like);
+    CHECK(m.num_frames == f.num_frames);
+    CHECK(m.fps == kCanonicalFps);
+    CHECK(m.positions == features_to_world(f));
+    CHECK(m.mapping.rig == "mixamo");
+    CHECK(m.units.unit == "inch");
+    CHECK(m.units.metres_per_unit == 0.0254);
+    CHECK(m.source_fps == 24.0);
+}

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace fs::gui {
 
@@ -75,7 +76,8 @@ void draw_library_panel(AppState& app) {
         ImGui::ProgressBar(total ? static_cast<float>(done) / static_cast<float>(total) : 0.0f, ImVec2(-1, 0), overlay);
     } else {
         const int cached = static_cast<int>(std::count_if(lib.entries().begin(), lib.entries().end(), [](const LibraryEntry& e) { return e.from_cache; }));
-        ImGui::TextDisabled("%d clips, %d on the map (%d codes from the cache)", total, static_cast<int>(lib.map().entries.size()), cached);
+        ImGui::TextDisabled("%d clips, %d on the map, %d codes cached", total, static_cast<int>(lib.map().entries.size()), cached);
+        if (ImGui::IsItemHovered() && !lib.cache_path().empty()) ImGui::SetTooltip("%s", lib.cache_path().c_str());
     }
     if (!lib.has_model()) ImGui::TextDisabled("No model: clips are not embedded.");
     if (!lib.model_error().empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", lib.model_error().c_str());
@@ -92,9 +94,16 @@ void draw_library_panel(AppState& app) {
     ImGui::TableHeadersRow();
     const std::string& style_path = app.choices.style_path;
     const std::string& content_path = app.choices.content_path;
-    for (int i = 0; i < total; ++i) {
+    // Only the visible rows are laid out (a folder of the dataset is thousands of clips).
+    std::vector<int> shown_rows;
+    for (int i = 0; i < total; ++i)
+        if (matches(lib.entries()[static_cast<size_t>(i)], filter)) shown_rows.push_back(i);
+    ImGuiListClipper clipper;
+    clipper.Begin(static_cast<int>(shown_rows.size()));
+    while (clipper.Step())
+    for (int row = clipper.DisplayStart; row < clipper.DisplayEnd; ++row) {
+        const int i = shown_rows[static_cast<size_t>(row)];
         const LibraryEntry& e = lib.entries()[static_cast<size_t>(i)];
-        if (!matches(e, filter)) continue;
         ImGui::PushID(i);
         ImGui::TableNextRow();
         ImGui::TableSetColumnIndex(0);

@@ -32,6 +32,7 @@ std::string state_json(const AppState& app, int window_width, int window_height,
             o["unmapped"] = c->mapping.unmapped;
             o["up_axis"] = up_axis_name(c->units);
             o["metres_per_unit"] = c->units.metres_per_unit;
+            o["unit"] = c->units.unit;   // core's name (UnitsAxes), the same the CLI prints
             o["display"] = c->display.source == DisplayMotion::Source::Canonical ? "canonical" : "raw_fk";
             o["display_frames"] = c->display.num_frames;
             o["display_fps"] = c->display.fps;

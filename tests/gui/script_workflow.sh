@@ -63,6 +63,7 @@ lib = s["library"]
 assert lib["map_points"] >= 11 and lib["pca_k"] >= 3, lib
 assert any(e["path"].endswith("dataset-2_run_youthful_038.bvh") and e["state"] == "embedded" for e in lib["clips"])
 assert i["frames"] == c["frames"] and i["joints"] == c["joints"] and i["channels"] == c["channels"], (i, c)
+assert s["slots"]["content"]["unit"] == c["unit"], (s["slots"]["content"]["unit"], c["unit"])   # core's unit names, as the CLI
 for k in ["frame_ms_mean", "frame_ms_p95", "edit_to_first_frame_ms", "edit_to_complete_ms", "startup_ms", "result_frames"]:
     assert k in st, (k, st)
 assert st["result_frames"] == c["frames"] * 30 // 30 or st["result_frames"] > 0, st

@@ -6,45 +6,124 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <vector>
 
 namespace fs::gui {
 
+// Encodings by clip path; shared by the transfers of one model (one transfer runs at a
+// time, the mutex only guards against one finishing while the next starts).
+struct Synthesizer::EncodingCache {
+    std::mutex mutex;
+    std::map<std::string, std::shared_ptr<const style::StyleEncoding>> by_path;
+};
+
+// The frames a running transfer has finished so far, written by its thread per chunk and
+// read by the UI thread's poll(); one per request, so a superseded transfer's chunks
+// never reach the newer request's view.
+struct Synthesizer::PartialFrames {
+    std::mutex mutex;
+    std::shared_ptr<const LoadedClip> clip;   // guarded by mutex
+    int count = 0;                            // guarded by mutex
+};
+
 namespace {
 
-// One transfer: encode the style, synthesize the content, detect the result's contacts.
-Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::LoadedModel& model, JobControl& control) {
+// The clip's encoding: from the cache, else encoded (reading the file when the UI has not
+// loaded it).
+template <class Cache>
+Result<std::shared_ptr<const style::StyleEncoding>> encoding_of(const StyleSource& src, const flow::LoadedModel& model,
+                                                                Cache& cache) {
+    {
+        std::lock_guard<std::mutex> lock(cache.mutex);
+        if (auto it = cache.by_path.find(src.path); it != cache.by_path.end()) return it->second;
+    }
+    std::shared_ptr<const CanonicalMotion> motion = src.motion;
+    if (!motion) {
+        auto clip = load_clip(src.path);
+        if (!clip) return clip.error();
+        if (!clip->motion) return file_error(src.path, "does not map to the canonical skeleton: " + clip->canonical_error);
+        motion = clip->motion;
+    }
+    auto enc = style::encode_style(model.model, model.stats, *motion);
+    if (!enc) return file_error(src.path, enc.error().message);
+    auto shared = std::make_shared<const style::StyleEncoding>(std::move(enc).value());
+    std::lock_guard<std::mutex> lock(cache.mutex);
+    cache.by_path[src.path] = shared;
+    return shared;
+}
+
+// What the Result viewport draws for `motion` (the whole result or its first frames).
+LoadedClip result_clip(const SynthRequest& request, const CanonicalMotion& motion) {
+    LoadedClip c;
+    c.path = request.content_name;
+    const std::string style_name = std::filesystem::path(request.style_name).stem().string();
+    // Short: the viewport overlay has one line for it.
+    c.name = request.styles.size() > 1 ? "as a blend of " + std::to_string(request.styles.size()) + " styles" : "as " + style_name;
+    c.source_frames = motion.num_frames;
+    c.source_fps = motion.fps;
+    c.source_joints = kCanonicalJoints;
+    c.mapping = request.content->mapping;
+    c.units = request.content->units;
+    c.canonical = true;
+    c.display = display_from_canonical(motion);
+    return c;
+}
+
+// One transfer: encode (or look up) and blend the styles, synthesize the content chunk by
+// chunk (each finished chunk into `partial`), detect the result's contacts.
+template <class Cache, class Partial>
+Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::LoadedModel& model, Cache& encodings,
+                                 Partial& partial, JobControl& control) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto enc = style::encode_style(model.model, model.stats, *request.style);
-    if (!enc) return file_error(request.style_name, enc.error().message);
+    std::vector<style::StyleEncoding> encs;
+    std::vector<float> weights;
+    for (const StyleSource& src : request.styles) {
+        if (control.cancel.load(std::memory_order_relaxed)) return cancelled_error();
+        auto enc = encoding_of(src, model, encodings);
+        if (!enc) return enc.error();
+        encs.push_back(**enc);
+        weights.push_back(src.weight);
+    }
+    if (encs.empty()) return make_error("synthesis needs at least one style clip");
+    auto blended = encs.size() == 1 ? Result<style::StyleEncoding>(std::move(encs[0])) : style::blend_styles(encs, weights);
+    if (!blended) return file_error(request.style_name, blended.error().message);
     style::TransferOptions opt;
     opt.zero_init = request.zero_init;
+    opt.edit = request.edit;
     opt.edit.temperature = request.temperature;
+    opt.strength = request.strength;
+    opt.style_start = request.style_start;
+    opt.latents = request.latents;
+    opt.seed = request.seed;
     opt.progress = &control.progress;
     opt.cancel = &control.cancel;
-    auto r = style::synthesize_content(model.model, model.stats, *enc, *request.content, opt);
+    opt.chunk_frames = 8;   // small chunks: the first frames show within a few ms
+    opt.on_frames = [&request, &partial](const CanonicalMotion& m) {
+        auto clip = std::make_shared<const LoadedClip>(result_clip(request, m));
+        std::lock_guard<std::mutex> lock(partial.mutex);
+        partial.clip = std::move(clip);
+        ++partial.count;
+    };
+    auto r = style::synthesize_content(model.model, model.stats, *blended, *request.content, opt);
     if (!r) return r.error().cancelled() ? r.error() : file_error(request.content_name, r.error().message);
     SynthOutput out;
     out.result = std::move(r).value();
     out.content = request.content;
     out.content_clip = request.content_clip;
-    out.style_latent_frames = enc->frames;
-    out.style_nll_per_dim = enc->nll_per_dim;
+    out.style_latent_frames = blended->frames;
+    out.style_nll_per_dim = blended->nll_per_dim;
     out.zero_init = request.zero_init;
     out.temperature = request.temperature;
-    LoadedClip& c = out.clip;
-    c.path = request.content_name;
+    out.strength = request.strength;
+    out.style_start = request.style_start;
+    out.styles_blended = static_cast<int>(request.styles.size());
     const std::string content = std::filesystem::path(request.content_name).stem().string();
     const std::string style_name = std::filesystem::path(request.style_name).stem().string();
-    c.name = "as " + style_name;   // short: the viewport overlay has one line for it
-    out.description = content + " in the style of " + style_name;
-    c.source_frames = out.result.motion.num_frames;
-    c.source_fps = out.result.motion.fps;
-    c.source_joints = kCanonicalJoints;
-    c.mapping = request.content->mapping;
-    c.units = request.content->units;
-    c.canonical = true;
-    c.display = display_from_canonical(out.result.motion);
+    out.description = content + " in the style of " +
+                      (request.styles.size() > 1 ? "a blend of " + std::to_string(request.styles.size()) + " clips" : style_name);
+    out.clip = result_clip(request, out.result.motion);
     // The contacts the export plants (the same detection, on the content's floor).
     auto floor = style::foot_floor(*request.content);
     auto locked = floor ? style::lock_feet(out.result.motion, *floor) : Result<style::FootLockResult>(floor.error());
@@ -53,13 +132,13 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
     else
         out.contacts_error = locked.error().str();
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    c.load_seconds = out.seconds;
+    out.clip.load_seconds = out.seconds;
     return out;
 }
 
 }  // namespace
 
-Synthesizer::Synthesizer() = default;
+Synthesizer::Synthesizer() : encodings_(std::make_shared<EncodingCache>()) {}
 Synthesizer::~Synthesizer() = default;   // jobs cancel and join in their destructors
 
 void Synthesizer::request_model(const std::string& path) {
@@ -71,18 +150,24 @@ void Synthesizer::request_model(const std::string& path) {
 
 void Synthesizer::request(SynthRequest r) {
     error_.clear();
+    first_frame_ms_ = complete_ms_ = -1;
+    last_edit_ = r.edit_time;
     if (!model_) {
         error_ = "no model loaded";
         return;
     }
-    if (!r.style || !r.content) {
+    if (r.styles.empty() || !r.content) {
         error_ = "synthesis needs a style and a content clip that map to the canonical skeleton";
         return;
     }
     // Queued behind a running transfer, which is cancelled; the newest request wins.
+    partial_frames_ = std::make_shared<PartialFrames>();
+    partial_.reset();
+    partial_seen_ = 0;
     std::string label = r.content_name;
-    job_.start([r = std::move(r), model = model_](JobControl& control) { return run_transfer(r, *model, control); },
-               std::move(label));
+    job_.start([r = std::move(r), model = model_, encodings = encodings_, partial = partial_frames_](JobControl& control) {
+        return run_transfer(r, *model, *encodings, *partial, control);
+    }, std::move(label));
 }
 
 void Synthesizer::cancel() { job_.cancel(); }
@@ -95,16 +180,32 @@ Synthesizer::Event Synthesizer::poll() {
         }
         model_ = std::make_shared<flow::LoadedModel>(std::move(*r).value());
         model_path_ = requested_model_;
+        encodings_ = std::make_shared<EncodingCache>();   // the old model's latents mean nothing to this one
         return Event::ModelLoaded;
     }
+    auto since_edit_ms = [this] {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - last_edit_).count();
+    };
     if (std::optional<Result<SynthOutput>> r = job_.poll()) {
+        partial_.reset();
         if (!*r) {
             error_ = r->error().str();
             return Event::SynthFailed;
         }
         output_ = std::make_unique<SynthOutput>(std::move(*r).value());
         ++completed_;
+        complete_ms_ = since_edit_ms();
+        if (first_frame_ms_ < 0) first_frame_ms_ = complete_ms_;
         return Event::Synthesized;
+    }
+    if (job_.busy() && partial_frames_) {
+        std::lock_guard<std::mutex> lock(partial_frames_->mutex);
+        if (partial_frames_->count != partial_seen_) {
+            partial_seen_ = partial_frames_->count;
+            partial_ = partial_frames_->clip;
+            if (first_frame_ms_ < 0) first_frame_ms_ = since_edit_ms();
+            return Event::Partial;
+        }
     }
     return Event::None;
 }

@@ -1,6 +1,7 @@
 #include "app/gui/app_state.h"
 
 #include "app/gui/latent_directions.h"
+#include "app/gui/text_field.h"
 
 #include <algorithm>
 #include <cstring>
@@ -8,14 +9,6 @@
 #include <system_error>
 
 namespace fs::gui {
-
-namespace {
-void copy_to(std::array<char, 1024>& buf, const std::string& s) {
-    const size_t n = std::min(s.size(), buf.size() - 1);
-    std::memcpy(buf.data(), s.data(), n);
-    buf[n] = '\0';
-}
-}  // namespace
 
 void AppState::request(int slot, const std::string& path, const std::string& mapping_file) {
     const size_t i = static_cast<size_t>(slot);

@@ -1,5 +1,7 @@
 #include "app/gui/file_dialog.h"
 
+#include "app/gui/text_field.h"
+
 #include <imgui.h>
 
 #include <algorithm>
@@ -9,14 +11,6 @@
 #include <system_error>
 
 namespace fs::gui {
-
-namespace {
-void copy_to(std::array<char, 1024>& buf, const std::string& s) {
-    const size_t n = std::min(s.size(), buf.size() - 1);
-    std::memcpy(buf.data(), s.data(), n);
-    buf[n] = '\0';
-}
-}  // namespace
 
 void FileDialog::show(const std::string& title, Mode mode, const std::string& folder, const std::vector<std::string>& extensions,
                       const std::string& name) {

@@ -2,6 +2,7 @@
 
 #include "app/gui/app_state.h"
 #include "app/gui/panels.h"
+#include "app/gui/text_field.h"
 #include "core/train/model_body.h"
 
 #include <imgui.h>
@@ -21,12 +22,6 @@ const ImVec4 kError(1.0f, 0.45f, 0.40f, 1.0f);
 const ImVec4 kWarn(0.98f, 0.78f, 0.35f, 1.0f);
 const ImVec4 kOk(0.50f, 0.85f, 0.55f, 1.0f);
 const char* const kConfigs[] = {"compact", "baseline", "wen2021"};
-
-void copy_to(std::array<char, 1024>& buf, const std::string& s) {
-    const size_t n = std::min(s.size(), buf.size() - 1);
-    std::memcpy(buf.data(), s.data(), n);
-    buf[n] = '\0';
-}
 
 void wrapped(const ImVec4& color, const std::string& text) {
     ImGui::PushStyleColor(ImGuiCol_Text, color);

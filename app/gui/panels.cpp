@@ -1,6 +1,7 @@
 #include "app/gui/panels.h"
 
 #include "app/gui/library_panel.h"
+#include "app/gui/text_field.h"
 
 #include <algorithm>
 #include <cmath>
@@ -21,12 +22,6 @@ const ImVec4 kOkColor(0.50f, 0.85f, 0.55f, 1.0f);
 constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                                          ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
                                          ImGuiWindowFlags_NoBringToFrontOnFocus;
-
-void copy_to(std::array<char, 1024>& buf, const std::string& s) {
-    const size_t n = std::min(s.size(), buf.size() - 1);
-    std::memcpy(buf.data(), s.data(), n);
-    buf[n] = '\0';
-}
 
 }  // namespace
 

@@ -20,6 +20,7 @@ const char* usage() {
            "                 [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]\n"
            "                 [--zero-init] [--export OUT.bvh] [--compare] [--mapping MAP.json]\n"
            "                 [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]\n"
+           "                 [--script FILE] [--stats]\n"
            "  --style, --content  clips to open (default: the sample clips in assets/clips)\n"
            "  --screenshot        after loading, run N frames (--frames, default 30), save the window, exit\n"
            "  --size              window size in pixels (default 1600x900)\n"
@@ -32,7 +33,11 @@ const char* usage() {
            "  --mapping           read the content clip with this JSON joint mapping (canonical -> source names)\n"
            "  --compare           start with the content ghosted on the result and foot contacts marked\n"
            "  --train-folder      train a new model on DIR's clips (Model tab) into --train-out,\n"
-           "                      for --train-minutes (default 5) or --train-steps; screenshots wait for it\n";
+           "                      for --train-minutes (default 5) or --train-steps; screenshots wait for it\n"
+           "  --script            run the commands in FILE (load, style, content, map X Y, slider K V, strength A,\n"
+           "                      temperature T, start W, seed N, blend PATH W, undo, redo, wait, frame N, export PATH,\n"
+           "                      screenshot PATH.png, quit), one line each; exits 1 on the first failure\n"
+           "  --stats             print frame and synthesis timings as one JSON line at exit\n";
 }
 
 Result<Options> parse_options(const std::vector<std::string>& args) {
@@ -72,14 +77,17 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
             int steps = 0;
             if (!parse_int(*v, steps, 1, 100000000)) return make_error("--train-steps: expected a count >= 1, found '" + *v + "'");
             o.train_steps = steps;
+        } else if (a == "--stats") {
+            o.stats = true;
         } else if (a == "--style" || a == "--content" || a == "--screenshot" || a == "--dump-state" || a == "--model" ||
-                   a == "--export") {
+                   a == "--export" || a == "--script") {
             auto v = value("a path");
             if (!v) return v.error();
             (a == "--style" ? o.style_path : a == "--content" ? o.content_path
                               : a == "--screenshot"         ? o.screenshot_path
                               : a == "--model"              ? o.model_path
                               : a == "--export"             ? o.export_path
+                              : a == "--script"             ? o.script_path
                                                             : o.dump_state_path) = *v;
         } else if (a == "--frames") {
             auto v = value("a frame count");
@@ -103,6 +111,8 @@ Result<Options> parse_options(const std::vector<std::string>& args) {
     }
     if (o.no_model && !o.model_path.empty()) return make_error("--model and --no-model exclude each other");
     if (o.train_folder.empty() != o.train_out.empty()) return make_error("--train-folder and --train-out go together");
+    if (!o.script_path.empty() && !o.screenshot_path.empty())
+        return make_error("--script and --screenshot exclude each other (the script has its own screenshot command)");
     return o;
 }
 

@@ -3,6 +3,7 @@
 //             [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]
 //             [--zero-init] [--export OUT.bvh] [--compare] [--mapping MAP.json]
 //             [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]
+//             [--script FILE] [--stats]
 // --screenshot runs N frames (default 30) once every requested clip has finished loading,
 // saves the whole window to OUT.png and exits 0. --dump-state writes the UI state (clips,
 // errors, timeline, synthesis) as JSON on exit, for tests. --model loads that model instead
@@ -10,7 +11,9 @@
 // ready (a screenshot run waits for synthesis). --compare starts with the Compare view on
 // (content ghosted on the result, foot contacts marked). --mapping reads the content clip
 // with a JSON joint mapping (as flowstyle-cli's --mapping). --train-folder starts training a
-// new model on the Model tab (a screenshot run waits for it to finish).
+// new model on the Model tab (a screenshot run waits for it to finish). --script runs the
+// commands of FILE (script.h) and exits with the script's status; --stats prints timing as
+// one JSON line at exit (stats.h).
 #pragma once
 
 #include "core/common/error.h"
@@ -32,6 +35,8 @@ struct Options {
     std::string train_out;
     double train_minutes = 5;
     long long train_steps = 0;   // 0 = the minutes alone
+    std::string script_path;
+    bool stats = false;
     bool zero_init = false;
     bool no_model = false;
     bool compare = false;

@@ -2,6 +2,7 @@
 
 #include "app/gui/app_state.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
@@ -43,6 +44,11 @@ std::string absolute_path(const std::string& path) {
 
 void remember_clip(AppState& app, const std::string& path) { add_recent(app.settings.recent_clips, absolute_path(path)); }
 void remember_model(AppState& app, const std::string& path) { add_recent(app.settings.recent_models, absolute_path(path)); }
+void remember_library_folder(AppState& app, const std::string& folder) {
+    std::vector<std::string>& v = app.settings.library_folders;
+    const std::string p = absolute_path(folder);
+    if (std::find(v.begin(), v.end(), p) == v.end()) v.push_back(p);
+}
 
 Status save_settings(AppState& app, int window_width, int window_height) {
     Settings& s = app.settings;

@@ -23,6 +23,8 @@ void apply_settings(AppState& app, const StartupSettings& startup, bool open_bro
 // A file opened successfully, to the front of the recent list (as an absolute path).
 void remember_clip(AppState& app, const std::string& path);
 void remember_model(AppState& app, const std::string& path);
+// A folder added to the library, kept (absolute, once) so the next start adds it again.
+void remember_library_folder(AppState& app, const std::string& folder);
 // The window size and the browser's folder into app.settings, then written atomically.
 // A file that was corrupt at start is kept as <path>.corrupt before it is replaced.
 Status save_settings(AppState& app, int window_width, int window_height);

@@ -32,6 +32,7 @@ std::string state_json(const AppState& app, int window_width, int window_height,
             o["unmapped"] = c->mapping.unmapped;
             o["up_axis"] = up_axis_name(c->units);
             o["metres_per_unit"] = c->units.metres_per_unit;
+            o["unit"] = c->units.unit;   // core's name (UnitsAxes), the same the CLI prints
             o["display"] = c->display.source == DisplayMotion::Source::Canonical ? "canonical" : "raw_fk";
             o["display_frames"] = c->display.num_frames;
             o["display_fps"] = c->display.fps;
@@ -103,6 +104,9 @@ std::string state_json(const AppState& app, int window_width, int window_height,
         result["contacts"] = o->contacts.size();
         result["contacts_error"] = o->contacts_error;
     }
+    result["strength"] = sy.output() ? sy.output()->strength : 0.0f;
+    result["styles_blended"] = sy.output() ? sy.output()->styles_blended : 0;
+    result["style_start"] = sy.output() ? sy.output()->style_start : 0.0f;
     j["result"] = result;
     j["compare"] = {{"ghost_content", app.compare.ghost_content}, {"contacts", app.compare.contacts}};
     // The Model tab's training run.
@@ -120,7 +124,22 @@ std::string state_json(const AppState& app, int window_width, int window_height,
                      {"recent_models", app.settings.recent_models},
                      {"browser_folder", app.browser.folder},
                      {"panel_width", app.settings.panel_width},
-                     {"timeline_height", app.settings.timeline_height}};
+                     {"timeline_height", app.settings.timeline_height},
+                     {"library_folders", app.settings.library_folders}};
+    const Choices& c = app.choices;
+    j["choices"] = {{"style", c.style_path},   {"content", c.content_path}, {"map_active", c.map_active},
+                    {"map_x", c.map_x},         {"map_y", c.map_y},           {"sliders", c.sliders},
+                    {"strength", c.strength},   {"temperature", c.temperature}, {"style_start", c.style_start}, {"latents", c.latents},
+                    {"seed", c.seed},           {"blend", c.blend_path},      {"blend_weight", c.blend_weight}};
+    j["history"] = {{"entries", app.history.size()}, {"can_undo", app.history.can_undo()}, {"can_redo", app.history.can_redo()}};
+    nlohmann::json lib = nlohmann::json::array();
+    for (const LibraryEntry& e : app.library.entries())
+        lib.push_back({{"path", e.path}, {"style", e.labels.style}, {"content", e.labels.content}, {"rig", e.rig},
+                       {"state", e.state == LibraryEntry::State::Embedded ? "embedded" : e.state == LibraryEntry::State::Failed ? "failed" : "waiting"},
+                       {"error", e.error}, {"from_cache", e.from_cache}});
+    const LibraryMap& m = app.library.map();
+    j["library"] = {{"clips", lib}, {"map_points", m.entries.size()}, {"map_error", m.error}, {"pca_k", m.pca.k},
+                    {"cache", app.library.cache_path()}};
     // Error messages quote file bytes, which need not be UTF-8.
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

@@ -32,7 +32,7 @@ run plain
 run mapped --mapping "$TMP/map.json" --export "$TMP/out.bvh"
 run broken --mapping "$TMP/broken.json"
 grep -q "broken.json" "$TMP/broken.err" || { cat "$TMP/broken.err"; echo "stderr does not name broken.json"; exit 1; }
-"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/mapped.png" 1200 700 --skeleton-in 0.26 0.50 0.51 0.75 0.76 1.0
+"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/mapped.png" 1200 700 --skeleton-in 0.26 0.42 0.44 0.60 0.62 0.78
 
 "$BIN_DIR/flowstyle-cli" info "$TMP/out.bvh" --json > "$TMP/out_info.json"
 "$BIN_DIR/flowstyle-cli" info "$TMP/weird.bvh" --json > "$TMP/weird_info.json"

@@ -2,7 +2,7 @@
 """Check a screenshot PNG without third-party modules (zlib only).
 
 usage: png_check.py FILE.png WIDTH HEIGHT [--skeleton-in X0 X1 ...] [--empty-in X0 X1]
-                    [--ghost-in X0 X1] [--marker-in X0 X1]
+                    [--ghost-in X0 X1] [--marker-in X0 X1] [--map-in X0 X1 Y0 Y1]
 
 Decodes 8-bit RGB/RGBA PNGs (all five row filters), checks the size, that the picture is
 not blank (many distinct colours, real contrast) and, for each --skeleton-in column band
@@ -12,7 +12,11 @@ next to none of either (the world axes are also red and blue, but not these hues
 --ghost-in: the Compare view's translucent mint skeleton is drawn in the band (green above
 red and blue, which no limb, bone, floor or axis has); --marker-in: foot-contact markers
 (yellow and lime: green as high as red, unlike the orange limbs' highlights) in the band's lower part (rows 30%-85%, below the overlay text).
+--map-in is the style map's rectangle (fractions of width and height): it must show points
+of at least three label colours (saturated pixels in three of twelve hue sectors, each
+sector at least 12 pixels: three dots of radius 4 or more).
 """
+import colorsys
 import struct
 import sys
 import zlib
@@ -64,7 +68,7 @@ def decode(path):
 
 def main():
     path, want_w, want_h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-    bands, empty, ghost, marker = [], [], [], []
+    bands, empty, ghost, marker, map_rect = [], [], [], [], []
     args, target = sys.argv[4:], None
     for a in args:
         if a == "--skeleton-in":
@@ -75,6 +79,8 @@ def main():
             target = ghost
         elif a == "--marker-in":
             target = marker
+        elif a == "--map-in":
+            target = map_rect
         else:
             target.append(float(a))
     bands = list(zip(bands[0::2], bands[1::2]))
@@ -147,6 +153,20 @@ def main():
         print(f"  marker band {x0f:.2f}-{x1f:.2f}: {n} yellow px")
         if n < 40:
             raise SystemExit(f"{path}: no foot-contact marker in band {x0f:.2f}-{x1f:.2f}")
+    if map_rect:
+        x0, x1, y0, y1 = int(map_rect[0] * w), int(map_rect[1] * w), int(map_rect[2] * h), int(map_rect[3] * h)
+        sectors = [0] * 12
+        for y in range(y0, y1):
+            r = rows[y]
+            for x in range(x0, x1):
+                R, G, B = r[x * bpp], r[x * bpp + 1], r[x * bpp + 2]
+                if max(R, G, B) > 120 and max(R, G, B) - min(R, G, B) > 70:
+                    hue = colorsys.rgb_to_hsv(R / 255, G / 255, B / 255)[0]
+                    sectors[int(hue * 12) % 12] += 1
+        filled = sum(1 for c in sectors if c >= 12)
+        print(f"  map {map_rect}: saturated px per hue sector {sectors}, {filled} sectors with points")
+        if filled < 3:
+            raise SystemExit(f"{path}: the style map shows fewer than three label colours")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 // flowstyle-cli transfer --style S.bvh[:W] [--style S2.bvh:W2 ...] --content C.bvh --out OUT.bvh
 //                        [--model M.fsm] [--strength A] [--latents sequence|statistics|sampled]
-//                        [--seed N] [--temperature T] [--zero-init] [--random-style]
+//                        [--seed N] [--temperature T] [--style-start W] [--zero-init] [--random-style]
 //                        [--canonical [--keep-30fps]] [--threads N] [--json]
 // Style transfer (core/style/style_transfer.h): the style clip's latents drive the
 // content clip's synthesis; the result is written on the content clip's own rig, feet
@@ -44,7 +44,10 @@ Error named(const std::string& path, const Error& e) {
 struct Options {
     std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence";
     std::vector<std::string> style_args;
-    double strength = 1, temperature = 1;
+    // Defaults: the start from S's first poses and temperature 0.7 measured best for style
+    // recognition on held-out pairs (bench/results/style-start.md); --style-start 0
+    // --temperature 1 is the reference transfer (../shared/spec/reference-model.md).
+    double strength = 1, temperature = 0.7, style_start = 1;
     bool zero_init = false, random_style = false, keep30 = false, canonical = false, json = false;
     uint64_t seed = 0;
     int threads = 2;
@@ -116,6 +119,7 @@ int run_transfer(const Options& o) {
     const auto t1 = std::chrono::steady_clock::now();
     style::TransferOptions opt;
     opt.zero_init = zero_init;
+    opt.style_start = random_style ? 0.0f : static_cast<float>(o.style_start);   // random latents have no start poses
     opt.latents = latents;
     opt.strength = static_cast<float>(strength);
     opt.seed = seed;
@@ -156,6 +160,7 @@ int run_transfer(const Options& o) {
         j["style_log_p_per_dim"] = -enc.nll_per_dim;
         j["cycled"] = result->cycled;
         j["zero_init"] = zero_init;
+        j["style_start"] = opt.style_start;
         j["temperature"] = temperature;
         j["content_frames"] = content->num_frames;
         j["synthesized_frames"] = result->motion.num_frames;
@@ -203,6 +208,8 @@ void declare_transfer(CLI::App& app, Options& o) {
     app.add_option("--temperature", o.temperature, "T: latent temperature")
         ->check(number_in(0, inf, false, true))->capture_default_str();
     app.add_flag("--zero-init", o.zero_init, "start from zero poses, not C's first frames");
+    app.add_option("--style-start", o.style_start, "W: start from W x S's first poses + (1 - W) x C's (or zero's)")
+        ->check(number_in(0, 1))->capture_default_str();
     app.add_flag("--canonical", o.canonical, "write the 21-joint canonical skeleton, not the content's rig");
     app.add_flag("--keep-30fps", o.keep30, "with --canonical: keep the model's 30 fps");
     add_threads(app, o.threads);

@@ -257,6 +257,10 @@ void declare_eval(CLI::App& app, Options& o) {
         ->check(CLI::IsMember({"sequence", "statistics", "sampled"}))->capture_default_str();
     app.add_option("--temperature", o.temperature, "latent temperature")
         ->check(number_in(0, inf, false, true))->capture_default_str();
+    app.add_flag("--zero-init", o.zero_init, "start from zero poses");
+    app.add_option("--style-start", o.style_start, "start from W x the style clip's first poses (TransferOptions::style_start)")
+        ->check(number_in(0, 1))->capture_default_str();
+    app.add_flag("--foot-lock", o.foot_lock, "measure the flow's output with its feet planted, as the rig export writes it");
     app.add_option("--judges", o.judges_s, "train the judges without each pair's clips, or once on all")
         ->check(CLI::IsMember({"leave-pair-out", "all"}))->capture_default_str();
     app.add_option("--test-fraction", o.test_fraction, "the held-out split (is_test_clip)")

@@ -121,6 +121,16 @@ print('eval ok:', j['seconds'], 's')
   || fail "eval --judges all (text)"
 grep -q "match_mean_spread" "$T/eval.txt" || fail "eval text lacks the baselines"
 grep -q "style space (6 clips, 3 styles): style codes silhouette" "$T/eval.txt" || fail "eval text lacks the style space"
+# The transfer variants: style start, zero start and foot lock reach the report.
+"$BIN" eval --data "$T/data" --max-pairs 1 --max-frames 60 --threads 1 --judges all --style-start 1 --foot-lock --json \
+  >"$T/eval-start.json" 2>/dev/null || fail "eval --style-start 1 --foot-lock"
+/usr/bin/python3 -c "
+import json,sys; t=json.load(open(sys.argv[1]))['transfer']
+assert t['style_start'] == 1 and t['foot_lock'] is True and t['zero_init'] is False, t
+" "$T/eval-start.json" || fail "eval --style-start / --foot-lock not in the JSON"
+"$BIN" eval --data "$T/data" --max-pairs 1 --max-frames 60 --threads 1 --judges all --zero-init >/dev/null 2>&1 \
+  || fail "eval --zero-init"
+"$BIN" eval --data "$T/data" --style-start 1.5 2>/dev/null; [ $? -eq 2 ] || fail "eval --style-start 1.5 should exit 2"
 "$BIN" eval 2>/dev/null; [ $? -eq 2 ] || fail "eval without --data should exit 2"
 "$BIN" eval --data "$T/data" --judges maybe 2>/dev/null; [ $? -eq 2 ] || fail "eval --judges maybe should exit 2"
 "$BIN" eval --data "$T/nowhere" 2>"$T/e.err"; [ $? -eq 1 ] || fail "eval on a missing folder should fail"

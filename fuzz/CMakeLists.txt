@@ -36,6 +36,7 @@ add_executable(model_file_fuzz
   model_file_fuzz.cpp
   ${FLOW_SOURCES}
   ${ROOT}/core/common/atomic_file.cpp
+  ${ROOT}/core/common/standardization.cpp
   ${ROOT}/core/common/thread_pool.cpp)
 target_include_directories(model_file_fuzz PRIVATE ${ROOT})
 target_link_libraries(model_file_fuzz PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)

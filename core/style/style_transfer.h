@@ -7,7 +7,8 @@
 //      x_t = f^-1(z_t | previously generated x, control c^C), t = tau..N_C-1, with z_t
 //      taken from S (index (t - tau) mod (N_S - tau): cycled when S is shorter). The first
 //      tau frames are C's own (standardized) poses, or zero (the training mean pose) with
-//      zero_init. Optional edit of the latents before synthesis (LatentEdit).
+//      zero_init, mixed towards S's first tau poses by TransferOptions::style_start.
+//      Optional edit of the latents before synthesis (LatentEdit).
 //      Which latents drive synthesis (TransferOptions::latents, ::strength):
 //        sequence   z^S_t, S's own sequence (the paper's transfer);
 //        statistics C's own latents z^C_t (C encoded with its own context and controls)

@@ -10,6 +10,8 @@
 // 3 an internal error, 130 interrupted (train).
 #pragma once
 
+#include "app/common/validators.h"
+
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -53,13 +55,7 @@ int fail(const std::string& message, int status = 1);
 // The same for a command line that cannot run: status 2.
 int usage_error(const std::string& message);
 
-// Validators with one wording ("--k: expected an integer in [1, 65536], got '0'"):
-// a finite number in the interval, its ends excluded where `*_open` says so;
-CLI::Validator number_in(double lo, double hi, bool lo_open = false, bool hi_open = false);
-// a whole number (decimal digits, a leading '-' only when lo < 0) in [lo, hi];
-CLI::Validator integer_in(int64_t lo, int64_t hi);
-// any unsigned 64-bit integer (seeds).
-CLI::Validator unsigned_integer();
+// Validators (number_in, integer_in, unsigned_integer): app/common/validators.h.
 
 // Options several commands share, declared with one wording.
 CLI::Option* add_out(CLI::App& app, std::string& out, const std::string& what);   // --out, required

@@ -4,13 +4,10 @@
 #include "app/cli/command.h"
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <system_error>
 
 namespace fs::cli {
 
@@ -28,13 +25,6 @@ int usage_error(const std::string& message) { return fail(message, 2); }
 
 namespace {
 
-std::string number_text(double v) {
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return b;
-}
-
 // The chosen command: the deepest subcommand the parser entered (for help and hints).
 const CLI::App* chosen(const CLI::App& app) {
     for (const CLI::App* sub : app.get_subcommands())
@@ -49,41 +39,6 @@ std::string path_of(const CLI::App* a) {
 }
 
 }  // namespace
-
-CLI::Validator number_in(double lo, double hi, bool lo_open, bool hi_open) {
-    const std::string range = std::string(lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + (hi_open ? ")" : "]");
-    return CLI::Validator(
-        [=](std::string& s) -> std::string {
-            char* end = nullptr;
-            const double v = std::strtod(s.c_str(), &end);
-            const bool ok = !s.empty() && *end == '\0' && std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-            return ok ? std::string() : "expected a number in " + range + ", got '" + s + "'";
-        },
-        range);
-}
-
-CLI::Validator integer_in(int64_t lo, int64_t hi) {
-    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    return CLI::Validator(
-        [=](std::string& s) -> std::string {
-            int64_t v = 0;
-            const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-            const bool ok = !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size() && v >= lo && v <= hi;
-            return ok ? std::string() : "expected an integer in " + range + ", got '" + s + "'";
-        },
-        range);
-}
-
-CLI::Validator unsigned_integer() {
-    return CLI::Validator(
-        [](std::string& s) -> std::string {
-            uint64_t v = 0;
-            const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-            const bool ok = !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
-            return ok ? std::string() : "expected a non-negative integer, got '" + s + "'";
-        },
-        "");
-}
 
 CLI::Option* add_out(CLI::App& app, std::string& out, const std::string& what) {
     return app.add_option("--out", out, what)->required();

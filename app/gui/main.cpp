@@ -44,12 +44,12 @@ int main(int argc, char** argv) {
     // 1. Options, and the script (checked whole before a window opens).
     auto parsed = parse_options(std::vector<std::string>(argv + 1, argv + argc));
     if (!parsed) {
-        std::fprintf(stderr, "flowstyle: %s\n%s", parsed.error().str().c_str(), usage());
+        std::fprintf(stderr, "flowstyle: %s\n(flowstyle --help lists the options)\n", parsed.error().str().c_str());
         return 2;
     }
     const Options opt = *parsed;
     if (opt.help) {
-        std::fputs(usage(), stdout);
+        std::fputs(usage().c_str(), stdout);
         return 0;
     }
     std::unique_ptr<ScriptRunner> script;

@@ -1,118 +1,91 @@
 #include "app/gui/options.h"
 
+#include "app/common/validators.h"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
 #include <charconv>
-#include <cstdlib>
+#include <system_error>
 
 namespace fs::gui {
 
 namespace {
-bool parse_int(const std::string& s, int& out, int lo, int hi) {
-    int v = 0;
-    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || p != s.data() + s.size() || v < lo || v > hi) return false;
-    out = v;
-    return true;
+
+// WxH, W >= 320 and H >= 240 (what the editor's layout needs).
+CLI::Validator window_size(Options& o) {
+    return CLI::Validator(
+        [&o](std::string& s) -> std::string {
+            const size_t x = s.find('x');
+            auto whole = [](const std::string& t, int& v, int lo) {
+                const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+                return !t.empty() && r.ec == std::errc() && r.ptr == t.data() + t.size() && v >= lo && v <= 16384;
+            };
+            if (x == std::string::npos || !whole(s.substr(0, x), o.width, 320) || !whole(s.substr(x + 1), o.height, 240))
+                return "expected WxH with W >= 320 and H >= 240, got '" + s + "'";
+            o.size_given = true;
+            return {};
+        },
+        "");
 }
+
+// The editor's options, declared once: parsing, --help and every usage error come from here.
+void declare(CLI::App& app, Options& o) {
+    app.add_option("--style", o.style_path, "style clip to open (default: the sample clip in assets/clips)")->type_name("FILE.bvh");
+    app.add_option("--content", o.content_path, "content clip to open (default: the sample clip in assets/clips)")->type_name("FILE.bvh");
+    auto* shot = app.add_option("--screenshot", o.screenshot_path,
+                                "after loading, run --frames frames, save the window as this PNG and exit")->type_name("OUT.png");
+    app.add_option("--frames", o.frames, "frames a screenshot run draws first")->type_name("N")->check(cli::integer_in(1, 1000000))->capture_default_str();
+    app.add_option("--size", "window size in pixels (default 1600x900, else the saved size)")->type_name("WxH")->check(window_size(o));
+    app.add_option("--dump-state", o.dump_state_path, "write the UI state as JSON on exit")->type_name("OUT.json");
+    app.add_option("--samples", o.samples, "MSAA samples per viewport (1 = off)")->type_name("N")->check(cli::integer_in(1, 16))->capture_default_str();
+    auto* model = app.add_option("--model", o.model_path,
+                                 "flow model to load (default: assets/models/flowstyle.fsm or the first *.fsm there)")->type_name("M.fsm");
+    app.add_flag("--no-model", o.no_model, "start without a model (the Result viewport stays empty)")->excludes(model);
+    app.add_flag("--zero-init", o.zero_init, "start synthesis from the mean pose instead of the content's first frames");
+    app.add_option("--export", o.export_path, "write the synthesized result as BVH once it is ready")->type_name("OUT.bvh");
+    app.add_option("--mapping", o.mapping_path, "read the content clip with this JSON joint mapping (canonical -> source names)")->type_name("MAP.json");
+    app.add_flag("--compare", o.compare, "start with the content ghosted on the result and foot contacts marked");
+    auto* folder = app.add_option("--train-folder", o.train_folder,
+                                  "train a new model on this folder's clips (Model tab); screenshots wait for it")->type_name("DIR");
+    auto* out = app.add_option("--train-out", o.train_out, "where that training writes the model")->type_name("M.fsm");
+    folder->needs(out);
+    out->needs(folder);
+    app.add_option("--train-minutes", o.train_minutes, "training budget in minutes")->type_name("M")
+        ->check(cli::number_in(0, 1e6, true))
+        ->capture_default_str();
+    app.add_option("--train-steps", o.train_steps, "training budget in steps (0: the minutes alone)")->type_name("N")
+        ->check(cli::integer_in(1, 100000000));
+    app.add_option("--script", o.script_path,
+                   "run the commands in FILE (load, style, content, map X Y, slider K V, strength A, temperature T, "
+                   "start W, seed N, blend PATH W, undo, redo, wait, frame N, export PATH, screenshot PATH.png, quit), "
+                   "one line each; exits 1 on the first failure")->type_name("FILE")
+        ->excludes(shot);
+    app.add_flag("--stats", o.stats, "print frame and synthesis timings as one JSON line at exit");
+}
+
 }  // namespace
 
-const char* usage() {
-    return "usage: flowstyle [--style FILE.bvh] [--content FILE.bvh] [--screenshot OUT.png] [--frames N]\n"
-           "                 [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]\n"
-           "                 [--zero-init] [--export OUT.bvh] [--compare] [--mapping MAP.json]\n"
-           "                 [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]\n"
-           "                 [--script FILE] [--stats]\n"
-           "  --style, --content  clips to open (default: the sample clips in assets/clips)\n"
-           "  --screenshot        after loading, run N frames (--frames, default 30), save the window, exit\n"
-           "  --size              window size in pixels (default 1600x900)\n"
-           "  --dump-state        write the UI state as JSON on exit\n"
-           "  --samples           MSAA samples per viewport (default 4, 1 = off)\n"
-           "  --model             flow model to load (default: assets/models/flowstyle.fsm or the first *.fsm there)\n"
-           "  --no-model          start without a model (the Result viewport stays empty)\n"
-           "  --zero-init         start synthesis from the mean pose instead of the content's first frames\n"
-           "  --export            write the synthesized result as BVH once it is ready\n"
-           "  --mapping           read the content clip with this JSON joint mapping (canonical -> source names)\n"
-           "  --compare           start with the content ghosted on the result and foot contacts marked\n"
-           "  --train-folder      train a new model on DIR's clips (Model tab) into --train-out,\n"
-           "                      for --train-minutes (default 5) or --train-steps; screenshots wait for it\n"
-           "  --script            run the commands in FILE (load, style, content, map X Y, slider K V, strength A,\n"
-           "                      temperature T, start W, seed N, blend PATH W, undo, redo, wait, frame N, export PATH,\n"
-           "                      screenshot PATH.png, quit), one line each; exits 1 on the first failure\n"
-           "  --stats             print frame and synthesis timings as one JSON line at exit\n";
+std::string usage() {
+    Options o;
+    CLI::App app{"flowstyle: the motion style editor", "flowstyle"};
+    declare(app, o);
+    app.get_formatter()->column_width(34);
+    return app.help();
 }
 
 Result<Options> parse_options(const std::vector<std::string>& args) {
     Options o;
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        auto value = [&](const char* what) -> Result<std::string> {
-            if (i + 1 >= args.size()) return make_error(a + ": expected " + what);
-            return args[++i];
-        };
-        if (a == "--help" || a == "-h") {
-            o.help = true;
-        } else if (a == "--no-model") {
-            o.no_model = true;
-        } else if (a == "--zero-init") {
-            o.zero_init = true;
-        } else if (a == "--compare") {
-            o.compare = true;
-        } else if (a == "--mapping") {
-            auto v = value("a mapping file");
-            if (!v) return v.error();
-            o.mapping_path = *v;
-        } else if (a == "--train-folder" || a == "--train-out") {
-            auto v = value("a path");
-            if (!v) return v.error();
-            (a == "--train-folder" ? o.train_folder : o.train_out) = *v;
-        } else if (a == "--train-minutes") {
-            auto v = value("minutes");
-            if (!v) return v.error();
-            char* end = nullptr;
-            o.train_minutes = std::strtod(v->c_str(), &end);
-            if (v->empty() || *end != '\0' || !(o.train_minutes > 0) || o.train_minutes > 1e6)
-                return make_error("--train-minutes: expected a positive number, found '" + *v + "'");
-        } else if (a == "--train-steps") {
-            auto v = value("a step count");
-            if (!v) return v.error();
-            int steps = 0;
-            if (!parse_int(*v, steps, 1, 100000000)) return make_error("--train-steps: expected a count >= 1, found '" + *v + "'");
-            o.train_steps = steps;
-        } else if (a == "--stats") {
-            o.stats = true;
-        } else if (a == "--style" || a == "--content" || a == "--screenshot" || a == "--dump-state" || a == "--model" ||
-                   a == "--export" || a == "--script") {
-            auto v = value("a path");
-            if (!v) return v.error();
-            (a == "--style" ? o.style_path : a == "--content" ? o.content_path
-                              : a == "--screenshot"         ? o.screenshot_path
-                              : a == "--model"              ? o.model_path
-                              : a == "--export"             ? o.export_path
-                              : a == "--script"             ? o.script_path
-                                                            : o.dump_state_path) = *v;
-        } else if (a == "--frames") {
-            auto v = value("a frame count");
-            if (!v) return v.error();
-            if (!parse_int(*v, o.frames, 1, 1000000)) return make_error("--frames: expected a count >= 1, found '" + *v + "'");
-        } else if (a == "--samples") {
-            auto v = value("a sample count");
-            if (!v) return v.error();
-            if (!parse_int(*v, o.samples, 1, 16)) return make_error("--samples: expected 1..16, found '" + *v + "'");
-        } else if (a == "--size") {
-            auto v = value("WxH");
-            if (!v) return v.error();
-            const size_t x = v->find('x');
-            if (x == std::string::npos || !parse_int(v->substr(0, x), o.width, 320, 16384) ||
-                !parse_int(v->substr(x + 1), o.height, 240, 16384))
-                return make_error("--size: expected WxH with W >= 320 and H >= 240, found '" + *v + "'");
-            o.size_given = true;
-        } else {
-            return make_error("unknown option '" + a + "'");
-        }
+    CLI::App app{"flowstyle: the motion style editor", "flowstyle"};
+    declare(app, o);
+    std::vector<std::string> reversed(args.rbegin(), args.rend());   // CLI11 takes a vector last-first
+    try {
+        app.parse(reversed);
+    } catch (const CLI::CallForHelp&) {
+        o.help = true;
+    } catch (const CLI::ParseError& e) {
+        return make_error(e.what());
     }
-    if (o.no_model && !o.model_path.empty()) return make_error("--model and --no-model exclude each other");
-    if (o.train_folder.empty() != o.train_out.empty()) return make_error("--train-folder and --train-out go together");
-    if (!o.script_path.empty() && !o.screenshot_path.empty())
-        return make_error("--script and --screenshot exclude each other (the script has its own screenshot command)");
     return o;
 }
 

@@ -4,7 +4,8 @@
 //             [--zero-init] [--export OUT.bvh] [--compare] [--mapping MAP.json]
 //             [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]
 //             [--script FILE] [--stats]
-// --screenshot runs N frames (default 30) once every requested clip has finished loading,
+// The options are declared once on CLI11 (options.cpp): --help and each usage error come
+// from there, in the wording flowstyle-cli uses. --screenshot runs N frames (default 30) once every requested clip has finished loading,
 // saves the whole window to OUT.png and exits 0. --dump-state writes the UI state (clips,
 // errors, timeline, synthesis) as JSON on exit, for tests. --model loads that model instead
 // of the shipped one (assets/models); --export writes the synthesized result when it is
@@ -49,6 +50,7 @@ struct Options {
 };
 
 Result<Options> parse_options(const std::vector<std::string>& args);
-const char* usage();
+// The --help text, from the same declarations as the parser.
+std::string usage();
 
 }  // namespace fs::gui

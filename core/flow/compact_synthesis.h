@@ -57,8 +57,10 @@ public:
         PackedLinear ctx_in, q_in, head, winv;
         std::vector<Layer> layers;
         const float *pos, *lnf_w, *lnf_b, *an_inv, *an_b;
-        std::vector<float> E, qkvc;   // per frame: context tokens (10 x d) and their layer-0 Q|K|V (10 x 3d)
-        std::vector<float> ring;      // W_ctx [x; c] + b of the last 10 frames, slot = frame % 10
+        // Aligned like every buffer Eigen reduces over: its vectorised sums start at the first
+        // aligned element, so a buffer's address would otherwise change the result's bits.
+        std::vector<float, Eigen::aligned_allocator<float>> E, qkvc;   // per frame: context tokens (10 x d) and their layer-0 Q|K|V (10 x 3d)
+        std::vector<float, Eigen::aligned_allocator<float>> ring;      // W_ctx [x; c] + b of the last 10 frames, slot = frame % 10
     };
 
 private:

@@ -69,6 +69,13 @@ grep -q "log p" "$T/t2.out" || fail "text summary lacks the style log p"
 "$BIN" transfer --model "$MODEL" --random-style --seed 5 --content "$CONTENT" --out "$T/r1.bvh" >/dev/null || fail "random style"
 "$BIN" transfer --model "$MODEL" --random-style --seed 5 --content "$CONTENT" --out "$T/r2.bvh" >/dev/null || fail "random style 2"
 cmp -s "$T/r1.bvh" "$T/r2.bvh" || fail "random style with the same seed is not reproducible"
+# The same inputs give the same bits wherever the buffers land: a longer output path shifts
+# the heap (an unaligned synthesis buffer once changed Eigen's sums, up to 1e-2 by the end).
+mkdir -p "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it"
+"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it/out.bvh" \
+  >/dev/null || fail "transfer to a long path"
+cmp -s "$T/out.bvh" "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it/out.bvh" \
+  || fail "the same transfer gave different motion with a different output path (buffer alignment)"
 "$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/k.bvh" --canonical --keep-30fps --json >"$T/k.json" || fail "--keep-30fps"
 
 # 3. Errors name the file; nothing is written.

@@ -9,7 +9,9 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 out=$(env -u DISPLAY "$APP" --help 2>&1); rc=$?
 [ $rc -eq 0 ] || fail "--help exited $rc"
-grep -q -- "--screenshot" <<<"$out" || fail "--help does not list --screenshot: $out"
+for flag in --screenshot --train-steps --script --stats --no-model; do
+  grep -q -- "$flag" <<<"$out" || fail "--help does not list $flag: $out"
+done
 
 expect_usage_error() {
   local want=$1; shift
@@ -18,13 +20,19 @@ expect_usage_error() {
   [ $rc -eq 2 ] || fail "'$*' exited $rc, expected 2 ($err)"
   grep -q -- "$want" <<<"$err" || fail "'$*': stderr lacks '$want': $err"
 }
-expect_usage_error "unknown option '--bogus'" --bogus
+expect_usage_error "not expected: --bogus" --bogus
 expect_usage_error "--size: expected WxH" --size 12x
 expect_usage_error "--size: expected WxH" --size 100x100
-expect_usage_error "--frames: expected a count" --frames 0
-expect_usage_error "--style: expected a path" --style
-expect_usage_error "--train-folder and --train-out go together" --train-folder /tmp
-expect_usage_error "--train-minutes: expected a positive number" --train-minutes -3 --train-folder a --train-out b
-expect_usage_error "--train-steps: expected a count" --train-steps 0
-expect_usage_error "--mapping: expected a mapping file" --mapping
+expect_usage_error "--frames: expected an integer in \[1, 1000000\], got '0'" --frames 0
+expect_usage_error "--samples: expected an integer in \[1, 16\]" --samples 17
+expect_usage_error "--style: 1 required" --style
+expect_usage_error "--train-folder requires --train-out" --train-folder /tmp
+expect_usage_error "--train-out requires --train-folder" --train-out m.fsm
+expect_usage_error "--train-minutes: expected a number in (0, 1e+06\]" --train-minutes -3 --train-folder a --train-out b
+expect_usage_error "--train-steps: expected an integer" --train-steps 0
+expect_usage_error "--mapping: 1 required" --mapping
+expect_usage_error "excludes --no-model" --no-model --model m.fsm
+expect_usage_error "excludes --s" --script s.txt --screenshot x.png
+# Every usage error points at --help.
+expect_usage_error "flowstyle --help lists the options" --bogus
 echo "gui options: ok"

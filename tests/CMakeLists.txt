@@ -8,6 +8,8 @@ get_filename_component(FLOWSTYLE_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLU
 set(FLOWSTYLE_SHARED_DIR ${FLOWSTYLE_SHARED_DIR} CACHE PATH "The read-only shared folder (data, bench, spec)")
 
 include(Catch)
+# Every unit-test executable, for builds that run only those (the sanitizer build).
+add_custom_target(unit_tests)
 foreach(module common motion rig features flow train style analysis eval)
   file(GLOB MODULE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(MODULE_TESTS AND TARGET fs_${module})
@@ -20,6 +22,7 @@ foreach(module common motion rig features flow train style analysis eval)
       FLOWSTYLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
       FLOWSTYLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES LABELS "unit;${module}")
+    add_dependencies(unit_tests test_${module})
   endif()
 endforeach()
 
@@ -34,6 +37,7 @@ if(TARGET fs_gui_logic)
   target_compile_definitions(test_gui PRIVATE FLOWSTYLE_SHARED_DIR="${FLOWSTYLE_SHARED_DIR}"
     FLOWSTYLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" FLOWSTYLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   catch_discover_tests(test_gui TEST_PREFIX "gui: " PROPERTIES LABELS "unit;gui")
+  add_dependencies(unit_tests test_gui)
   # The malformed BVH corpus (motion/bvh_malformed_cases.h) as files, for the GUI's
   # scripted-load test (tests/gui/malformed_load.sh); lands in bin/ beside the apps.
   add_executable(write_malformed_corpus gui/write_malformed_corpus.cpp)

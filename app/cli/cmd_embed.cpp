@@ -68,11 +68,7 @@ int run_embed(const Options& o) {
         auto clip = load_canonical(f);
         if (!clip) return fail(clip.error().str());
         auto code = style::embed_clip(loaded->model, loaded->stats, *clip);
-        if (!code) {
-            Error e = code.error();
-            if (e.file.empty()) e.file = f;
-            return fail(e.str());
-        }
+        if (!code) return fail(in_file(code.error(), f).str());
         codes.insert(codes.end(), code->begin(), code->end());
         frames.push_back(clip->num_frames);
     }

@@ -35,12 +35,6 @@
 namespace fs::cli {
 namespace {
 
-Error named(const std::string& path, const Error& e) {
-    Error out = e;
-    if (out.file.empty()) out.file = path;
-    return out;
-}
-
 struct Options {
     std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence";
     std::vector<std::string> style_args;
@@ -109,11 +103,11 @@ int run_transfer(const Options& o) {
             auto style_clip = load_canonical(path);
             if (!style_clip) return fail(style_clip.error().str());
             auto e = style::encode_style(loaded->model, loaded->stats, *style_clip);
-            if (!e) return fail(named(path, e.error()).str());
+            if (!e) return fail(in_file(e.error(), path).str());
             encs.push_back(std::move(e).value());
         }
         auto blended = style::blend_styles(encs, style_weights);
-        if (!blended) return fail(named(style_paths.size() == 1 ? style_path : std::string(), blended.error()).str());
+        if (!blended) return fail(in_file(blended.error(), style_paths.size() == 1 ? style_path : std::string()).str());
         enc = std::move(blended).value();
     }
     const auto t1 = std::chrono::steady_clock::now();
@@ -125,20 +119,20 @@ int run_transfer(const Options& o) {
     opt.seed = seed;
     if (!random_style) opt.edit.temperature = static_cast<float>(temperature);
     auto result = style::synthesize_content(loaded->model, loaded->stats, enc, *content, opt);
-    if (!result) return fail(named(content_path, result.error()).str());
+    if (!result) return fail(in_file(result.error(), content_path).str());
     const style::ExportOptions eopt = style::export_options_for(*content, !keep30);
     Clip out_clip;
     if (canonical) {
         auto clip = style::export_canonical(result->motion, *content, eopt);
-        if (!clip) return fail(named(out_path, clip.error()).str());
+        if (!clip) return fail(in_file(clip.error(), out_path).str());
         out_clip = std::move(clip).value();
     } else {
         auto clip = style::export_transfer_on_rig(result->motion, content_clip);
-        if (!clip) return fail(named(content_path, clip.error()).str());
+        if (!clip) return fail(in_file(clip.error(), content_path).str());
         out_clip = std::move(clip->clip);
     }
     const Clip* clip = &out_clip;
-    if (Status st = write_bvh(out_path, clip->skeleton, clip->motion); !st) return fail(named(out_path, st.error()).str());
+    if (Status st = write_bvh(out_path, clip->skeleton, clip->motion); !st) return fail(in_file(st.error(), out_path).str());
     const auto t2 = std::chrono::steady_clock::now();
     const double encode_s = std::chrono::duration<double>(t1 - t0).count();
     const double total_s = std::chrono::duration<double>(t2 - t0).count();

@@ -42,6 +42,11 @@ inline Error make_error(std::string message) { return Error{{}, 0, 0, std::move(
 inline Error file_error(std::string file, std::string message) {
     return Error{std::move(file), 0, 0, std::move(message)};
 }
+// `e`, naming `file` where it names none yet (raised below the layer that knew the path).
+inline Error in_file(Error e, const std::string& file) {
+    if (e.file.empty()) e.file = file;
+    return e;
+}
 // A job stopped at the caller's request.
 inline Error cancelled_error() { return Error{{}, 0, 0, "cancelled", ErrorKind::cancelled}; }
 

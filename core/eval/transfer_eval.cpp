@@ -11,12 +11,6 @@
 namespace fs::eval {
 namespace {
 
-Error about(const std::string& file, const Error& e) {
-    Error out = e;
-    if (out.file.empty()) out.file = file;
-    return out;
-}
-
 struct Figures {
     std::vector<float> statistics;
     double sliding = 0, jitter = 0, nll = 0;
@@ -74,7 +68,7 @@ Result<Figures> flow_figures(const flow::FlowModel& model, const Standardization
 Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardization& stats, const std::string& path,
                               CanonicalMotion motion, const ContactOptions& contact) {
     auto f = figures_of(model, stats, motion, contact);
-    if (!f) return about(path, f.error());
+    if (!f) return in_file(f.error(), path);
     EvalClip c;
     c.path = path;
     c.label = parse_label(path);
@@ -132,7 +126,7 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         auto enc_it = encodings.find(p.style);
         if (enc_it == encodings.end()) {
             auto e = style::encode_style(model, stats, s.motion);
-            if (!e) return about(s.path, e.error());
+            if (!e) return in_file(e.error(), s.path);
             enc_it = encodings.emplace(p.style, std::move(e).value()).first;
         }
         PairResult r;
@@ -150,9 +144,9 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         r.methods[kStyle] = judged({s.statistics, s.sliding, s.jitter, s.nll}, sj, cj, c, s);
         for (auto [method, mode] : {std::pair{kMatchMeanSpread, PostureMatch::mean_and_spread}, std::pair{kMatchMean, PostureMatch::mean_only}}) {
             auto m = match_posture_statistics(c.motion, s.motion, mode);
-            if (!m) return about(c.path, m.error());
+            if (!m) return in_file(m.error(), c.path);
             auto f = figures_of(model, stats, *m, opt.contact);
-            if (!f) return about(c.path, f.error());
+            if (!f) return in_file(f.error(), c.path);
             r.methods[method] = judged(*f, sj, cj, c, s);
         }
         out.push_back(std::move(r));

@@ -220,11 +220,7 @@ Result<CanonicalMotion> load_canonical(const std::string& path, Clip* keep) {
     if (!clip) return clip.error();
     auto c = to_canonical(*clip);
     if (keep) *keep = std::move(clip).value();
-    if (!c) {
-        Error e = c.error();
-        if (e.file.empty()) e.file = path;
-        return e;
-    }
+    if (!c) return in_file(c.error(), path);
     return c;
 }
 

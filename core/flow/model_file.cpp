@@ -292,16 +292,12 @@ Status save_model(const std::string& path, FlowModel& model, const Standardizati
 }
 
 Result<LoadedModel> load_model(const std::string& path) {
-    const auto named = [&](Error e) {   // every error names the file, so callers need not
-        if (e.file.empty()) e.file = path;
-        return e;
-    };
     auto bytes = read_file(path);
-    if (!bytes) return named(bytes.error());
+    if (!bytes) return in_file(bytes.error(), path);
     auto contents = decode_model_file(*bytes, path);
-    if (!contents) return named(contents.error());
+    if (!contents) return in_file(contents.error(), path);
     auto loaded = model_from_contents(*contents, path);
-    if (!loaded) return named(loaded.error());
+    if (!loaded) return in_file(loaded.error(), path);
     return loaded;
 }
 

@@ -69,11 +69,7 @@ std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& sk, const Mo
 Result<CanonicalMotion> to_source_body(const Clip& clip, const MappingOverride* override_map) {
     const Skeleton& sk = clip.skeleton;
     auto mapped = map_joints(sk, override_map);
-    if (!mapped) {
-        Error e = mapped.error();
-        if (e.file.empty()) e.file = clip.source;
-        return e;
-    }
+    if (!mapped) return in_file(mapped.error(), clip.source);
     CanonicalMotion out;
     out.mapping = std::move(mapped.value());
     const JointMapping& m = out.mapping;

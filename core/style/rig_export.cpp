@@ -254,11 +254,7 @@ Result<RigExport> export_transfer_on_rig(const CanonicalMotion& generated, const
 Status write_rig_bvh(const std::string& path, const CanonicalMotion& generated, const Clip& content, const RigExportOptions& options) {
     auto clip = export_transfer_on_rig(generated, content, options);
     if (!clip) return clip.error();
-    if (Status st = write_bvh(path, clip->clip.skeleton, clip->clip.motion); !st) {
-        Error e = st.error();
-        if (e.file.empty()) e.file = path;
-        return e;
-    }
+    if (Status st = write_bvh(path, clip->clip.skeleton, clip->clip.motion); !st) return in_file(st.error(), path);
     return ok_status();
 }
 

@@ -19,3 +19,10 @@ TEST_CASE("errors say where and what, cancellation is a kind, not a message", "[
     REQUIRE(!s);
     CHECK(s.error().cancelled());
 }
+
+TEST_CASE("in_file names the file only where the error names none", "[common][errors]") {
+    CHECK(in_file(make_error("truncated"), "m.fsm").str() == "m.fsm: truncated");
+    const Error deep{"inner.bvh", 3, 4, "bad channel"};
+    CHECK(in_file(deep, "outer.bvh").str() == "inner.bvh:3:4: bad channel");   // line and column kept
+    CHECK(in_file(cancelled_error(), "a.bvh").cancelled());
+}

@@ -37,7 +37,8 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
                                  {"seed", K::Seed, Spec::Num},
                                  {"blend", K::Blend, Spec::PathNum},    {"undo", K::Undo, Spec::None},
                                  {"redo", K::Redo, Spec::None},         {"wait", K::Wait, Spec::None},
-                                 {"frame", K::Frame, Spec::Num},        {"export", K::Export, Spec::Path},
+                                 {"frame", K::Frame, Spec::Num},        {"play", K::Play, Spec::Num},
+                                 {"export", K::Export, Spec::Path},
                                  {"screenshot", K::Screenshot, Spec::Path}, {"quit", K::Quit, Spec::None}};
     std::vector<ScriptCommand> out;
     std::istringstream in(text);
@@ -108,6 +109,9 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
             break;
         case K::Frame:
             if (c.a < 0 || c.a != std::floor(c.a)) return fail("frame: N must be a whole number >= 0");
+            break;
+        case K::Play:
+            if (c.a < 1 || c.a != std::floor(c.a) || c.a > 1e6) return fail("play: N must be a whole number in [1, 1000000]");
             break;
         default:
             break;

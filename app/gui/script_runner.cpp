@@ -233,6 +233,16 @@ void ScriptRunner::run(AppState& app, const ScriptCommand& c) {
         }
         return ok(c, "");
     }
+    case K::Play: {   // one call a drawn frame
+        if (!issued_) {
+            app.timeline.playing = true;
+            frames_waited_ = 0;
+            issued_ = true;
+            return;
+        }
+        if (++frames_waited_ < static_cast<int>(c.a)) return;
+        return ok(c, std::to_string(frames_waited_) + " frames played");
+    }
     case K::Export: {
         if (Status st = app.export_result(c.path); !st) return fail(app, c, st.error().str());
         return ok(c, "on the " + std::string(app.export_canonical ? "canonical skeleton" : "content's rig"));

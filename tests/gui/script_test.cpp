@@ -21,13 +21,14 @@ TEST_CASE("every command of the scripted mode parses", "[gui][script]") {
         "blend other clip.bvh 0.3\n"
         "undo\nredo\nwait\n"
         "frame 12\n"
+        "play 60\n"
         "export out.bvh\n"
         "screenshot shot.png\r\n"
         "quit\n";
     auto r = parse_script(text, "t.txt");
     REQUIRE(r.ok());
     const auto& c = *r;
-    REQUIRE(c.size() == 17);
+    REQUIRE(c.size() == 18);
     CHECK(c[0].kind == K::Load);
     CHECK(c[0].path == "assets/clips/my clip.bvh");
     CHECK(c[0].line == 2);
@@ -45,9 +46,11 @@ TEST_CASE("every command of the scripted mode parses", "[gui][script]") {
     CHECK(c[9].path == "other clip.bvh");
     CHECK(c[9].a == Approx(0.3));
     CHECK(c[13].a == 12);
-    CHECK(c[15].path == "shot.png");
-    CHECK(c[16].kind == K::Quit);
-    CHECK(c[16].line == 19);
+    CHECK(c[14].kind == K::Play);
+    CHECK(c[14].a == 60);
+    CHECK(c[16].path == "shot.png");
+    CHECK(c[17].kind == K::Quit);
+    CHECK(c[17].line == 20);
 }
 
 TEST_CASE("bad scripts name the file and line", "[gui][script]") {
@@ -64,6 +67,8 @@ TEST_CASE("bad scripts name the file and line", "[gui][script]") {
         {"blend a.bvh\n", "s.txt:1: blend: expected PATH WEIGHT, found 'a.bvh'"},
         {"blend a.bvh 2\n", "s.txt:1: blend: W must be in [0, 1]"},
         {"frame 1.5\n", "s.txt:1: frame: N must be a whole number >= 0"},
+        {"play 0\n", "s.txt:1: play: N must be a whole number in [1, 1000000]"},
+        {"play 2.5\n", "s.txt:1: play: N must be a whole number in [1, 1000000]"},
         {"undo now\n", "s.txt:1: undo takes no argument, found 'now'"},
         {"temperature nan\n", "s.txt:1: temperature: expected one number, found 'nan'"},
         {"start 1.5\n", "s.txt:1: start: W must be in [0, 1]"},

@@ -30,14 +30,20 @@ CLI::Validator number_in(double lo, double hi, bool lo_open, bool hi_open) {
         range);
 }
 
+bool parse_integer_in(const std::string& s, int64_t lo, int64_t hi, int64_t& out) {
+    int64_t v = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi) return false;
+    out = v;
+    return true;
+}
+
 CLI::Validator integer_in(int64_t lo, int64_t hi) {
     const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     return CLI::Validator(
         [=](std::string& s) -> std::string {
             int64_t v = 0;
-            const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-            const bool ok = !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size() && v >= lo && v <= hi;
-            return ok ? std::string() : "expected an integer in " + range + ", got '" + s + "'";
+            return parse_integer_in(s, lo, hi, v) ? std::string() : "expected an integer in " + range + ", got '" + s + "'";
         },
         range);
 }

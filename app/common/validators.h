@@ -13,6 +13,9 @@ namespace fs::cli {
 CLI::Validator number_in(double lo, double hi, bool lo_open = false, bool hi_open = false);
 // A whole number (decimal digits, a leading '-' only when lo < 0) in [lo, hi].
 CLI::Validator integer_in(int64_t lo, int64_t hi);
+// The same test outside an option (a part of a value, as W and H of --size): `s` whole, in
+// [lo, hi]; the number lands in `out`.
+bool parse_integer_in(const std::string& s, int64_t lo, int64_t hi, int64_t& out);
 // Any unsigned 64-bit integer (seeds).
 CLI::Validator unsigned_integer();
 

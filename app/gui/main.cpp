@@ -48,8 +48,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     const Options opt = *parsed;
-    if (opt.help) {
-        std::fputs(usage().c_str(), stdout);
+    if (!opt.help.empty()) {
+        std::fputs(opt.help.c_str(), stdout);
         return 0;
     }
     std::unique_ptr<ScriptRunner> script;

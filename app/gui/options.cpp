@@ -4,9 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
-#include <charconv>
-#include <system_error>
+#include <cstdint>
 
 namespace fs::gui {
 
@@ -17,12 +15,12 @@ CLI::Validator window_size(Options& o) {
     return CLI::Validator(
         [&o](std::string& s) -> std::string {
             const size_t x = s.find('x');
-            auto whole = [](const std::string& t, int& v, int lo) {
-                const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-                return !t.empty() && r.ec == std::errc() && r.ptr == t.data() + t.size() && v >= lo && v <= 16384;
-            };
-            if (x == std::string::npos || !whole(s.substr(0, x), o.width, 320) || !whole(s.substr(x + 1), o.height, 240))
+            int64_t w = 0, h = 0;
+            if (x == std::string::npos || !cli::parse_integer_in(s.substr(0, x), 320, 16384, w) ||
+                !cli::parse_integer_in(s.substr(x + 1), 240, 16384, h))
                 return "expected WxH with W >= 320 and H >= 240, got '" + s + "'";
+            o.width = static_cast<int>(w);
+            o.height = static_cast<int>(h);
             o.size_given = true;
             return {};
         },
@@ -66,23 +64,16 @@ void declare(CLI::App& app, Options& o) {
 
 }  // namespace
 
-std::string usage() {
-    Options o;
-    CLI::App app{"flowstyle: the motion style editor", "flowstyle"};
-    declare(app, o);
-    app.get_formatter()->column_width(34);
-    return app.help();
-}
-
 Result<Options> parse_options(const std::vector<std::string>& args) {
     Options o;
     CLI::App app{"flowstyle: the motion style editor", "flowstyle"};
+    app.get_formatter()->column_width(34);
     declare(app, o);
     std::vector<std::string> reversed(args.rbegin(), args.rend());   // CLI11 takes a vector last-first
     try {
         app.parse(reversed);
     } catch (const CLI::CallForHelp&) {
-        o.help = true;
+        o.help = app.help();
     } catch (const CLI::ParseError& e) {
         return make_error(e.what());
     }

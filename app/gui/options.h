@@ -5,16 +5,16 @@
 //             [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]
 //             [--script FILE] [--stats]
 // The options are declared once on CLI11 (options.cpp): --help and each usage error come
-// from there, in the wording flowstyle-cli uses. --screenshot runs N frames (default 30) once every requested clip has finished loading,
-// saves the whole window to OUT.png and exits 0. --dump-state writes the UI state (clips,
-// errors, timeline, synthesis) as JSON on exit, for tests. --model loads that model instead
-// of the shipped one (assets/models); --export writes the synthesized result when it is
-// ready (a screenshot run waits for synthesis). --compare starts with the Compare view on
-// (content ghosted on the result, foot contacts marked). --mapping reads the content clip
-// with a JSON joint mapping (as flowstyle-cli's --mapping). --train-folder starts training a
-// new model on the Model tab (a screenshot run waits for it to finish). --script runs the
-// commands of FILE (script.h) and exits with the script's status; --stats prints timing as
-// one JSON line at exit (stats.h).
+// from there, in the wording flowstyle-cli uses. --screenshot runs N frames (default 30)
+// once every requested clip has finished loading, saves the whole window to OUT.png and
+// exits 0. --dump-state writes the UI state (clips, errors, timeline, synthesis) as JSON on
+// exit, for tests. --model loads that model instead of the shipped one (assets/models);
+// --export writes the synthesized result when it is ready (a screenshot run waits for
+// synthesis). --compare starts with the Compare view on (content ghosted on the result, foot
+// contacts marked). --mapping reads the content clip with a JSON joint mapping (as
+// flowstyle-cli's --mapping). --train-folder starts training a new model on the Model tab (a
+// screenshot run waits for it to finish). --script runs the commands of FILE (script.h) and
+// exits with the script's status; --stats prints timing as one JSON line at exit (stats.h).
 #pragma once
 
 #include "core/common/error.h"
@@ -46,11 +46,9 @@ struct Options {
     int width = 1600;
     int height = 900;
     int samples = 4;
-    bool help = false;
+    std::string help;            // --help given: the text to print (from the parser's declarations)
 };
 
 Result<Options> parse_options(const std::vector<std::string>& args);
-// The --help text, from the same declarations as the parser.
-std::string usage();
 
 }  // namespace fs::gui

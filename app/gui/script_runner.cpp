@@ -236,7 +236,6 @@ void ScriptRunner::run(AppState& app, const ScriptCommand& c) {
     case K::Play: {   // one call a drawn frame
         if (!issued_) {
             app.timeline.playing = true;
-            frames_waited_ = 0;
             issued_ = true;
             return;
         }

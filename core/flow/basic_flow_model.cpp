@@ -20,11 +20,6 @@ namespace fs::flow {
 
 namespace {
 
-// 64-byte aligned buffers: Eigen's vectorised reductions peel by alignment, so equal
-// alignment everywhere makes results independent of where the allocator put a buffer.
-template <class T>
-using AVec = std::vector<T, Eigen::aligned_allocator<T>>;
-
 template <class T>
 bool valid_batch(const BasicWindowBatch<T>& b) {
     return b.batch >= 1 && b.frames > kTau && b.poses && b.controls;
@@ -33,12 +28,12 @@ bool valid_batch(const BasicWindowBatch<T>& b) {
 // Per-thread (per chunk) workspace; buffers only grow.
 template <class T>
 struct Chunk {
-    AVec<T> ctx, ct, cond;        // packed conditioning inputs
-    AVec<T> hs, u1, u2, mus;      // (K+1) x n x 63, K x n x 63, K x n x 63, K x n x 64
-    AVec<T> acts, scratch;        // conditioner activations (K or 1 slots), backward scratch
-    AVec<T> dh, du1, du2, dmus;
-    AVec<T> grad;                 // flat trainable gradients
-    AVec<T> dW;                   // K x 63 x 63 dense invertible-linear gradients
+    AlignedVector<T> ctx, ct, cond;        // packed conditioning inputs
+    AlignedVector<T> hs, u1, u2, mus;      // (K+1) x n x 63, K x n x 63, K x n x 63, K x n x 64
+    AlignedVector<T> acts, scratch;        // conditioner activations (K or 1 slots), backward scratch
+    AlignedVector<T> dh, du1, du2, dmus;
+    AlignedVector<T> grad;                 // flat trainable gradients
+    AlignedVector<T> dW;                   // K x 63 x 63 dense invertible-linear gradients
     std::vector<double> logdet;          // log-det per row
     size_t slot = 0;                     // elements per activation slot
     bool store_all = true;
@@ -59,7 +54,7 @@ struct BasicFlowModel<T>::Impl {
         std::unique_ptr<Conditioner<T>> cond;
         // derived weights, rebuilt by rebuild() after a parameter change
         InvLinearWeights<T> lin;   // W, W^-1
-        AVec<T> an_inv;            // exp(-ActNorm logs): the inverse's per-channel scale
+        AlignedVector<T> an_inv;            // exp(-ActNorm logs): the inverse's per-channel scale
         double logdet_const = 0;       // sum(ActNorm logs) + sum(logabs): the log-det of both
     };
     std::vector<Step> steps;
@@ -230,7 +225,7 @@ struct BasicFlowModel<T>::Impl {
     }
 
     // wen2021 synthesis: one token per coupling and layer per frame, against the rings.
-    mutable AVec<T> syn_cache, syn_tmp, syn_cond;
+    mutable AlignedVector<T> syn_cache, syn_tmp, syn_cond;
     void synth_wen(const T* z, int Tn, const T* init, const T* controls, T* out) const {
         std::memcpy(out, init, sizeof(T) * kTau * kD);
         if (Tn <= 0) return;

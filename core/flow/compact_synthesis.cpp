@@ -15,7 +15,7 @@ namespace {
 constexpr int kTok = kTau + 1;   // 11 tokens: query (row 0) and 10 context frames
 constexpr int kKeyPad = 16;      // row stride of the attention probabilities (64 bytes)
 
-using Buf = std::vector<float, Eigen::aligned_allocator<float>>;
+using Buf = AlignedVector<float>;
 
 // One thread's working rows (at most all 11 tokens).
 struct Local {

@@ -20,6 +20,7 @@
 #pragma once
 
 #include "core/common/thread_pool.h"
+#include "core/flow/aligned_vector.h"
 #include "core/flow/compact_conditioner.h"
 #include "core/flow/packed_linear.h"
 
@@ -57,10 +58,8 @@ public:
         PackedLinear ctx_in, q_in, head, winv;
         std::vector<Layer> layers;
         const float *pos, *lnf_w, *lnf_b, *an_inv, *an_b;
-        // Aligned like every buffer Eigen reduces over: its vectorised sums start at the first
-        // aligned element, so a buffer's address would otherwise change the result's bits.
-        std::vector<float, Eigen::aligned_allocator<float>> E, qkvc;   // per frame: context tokens (10 x d) and their layer-0 Q|K|V (10 x 3d)
-        std::vector<float, Eigen::aligned_allocator<float>> ring;      // W_ctx [x; c] + b of the last 10 frames, slot = frame % 10
+        AlignedVector<float> E, qkvc;   // per frame: context tokens (10 x d) and their layer-0 Q|K|V (10 x 3d)
+        AlignedVector<float> ring;      // W_ctx [x; c] + b of the last 10 frames, slot = frame % 10
     };
 
 private:

@@ -10,6 +10,7 @@
 // parameter change (invlinear_rebuild, actnorm_inverse_scale).
 #pragma once
 
+#include "core/flow/aligned_vector.h"
 #include "core/flow/conditioner.h"
 
 #include <Eigen/Core>
@@ -56,7 +57,7 @@ struct InvLinearParams {
 // The weights derived from the parameters, rebuilt in double precision.
 template <class T>
 struct InvLinearWeights {
-    std::vector<T, Eigen::aligned_allocator<T>> W, Winv;   // 63 x 63 row-major, out x in
+    AlignedVector<T> W, Winv;   // 63 x 63 row-major, out x in
     std::vector<int> perm;                                 // perm rounded and clamped to 0..62
     double logdet = 0;                                     // sum(logabs)
 };

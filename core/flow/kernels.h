@@ -55,7 +55,7 @@ inline bool packed_shape(Index N, Index out) {
 }
 // A (rows x cols, row stride lda) transposed into a per-thread buffer (cols x rows).
 inline float* packed_transpose(const float* A, Index lda, Index rows, Index cols) {
-    thread_local std::vector<float, Eigen::aligned_allocator<float>> t;
+    thread_local AlignedVector<float> t;
     if (t.size() < size_t(rows * cols)) t.resize(size_t(rows * cols));
     mat(t.data(), cols, rows, rows) = cmat(A, rows, cols, lda).transpose();
     return t.data();

@@ -9,6 +9,8 @@
 // increasing k, whatever the row count, so splitting rows over threads gives the same bits.
 #pragma once
 
+#include "core/flow/aligned_vector.h"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -18,8 +20,8 @@ namespace fs::flow {
 
 struct PackedLinear {
     int in = 0, out = 0, out_pad = 0;
-    std::vector<float, Eigen::aligned_allocator<float>> wt;   // in x out_pad
-    std::vector<float, Eigen::aligned_allocator<float>> b;    // out_pad (0 without bias)
+    AlignedVector<float> wt;   // in x out_pad
+    AlignedVector<float> b;    // out_pad (0 without bias)
 
     static constexpr int kColBlock = 32;
 

@@ -31,8 +31,8 @@ expect_usage_error "--train-out requires --train-folder" --train-out m.fsm
 expect_usage_error "--train-minutes: expected a number in (0, 1e+06\]" --train-minutes -3 --train-folder a --train-out b
 expect_usage_error "--train-steps: expected an integer" --train-steps 0
 expect_usage_error "--mapping: 1 required" --mapping
-expect_usage_error "excludes --no-model" --no-model --model m.fsm
-expect_usage_error "excludes --s" --script s.txt --screenshot x.png
+expect_usage_error "--model excludes --no-model" --no-model --model m.fsm
+expect_usage_error "--screenshot excludes --script" --script s.txt --screenshot x.png
 # Every usage error points at --help.
 expect_usage_error "flowstyle --help lists the options" --bogus
 echo "gui options: ok"

@@ -60,9 +60,11 @@ Mesh& Mesh::operator=(Mesh&& other) noexcept {
         vao_ = other.vao_;
         vbo_ = other.vbo_;
         ibo_ = other.ibo_;
+        instance_vbo_ = other.instance_vbo_;
         index_count_ = other.index_count_;
-        other.vao_ = other.vbo_ = other.ibo_ = 0;
-        other.index_count_ = 0;
+        instance_vec4s_ = other.instance_vec4s_;
+        other.vao_ = other.vbo_ = other.ibo_ = other.instance_vbo_ = 0;
+        other.index_count_ = other.instance_vec4s_ = 0;
     }
     return *this;
 }
@@ -70,11 +72,12 @@ Mesh& Mesh::operator=(Mesh&& other) noexcept {
 Mesh::~Mesh() { release(); }
 
 void Mesh::release() {
+    if (instance_vbo_) glDeleteBuffers(1, &instance_vbo_);
     if (ibo_) glDeleteBuffers(1, &ibo_);
     if (vbo_) glDeleteBuffers(1, &vbo_);
     if (vao_) glDeleteVertexArrays(1, &vao_);
-    vao_ = vbo_ = ibo_ = 0;
-    index_count_ = 0;
+    vao_ = vbo_ = ibo_ = instance_vbo_ = 0;
+    index_count_ = instance_vec4s_ = 0;
 }
 
 void Mesh::upload(const MeshData& data) {
@@ -109,6 +112,35 @@ void Mesh::draw() const {
     if (!vao_) return;
     glBindVertexArray(vao_);
     glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+}
+
+void Mesh::enable_instances(int vec4s_per_instance) {
+    if (!vao_ || vec4s_per_instance <= 0 || instance_vbo_) return;
+    instance_vec4s_ = vec4s_per_instance;
+    glBindVertexArray(vao_);
+    glGenBuffers(1, &instance_vbo_);
+    glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+    const GLsizei stride = static_cast<GLsizei>(vec4s_per_instance * 4 * sizeof(float));
+    for (int k = 0; k < vec4s_per_instance; ++k) {
+        const GLuint loc = static_cast<GLuint>(2 + k);
+        glEnableVertexAttribArray(loc);
+        glVertexAttribPointer(loc, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(k * 4 * sizeof(float)));
+        glVertexAttribDivisor(loc, 1);
+    }
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void Mesh::draw_instanced(const float* instances, int count) const {
+    if (!vao_ || !instance_vbo_ || count <= 0) return;
+    glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
+    // Orphan and refill: the driver need not wait for last frame's draws of this buffer.
+    const GLsizeiptr bytes = static_cast<GLsizeiptr>(count) * instance_vec4s_ * 4 * static_cast<GLsizeiptr>(sizeof(float));
+    glBufferData(GL_ARRAY_BUFFER, bytes, instances, GL_STREAM_DRAW);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindVertexArray(vao_);
+    glDrawElementsInstanced(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr, count);
     glBindVertexArray(0);
 }
 

@@ -1,6 +1,7 @@
 // Mesh: an indexed triangle mesh on the GPU (VAO + vertex and index buffers), position and
-// normal per vertex at attribute locations 0 and 1. MeshData is the CPU side; the
-// generators build the unit primitives the skeleton renderer scales into place.
+// normal per vertex at attribute locations 0 and 1, and optionally a per-instance buffer
+// of vec4s at the locations after them. MeshData is the CPU side; the generators build
+// the unit primitives the skeleton renderer scales into place.
 #pragma once
 
 #include "render/gl.h"
@@ -39,10 +40,18 @@ public:
     void draw() const;   // glDrawElements with whatever program is bound
     bool valid() const { return vao_ != 0; }
 
+    // Gives the mesh an instance buffer of `vec4s_per_instance` vec4s per instance, read
+    // at attribute locations 2, 3, ... with divisor 1 (a mat4 takes four). After upload().
+    void enable_instances(int vec4s_per_instance);
+    // Draws `count` instances, uploading count x vec4s_per_instance x 4 floats from
+    // `instances` first: one draw call for all of them (why: a CPU rasteriser pays per call).
+    void draw_instanced(const float* instances, int count) const;
+
 private:
     void release();
-    GLuint vao_ = 0, vbo_ = 0, ibo_ = 0;
+    GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, instance_vbo_ = 0;
     GLsizei index_count_ = 0;
+    int instance_vec4s_ = 0;
 };
 
 }  // namespace fs::render

@@ -10,15 +10,20 @@ namespace {
 constexpr const char* kVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
-uniform mat4 u_model;
+// Per instance (one bone or one joint): model matrix, normal matrix columns, colour.
+layout(location = 2) in mat4 a_model;
+layout(location = 6) in vec4 a_normal0;
+layout(location = 7) in vec4 a_normal1;
+layout(location = 8) in vec4 a_normal2;
+layout(location = 9) in vec4 a_color;
 uniform mat4 u_view_proj;
-uniform mat3 u_normal_matrix;
 uniform int u_shadow;
 uniform vec3 u_light_dir;
 out vec3 v_world;
 out vec3 v_normal;
+flat out vec3 v_color;
 void main() {
-    vec4 world = u_model * vec4(a_position, 1.0);
+    vec4 world = a_model * vec4(a_position, 1.0);
     if (u_shadow != 0) {
         // Project along the light onto the floor, lifted a hair to win against the grid.
         vec3 l = normalize(u_light_dir);
@@ -26,7 +31,8 @@ void main() {
         world.y = 0.002;
     }
     v_world = world.xyz;
-    v_normal = u_normal_matrix * a_normal;
+    v_normal = mat3(a_normal0.xyz, a_normal1.xyz, a_normal2.xyz) * a_normal;
+    v_color = a_color.rgb;
     gl_Position = u_view_proj * world;
 }
 )";
@@ -34,8 +40,8 @@ void main() {
 constexpr const char* kFragment = R"(#version 330 core
 in vec3 v_world;
 in vec3 v_normal;
+flat in vec3 v_color;
 uniform int u_shadow;
-uniform vec3 u_color;
 uniform float u_alpha;
 uniform vec3 u_eye;
 uniform vec3 u_light_dir;
@@ -53,7 +59,7 @@ void main() {
     vec3 h = normalize(l + v);
     float spec = pow(max(dot(n, h), 0.0), 40.0) * 0.30;
     float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.22;
-    vec3 c = u_color * (0.55 * hemi + 0.70 * diffuse) + vec3(spec) + rim * vec3(0.55, 0.65, 0.85);
+    vec3 c = v_color * (0.55 * hemi + 0.70 * diffuse) + vec3(spec) + rim * vec3(0.55, 0.65, 0.85);
     o_color = vec4(c, u_alpha);
 }
 )";
@@ -81,19 +87,29 @@ Result<SkeletonRenderer> SkeletonRenderer::create() {
     if (!program) return program.error();
     SkeletonRenderer r;
     r.program_ = std::move(program).value();
-    r.sphere_.upload(make_sphere(12, 20));
-    r.cylinder_.upload(make_cylinder(16));
+    // Few triangles: a CPU rasteriser pays for each (a 12 px joint needs no more), and the
+    // head-sized joints get the fine sphere in the lit pass, where its outline shows.
+    r.sphere_.upload(make_sphere(6, 10));
+    r.big_sphere_.upload(make_sphere(12, 20));
+    r.cylinder_.upload(make_cylinder(12));
+    for (Mesh* m : {&r.sphere_, &r.big_sphere_, &r.cylinder_}) m->enable_instances(kInstanceFloats / 4);
     return r;
 }
 
-void SkeletonRenderer::draw_pass(const SkeletonPose& pose, const SkeletonStyle& style, Pass pass) const {
+void SkeletonRenderer::build_instances(const SkeletonPose& pose, const SkeletonStyle& style) const {
+    bones_.clear();
+    joints_.clear();
+    big_joints_.clear();
+    auto push = [](std::vector<float>& out, const glm::mat4& m, const glm::mat3& nm, const glm::vec3& color) {
+        for (int c = 0; c < 4; ++c) out.insert(out.end(), {m[c][0], m[c][1], m[c][2], m[c][3]});
+        for (int c = 0; c < 3; ++c) out.insert(out.end(), {nm[c][0], nm[c][1], nm[c][2], 0.0f});
+        out.insert(out.end(), {color.r, color.g, color.b, 1.0f});
+    };
     const size_t n = std::min({pose.positions.size(), pose.parents.size(), pose.colors.size()});
-    program_.set("u_shadow", pass == Pass::Shadow ? 1 : 0);
     for (size_t i = 0; i < n; ++i) {
         const glm::vec3& p = pose.positions[i];
         if (!finite(p)) continue;
         const glm::vec3 color = pose.colors[i];
-        program_.set("u_color", color);
         const float jr = i < pose.joint_radii.size() ? pose.joint_radii[i] : style.joint_radius;
 
         const int parent = pose.parents[i];
@@ -105,15 +121,13 @@ void SkeletonRenderer::draw_pass(const SkeletonPose& pose, const SkeletonStyle& 
                 // Short bones (fingers, toes) get thinner so hands do not turn into blobs.
                 bone_r = std::min(style.bone_radius, 0.28f * length);
                 const glm::mat4 m = bone_matrix(a, p, bone_r, length);
-                program_.set("u_model", m);
                 // The bone matrix is orthogonal up to per-axis scale: its inverse-transpose
                 // is the same axes divided by the scales.
                 glm::mat3 nm(m);
                 nm[0] /= bone_r * bone_r;
                 nm[1] /= length * length;
                 nm[2] /= bone_r * bone_r;
-                glUniformMatrix3fv(glGetUniformLocation(program_.id(), "u_normal_matrix"), 1, GL_FALSE, &nm[0][0]);
-                cylinder_.draw();
+                push(bones_, m, nm, color);
             }
         }
         if (jr > 0.0f) {
@@ -121,15 +135,22 @@ void SkeletonRenderer::draw_pass(const SkeletonPose& pose, const SkeletonStyle& 
             glm::mat4 m(1.0f);
             m[0][0] = m[1][1] = m[2][2] = r;
             m[3] = glm::vec4(p, 1.0f);
-            program_.set("u_model", m);
-            const glm::mat3 nm(1.0f);
-            glUniformMatrix3fv(glGetUniformLocation(program_.id(), "u_normal_matrix"), 1, GL_FALSE, &nm[0][0]);
-            sphere_.draw();
+            push(r >= kBigJointRadius ? big_joints_ : joints_, m, glm::mat3(1.0f), color);
         }
     }
 }
 
+void SkeletonRenderer::draw_pass(Pass pass) const {
+    program_.set("u_shadow", pass == Pass::Shadow ? 1 : 0);
+    auto count = [](const std::vector<float>& v) { return static_cast<int>(v.size() / kInstanceFloats); };
+    cylinder_.draw_instanced(bones_.data(), count(bones_));
+    sphere_.draw_instanced(joints_.data(), count(joints_));
+    // A flattened shadow shows no facets: the coarse sphere for every joint there.
+    (pass == Pass::Lit ? big_sphere_ : sphere_).draw_instanced(big_joints_.data(), count(big_joints_));
+}
+
 void SkeletonRenderer::draw(const SkeletonPose& pose, const CameraMatrices& camera, const SkeletonStyle& style) const {
+    build_instances(pose, style);
     program_.use();
     program_.set("u_view_proj", camera.projection * camera.view);
     program_.set("u_eye", camera.eye);
@@ -149,7 +170,7 @@ void SkeletonRenderer::draw(const SkeletonPose& pose, const CameraMatrices& came
         // Flattened geometry folds over itself: both windings must cast.
         glDisable(GL_CULL_FACE);
         program_.set("u_alpha", style.shadow_alpha * style.opacity);
-        draw_pass(pose, style, Pass::Shadow);
+        draw_pass(Pass::Shadow);
         glDisable(GL_STENCIL_TEST);
         glEnable(GL_CULL_FACE);
     }
@@ -165,7 +186,7 @@ void SkeletonRenderer::draw(const SkeletonPose& pose, const CameraMatrices& came
         glDisable(GL_BLEND);
     }
     program_.set("u_alpha", style.opacity);
-    draw_pass(pose, style, Pass::Lit);
+    draw_pass(Pass::Lit);
 
     glDepthMask(GL_TRUE);
     glDisable(GL_CULL_FACE);

@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include <span>
+#include <vector>
 
 namespace fs::render {
 
@@ -45,11 +46,18 @@ public:
 
 private:
     enum class Pass { Shadow, Lit };
-    void draw_pass(const SkeletonPose& pose, const SkeletonStyle& style, Pass pass) const;
+    // Per instance: model matrix (4 vec4), normal matrix columns (3 vec4), colour (1 vec4).
+    static constexpr int kInstanceFloats = 32;
+    static constexpr float kBigJointRadius = 0.05f;   // metres: from here the fine sphere (heads)
+    // One instance per bone and per joint sphere into bones_ and joints_.
+    void build_instances(const SkeletonPose& pose, const SkeletonStyle& style) const;
+    // Three draw calls: all bones, all joints, all big joints (a CPU rasteriser pays per call).
+    void draw_pass(Pass pass) const;
 
     ShaderProgram program_;
-    Mesh sphere_;
+    Mesh sphere_, big_sphere_;
     Mesh cylinder_;
+    mutable std::vector<float> bones_, joints_, big_joints_;   // scratch, kInstanceFloats per instance
 };
 
 }  // namespace fs::render

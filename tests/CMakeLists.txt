@@ -26,6 +26,15 @@ foreach(module common motion rig features flow train style analysis eval)
   endif()
 endforeach()
 
+# render/'s window-free logic (tests/render/*_test.cpp): no GL context is made.
+if(TARGET flowstyle_render)
+  file(GLOB RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp)
+  add_executable(test_render ${RENDER_TESTS} $<TARGET_OBJECTS:catch_main>)
+  target_link_libraries(test_render PRIVATE flowstyle_render Catch2::Catch2)
+  catch_discover_tests(test_render TEST_PREFIX "render: " PROPERTIES LABELS "unit;render")
+  add_dependencies(unit_tests test_render)
+endif()
+
 # The editor's window-free logic (app/CMakeLists.txt's fs_gui_logic: undo history, labels,
 # map, script parsing, code cache, settings, background jobs, the training job):
 # tests/gui/*_test.cpp, linking that library and the core only.

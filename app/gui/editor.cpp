@@ -12,6 +12,7 @@
 #include "app/gui/style_map_panel.h"
 #include "render/capture.h"
 #include "render/gl.h"
+#include "render/renderer_info.h"
 
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
@@ -38,8 +39,7 @@ Status write_screenshot(const std::string& path, int w, int h) {
     render::RenderTarget capture;
     if (Status st = capture.ensure(w, h, 1); !st) return st;
     capture.bind();
-    glClearColor(0.07f, 0.07f, 0.08f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    clear_window();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     const render::Image img = render::read_framebuffer(capture.resolved_framebuffer(), w, h);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -55,7 +55,7 @@ Editor::Editor(const Options& options, const std::string& assets_dir, std::uniqu
       script_(std::move(script)) {
     screenshot_ = !opt_.screenshot_path.empty();
     exported_ = opt_.export_path.empty();
-    app_.view.samples = opt_.samples;
+    app_.view.samples = choose_samples(opt_.samples, render::renderer_name());
     app_.zero_init = opt_.zero_init;
     // The bundled library first, so the map has points before the user adds any.
     const std::string clips_dir = (std::filesystem::path(assets_dir) / "clips").string();
@@ -340,7 +340,7 @@ int Editor::finish(int fb_w, int fb_h, int win_w, int win_h) {
             std::fprintf(stderr, "flowstyle: --dump-state: %s\n", st.error().str().c_str());
             exit_code_ = 1;
         }
-    if (opt_.stats) std::printf("%s\n", stats_.json(app_.synth).c_str());
+    if (opt_.stats) std::printf("%s\n", stats_.json(app_.synth, render::renderer_name(), app_.view.samples).c_str());
     return exit_code_;
 }
 

@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GL_TRUE);
+    glfwWindowHint(GLFW_DEPTH_BITS, 24);   // viewports may draw straight into the window (viewport.h)
+    glfwWindowHint(GLFW_STENCIL_BITS, 8);  // and their planar shadows use the stencil
     GLFWwindow* window = glfwCreateWindow(win_w, win_h, "flowstyle", nullptr, nullptr);
     if (!window) {
         std::fprintf(stderr, "flowstyle: could not create a %dx%d OpenGL 3.3 core window\n", win_w, win_h);
@@ -130,8 +132,7 @@ int main(int argc, char** argv) {
             glfwGetFramebufferSize(window, &fb_w, &fb_h);
             editor.capture(fb_w, fb_h);
             glViewport(0, 0, fb_w, fb_h);
-            glClearColor(0.07f, 0.07f, 0.08f, 1.0f);
-            glClear(GL_COLOR_BUFFER_BIT);
+            clear_window();
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
             glfwSwapBuffers(window);
             editor.frame_done(frame_start);

@@ -36,7 +36,10 @@ void declare(CLI::App& app, Options& o) {
     app.add_option("--frames", o.frames, "frames a screenshot run draws first")->type_name("N")->check(cli::integer_in(1, 1000000))->capture_default_str();
     app.add_option("--size", "window size in pixels (default 1600x900, else the saved size)")->type_name("WxH")->check(window_size(o));
     app.add_option("--dump-state", o.dump_state_path, "write the UI state as JSON on exit")->type_name("OUT.json");
-    app.add_option("--samples", o.samples, "MSAA samples per viewport (1 = off)")->type_name("N")->check(cli::integer_in(1, 16))->capture_default_str();
+    app.add_option("--samples", o.samples,
+                   "MSAA samples per viewport (1 = off; 0 = 4 on a GPU, 1 on a software renderer, where the "
+                   "viewports are drawn straight into the window)")
+        ->type_name("N")->check(cli::integer_in(0, 16))->capture_default_str();
     auto* model = app.add_option("--model", o.model_path,
                                  "flow model to load (default: assets/models/flowstyle.fsm or the first *.fsm there)")->type_name("M.fsm");
     app.add_flag("--no-model", o.no_model, "start without a model (the Result viewport stays empty)")->excludes(model);

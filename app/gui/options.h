@@ -45,7 +45,7 @@ struct Options {
     int frames = 30;
     int width = 1600;
     int height = 900;
-    int samples = 4;
+    int samples = 0;             // 0 = chosen by the renderer (viewport.h, ViewSettings)
     std::string help;            // --help given: the text to print (from the parser's declarations)
 };
 

@@ -39,7 +39,7 @@ void FrameStats::first_frame_drawn() {
     if (startup_ms_ < 0) startup_ms_ = ms_since_process_start();
 }
 
-std::string FrameStats::json(const Synthesizer& synth) const {
+std::string FrameStats::json(const Synthesizer& synth, const std::string& renderer, int samples) const {
     nlohmann::json j;
     auto or_null = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
     auto summarise = [&](std::vector<double> v, const char* mean, const char* p95) {
@@ -60,6 +60,8 @@ std::string FrameStats::json(const Synthesizer& synth) const {
     j["edit_to_complete_ms"] = or_null(synth.edit_to_complete_ms());
     j["startup_ms"] = or_null(startup_ms_);
     j["result_frames"] = synth.result_frames();
+    j["renderer"] = renderer;
+    j["samples"] = samples;
     return j.dump();
 }
 

@@ -26,7 +26,8 @@ class FrameStats {
 public:
     void frame(double ms, bool playing, bool background_work);
     void first_frame_drawn();   // once, after the first swap
-    std::string json(const Synthesizer& synth) const;
+    // `renderer` (GL_RENDERER) and `samples` (ViewSettings::samples) say what drew the frames.
+    std::string json(const Synthesizer& synth, const std::string& renderer, int samples) const;
 
 private:
     std::vector<double> playing_ms_, idle_ms_;

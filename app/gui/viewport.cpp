@@ -1,5 +1,7 @@
 #include "app/gui/viewport.h"
 
+#include "render/renderer_info.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +18,22 @@ Result<Scene> make_scene() {
     auto skeleton = render::SkeletonRenderer::create();
     if (!skeleton) return skeleton.error();
     return Scene{std::move(backdrop).value(), std::move(grid).value(), std::move(path).value(), std::move(skeleton).value()};
+}
+
+void clear_window() {
+    glClearColor(0.07f, 0.07f, 0.08f, 1.0f);
+    glClearDepth(1.0);
+    glClearStencil(0);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthMask(GL_TRUE);
+    glStencilMask(0xFF);
+    glDisable(GL_SCISSOR_TEST);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+}
+
+int choose_samples(int requested, const std::string& gl_renderer) {
+    if (requested > 0) return requested;
+    return render::is_software_renderer(gl_renderer) ? 1 : 4;
 }
 
 namespace {
@@ -60,7 +78,16 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
     const ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoScrollbar |
                                    ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus;
-    ImGui::Begin(title_.c_str(), nullptr, flags);
+    // Drawn straight into the window, the scene covers the image area: its background
+    // would be pixels filled and then overwritten (the toolbar row gets its own below).
+    direct_ = view.samples <= 1;
+    ImGui::Begin(title_.c_str(), nullptr, direct_ ? flags | ImGuiWindowFlags_NoBackground : flags);
+    if (direct_) {
+        const ImVec2 wp = ImGui::GetWindowPos();
+        const float toolbar_h = ImGui::GetFrameHeight() + 5.0f;
+        ImGui::GetWindowDrawList()->AddRectFilled(wp, ImVec2(wp.x + size.x, ImGui::GetCursorScreenPos().y + toolbar_h),
+                                                  ImGui::GetColorU32(ImGuiCol_WindowBg));
+    }
     ImGui::PopStyleVar();
 
     // Toolbar row.
@@ -81,12 +108,14 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
 
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const int w = std::max(static_cast<int>(avail.x), 1), h = std::max(static_cast<int>(avail.y), 1);
-    // Render at framebuffer resolution so HiDPI screens get sharp skeletons.
-    const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
-    if (Status st = target_.ensure(static_cast<int>(static_cast<float>(w) * std::max(scale.x, 1.0f)),
-                                   static_cast<int>(static_cast<float>(h) * std::max(scale.y, 1.0f)), view.samples);
-        !st)
-        status_ = st.error().str();
+    if (!direct_) {
+        // Render at framebuffer resolution so HiDPI screens get sharp skeletons.
+        const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+        if (Status st = target_.ensure(static_cast<int>(static_cast<float>(w) * std::max(scale.x, 1.0f)),
+                                       static_cast<int>(static_cast<float>(h) * std::max(scale.y, 1.0f)), view.samples);
+            !st)
+            status_ = st.error().str();
+    }
 
     image_min_ = ImGui::GetCursorScreenPos();
     image_max_ = ImVec2(image_min_.x + static_cast<float>(w), image_min_.y + static_cast<float>(h));
@@ -94,8 +123,14 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
                            ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                ImGuiButtonFlags_MouseButtonMiddle);
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(target_.texture())), image_min_, image_max_,
-                 ImVec2(0, 1), ImVec2(1, 0));
+    if (direct_) {
+        // The scene is drawn here, in draw-list order; ImGui's own state comes back after.
+        dl->AddCallback(&Viewport::draw_callback, this);
+        dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+    } else {
+        dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(target_.texture())), image_min_, image_max_,
+                     ImVec2(0, 1), ImVec2(1, 0));
+    }
 
     // Mouse: orbit, pan, zoom, reframe.
     const ImGuiIO& io = ImGui::GetIO();
@@ -172,7 +207,8 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
 }
 
 void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, const ViewSettings& view, float dt_s) {
-    if (target_.texture() == 0) return;
+    pending_ = Pending();
+    if (!direct_ && target_.texture() == 0) return;
     const DisplayMotion* d = clip && clip->display.num_frames > 0 ? &clip->display : nullptr;
     const int f = d ? std::clamp(frame, 0, d->num_frames - 1) : 0;
     if (d && follow) {
@@ -181,13 +217,51 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
         const float gap = glm::length(glm::vec2(root.x - camera.target.x, root.z - camera.target.z));
         camera.follow(root, dt_s, gap > 0.35f * camera.distance ? 0.0f : 0.25f);
     }
-
+    if (direct_) {
+        pending_ = Pending{&scene, d, f, view};
+        return;
+    }
     target_.bind();
-    glClearColor(kBackground.r, kBackground.g, kBackground.b, kBackground.a);
-    glClearStencil(0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    draw_scene(scene, d, f, view, target_.width(), target_.height());
+    target_.resolve();
+}
+
+void Viewport::draw_callback(const ImDrawList*, const ImDrawCmd* cmd) {
+    Viewport& self = *static_cast<Viewport*>(cmd->UserCallbackData);
+    const Pending& p = self.pending_;
+    const ImDrawData* dd = ImGui::GetDrawData();
+    if (!p.scene || !dd) return;
+    // Screen (top-left origin, points) to framebuffer pixels (bottom-left origin).
+    const ImVec2 o = dd->DisplayPos, s = dd->FramebufferScale;
+    const float fb_h = dd->DisplaySize.y * s.y;
+    auto px = [&](float v, float origin, float scale) { return static_cast<int>(std::lround((v - origin) * scale)); };
+    const int x0 = px(self.image_min_.x, o.x, s.x), x1 = px(self.image_max_.x, o.x, s.x);
+    const int y0 = px(self.image_min_.y, o.y, s.y), y1 = px(self.image_max_.y, o.y, s.y);
+    const int cx0 = std::max(x0, px(cmd->ClipRect.x, o.x, s.x)), cx1 = std::min(x1, px(cmd->ClipRect.z, o.x, s.x));
+    const int cy0 = std::max(y0, px(cmd->ClipRect.y, o.y, s.y)), cy1 = std::min(y1, px(cmd->ClipRect.w, o.y, s.y));
+    if (x1 <= x0 || y1 <= y0 || cx1 <= cx0 || cy1 <= cy0) return;
+    const int fb_hi = static_cast<int>(std::lround(fb_h));
+    glViewport(x0, fb_hi - y1, x1 - x0, y1 - y0);
+    glEnable(GL_SCISSOR_TEST);   // the scene stays inside the viewport's visible part
+    glScissor(cx0, fb_hi - cy1, cx1 - cx0, cy1 - cy0);
+    self.draw_scene(*p.scene, p.motion, p.frame, p.view, x1 - x0, y1 - y0);
+}
+
+void Viewport::draw_scene(const Scene& scene, const DisplayMotion* d, int f, const ViewSettings& view, int width, int height) {
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthMask(GL_TRUE);
+    glStencilMask(0xFF);
+    if (!direct_) {
+        // (Straight into the window, the frame's one unscissored clear did this: a
+        // scissored clear is a full-viewport draw on Mesa, and the backdrop covers colour.)
+        glClearColor(kBackground.r, kBackground.g, kBackground.b, kBackground.a);
+        glClearStencil(0);
+        glClearDepth(1.0);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    }
     scene.backdrop.draw();
-    const float aspect = static_cast<float>(target_.width()) / static_cast<float>(std::max(target_.height(), 1));
+    const float aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
     const render::CameraMatrices cam = camera.matrices(aspect);
     render::FloorGridStyle grid_style;
     grid_style.axes = view.axes;
@@ -231,7 +305,6 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
         style.shadow = false;
         scene.skeleton.draw(pose, cam, style);
     }
-    target_.resolve();
 }
 
 }  // namespace fs::gui

@@ -1,10 +1,20 @@
-// Viewport: one 3D view in its own ImGui window: an offscreen RenderTarget shown with
-// ImGui::Image, an OrbitCamera driven by the mouse over it (left drag orbits, right or
-// middle drag pans, wheel zooms, double-click or F reframes), and a text overlay.
+// Viewport: one 3D view in its own ImGui window, an OrbitCamera driven by the mouse over
+// it (left drag orbits, right or middle drag pans, wheel zooms, double-click or F
+// reframes), and a text overlay.
 //
-// Per frame, in this order: ui() lays the window out, sizes the target and records the
-// image; render() then draws the scene into the target (before ImGui renders the frame,
-// so the image shows this frame's pose).
+// Two ways to put the scene on screen, by ViewSettings::samples:
+// - samples > 1 (a GPU): an offscreen multisampled RenderTarget, resolved and shown with
+//   ImGui::Image.
+// - samples <= 1 (a software renderer): straight into the window, from an ImGui draw
+//   callback in the viewport's draw list (so windows above it still cover it). This skips
+//   the target's clear, resolve and textured copy, three full-viewport passes that a CPU
+//   rasteriser pays per pixel.
+//
+// Per frame, in this order: ui() lays the window out and records the image or the
+// callback; render() then draws into the target, or keeps what the callback will draw
+// (before ImGui renders the frame, so either shows this frame's pose). The framebuffer
+// ImGui renders into is cleared with clear_window() first: the viewports do not clear
+// their part of it (they are disjoint, and share its depth and stencil).
 #pragma once
 
 #include "app/gui/clip_loader.h"
@@ -37,8 +47,16 @@ struct ViewSettings {
     bool shadows = true;
     bool axes = true;
     bool trajectory = true;   // the root's path on the floor
-    int samples = 4;          // MSAA samples per viewport
+    int samples = 4;          // MSAA samples per viewport; <= 1 draws straight into the window
 };
+
+// Clears the bound framebuffer (the window, or a screenshot's target): the window's
+// background colour, depth 1, stencil 0. Unscissored, so the driver's fast clear.
+void clear_window();
+
+// The samples the editor uses: `requested` when it is > 0, else 4 on a GPU and 1 (no
+// multisampling, viewports drawn into the window) on a software renderer (renderer_info.h).
+int choose_samples(int requested, const std::string& gl_renderer);
 
 // Extra things one viewport draws over its clip this frame (the Compare view, compare.h).
 struct ViewOverlay {
@@ -74,9 +92,25 @@ public:
     ViewOverlay overlay;   // set each frame before ui() by whoever owns it (compare.h)
 
 private:
+    // The scene into the currently bound framebuffer's viewport (width x height pixels):
+    // clear, backdrop, floor, path, skeleton, ghost, markers.
+    void draw_scene(const Scene& scene, const DisplayMotion* d, int f, const ViewSettings& view, int width, int height);
+    // ImGui draw callback (samples <= 1): draws what render() kept into the window's
+    // pixels under the image rectangle, clipped to the command's clip rectangle.
+    static void draw_callback(const ImDrawList* list, const ImDrawCmd* cmd);
+
+    struct Pending {   // what the callback draws this frame; scene null = nothing
+        const Scene* scene = nullptr;
+        const DisplayMotion* motion = nullptr;
+        int frame = 0;
+        ViewSettings view;
+    };
+
     std::string title_;
     std::string placeholder_;
-    render::RenderTarget target_;
+    render::RenderTarget target_;   // samples > 1 only
+    bool direct_ = false;            // this frame's ui() recorded the callback
+    Pending pending_;
     ImVec2 image_min_{0, 0}, image_max_{0, 0};
     bool camera_moved_ = false;
     std::string status_;   // last render error, shown in the overlay

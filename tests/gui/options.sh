@@ -24,7 +24,7 @@ expect_usage_error "not expected: --bogus" --bogus
 expect_usage_error "--size: expected WxH" --size 12x
 expect_usage_error "--size: expected WxH" --size 100x100
 expect_usage_error "--frames: expected an integer in \[1, 1000000\], got '0'" --frames 0
-expect_usage_error "--samples: expected an integer in \[1, 16\]" --samples 17
+expect_usage_error "--samples: expected an integer in \[0, 16\]" --samples 17
 expect_usage_error "--style: 1 required" --style
 expect_usage_error "--train-folder requires --train-out" --train-folder /tmp
 expect_usage_error "--train-out requires --train-folder" --train-out m.fsm

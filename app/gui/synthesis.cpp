@@ -97,6 +97,15 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
     opt.style_start = request.style_start;
     opt.latents = request.latents;
     opt.seed = request.seed;
+    // C's own latents, when the mode or strength uses them: from the cache after the
+    // first such edit (a strength drag re-synthesizes, it need not re-encode C).
+    std::shared_ptr<const style::StyleEncoding> content_enc;
+    if (request.strength != 1.0f || request.latents == style::LatentSource::statistics) {
+        auto enc = encoding_of(StyleSource{request.content_name, request.content, 1.0f}, model, encodings);
+        if (!enc) return enc.error();
+        content_enc = *enc;
+        opt.content_encoding = content_enc.get();
+    }
     opt.progress = &control.progress;
     opt.cancel = &control.cancel;
     opt.chunk_frames = 8;   // small chunks: the first frames show within a few ms

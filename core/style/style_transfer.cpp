@@ -117,7 +117,12 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const Stand
     const size_t zn = static_cast<size_t>(steps) * kPoseDim;
     const float alpha = options.strength;
     std::vector<float> zc;   // C's own latents, when the mode or strength needs them
-    if (alpha != 1.0f || options.latents == LatentSource::statistics) {
+    if (const StyleEncoding* ce = options.content_encoding; ce && (alpha != 1.0f || options.latents == LatentSource::statistics)) {
+        if (ce->frames != steps || ce->z.size() != zn)
+            return make_error("the content encoding has " + std::to_string(ce->frames) + " latent frames; the content clip needs " +
+                              std::to_string(steps));
+        zc = ce->z;
+    } else if (alpha != 1.0f || options.latents == LatentSource::statistics) {
         zc.resize(zn);
         std::vector<float> lp(static_cast<size_t>(steps));
         if (Status st = model.encode(poses_in.data(), controls.data(), n, zc.data(), lp.data()); !st) return st.error();

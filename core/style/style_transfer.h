@@ -79,6 +79,11 @@ struct TransferOptions {
     float strength = 1.0f;          // alpha in [0, 2]: 0 = C's own latents, 1 = the style's (> 1 extrapolates)
     uint64_t seed = 0;              // LatentSource::sampled's draws (core/common/rng.h)
     LatentEdit edit;
+    // C's own encoding (encode_style of the content clip) when the caller already has it:
+    // the statistics mode and strength != 1 need C's latents, and this skips encoding C
+    // again (the GUI caches encodings per clip). Null: C is encoded here. Must be C's: its
+    // frame count is checked, its values are not.
+    const StyleEncoding* content_encoding = nullptr;
     // Polled during synthesis: progress in [0, 1] written, cancel read (may be null).
     std::atomic<float>* progress = nullptr;
     const std::atomic<bool>* cancel = nullptr;

@@ -195,6 +195,34 @@ TEST_CASE("strength 0 reproduces the content's own synthesis, strength 1 the pla
     CHECK_FALSE(fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, bad).ok());
 }
 
+TEST_CASE("a given content encoding gives the same bits as encoding the content again", "[style][strength]") {
+    Fixture fx = make_fixture();
+    const fs::CanonicalMotion style = load_canonical("dataset-2_walk_exhausted_001.bvh");
+    const fs::CanonicalMotion content = head_of(fx.clip, std::min(fx.clip.num_frames, 60));
+    auto enc_s = fs::style::encode_style(fx.model, fx.stats, style);
+    auto enc_c = fs::style::encode_style(fx.model, fx.stats, content);
+    REQUIRE(enc_s.ok());
+    REQUIRE(enc_c.ok());
+    for (auto mode : {fs::style::LatentSource::sequence, fs::style::LatentSource::statistics}) {
+        fs::style::TransferOptions o;
+        o.latents = mode;
+        o.strength = 0.5f;
+        auto fresh = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, o);
+        o.content_encoding = &*enc_c;
+        auto cached = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, o);
+        REQUIRE(fresh.ok());
+        REQUIRE(cached.ok());
+        CHECK(cached->poses_std == fresh->poses_std);
+    }
+    // Another clip's encoding (a different length) is refused, naming both counts.
+    fs::style::TransferOptions wrong;
+    wrong.strength = 0.5f;
+    wrong.content_encoding = &*enc_s;
+    auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, wrong);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().message.find("content encoding has " + std::to_string(enc_s->frames)) != std::string::npos);
+}
+
 TEST_CASE("latent statistics mode moves C's latents to S's mean and spread", "[style][latents]") {
     Fixture fx = make_fixture();
     const fs::CanonicalMotion style = load_canonical("dataset-2_walk_exhausted_001.bvh");

@@ -1,6 +1,7 @@
 #include "app/gui/latent_panel.h"
 
 #include "app/gui/latent_directions.h"
+#include "app/gui/panel_layout.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -10,9 +11,6 @@
 namespace fs::gui {
 
 namespace {
-
-constexpr ImGuiWindowFlags kFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
 
 // After a widget that edits `next`: apply while it changes, commit on release.
 void follow(AppState& app, bool changed, const Choices& next) {
@@ -25,7 +23,7 @@ void follow(AppState& app, bool changed, const Choices& next) {
 void draw_latent_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     ImGui::SetNextWindowPos(pos);
     ImGui::SetNextWindowSize(size);
-    ImGui::Begin("Latent", nullptr, kFlags);
+    ImGui::Begin("Latent", nullptr, kPanelFlags);
     const analysis::Pca& pca = app.library.map().pca;
     Choices next = app.choices;
     const float label_w = 118.0f;

@@ -16,6 +16,13 @@ struct PanelLayout {
 
 constexpr float kDefaultTimelineHeight = 86.0f;
 
+// The fixed panels' window flags. No background: clear_window() (viewport.h) paints the
+// window in the theme's WindowBg with one fast clear, where every
+// panel's background quad would cost a software renderer a pass over its pixels.
+constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                         ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                                         ImGuiWindowFlags_NoBackground;
+
 // Saved sizes clamped to what fits `display`; 0 (not saved) gives the defaults:
 // 24% of the width within 300..420 px, and kDefaultTimelineHeight.
 PanelLayout panel_layout(const Settings& s, const ImVec2& display);

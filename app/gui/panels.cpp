@@ -1,5 +1,7 @@
 #include "app/gui/panels.h"
 
+#include "app/gui/panel_layout.h"
+
 #include "app/gui/library_panel.h"
 #include "app/gui/text_field.h"
 
@@ -18,10 +20,6 @@ namespace {
 const ImVec4 kErrorColor(1.0f, 0.45f, 0.40f, 1.0f);
 const ImVec4 kWarnColor(0.98f, 0.78f, 0.35f, 1.0f);
 const ImVec4 kOkColor(0.50f, 0.85f, 0.55f, 1.0f);
-
-constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                         ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
-                                         ImGuiWindowFlags_NoBringToFrontOnFocus;
 
 }  // namespace
 

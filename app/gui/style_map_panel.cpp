@@ -1,5 +1,7 @@
 #include "app/gui/style_map_panel.h"
 
+#include "app/gui/panel_layout.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -22,16 +24,12 @@ ImU32 label_colour(int i) {
     return i < 0 ? IM_COL32(150, 150, 150, 255) : palette[static_cast<size_t>(i) % (sizeof(palette) / sizeof(palette[0]))];
 }
 
-constexpr ImGuiWindowFlags kFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus |
-                                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse;
-
 }  // namespace
 
 void draw_style_map_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     ImGui::SetNextWindowPos(pos);
     ImGui::SetNextWindowSize(size);
-    ImGui::Begin("Style map", nullptr, kFlags);
+    ImGui::Begin("Style map", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
     const Library& lib = app.library;
     const LibraryMap& m = lib.map();
     const int n = static_cast<int>(m.entries.size());

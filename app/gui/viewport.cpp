@@ -21,7 +21,8 @@ Result<Scene> make_scene() {
 }
 
 void clear_window() {
-    glClearColor(0.07f, 0.07f, 0.08f, 1.0f);
+    const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];   // the panels' own (panel_layout.h)
+    glClearColor(bg.x, bg.y, bg.z, 1.0f);
     glClearDepth(1.0);
     glClearStencil(0);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -77,17 +78,10 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
     const ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoScrollbar |
-                                   ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus;
-    // Drawn straight into the window, the scene covers the image area: its background
-    // would be pixels filled and then overwritten (the toolbar row gets its own below).
+                                   ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                                   ImGuiWindowFlags_NoBackground;   // as the panels' (panel_layout.h)
+    ImGui::Begin(title_.c_str(), nullptr, flags);
     direct_ = view.samples <= 1;
-    ImGui::Begin(title_.c_str(), nullptr, direct_ ? flags | ImGuiWindowFlags_NoBackground : flags);
-    if (direct_) {
-        const ImVec2 wp = ImGui::GetWindowPos();
-        const float toolbar_h = ImGui::GetFrameHeight() + 5.0f;
-        ImGui::GetWindowDrawList()->AddRectFilled(wp, ImVec2(wp.x + size.x, ImGui::GetCursorScreenPos().y + toolbar_h),
-                                                  ImGui::GetColorU32(ImGuiCol_WindowBg));
-    }
     ImGui::PopStyleVar();
 
     // Toolbar row.

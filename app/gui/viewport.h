@@ -50,8 +50,9 @@ struct ViewSettings {
     int samples = 4;          // MSAA samples per viewport; <= 1 draws straight into the window
 };
 
-// Clears the bound framebuffer (the window, or a screenshot's target): the window's
-// background colour, depth 1, stencil 0. Unscissored, so the driver's fast clear.
+// Clears the bound framebuffer (the window, or a screenshot's target): the theme's window
+// background (the fixed panels draw none, panel_layout.h), depth 1, stencil 0.
+// Unscissored, so the driver's fast clear.
 void clear_window();
 
 // The samples the editor uses: `requested` when it is > 0, else 4 on a GPU and 1 (no

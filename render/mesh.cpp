@@ -46,14 +46,6 @@ MeshData make_cylinder(int slices) {
     return m;
 }
 
-MeshData make_floor_quad() {
-    MeshData m;
-    m.positions = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
-    m.normals.assign(4, glm::vec3(0, 1, 0));
-    m.indices = {0, 2, 1, 0, 3, 2};
-    return m;
-}
-
 Mesh& Mesh::operator=(Mesh&& other) noexcept {
     if (this != &other) {
         release();

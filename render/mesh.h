@@ -23,8 +23,6 @@ struct MeshData {
 MeshData make_sphere(int stacks, int slices);
 // Open cylinder of radius 1 from y = 0 to y = 1 (the ends are covered by joint spheres).
 MeshData make_cylinder(int slices);
-// Square of side 2 in the XZ plane at y = 0, normal +Y.
-MeshData make_floor_quad();
 
 class Mesh {
 public:

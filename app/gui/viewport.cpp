@@ -9,15 +9,13 @@
 namespace fs::gui {
 
 Result<Scene> make_scene() {
-    auto backdrop = render::Backdrop::create();
-    if (!backdrop) return backdrop.error();
-    auto grid = render::FloorGrid::create();
-    if (!grid) return grid.error();
+    auto stage = render::Stage::create();
+    if (!stage) return stage.error();
     auto path = render::FloorPath::create();
     if (!path) return path.error();
     auto skeleton = render::SkeletonRenderer::create();
     if (!skeleton) return skeleton.error();
-    return Scene{std::move(backdrop).value(), std::move(grid).value(), std::move(path).value(), std::move(skeleton).value()};
+    return Scene{std::move(stage).value(), std::move(path).value(), std::move(skeleton).value()};
 }
 
 void clear_window() {
@@ -42,7 +40,6 @@ namespace {
 const glm::vec3 kCentreColor(0.80f, 0.80f, 0.83f);
 const glm::vec3 kLeftColor(0.96f, 0.56f, 0.24f);    // warm: left limbs
 const glm::vec3 kRightColor(0.28f, 0.62f, 0.98f);   // cool: right limbs
-const glm::vec4 kBackground(0.105f, 0.110f, 0.122f, 1.0f);
 const glm::vec3 kGhostColor(0.62f, 0.92f, 0.78f);    // the compared clip, translucent
 const glm::vec3 kMarkerColor(1.0f, 0.88f, 0.22f);    // the overlay text of the markers
 
@@ -248,18 +245,16 @@ void Viewport::draw_scene(const Scene& scene, const DisplayMotion* d, int f, con
     glStencilMask(0xFF);
     if (!direct_) {
         // (Straight into the window, the frame's one unscissored clear did this: a
-        // scissored clear is a full-viewport draw on Mesa, and the backdrop covers colour.)
-        glClearColor(kBackground.r, kBackground.g, kBackground.b, kBackground.a);
+        // scissored clear is a full-viewport draw on Mesa.) The stage covers the colour.
         glClearStencil(0);
         glClearDepth(1.0);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+        glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     }
-    scene.backdrop.draw();
     const float aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
     const render::CameraMatrices cam = camera.matrices(aspect);
-    render::FloorGridStyle grid_style;
-    grid_style.axes = view.axes;
-    scene.grid.draw(cam, camera.target, grid_style);
+    render::StageStyle stage_style;
+    stage_style.axes = view.axes;
+    scene.stage.draw(cam, stage_style);
     if (d && view.trajectory) scene.path.draw(d->root_path, f, cam);
 
     if (d) {

@@ -18,11 +18,10 @@
 #pragma once
 
 #include "app/gui/clip_loader.h"
-#include "render/backdrop.h"
-#include "render/floor_grid.h"
 #include "render/floor_path.h"
 #include "render/orbit_camera.h"
 #include "render/render_target.h"
+#include "render/stage.h"
 #include "render/skeleton_renderer.h"
 
 #include <imgui.h>
@@ -34,8 +33,7 @@ namespace fs::gui {
 
 // GL resources every viewport shares.
 struct Scene {
-    render::Backdrop backdrop;
-    render::FloorGrid grid;
+    render::Stage stage;
     render::FloorPath path;
     render::SkeletonRenderer skeleton;
 };
@@ -94,7 +92,7 @@ public:
 
 private:
     // The scene into the currently bound framebuffer's viewport (width x height pixels):
-    // clear, backdrop, floor, path, skeleton, ghost, markers.
+    // stage (backdrop and floor), path, skeleton, ghost, markers.
     void draw_scene(const Scene& scene, const DisplayMotion* d, int f, const ViewSettings& view, int width, int height);
     // ImGui draw callback (samples <= 1): draws what render() kept into the window's
     // pixels under the image rectangle, clipped to the command's clip rectangle.

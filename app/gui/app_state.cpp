@@ -87,6 +87,22 @@ MapWeights AppState::map_weights() const {
     return w;
 }
 
+StyleMix AppState::style_mix() const {
+    StyleMix mix;
+    if (choices.map_active) {
+        const MapWeights w = map_weights();
+        for (size_t i = 0; i < w.index.size(); ++i) {
+            mix.map_names.push_back(library.entries()[static_cast<size_t>(w.index[i])].name);
+            mix.map_weights.push_back(w.weight[i]);
+        }
+    }
+    if (!choices.blend_path.empty()) {
+        mix.blend_name = std::filesystem::path(choices.blend_path).stem().string();
+        mix.blend_weight = choices.blend_weight;
+    }
+    return mix;
+}
+
 bool AppState::can_synthesize() const {
     const LoadedClip* s = slots[kStyleSlot].clip();
     const LoadedClip* c = slots[kContentSlot].clip();

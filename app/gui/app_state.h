@@ -17,6 +17,7 @@
 #include "app/gui/mapping_panel.h"
 #include "app/gui/model_panel.h"
 #include "app/gui/settings.h"
+#include "app/gui/style_caption.h"
 #include "app/gui/style_map.h"
 #include "app/gui/synthesis.h"
 #include "app/gui/timeline.h"
@@ -96,6 +97,8 @@ struct AppState {
     void pick_map_style(int entry);
     // The library clips near the map cursor and their weights (style_map.h); empty without a map.
     MapWeights map_weights() const;
+    // What drives synthesis besides the Style clip (the map's clips, the blend), by name.
+    StyleMix style_mix() const;
     // A content clip and a style (a clip, or the map cursor over a map) and a model.
     bool can_synthesize() const;
     // Starts a transfer of the current choices (cancelling one in flight).

@@ -172,6 +172,13 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
             p.y += ImGui::GetTextLineHeightWithSpacing();
             text_with_shadow(dl, p, to_u32(kMarkerColor), overlay.marker_label.c_str());
         }
+        if (!overlay.caption.empty()) {   // wrapped: clip names are long
+            p.y += ImGui::GetTextLineHeightWithSpacing();
+            const float wrap = std::max(static_cast<float>(w) - 2.0f * pad, 60.0f);
+            const char* text = overlay.caption.c_str();
+            dl->AddText(nullptr, 0.0f, ImVec2(p.x + 1, p.y + 1), IM_COL32(0, 0, 0, 160), text, nullptr, wrap);
+            dl->AddText(nullptr, 0.0f, p, to_u32(kGhostColor), text, nullptr, wrap);
+        }
         // Legend, top right.
         const char* l = "L";
         const char* r = "R";

@@ -144,6 +144,7 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
                             {"skipped_batches", r.skipped},
                             {"samples_per_s", r.samples_per_s},
                             {"frames_per_s", r.frames_per_s},
+                            {"allreduce_s", r.allreduce_seconds},
                             {"threads", threads},
                             {"ranks", comm ? comm->size() : 1},
                             {"seed", trainer->state().seed},

@@ -38,6 +38,7 @@ struct Trainer::Impl {
     BatchBuffer buf;
     std::vector<int64_t> starts, shard;   // the global batch's window starts, this rank's part
     std::vector<float> flat_grad;         // all-reduce workspace
+    double allreduce_s = 0;               // wall time in the gradient all-reduces, this process's life
     std::vector<float> noise;             // the global batch's pose noise (pose_noise_m), standardized units
     std::unique_ptr<Progress> progress;
 
@@ -240,8 +241,10 @@ Result<StepResult> Trainer::step() {
                 accumulate_gradients(params, weight, t.flat_grad);
             }
             if (t.ranks() > 1) {
+                const auto r0 = std::chrono::steady_clock::now();
                 t.opt.comm->allreduce_sum(t.flat_grad.data(), t.flat_grad.size());
                 t.opt.comm->allreduce_sum(reduced, 2);
+                t.allreduce_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
             }
             set_gradients(params, t.flat_grad);
             r.loss = reduced[0];
@@ -320,6 +323,7 @@ Result<TrainReport> Trainer::run() {
     TrainReport rep;
     const int64_t start_step = t.state.step;
     const double start_train_s = t.state.train_seconds;
+    const double start_allreduce_s = t.allreduce_s;
     double last_ckpt = now_s(), last_row = now_s();
     double acc_loss = 0, acc_norm = 0;
     int64_t acc_n = 0, row_step = t.state.step;
@@ -446,6 +450,7 @@ Result<TrainReport> Trainer::run() {
     if (run_s > 0) {
         rep.samples_per_s = static_cast<double>(t.state.step - start_step) * t.state.batch / run_s;
         rep.frames_per_s = rep.samples_per_s * static_cast<double>(per_sample_frames);
+        rep.allreduce_seconds = t.allreduce_s - start_allreduce_s;
     }
     return rep;
 }

@@ -103,6 +103,7 @@ struct TrainReport {
     bool interrupted = false;
     double samples_per_s = 0;      // this run (windows/s)
     double frames_per_s = 0;       // this run (predicted frames/s)
+    double allreduce_seconds = 0;  // this run: wall time this rank spent in the gradient all-reduce (0 on one process)
 };
 
 struct StepResult {

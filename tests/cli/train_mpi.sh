@@ -37,6 +37,9 @@ if grep -q "built without MPI" "$T/two.err"; then echo "train_mpi: this flowstyl
 [ $RC = 0 ] || { cat "$T/two.err"; fail "mpirun -np 2 exited $RC"; }
 [ "$(grep -c '"event":"final"' "$T/two.json")" = 1 ] || fail "not exactly one rank reported"
 grep -q '"ranks":2' "$T/two.json" || fail "the report does not say 2 ranks"
+# The report times the gradient all-reduce: positive on 2 ranks, 0 on one process.
+grep -q '"allreduce_s":[0-9.e-]*[1-9]' "$T/two.json" || fail "2 ranks report no all-reduce time: $(grep -o '"allreduce_s":[^,]*' "$T/two.json")"
+grep -q '"allreduce_s":0\.0[,}]\|"allreduce_s":0[,}]' "$T/one.json" || fail "one process reports all-reduce time: $(grep -o '"allreduce_s":[^,]*' "$T/one.json")"
 same "$T/one.fsm" "$T/two.fsm" "2 ranks vs 1 process with 2 gradient shards, 8 steps"
 
 # Resume at another rank count: 4 steps on 2 ranks, then to 8 on one process.

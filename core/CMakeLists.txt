@@ -36,3 +36,12 @@ target_link_libraries(flowstyle_core INTERFACE fs_eval fs_analysis fs_style fs_t
 # The gradient sum of data-parallel training must round the same on one process and on N
 # ranks (core/train/data_parallel.h): no fused multiply-add contraction there.
 set_source_files_properties(train/data_parallel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+# The flow's row kernel is compiled a second time for AVX-512 and picked at run time
+# (core/flow/isa.h). Only this file gets the flags: it includes no Eigen and no std::
+# templates, so no inline code compiled with AVX-512 is shared with another object.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mavx512f -mfma" FLOWSTYLE_CXX_HAS_AVX512F)
+if(FLOWSTYLE_CXX_HAS_AVX512F)
+  set_source_files_properties(flow/packed_linear_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
+endif()

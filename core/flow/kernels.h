@@ -9,6 +9,7 @@
 // them first or accumulates over several uses; a null gradient pointer skips that term.
 #pragma once
 
+#include "core/flow/isa.h"
 #include "core/flow/packed_linear.h"
 
 #include <Eigen/Core>
@@ -43,15 +44,12 @@ template <class T> CMatMap<T> cmat(const T* p, Index rows, Index cols, Index ld)
 // against N x in x out multiply-adds): Eigen's GEMM re-packs both operands of these skinny
 // products and reaches about half the speed.
 constexpr Index kPackedMinRows = 64;
-// Only with AVX-512's 32 vector registers: on AVX2 Eigen's GEMM measured faster. (The
-// row kernels themselves build everywhere, so their tests run on every build.)
-#if defined(__AVX512F__)
-constexpr bool kPackedRows = true;
-#else
-constexpr bool kPackedRows = false;
-#endif
+// Only when the row kernels run on AVX-512 (kernel_isa(), chosen at run time): with AVX2's
+// 16 vector registers Eigen's GEMM measured faster. (The row kernels themselves run on
+// every CPU, so their tests run everywhere.)
+inline bool packed_rows() { return kernel_isa() == Isa::Avx512; }
 inline bool packed_shape(Index N, Index out) {
-    return kPackedRows && N >= kPackedMinRows && out % PackedLinear::kColBlock == 0;
+    return N >= kPackedMinRows && out % PackedLinear::kColBlock == 0 && packed_rows();
 }
 // A (rows x cols, row stride lda) transposed into a per-thread buffer (cols x rows).
 inline float* packed_transpose(const float* A, Index lda, Index rows, Index cols) {

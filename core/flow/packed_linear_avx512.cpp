@@ -1,0 +1,65 @@
+// The row kernel on AVX-512F: 6 rows x 2 zmm accumulators (of the 32 registers) per
+// 32-column block. core/CMakeLists.txt compiles this file alone with -mavx512f -mfma where
+// the compiler takes them; the process calls it only after isa.cpp's CPU check. Nothing but
+// raw intrinsics and this file's own internal functions: see packed_linear_kernels.h.
+#include "core/flow/packed_linear_kernels.h"
+
+#if defined(__AVX512F__) && defined(__FMA__)
+#include <immintrin.h>
+
+namespace fs::flow::detail {
+namespace {
+
+// The accumulators start from b (a row of 32), or from y itself when b is null.
+template <int MR>
+void block(float* y, int64_t ldy, const float* x, int64_t ldx, const float* w, int64_t ldw, const float* b, int K) {
+    __m512 acc[MR][2];
+    for (int r = 0; r < MR; ++r) {
+        acc[r][0] = _mm512_loadu_ps(b ? b : y + r * ldy);
+        acc[r][1] = _mm512_loadu_ps(b ? b + 16 : y + r * ldy + 16);
+    }
+    for (int k = 0; k < K; ++k) {
+        const __m512 w0 = _mm512_loadu_ps(w + k * ldw), w1 = _mm512_loadu_ps(w + k * ldw + 16);
+        for (int r = 0; r < MR; ++r) {
+            const __m512 xr = _mm512_set1_ps(x[r * ldx + k]);
+            acc[r][0] = _mm512_fmadd_ps(xr, w0, acc[r][0]);
+            acc[r][1] = _mm512_fmadd_ps(xr, w1, acc[r][1]);
+        }
+    }
+    for (int r = 0; r < MR; ++r) {
+        _mm512_storeu_ps(y + r * ldy, acc[r][0]);
+        _mm512_storeu_ps(y + r * ldy + 16, acc[r][1]);
+    }
+}
+
+}  // namespace
+}  // namespace fs::flow::detail
+
+#include "core/flow/packed_linear_body.h"
+
+namespace fs::flow::detail {
+
+void gemm_rows_avx512(float* y, int64_t ldy, const float* x, int64_t ldx, const float* B, int64_t ldb,
+                      const float* bias, int64_t M, int K, int N, bool accumulate) {
+    static constexpr BlockFn blocks[kMaxRows + 1] = {nullptr, block<1>, block<2>, block<3>, block<4>, block<5>, block<6>};
+    gemm_rows_driver(blocks, y, ldy, x, ldx, B, ldb, bias, M, K, N, accumulate);
+}
+
+bool avx512_kernels_built() { return true; }
+
+}  // namespace fs::flow::detail
+
+#else   // the compiler has no AVX-512: never chosen (avx512_kernels_built() is false)
+
+namespace fs::flow::detail {
+
+void gemm_rows_avx512(float* y, int64_t ldy, const float* x, int64_t ldx, const float* B, int64_t ldb,
+                      const float* bias, int64_t M, int K, int N, bool accumulate) {
+    gemm_rows_avx2(y, ldy, x, ldx, B, ldb, bias, M, K, N, accumulate);
+}
+
+bool avx512_kernels_built() { return false; }
+
+}  // namespace fs::flow::detail
+
+#endif

@@ -26,6 +26,22 @@ foreach(module common motion rig features flow train style analysis eval)
   endif()
 endforeach()
 
+# The flow's row kernels dispatch at run time (core/flow/isa.h), so on an AVX-512 CPU the
+# tests above run the AVX-512 kernels and the packed training rows; these run the kernel,
+# thread-determinism and golden tests once more on the AVX2 path, as an AVX2-only CPU would.
+if(TARGET test_flow)
+  add_test(NAME "flow: [FLOWSTYLE_ISA=avx2] kernels, threads, golden"
+           COMMAND test_flow "[kernels],[threads],[golden],[isa]")
+  set_tests_properties("flow: [FLOWSTYLE_ISA=avx2] kernels, threads, golden" PROPERTIES
+                       ENVIRONMENT FLOWSTYLE_ISA=avx2 LABELS "unit;flow")
+  find_program(NM_PROGRAM nm)
+  if(NM_PROGRAM)
+    add_test(NAME "flow: the AVX-512 kernel object shares no symbol"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flow/avx512_object_symbols.sh $<TARGET_FILE:fs_flow>)
+    set_tests_properties("flow: the AVX-512 kernel object shares no symbol" PROPERTIES LABELS "unit;flow")
+  endif()
+endif()
+
 # The editor's window-free logic (app/CMakeLists.txt's fs_gui_logic: undo history, labels,
 # map, script parsing, code cache, settings, background jobs, the training job):
 # tests/gui/*_test.cpp, linking that library and the core only.

@@ -1,12 +1,16 @@
 // PackedLinear against a plain Eigen product, for every row count a kernel block takes
-// and a padded output width (63 -> 64).
+// and a padded output width (63 -> 64); each instruction set's row kernel called directly.
+#include "core/flow/isa.h"
 #include "core/flow/kernels.h"
 #include "core/flow/packed_linear.h"
+#include "core/flow/packed_linear_kernels.h"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <random>
 #include <vector>
 
@@ -39,8 +43,8 @@ TEST_CASE("PackedLinear equals x W^T + b for 1..13 rows and padded widths", "[fl
 }
 
 // The float Linear forward and backward take the row kernel for shapes like these (many
-// rows, widths a multiple of 32) on AVX-512 builds; the double instance (gradient-checked)
-// never does. The row kernels are also called directly, so every build checks them.
+// rows, widths a multiple of 32) when the row kernels run on AVX-512; the double instance
+// (gradient-checked) never does. The row kernels are also called directly, so every build checks them.
 TEST_CASE("float linear_forward / linear_backward on the packed path match double", "[flow][kernels]") {
     std::mt19937_64 g(6);
     std::normal_distribution<double> n(0, 1);
@@ -50,7 +54,8 @@ TEST_CASE("float linear_forward / linear_backward on the packed path match doubl
         for (auto& e : *v) e = n(g);
     const auto f = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
     auto xf = f(xd), Wf = f(Wd), bf = f(bd), dyf = f(dyd);
-    // (On builds without AVX-512 packed_shape() is false, and these check the Eigen path.)
+    // (Where kernel_isa() is avx2 packed_shape() is false, and these check the Eigen path.)
+    CHECK(kernels::packed_shape(N, out) == (fs::flow::kernel_isa() == fs::flow::Isa::Avx512));
     std::vector<double> yd(size_t(N) * ldy, 0), dxd(size_t(N) * ldx, 0.5), dWd(Wd.size(), 0.25), dbd(out, 0);
     std::vector<float> yf(yd.size(), 0), dxf(dxd.size(), 0.5f), dWf(dWd.size(), 0.25f), dbf(out, 0);
     kernels::linear_forward(yd.data(), ldy, xd.data(), ldx, Wd.data(), bd.data(), N, in, out);
@@ -81,4 +86,41 @@ TEST_CASE("float linear_forward / linear_backward on the packed path match doubl
     kernels::linear_dx_rows(dxr.data(), ldx, dyf.data(), ldy, Wf.data(), N, in, out, true);
     kernels::linear_dx_rows(dxr.data(), ldx, dyf.data(), ldy, Wf.data(), N, in, out, false);
     CHECK(worst(dx2, dxr, N, in, ldx) < 1e-4);
+}
+
+// Both variants against Eigen, set and accumulated, over panel edges (96 rows) and a row
+// stride wider than N; and against each other bit for bit (one FMA per k in the same
+// order). The AVX-512 one only where this CPU runs it.
+TEST_CASE("gemm_rows on AVX2 and on AVX-512 equal x B + bias and each other's bits", "[flow][kernels][isa]") {
+    namespace detail = fs::flow::detail;
+    using RM = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const bool avx512 = fs::flow::avx512_available();
+    if (!avx512) WARN("no AVX-512 on this CPU or build: only the AVX2 kernel is checked");
+    std::mt19937_64 g(7);
+    std::normal_distribution<float> n(0, 1);
+    const auto fill = [&](RM& m) {
+        for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(g);
+    };
+    for (auto [M, K, N] : {std::tuple{1, 5, 32}, {6, 64, 64}, {13, 66, 96}, {97, 128, 32}, {200, 63, 160}}) {
+        const int ldy = N + 8, ldx = K + 3, ldb = N + 16;
+        RM X(M, ldx), B(K, ldb), bias(1, N), Y0(M, ldy);
+        fill(X);
+        fill(B);
+        fill(bias);
+        fill(Y0);
+        const RM ref = (X.leftCols(K) * B.leftCols(N)).rowwise() + bias.row(0);
+        const RM acc = Y0.leftCols(N) + X.leftCols(K) * B.leftCols(N);
+        for (bool accumulate : {false, true}) {
+            INFO("M " << M << " K " << K << " N " << N << (accumulate ? " accumulate" : " set"));
+            RM y2 = Y0, y5 = Y0;
+            detail::gemm_rows_avx2(y2.data(), ldy, X.data(), ldx, B.data(), ldb, bias.data(), M, K, N, accumulate);
+            const RM& want = accumulate ? acc : ref;
+            CHECK((y2.leftCols(N) - want).cwiseAbs().maxCoeff() < 1e-4f * std::max(1.0f, want.cwiseAbs().maxCoeff()));
+            CHECK((y2.rightCols(ldy - N).array() == Y0.rightCols(ldy - N).array()).all());   // the stride's gap untouched
+            if (avx512) {
+                detail::gemm_rows_avx512(y5.data(), ldy, X.data(), ldx, B.data(), ldb, bias.data(), M, K, N, accumulate);
+                CHECK((y5.array() == y2.array()).all());
+            }
+        }
+    }
 }

@@ -6,8 +6,9 @@
 #                         [--peer-json FILE]   (reuse a saved peer run instead of running it)
 #
 # Ours runs at --threads (default 2); the peer runs its usual 1- and 2-thread processes and
-# reports best_<what> rows. When our binary was built with AVX-512 (FLOWSTYLE_NATIVE=ON),
-# the peer runs with OPENBLAS_CORETYPE/OPENBLAS_L2_SIZE unset so OpenBLAS may use it too.
+# reports best_<what> rows. When our run used AVX-512 (a FLOWSTYLE_NATIVE=ON build, or the
+# row kernels' run-time choice on an AVX-512 CPU: "kernels":"avx512"), the peer runs with
+# OPENBLAS_CORETYPE/OPENBLAS_L2_SIZE unset so OpenBLAS may use it too.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 config=compact quick="" threads=2 cli="" peer_json=""
@@ -37,7 +38,7 @@ if [ -n "$peer_json" ]; then
   cp "$peer_json" "$out/peer.jsonl"
 else
   envs=()
-  if grep -q '"isa":"avx512"' "$out/ours.jsonl"; then envs=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE); fi
+  if grep -q -e '"isa":"avx512"' -e '"kernels":"avx512"' "$out/ours.jsonl"; then envs=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE); fi
   echo "# peer: bench.py --config $config $quick" >&2
   (cd "$peer" && "${envs[@]}" /usr/bin/python3 bench.py --config "$config" $quick) | tee "$out/peer.jsonl"
 fi
@@ -61,5 +62,5 @@ for what in ("train_step", "encode", "synthesize"):
     ratio = o["median"] / p["median"]
     print(json.dumps({"what": "ratio_" + what, "config": o["config"], "ours": o["median"], "peer_best": p["median"],
                       "peer_from": p.get("from_what"), "peer_threads": p.get("threads"), "ours_threads": o["threads"],
-                      "isa": o.get("isa"), "ratio": round(ratio, 2), "goal": goal[what], "met": ratio >= goal[what]}))
+                      "isa": o.get("isa"), "kernels": o.get("kernels"), "ratio": round(ratio, 2), "goal": goal[what], "met": ratio >= goal[what]}))
 PY

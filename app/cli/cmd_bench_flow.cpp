@@ -7,12 +7,14 @@
 //   synthesize  frames/s, 300 frames autoregressively at batch 1 (wen2021: K/V cache).
 // min/median/max are rates over the repeats; train_step also reports the sustained
 // GFLOP/s (forward FLOPs per frame x 3 for forward + backward; x 4 when the backward
-// recomputes each step's conditioner).
+// recomputes each step's conditioner). "isa" is the compile target, "kernels" the row
+// kernels' instruction set this process chose (FLOWSTYLE_ISA=avx2 forces AVX2).
 #include "app/cli/command.h"
 
 #include "core/common/thread_pool.h"
 #include "core/flow/basic_flow_model.h"
 #include "core/flow/flow_model.h"
+#include "core/flow/isa.h"
 #include "core/train/adam.h"
 #include "core/train/lr_schedule.h"
 
@@ -29,6 +31,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The compile target: Eigen's products and all code but the row kernels (core/flow/isa.h).
 const char* isa() {
 #if defined(__AVX512F__)
     return "avx512";
@@ -59,14 +62,17 @@ void row(bool json, const std::string& config, int threads, const char* what, co
     std::vector<double> r;
     for (double s : secs) r.push_back(work / s);
     std::sort(r.begin(), r.end());
+    const char* kernels = flow::isa_name(flow::kernel_isa());
     const double med = r.size() % 2 ? r[r.size() / 2] : 0.5 * (r[r.size() / 2 - 1] + r[r.size() / 2]);
     if (json)
         std::printf("{\"what\":\"%s\",\"config\":\"%s\",\"impl\":\"flowstyle-cpp\",\"unit\":\"%s\",\"value\":%.2f,"
-                    "\"min\":%.2f,\"median\":%.2f,\"max\":%.2f,\"repeats\":%zu,\"threads\":%d,\"isa\":\"%s\"%s}\n",
-                    what, config.c_str(), unit, med, r.front(), med, r.back(), r.size(), threads, isa(), extra.c_str());
+                    "\"min\":%.2f,\"median\":%.2f,\"max\":%.2f,\"repeats\":%zu,\"threads\":%d,\"isa\":\"%s\","
+                    "\"kernels\":\"%s\"%s}\n",
+                    what, config.c_str(), unit, med, r.front(), med, r.back(), r.size(), threads, isa(), kernels,
+                    extra.c_str());
     else
-        std::printf("%-11s %-8s %10.1f %s (min %.1f, max %.1f), %zu repeats, %d threads, %s%s\n", what, config.c_str(),
-                    med, unit, r.front(), r.back(), r.size(), threads, isa(), extra.c_str());
+        std::printf("%-11s %-8s %10.1f %s (min %.1f, max %.1f), %zu repeats, %d threads, %s, kernels %s%s\n", what,
+                    config.c_str(), med, unit, r.front(), r.back(), r.size(), threads, isa(), kernels, extra.c_str());
     std::fflush(stdout);
 }
 

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# The row kernels' run-time dispatch (core/flow/isa.h) on the default build: the same
+# binary with FLOWSTYLE_ISA=avx2 (the AVX2 path, what the default build ran before the
+# dispatch) and with its own choice, interleaved with the PyTorch peer, for several rounds.
+#
+#   bench/isa_dispatch.sh [--config compact|wen2021] [--rounds N] [--quick] [--only train|inference]
+#                         [--cli PATH] [--base-cli PATH] [--out FILE.jsonl] [--peer none|haswell|avx512|both]
+#
+# Each output line is {"side": ..., "round": N, "idle_before": ..., "load1": ...,
+# "others_during": ..., "row": <the bench's JSON row>}: others_during is the share of the
+# two cores that other processes took while the run went (0 = a quiet machine).
+# Sides: base (--base-cli: a build from before the dispatch, e.g. main's), ours-avx2,
+# ours-dispatch, peer-haswell (OPENBLAS_CORETYPE=Haswell as this
+# machine's environment sets it: OpenBLAS's AVX2 kernels), peer-avx512 (OpenBLAS free to
+# pick its AVX-512 kernels, as bench/flow_vs_peer.sh runs it against AVX-512 builds).
+# The order within a round rotates, so a drift of the host counts against every side.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+config=compact rounds=3 quick="" only="" cli="$here/build/bin/flowstyle-cli" base_cli="" out="" peer=both
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --config) config="$2"; shift 2 ;;
+    --rounds) rounds="$2"; shift 2 ;;
+    --quick) quick="--quick"; shift ;;
+    --only) only="$2"; shift 2 ;;
+    --cli) cli="$2"; shift 2 ;;
+    --base-cli) base_cli="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --peer) peer="$2"; shift 2 ;;
+    *) echo "unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[ -x "$cli" ] || { echo "flowstyle-cli not found at $cli; pass --cli" >&2; exit 1; }
+peer_dir="$(cd "$here/../shared/bench/peer_torch" && pwd)"
+out=${out:-/dev/stdout}
+sides=(ours-avx2 ours-dispatch)
+[ -z "$base_cli" ] || sides=(base "${sides[@]}")
+case "$peer" in
+  none) ;;
+  haswell) sides+=(peer-haswell) ;;
+  avx512) sides+=(peer-avx512) ;;
+  both) sides+=(peer-haswell peer-avx512) ;;
+  *) echo "--peer: none, haswell, avx512 or both" >&2; exit 2 ;;
+esac
+run_side() {
+  local side=$1
+  case "$side" in
+    base) env -u FLOWSTYLE_ISA "$base_cli" bench flow --config "$config" --threads 2 $quick ${only:+--only "$only"} --json ;;
+    ours-avx2) FLOWSTYLE_ISA=avx2 "$cli" bench flow --config "$config" --threads 2 $quick ${only:+--only "$only"} --json ;;
+    ours-dispatch) env -u FLOWSTYLE_ISA "$cli" bench flow --config "$config" --threads 2 $quick ${only:+--only "$only"} --json ;;
+    peer-haswell) (cd "$peer_dir" && OPENBLAS_CORETYPE=Haswell /usr/bin/python3 bench.py --config "$config" $quick ${only:+--only "$only"}) ;;
+    peer-avx512) (cd "$peer_dir" && env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE /usr/bin/python3 bench.py --config "$config" $quick ${only:+--only "$only"}) ;;
+  esac
+}
+# Before each run: wait (up to 10 minutes) until the cores were at least 90 % idle over 3 s,
+# so another job's build does not land inside one side's numbers; the idle share found is
+# recorded with the row.
+idle_share() {   # fraction of CPU time idle over 3 s, from /proc/stat
+  local a b
+  a=($(head -1 /proc/stat)); sleep 3; b=($(head -1 /proc/stat))
+  local tot=0 j
+  for j in 1 2 3 4 5 6 7 8; do tot=$((tot + b[j] - a[j])); done
+  awk -v idle=$((b[4] + b[5] - a[4] - a[5])) -v tot="$tot" 'BEGIN { printf "%.2f", tot ? idle / tot : 0 }'
+}
+wait_quiet() {
+  local t0=$SECONDS
+  while :; do
+    idle=$(idle_share)
+    awk -v i="$idle" 'BEGIN { exit !(i >= 0.9) }' && return
+    [ $((SECONDS - t0)) -lt 600 ] || { echo "# still busy after 10 min (idle $idle); running anyway" >&2; return; }
+  done
+}
+children_cpu() {   # user + system seconds of this shell's finished children, from `times` run in this shell
+  awk 'NR == 2 { split($1, u, /[ms]/); split($2, s, /[ms]/); print u[1] * 60 + u[2] + s[1] * 60 + s[2] }' "$tmp/times"
+}
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+n=${#sides[@]}
+for ((r = 1; r <= rounds; ++r)); do
+  for ((i = 0; i < n; ++i)); do
+    side=${sides[$(((i + r - 1) % n))]}
+    wait_quiet
+    load=$(cut -d' ' -f1 /proc/loadavg)
+    echo "# round $r $side (idle $idle, load $load)" >&2
+    # The other jobs' share of the two cores during the run: all busy CPU time (/proc/stat)
+    # less this run's own (its children's rusage).
+    times > "$tmp/times"; c0=$(children_cpu); s0=($(head -1 /proc/stat))
+    run_side "$side" > "$tmp/rows"
+    s1=($(head -1 /proc/stat)); times > "$tmp/times"; c1=$(children_cpu)
+    tot=0; for j in 1 2 3 4 5 6 7 8; do tot=$((tot + s1[j] - s0[j])); done
+    idle_ticks=$((s1[4] + s1[5] - s0[4] - s0[5]))
+    others=$(awk -v t="$tot" -v i="$idle_ticks" -v own="$(awk -v a="$c0" -v b="$c1" 'BEGIN {print b - a}')" \
+      -v hz="$(getconf CLK_TCK)" 'BEGIN { o = (t - i) / hz - own; if (o < 0) o = 0; printf "%.2f", t ? o / (t / hz) : 0 }')
+    echo "#   others' share of the cores during it: $others" >&2
+    while IFS= read -r line; do
+      case "$line" in
+        \{*) printf '{"side":"%s","round":%d,"idle_before":%s,"load1":%s,"others_during":%s,"row":%s}\n' \
+                "$side" "$r" "$idle" "$load" "$others" "$line" ;;
+      esac
+    done < "$tmp/rows" >> "$out"
+  done
+done

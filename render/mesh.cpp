@@ -124,13 +124,17 @@ void Mesh::enable_instances(int vec4s_per_instance) {
     glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
-void Mesh::draw_instanced(const float* instances, int count) const {
-    if (!vao_ || !instance_vbo_ || count <= 0) return;
+void Mesh::upload_instances(const float* instances, int count) const {
+    if (!instance_vbo_ || count <= 0) return;
     glBindBuffer(GL_ARRAY_BUFFER, instance_vbo_);
-    // Orphan and refill: the driver need not wait for last frame's draws of this buffer.
+    // Orphan and refill: the driver need not wait for earlier draws of this buffer.
     const GLsizeiptr bytes = static_cast<GLsizeiptr>(count) * instance_vec4s_ * 4 * static_cast<GLsizeiptr>(sizeof(float));
     glBufferData(GL_ARRAY_BUFFER, bytes, instances, GL_STREAM_DRAW);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void Mesh::draw_instanced(int count) const {
+    if (!vao_ || !instance_vbo_ || count <= 0) return;
     glBindVertexArray(vao_);
     glDrawElementsInstanced(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr, count);
     glBindVertexArray(0);

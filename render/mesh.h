@@ -41,9 +41,11 @@ public:
     // Gives the mesh an instance buffer of `vec4s_per_instance` vec4s per instance, read
     // at attribute locations 2, 3, ... with divisor 1 (a mat4 takes four). After upload().
     void enable_instances(int vec4s_per_instance);
-    // Draws `count` instances, uploading count x vec4s_per_instance x 4 floats from
-    // `instances` first: one draw call for all of them (why: a CPU rasteriser pays per call).
-    void draw_instanced(const float* instances, int count) const;
+    // Replaces the instance buffer's contents: count x vec4s_per_instance x 4 floats. (GL
+    // state only, like draw(): const.)
+    void upload_instances(const float* instances, int count) const;
+    // The first `count` uploaded instances in one draw call (a CPU rasteriser pays per call).
+    void draw_instanced(int count) const;
 
 private:
     void release();

@@ -88,7 +88,7 @@ Result<SkeletonRenderer> SkeletonRenderer::create() {
     SkeletonRenderer r;
     r.program_ = std::move(program).value();
     // Few triangles: a CPU rasteriser pays for each (a 12 px joint needs no more), and the
-    // head-sized joints get the fine sphere in the lit pass, where its outline shows.
+    // head-sized joints get the fine sphere, where its outline shows.
     r.sphere_.upload(make_sphere(6, 10));
     r.big_sphere_.upload(make_sphere(12, 20));
     r.cylinder_.upload(make_cylinder(12));
@@ -138,15 +138,17 @@ void SkeletonRenderer::build_instances(const SkeletonPose& pose, const SkeletonS
             push(r >= kBigJointRadius ? big_joints_ : joints_, m, glm::mat3(1.0f), color);
         }
     }
+    // Once for both passes.
+    cylinder_.upload_instances(bones_.data(), count(bones_));
+    sphere_.upload_instances(joints_.data(), count(joints_));
+    big_sphere_.upload_instances(big_joints_.data(), count(big_joints_));
 }
 
 void SkeletonRenderer::draw_pass(Pass pass) const {
     program_.set("u_shadow", pass == Pass::Shadow ? 1 : 0);
-    auto count = [](const std::vector<float>& v) { return static_cast<int>(v.size() / kInstanceFloats); };
-    cylinder_.draw_instanced(bones_.data(), count(bones_));
-    sphere_.draw_instanced(joints_.data(), count(joints_));
-    // A flattened shadow shows no facets: the coarse sphere for every joint there.
-    (pass == Pass::Lit ? big_sphere_ : sphere_).draw_instanced(big_joints_.data(), count(big_joints_));
+    cylinder_.draw_instanced(count(bones_));
+    sphere_.draw_instanced(count(joints_));
+    big_sphere_.draw_instanced(count(big_joints_));
 }
 
 void SkeletonRenderer::draw(const SkeletonPose& pose, const CameraMatrices& camera, const SkeletonStyle& style) const {

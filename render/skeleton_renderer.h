@@ -49,8 +49,10 @@ private:
     // Per instance: model matrix (4 vec4), normal matrix columns (3 vec4), colour (1 vec4).
     static constexpr int kInstanceFloats = 32;
     static constexpr float kBigJointRadius = 0.05f;   // metres: from here the fine sphere (heads)
-    // One instance per bone and per joint sphere into bones_ and joints_.
+    // One instance per bone and per joint sphere into bones_, joints_ and big_joints_,
+    // uploaded to their meshes.
     void build_instances(const SkeletonPose& pose, const SkeletonStyle& style) const;
+    static int count(const std::vector<float>& instances) { return static_cast<int>(instances.size() / kInstanceFloats); }
     // Three draw calls: all bones, all joints, all big joints (a CPU rasteriser pays per call).
     void draw_pass(Pass pass) const;
 

@@ -1,6 +1,7 @@
 #include "app/gui/app_state.h"
 
 #include "app/gui/latent_directions.h"
+#include "app/gui/style_caption.h"
 #include "app/gui/text_field.h"
 
 #include <algorithm>
@@ -87,22 +88,6 @@ MapWeights AppState::map_weights() const {
     return w;
 }
 
-StyleMix AppState::style_mix() const {
-    StyleMix mix;
-    if (choices.map_active) {
-        const MapWeights w = map_weights();
-        for (size_t i = 0; i < w.index.size(); ++i) {
-            mix.map_names.push_back(library.entries()[static_cast<size_t>(w.index[i])].name);
-            mix.map_weights.push_back(w.weight[i]);
-        }
-    }
-    if (!choices.blend_path.empty()) {
-        mix.blend_name = std::filesystem::path(choices.blend_path).stem().string();
-        mix.blend_weight = choices.blend_weight;
-    }
-    return mix;
-}
-
 bool AppState::can_synthesize() const {
     const LoadedClip* s = slots[kStyleSlot].clip();
     const LoadedClip* c = slots[kContentSlot].clip();
@@ -123,10 +108,15 @@ void AppState::synthesize() {
         return src;
     };
     SynthRequest r;
+    StyleMix mix;   // the same weights, by name, for the Style viewport's caption
     if (choices.map_active) {
         const MapWeights w = map_weights();
-        for (size_t i = 0; i < w.index.size(); ++i)
-            r.styles.push_back(source(library.entries()[static_cast<size_t>(w.index[i])].path, w.weight[i]));
+        for (size_t i = 0; i < w.index.size(); ++i) {
+            const LibraryEntry& e = library.entries()[static_cast<size_t>(w.index[i])];
+            r.styles.push_back(source(e.path, w.weight[i]));
+            mix.map_names.push_back(e.name);
+            mix.map_weights.push_back(w.weight[i]);
+        }
     } else {
         r.styles.push_back(source(Library::normal_path(s->path), 1.0f));
     }
@@ -134,7 +124,10 @@ void AppState::synthesize() {
     if (!choices.blend_path.empty() && choices.blend_weight > 0.0f) {
         for (StyleSource& src : r.styles) src.weight *= 1.0f - choices.blend_weight;
         r.styles.push_back(source(choices.blend_path, choices.blend_weight));
+        mix.blend_name = std::filesystem::path(choices.blend_path).stem().string();
+        mix.blend_weight = choices.blend_weight;
     }
+    synth_caption = style_caption(mix);
     r.content = c->motion;
     r.content_clip = c->source;
     r.content_name = c->path;

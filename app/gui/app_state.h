@@ -17,7 +17,6 @@
 #include "app/gui/mapping_panel.h"
 #include "app/gui/model_panel.h"
 #include "app/gui/settings.h"
-#include "app/gui/style_caption.h"
 #include "app/gui/style_map.h"
 #include "app/gui/synthesis.h"
 #include "app/gui/timeline.h"
@@ -62,6 +61,7 @@ struct AppState {
     bool zero_init = false;
     bool auto_synthesize = true;     // resynthesize when a clip, the model or an option changes
     bool synth_dirty = false;        // inputs changed since the last request
+    std::string synth_caption;       // the last request's style beyond the Style clip (style_caption.h), or ""
     bool export_canonical = false;   // export on the 21-joint canonical skeleton instead of the content's rig
     bool export_restore_fps = true;  // canonical export: at the content clip's frame rate
     std::string export_status;       // last export: "wrote ..." or the error
@@ -97,8 +97,6 @@ struct AppState {
     void pick_map_style(int entry);
     // The library clips near the map cursor and their weights (style_map.h); empty without a map.
     MapWeights map_weights() const;
-    // What drives synthesis besides the Style clip (the map's clips, the blend), by name.
-    StyleMix style_mix() const;
     // A content clip and a style (a clip, or the map cursor over a map) and a model.
     bool can_synthesize() const;
     // Starts a transfer of the current choices (cancelling one in flight).

@@ -9,7 +9,6 @@
 #include "app/gui/panel_layout.h"
 #include "app/gui/panels.h"
 #include "app/gui/state_dump.h"
-#include "app/gui/style_caption.h"
 #include "app/gui/style_map_panel.h"
 #include "render/capture.h"
 #include "render/gl.h"
@@ -235,7 +234,7 @@ void Editor::draw_ui() {
                                                         : std::string("Load a style and a content clip that map to the canonical skeleton.");
     // The Compare overlay belongs to a finished result (its contacts): none while frames stream in.
     update_compare(app_.compare, app_.slots[kContentSlot].clip(), sy.partial() ? nullptr : sy.output(), app_.timeline.time_s, views_[2]);
-    views_[kStyleSlot].overlay.caption = style_caption(app_.style_mix());
+    views_[kStyleSlot].overlay.caption = app_.synth_caption;
     for (size_t v = 0; v < views_.size(); ++v) {
         const LoadedClip* clip = v < kNumSlots ? app_.slots[v].clip() : result;
         frames_[v] = clip ? clip->display.frame_at(app_.timeline.time_s) : 0;

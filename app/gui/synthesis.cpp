@@ -100,7 +100,7 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
     // C's own latents, when the mode or strength uses them: from the cache after the
     // first such edit (a strength drag re-synthesizes, it need not re-encode C).
     std::shared_ptr<const style::StyleEncoding> content_enc;
-    if (request.strength != 1.0f || request.latents == style::LatentSource::statistics) {
+    if (style::needs_content_latents(opt)) {
         auto enc = encoding_of(StyleSource{request.content_name, request.content, 1.0f}, model, encodings);
         if (!enc) return enc.error();
         content_enc = *enc;

@@ -1,5 +1,6 @@
 #include "app/gui/viewport.h"
 
+#include "app/gui/panel_layout.h"
 #include "render/renderer_info.h"
 
 #include <algorithm>
@@ -45,9 +46,10 @@ const glm::vec3 kMarkerColor(1.0f, 0.88f, 0.22f);    // the overlay text of the 
 
 ImU32 to_u32(const glm::vec3& c, float a = 1.0f) { return ImGui::GetColorU32(ImVec4(c.r, c.g, c.b, a)); }
 
-void text_with_shadow(ImDrawList* dl, const ImVec2& p, ImU32 color, const char* text) {
-    dl->AddText(ImVec2(p.x + 1, p.y + 1), IM_COL32(0, 0, 0, 160), text);
-    dl->AddText(p, color, text);
+// wrap > 0: wrapped at that width (points).
+void text_with_shadow(ImDrawList* dl, const ImVec2& p, ImU32 color, const char* text, float wrap = 0.0f) {
+    dl->AddText(nullptr, 0.0f, ImVec2(p.x + 1, p.y + 1), IM_COL32(0, 0, 0, 160), text, nullptr, wrap);
+    dl->AddText(nullptr, 0.0f, p, color, text, nullptr, wrap);
 }
 
 }  // namespace
@@ -73,11 +75,7 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
     ImGui::SetNextWindowPos(pos);
     ImGui::SetNextWindowSize(size);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoScrollbar |
-                                   ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus |
-                                   ImGuiWindowFlags_NoBackground;   // as the panels' (panel_layout.h)
-    ImGui::Begin(title_.c_str(), nullptr, flags);
+    ImGui::Begin(title_.c_str(), nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
     direct_ = view.samples <= 1;
     ImGui::PopStyleVar();
 
@@ -174,10 +172,7 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
         }
         if (!overlay.caption.empty()) {   // wrapped: clip names are long
             p.y += ImGui::GetTextLineHeightWithSpacing();
-            const float wrap = std::max(static_cast<float>(w) - 2.0f * pad, 60.0f);
-            const char* text = overlay.caption.c_str();
-            dl->AddText(nullptr, 0.0f, ImVec2(p.x + 1, p.y + 1), IM_COL32(0, 0, 0, 160), text, nullptr, wrap);
-            dl->AddText(nullptr, 0.0f, p, to_u32(kGhostColor), text, nullptr, wrap);
+            text_with_shadow(dl, p, to_u32(kGhostColor), overlay.caption.c_str(), std::max(static_cast<float>(w) - 2.0f * pad, 60.0f));
         }
         // Legend, top right.
         const char* l = "L";

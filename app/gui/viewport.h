@@ -66,7 +66,7 @@ struct ViewOverlay {
     std::vector<glm::vec3> marker_colors;    // one per marker
     std::vector<float> marker_radii;         // one per marker, metres
     std::string marker_label;                // e.g. "contact: L", shown while markers are drawn
-    std::string caption;                     // one more overlay line (the Style viewport's blend, style_caption.h)
+    std::string caption;                     // one more overlay line, wrapped (the Style viewport's blend, style_caption.h)
     void clear() { *this = ViewOverlay(); }
 };
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "core/flow/aligned_vector.h"
+#include "core/flow/packed_linear_kernels.h"
 
 #include <Eigen/Core>
 
@@ -23,7 +24,7 @@ struct PackedLinear {
     AlignedVector<float> wt;   // in x out_pad
     AlignedVector<float> b;    // out_pad (0 without bias)
 
-    static constexpr int kColBlock = 32;
+    static constexpr int kColBlock = detail::kColBlock;
 
     // W: out x in (row-major), b: out or null. Re-uses the buffers when called again.
     void pack(const float* W, const float* bias, int in_, int out_);

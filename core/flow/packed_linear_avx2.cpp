@@ -60,8 +60,7 @@ namespace fs::flow::detail {
 
 void gemm_rows_avx2(float* y, int64_t ldy, const float* x, int64_t ldx, const float* B, int64_t ldb,
                     const float* bias, int64_t M, int K, int N, bool accumulate) {
-    static constexpr BlockFn blocks[kMaxRows + 1] = {nullptr, block<1>, block<2>, block<3>, block<4>, block<5>, block<6>};
-    gemm_rows_driver(blocks, y, ldy, x, ldx, B, ldb, bias, M, K, N, accumulate);
+    gemm_rows_driver(y, ldy, x, ldx, B, ldb, bias, M, K, N, accumulate);
 }
 
 }  // namespace fs::flow::detail

@@ -13,6 +13,9 @@
 
 namespace fs::flow::detail {
 
+// Columns per register block of every variant: PackedLinear::kColBlock.
+constexpr int kColBlock = 32;
+
 // gemm_rows (packed_linear.h) on one instruction set.
 void gemm_rows_avx2(float* y, int64_t ldy, const float* x, int64_t ldx, const float* B, int64_t ldb,
                     const float* bias, int64_t M, int K, int N, bool accumulate);

@@ -85,6 +85,10 @@ Result<StyleEncoding> encode_style(const flow::FlowModel& model, const Standardi
     return enc;
 }
 
+bool needs_content_latents(const TransferOptions& options) {
+    return options.strength != 1.0f || options.latents == LatentSource::statistics;
+}
+
 Result<StyleResult> synthesize_content(const flow::FlowModel& model, const Standardization& stats,
                                        const StyleEncoding& style, const CanonicalMotion& content,
                                        const TransferOptions& options) {
@@ -117,12 +121,13 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const Stand
     const size_t zn = static_cast<size_t>(steps) * kPoseDim;
     const float alpha = options.strength;
     std::vector<float> zc;   // C's own latents, when the mode or strength needs them
-    if (const StyleEncoding* ce = options.content_encoding; ce && (alpha != 1.0f || options.latents == LatentSource::statistics)) {
+    const StyleEncoding* ce = needs_content_latents(options) ? options.content_encoding : nullptr;
+    if (ce) {
         if (ce->frames != steps || ce->z.size() != zn)
             return make_error("the content encoding has " + std::to_string(ce->frames) + " latent frames; the content clip needs " +
                               std::to_string(steps));
         zc = ce->z;
-    } else if (alpha != 1.0f || options.latents == LatentSource::statistics) {
+    } else if (needs_content_latents(options)) {
         zc.resize(zn);
         std::vector<float> lp(static_cast<size_t>(steps));
         if (Status st = model.encode(poses_in.data(), controls.data(), n, zc.data(), lp.data()); !st) return st.error();

@@ -110,6 +110,10 @@ struct StyleResult {
 Result<StyleEncoding> encode_style(const flow::FlowModel& model, const Standardization& stats,
                                    const CanonicalMotion& style);
 
+// Whether synthesis with these options uses C's own latents (the statistics mode, or a
+// strength other than 1): then TransferOptions::content_encoding saves encoding C.
+bool needs_content_latents(const TransferOptions& options);
+
 // Fails when C has <= tau frames, the encoding is empty or an edit has the wrong size;
 // returns a cancelled Error (Error::cancelled()) when options.cancel was set.
 Result<StyleResult> synthesize_content(const flow::FlowModel& model, const Standardization& stats,

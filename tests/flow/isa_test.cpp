@@ -37,6 +37,4 @@ TEST_CASE("the process runs the instruction set the rule gives, and packed rows 
     CHECK(fs::flow::kernel_isa() == isa);   // decided once
     if (isa == Isa::Avx512) CHECK(fs::flow::avx512_available());
     CHECK(fs::flow::kernels::packed_rows() == (isa == Isa::Avx512));
-    INFO("row kernels: " << fs::flow::isa_name(isa));
-    SUCCEED();
 }

@@ -156,23 +156,37 @@ TEST_CASE("sampled latents are reproducible and standard normal", "[style]") {
     CHECK(a.nll_per_dim == Approx(0.5 * std::log(2 * 3.14159265358979) + 0.5 * q).epsilon(0.01));
 }
 
-TEST_CASE("strength 0 reproduces the content's own synthesis, strength 1 the plain transfer", "[style][strength]") {
-    Fixture fx = make_fixture();
-    const fs::CanonicalMotion style = load_canonical("dataset-2_walk_exhausted_001.bvh");
-    const fs::CanonicalMotion content = head_of(fx.clip, std::min(fx.clip.num_frames, 90));
-    auto enc_s = fs::style::encode_style(fx.model, fx.stats, style);
-    auto enc_c = fs::style::encode_style(fx.model, fx.stats, content);
+// The exhausted walk as the style, the fixture clip's first `frames` frames as the content,
+// and both encodings (the strength tests mix S's latents with C's own).
+struct StyleAndContent {
+    fs::CanonicalMotion content;
+    fs::style::StyleEncoding style_enc, content_enc;
+};
+StyleAndContent style_and_content(const Fixture& fx, int frames) {
+    StyleAndContent sc;
+    sc.content = head_of(fx.clip, std::min(fx.clip.num_frames, frames));
+    auto enc_s = fs::style::encode_style(fx.model, fx.stats, load_canonical("dataset-2_walk_exhausted_001.bvh"));
+    auto enc_c = fs::style::encode_style(fx.model, fx.stats, sc.content);
     REQUIRE(enc_s.ok());
     REQUIRE(enc_c.ok());
-    auto own = fs::style::synthesize_content(fx.model, fx.stats, *enc_c, content);
-    auto plain = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content);
+    sc.style_enc = std::move(enc_s).value();
+    sc.content_enc = std::move(enc_c).value();
+    return sc;
+}
+
+TEST_CASE("strength 0 reproduces the content's own synthesis, strength 1 the plain transfer", "[style][strength]") {
+    Fixture fx = make_fixture();
+    const StyleAndContent sc = style_and_content(fx, 90);
+    const fs::CanonicalMotion& content = sc.content;
+    auto own = fs::style::synthesize_content(fx.model, fx.stats, sc.content_enc, content);
+    auto plain = fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content);
     REQUIRE(own.ok());
     REQUIRE(plain.ok());
     for (auto mode : {fs::style::LatentSource::sequence, fs::style::LatentSource::statistics, fs::style::LatentSource::sampled}) {
         fs::style::TransferOptions o;
         o.latents = mode;
         o.strength = 0.0f;
-        auto r0 = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, o);
+        auto r0 = fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content, o);
         REQUIRE(r0.ok());
         const float e0 = max_abs_diff(r0->poses_std.data(), own->poses_std.data(), own->poses_std.size());
         INFO("mode " << static_cast<int>(mode) << ": strength 0 vs C's own synthesis " << e0);
@@ -180,47 +194,51 @@ TEST_CASE("strength 0 reproduces the content's own synthesis, strength 1 the pla
     }
     fs::style::TransferOptions one;
     one.strength = 1.0f;
-    auto r1 = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, one);
+    auto r1 = fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content, one);
     REQUIRE(r1.ok());
     CHECK(r1->poses_std == plain->poses_std);
     // Halfway lies between: neither end point.
     fs::style::TransferOptions half;
     half.strength = 0.5f;
-    auto rh = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, half);
+    auto rh = fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content, half);
     REQUIRE(rh.ok());
     CHECK(max_abs_diff(rh->poses_std.data(), plain->poses_std.data(), plain->poses_std.size()) > 1e-3f);
     CHECK(max_abs_diff(rh->poses_std.data(), own->poses_std.data(), own->poses_std.size()) > 1e-3f);
     fs::style::TransferOptions bad;
     bad.strength = 2.5f;
-    CHECK_FALSE(fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, bad).ok());
+    CHECK_FALSE(fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content, bad).ok());
 }
 
 TEST_CASE("a given content encoding gives the same bits as encoding the content again", "[style][strength]") {
     Fixture fx = make_fixture();
-    const fs::CanonicalMotion style = load_canonical("dataset-2_walk_exhausted_001.bvh");
-    const fs::CanonicalMotion content = head_of(fx.clip, std::min(fx.clip.num_frames, 60));
-    auto enc_s = fs::style::encode_style(fx.model, fx.stats, style);
-    auto enc_c = fs::style::encode_style(fx.model, fx.stats, content);
-    REQUIRE(enc_s.ok());
-    REQUIRE(enc_c.ok());
+    const StyleAndContent sc = style_and_content(fx, 60);
+    const fs::CanonicalMotion& content = sc.content;
     for (auto mode : {fs::style::LatentSource::sequence, fs::style::LatentSource::statistics}) {
         fs::style::TransferOptions o;
         o.latents = mode;
         o.strength = 0.5f;
-        auto fresh = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, o);
-        o.content_encoding = &*enc_c;
-        auto cached = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, o);
+        auto fresh = fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content, o);
+        o.content_encoding = &sc.content_enc;
+        auto cached = fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content, o);
         REQUIRE(fresh.ok());
         REQUIRE(cached.ok());
         CHECK(cached->poses_std == fresh->poses_std);
+        // And it is the given encoding that is used: other latents of the same length
+        // give another result.
+        fs::style::StyleEncoding other = sc.content_enc;
+        for (float& z : other.z) z = -z;
+        o.content_encoding = &other;
+        auto altered = fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content, o);
+        REQUIRE(altered.ok());
+        CHECK(altered->poses_std != fresh->poses_std);
     }
     // Another clip's encoding (a different length) is refused, naming both counts.
     fs::style::TransferOptions wrong;
     wrong.strength = 0.5f;
-    wrong.content_encoding = &*enc_s;
-    auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc_s, content, wrong);
+    wrong.content_encoding = &sc.style_enc;
+    auto r = fs::style::synthesize_content(fx.model, fx.stats, sc.style_enc, content, wrong);
     REQUIRE_FALSE(r.ok());
-    CHECK(r.error().message.find("content encoding has " + std::to_string(enc_s->frames)) != std::string::npos);
+    CHECK(r.error().message.find("content encoding has " + std::to_string(sc.style_enc.frames)) != std::string::npos);
 }
 
 TEST_CASE("latent statistics mode moves C's latents to S's mean and spread", "[style][latents]") {

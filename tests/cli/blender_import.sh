@@ -18,7 +18,8 @@ MODEL="$SRC/assets/models/flowstyle.fsm"
 STYLE="$SRC/assets/clips/dataset-2_walk_elderly_001.bvh"
 RIGS="$SRC/tests/data/rigs"
 CONTENTS=("$SRC/assets/clips/dataset-2_walk_normal_001.bvh" "$RIGS/cmu31_120fps.bvh" "$RIGS/mixamo_fingers.bvh"
-          "$RIGS/hik_4spine_inches_24fps.bvh" "$RIGS/blender_zup_metres_60fps.bvh" "$RIGS/kinect_one_spine.bvh")
+          "$RIGS/hik_4spine_inches_24fps.bvh" "$RIGS/blender_zup_metres_60fps.bvh" "$RIGS/kinect_one_spine.bvh"
+          "$RIGS/ue4_mannequin_cm.bvh" "$RIGS/max_biped_spaces_inches.bvh" "$RIGS/rokoko_4spine_60fps.bvh")
 
 BLENDER=$(command -v blender || true)
 [ -n "$BLENDER" ] || echo "blender_import: NOTICE: blender is not installed (scripts/deps --test installs it): the Blender import checks are skipped"
@@ -67,14 +68,17 @@ import numpy as np
 c, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
 fk, F = np.load(sys.argv[3]), int(sys.argv[4])
 ft = float(c["frame_time"])
-assert b["bones"] == c["names"], (b["bones"][:5], c["names"][:5])
+# Blender's importer joins the words of a joint name with underscores ("Bip01 L Thigh" ->
+# "Bip01_L_Thigh", io_anim_bvh.import_bvh); the file itself keeps C's names (checked above).
+blender_name = {n: "_".join(n.split()) for n in c["names"]}
+assert b["bones"] == [blender_name[n] for n in c["names"]], (b["bones"][:5], c["names"][:5])
 assert b["frames"] == c["frames"], (b["frames"], c["frames"])
 assert abs(b["fps"] - 1 / ft) < 1e-3 * (1 / ft), (b["fps"], 1 / ft)
 # One joint deep in a chain (the left foot, else the joint furthest from the root).
 names = c["names"]
 pick = next((n for n in names if "foot" in n.lower() and ("left" in n.lower() or n.lower().endswith(("l", ".l", "_l")))), names[-1])
 j = names.index(pick)
-ours, theirs = fk[F, j], np.array(b["heads"][pick])
+ours, theirs = fk[F, j], np.array(b["heads"][blender_name[pick]])
 scale = max(1e-9, float(np.abs(fk[F]).max()))
 err = float(np.linalg.norm(ours - theirs))
 assert err < 1e-4 * scale, (pick, ours.tolist(), theirs.tolist(), err)

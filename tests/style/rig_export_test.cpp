@@ -178,7 +178,8 @@ void round_trip(const std::string& path, const char* label) {
 
 TEST_CASE("rig export: round trips reproduce the content on every fixture rig", "[style][rig_export]") {
     for (const char* f : {"cmu31_120fps.bvh", "mixamo_fingers.bvh", "hik_4spine_inches_24fps.bvh", "blender_zup_metres_60fps.bvh",
-                          "kinect_one_spine.bvh"})
+                          "kinect_one_spine.bvh", "ue4_mannequin_cm.bvh", "max_biped_spaces_inches.bvh",
+                          "rokoko_4spine_60fps.bvh"})
         round_trip(rig_fixture(f), f);
 }
 

@@ -225,9 +225,42 @@ def kinect_one_spine():
     return J("SpineBase", [0, 0, 0], legs + [spine])
 
 
+def ue4_mannequin():
+    # Unreal's mannequin: a `root` bone on the floor above `pelvis` (like Bandai's
+    # joint_Root), spine_01..03, clavicle/upperarm/lowerarm, thigh/calf and ball toes.
+    arms = [arm("L", ["clavicle_l", "upperarm_l", "lowerarm_l", "hand_l"]),
+            arm("R", ["clavicle_r", "upperarm_r", "lowerarm_r", "hand_r"])]
+    spine = spine_chain(["spine_01", "spine_02", "spine_03"], 2, arms, ("neck_01", "head"))
+    legs = [leg("L", ["thigh_l", "calf_l", "foot_l", "ball_l"]), leg("R", ["thigh_r", "calf_r", "foot_r", "ball_r"])]
+    return J("root", [0, 0, 0], [J("pelvis", [0, 0, 0], legs + [spine])])
+
+
+def max_biped():
+    # 3ds Max Biped: names with spaces ("Bip01 L Thigh"), a Bip01 root above the pelvis.
+    p = "Bip01 "
+    arms = [arm("L", [p + "L Clavicle", p + "L UpperArm", p + "L Forearm", p + "L Hand"]),
+            arm("R", [p + "R Clavicle", p + "R UpperArm", p + "R Forearm", p + "R Hand"])]
+    spine = spine_chain([p + "Spine", p + "Spine1", p + "Spine2"], 2, arms, (p + "Neck", p + "Head"))
+    legs = [leg("L", [p + "L Thigh", p + "L Calf", p + "L Foot", p + "L Toe0"]),
+            leg("R", [p + "R Thigh", p + "R Calf", p + "R Foot", p + "R Toe0"])]
+    return J("Bip01", [0, 0, 0], [J(p + "Pelvis", [0, 0, 0], legs + [spine])])
+
+
+def rokoko():
+    # Rokoko-style naming: Thigh/Shin legs, four spine joints Spine1..Spine4.
+    arms = [arm("L", ["LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand"]),
+            arm("R", ["RightShoulder", "RightArm", "RightForeArm", "RightHand"])]
+    spine = spine_chain(["Spine1", "Spine2", "Spine3", "Spine4"], 3, arms, ("Neck", "Head"))
+    legs = [leg("L", ["LeftThigh", "LeftShin", "LeftFoot", "LeftToe"]), leg("R", ["RightThigh", "RightShin", "RightFoot", "RightToe"])]
+    return J("Hips", [0, 0, 0], legs + [spine])
+
+
 if __name__ == "__main__":
     write("mixamo_fingers.bvh", mixamo(), fps=30, frames=40)
     write("cmu31_120fps.bvh", cmu31(), fps=120, frames=121, units=0.0254 / 0.45, rot_order="ZYX")
     write("hik_4spine_inches_24fps.bvh", hik(), fps=24, frames=30, units=0.0254, rot_order="ZXY", root_order="ZXY")
     write("blender_zup_metres_60fps.bvh", blender_zup(), fps=60, frames=60, units=1.0, z_up=True, rot_order="XYZ")
     write("kinect_one_spine.bvh", kinect_one_spine(), fps=30, frames=30, rot_order="YXZ", all_pos=True)
+    write("ue4_mannequin_cm.bvh", ue4_mannequin(), fps=30, frames=60)
+    write("max_biped_spaces_inches.bvh", max_biped(), fps=30, frames=60, units=0.0254, rot_order="ZYX")
+    write("rokoko_4spine_60fps.bvh", rokoko(), fps=60, frames=120)

@@ -33,7 +33,14 @@ echo "# peer and flowstyle: --config $config --minutes $minutes --threads $threa
 (cd "$peer" && /usr/bin/python3 train.py --data "$feats" --config "$config" --minutes "$minutes" \
    --seed "$seed" --threads "$threads" --out "$out/peer.pt") > "$out/peer.jsonl" 2> "$out/peer.err" &
 peer_pid=$!
-"$bin/flowstyle-cli" train --data "$feats" --config "$config" --minutes "$minutes" --seed "$seed" \
+# The peer trains wen2021 windows at positions 0..21 only; ours by default at every position
+# (FlowConfig::positions). Like for like here: the reference's positions.
+ours_config=$config
+if [[ $config == wen2021 ]]; then
+  ours_config=$out/wen2021-reference.json
+  echo '{"name": "wen2021", "conditioner": "wen2021", "positions": 0}' > "$ours_config"
+fi
+"$bin/flowstyle-cli" train --data "$feats" --config "$ours_config" --minutes "$minutes" --seed "$seed" \
    --threads "$threads" --out "$out/flowstyle.fsm" --log "$out/flowstyle.csv" > "$out/flowstyle.out" 2>&1
 wait "$peer_pid"
 peer_nll=$(grep '"final"' "$out/peer.jsonl" | sed -E 's/.*"test_nll_per_dim": ([-0-9.e+]+).*/\1/')

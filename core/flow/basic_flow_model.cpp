@@ -100,6 +100,7 @@ struct BasicFlowModel<T>::Impl {
         r.n = n;
         r.len = Tn;
         r.nseq = Tn > 0 ? n / Tn : 0;
+        r.pos0 = b.first_position;
         r.pool = single_pool;
         if (!flat_context()) {
             Chunk<T>::grow(c.ctx, static_cast<size_t>(n * kTau * kCtxIn));
@@ -338,7 +339,8 @@ Result<BasicFlowModel<T>> BasicFlowModel<T>::create(const FlowConfig& config, ui
             s.cond = std::make_unique<CompactConditioner<T>>(ps, cp, config.d_model, config.heads, config.layers, config.d_ff);
             break;
         case ConditionerKind::wen2021:
-            s.cond = std::make_unique<Wen2021Conditioner<T>>(ps, cp, config.heads, config.layers, config.d_ff, config.window);
+            s.cond = std::make_unique<Wen2021Conditioner<T>>(ps, cp, config.heads, config.layers, config.d_ff, config.window,
+                                                              config.positions);
             break;
         case ConditionerKind::baseline:
             s.cond = std::make_unique<BaselineConditioner<T>>(ps, cp, config.layers, config.d_ff);

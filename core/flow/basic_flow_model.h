@@ -28,6 +28,7 @@ struct BasicWindowBatch {
     int frames = 0;
     const T* poses = nullptr;     // batch x frames x 63
     const T* controls = nullptr;  // batch x frames x 3
+    int64_t first_position = 0;   // wen2021: position of each window's first predicted frame
 };
 
 template <class T>

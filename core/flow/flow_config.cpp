@@ -8,7 +8,7 @@ namespace fs::flow {
 nlohmann::json FlowConfig::to_json() const {
     return {{"name", name},       {"conditioner", conditioner}, {"steps", steps},
             {"context", kContextFrames}, {"d_model", d_model},         {"heads", heads},
-            {"layers", layers},   {"d_ff", d_ff},               {"window", window},
+            {"layers", layers},   {"d_ff", d_ff},               {"window", window}, {"positions", positions},
             {"batch", batch},     {"train_frames", train_frames}, {"lr", lr},
             {"warmup_steps", warmup_steps}, {"clip_value", clip_value}, {"clip_norm", clip_norm}};
 }
@@ -38,6 +38,7 @@ static FlowConfig defaults_for(const std::string& conditioner) {
         c.layers = 2;
         c.d_ff = 512;
         c.window = 22;
+        c.positions = 4096;   // 136 s at 30 fps (flow_config.h: trained at every position, not only 0..21)
         c.batch = 100;
         c.train_frames = 32;
         c.lr = 1e-4;
@@ -107,6 +108,7 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
         else if (k == "layers") st = need_int(c.layers, 1);
         else if (k == "d_ff") st = need_int(c.d_ff, 1);
         else if (k == "window") st = need_int(c.window, 1);
+        else if (k == "positions") st = need_int(c.positions, 0);
         else if (k == "batch") st = need_int(c.batch, 1);
         else if (k == "train_frames") st = need_int(c.train_frames, 2);
         else if (k == "lr") st = need_num(c.lr);
@@ -124,7 +126,13 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
     } else if (*kind == ConditionerKind::wen2021) {
         if (c.d_model != 694) return make_error("flow config: wen2021 has d_model 694 ([a' (31); cond (663)])");
         if (c.heads < 1 || c.d_model % c.heads != 0) return make_error("flow config: wen2021 needs heads dividing 694");
-    } else if (*kind == ConditionerKind::lstm) {
+        if (c.positions != 0 && c.positions < c.train_frames - kContextFrames)
+            return make_error("flow config: wen2021 positions must be 0 or at least the predicted frames of a window (" +
+                              std::to_string(c.train_frames - kContextFrames) + ")");
+    }
+    if (*kind != ConditionerKind::wen2021 && c.positions != 0)
+        return make_error("flow config: 'positions' applies to wen2021 only (the others have no absolute positions)");
+    if (*kind == ConditionerKind::lstm) {
         if (c.d_model < 1) return make_error("flow config: lstm needs d_model (the hidden size) >= 1");
         if (c.layers != 1) return make_error("flow config: lstm has one LSTM layer (layers 1)");
     }

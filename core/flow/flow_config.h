@@ -35,6 +35,13 @@ struct FlowConfig {
     int layers = 2;                      // lstm: 1 (one LSTM layer)
     int d_ff = 128;                      // feed-forward width (baseline: hidden width; lstm: the head's hidden width)
     int window = 22;                     // wen2021: attention band W (= predicted frames per training window)
+    // wen2021: the absolute positions (sinusoidal PE) the model is trained on and used at.
+    // Each training step's windows start at a position drawn uniformly from
+    // [0, positions - predicted frames], so encode and synthesis of a clip longer than one
+    // window stay on positions the model has seen; they take positions modulo `positions`.
+    // 0: every window starts at 0 (the reference's training), and positions beyond the
+    // window are ones the model never saw: its NLL then grows with clip length.
+    int positions = 0;
 
     // Training defaults (the spec's), used by core/train unless overridden.
     int batch = 256;                     // frames (compact, baseline) or windows (wen2021)

@@ -12,7 +12,7 @@ struct FlowModel::Impl {
     BasicFlowModel<float> m;
 };
 
-static BasicWindowBatch<float> view(const WindowBatch& b) { return {b.batch, b.frames, b.poses, b.controls}; }
+static BasicWindowBatch<float> view(const WindowBatch& b) { return {b.batch, b.frames, b.poses, b.controls, b.first_position}; }
 
 Result<FlowModel> FlowModel::create(const FlowConfig& config, uint64_t seed) {
     auto m = BasicFlowModel<float>::create(config, seed);

@@ -42,6 +42,9 @@ struct WindowBatch {
     int frames = 0;                   // N frames per window (> tau)
     const float* poses = nullptr;     // B x N x 63
     const float* controls = nullptr;  // B x N x 3
+    // wen2021: the absolute position of every window's first predicted frame (its PE;
+    // FlowConfig::positions). The other conditioners ignore it.
+    int64_t first_position = 0;
 };
 
 class FlowModel {

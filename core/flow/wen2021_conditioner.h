@@ -1,6 +1,6 @@
 // `wen2021` conditioner (Wen et al. 2021, the authors' TransformerModel): one token per
-// time step, token j = [a'_j (31); cond_j (663)] + PE(pos0 + j) (694 wide, no input
-// projection), post-LN encoder layers as torch.nn.TransformerEncoderLayer (ReLU FF, no
+// time step, token j = [a'_j (31); cond_j (663)] + PE((pos0 + j) mod P) (694 wide, no input
+// projection; P = FlowConfig::positions, the trainer draws pos0 per step), post-LN encoder layers as torch.nn.TransformerEncoderLayer (ReLU FF, no
 // dropout) with banded causal attention (query j sees keys j-W < i <= j), and a
 // zero-initialised head 694 -> 64 on every token read interleaved: mu = out[0::2],
 // s = out[1::2]. Both encoder layers start equal (nn.TransformerEncoder deep-copies).
@@ -21,8 +21,10 @@ class Wen2021Conditioner final : public Conditioner<T> {
 public:
     static constexpr int kDM = kDA + kCond;   // 694
 
-    Wen2021Conditioner(ParamStore<T>& ps, const std::string& prefix, int heads, int layers, int d_ff, int window)
-        : H_(heads), L_(layers), F_(d_ff), W_(window) {
+    // positions: FlowConfig::positions (0 = none: positions are used as they come).
+    Wen2021Conditioner(ParamStore<T>& ps, const std::string& prefix, int heads, int layers, int d_ff, int window,
+                       int positions = 0)
+        : H_(heads), L_(layers), F_(d_ff), W_(window), P_(positions) {
         for (int l = 0; l < L_; ++l) {
             const std::string b = prefix + "encoder.layers." + std::to_string(l) + ".";
             LayerParams y;
@@ -68,9 +70,9 @@ public:
         }
     }
 
-    // PE(p) row in float32 arithmetic, stored as T.
+    // PE(p) row in float32 arithmetic, stored as T; p modulo the trained positions.
     void pe_row(int64_t p, T* out) const {
-        const float pf = static_cast<float>(p);
+        const float pf = static_cast<float>(P_ > 0 ? p % P_ : p);
         for (int i = 0; i < kDM / 2; ++i) {
             const float a = pf * div_[static_cast<size_t>(i)];
             out[2 * i] = T(std::sin(a));
@@ -313,6 +315,7 @@ private:
     }
 
     int H_, L_, F_, W_;
+    int P_;   // FlowConfig::positions
     std::vector<LayerParams> layer_params;
     int head_w, head_b;
     std::vector<float> div_;

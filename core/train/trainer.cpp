@@ -192,6 +192,15 @@ Result<StepResult> Trainer::step() {
         for (size_t i = 0; i < t.noise.size(); ++i)
             t.noise[i] = static_cast<float>(t.opt.pose_noise_m * noise_rng.normal()) / t.stats.pose_std[i % kPoseDim];
     }
+    // wen2021: this step's windows start at one absolute position, drawn like the noise
+    // from (seed, step) alone, so every shard and rank uses the same (FlowConfig::positions).
+    const flow::FlowConfig& cfg = t.model.config();
+    int64_t first_position = 0;
+    if (cfg.causal_sequences() && cfg.positions > 0) {
+        const int predicted = t.frames() - kContextFrames;
+        Rng position_rng(t.state.seed * 0xD1B54A32D192ED03ull + static_cast<uint64_t>(t.state.step) + 1);
+        first_position = static_cast<int64_t>(position_rng.below(static_cast<uint64_t>(cfg.positions - predicted + 1)));
+    }
     auto gather = [&](const std::vector<int64_t>& starts, size_t first_window) {
         t.buf.gather(t.data->poses.data(), t.data->controls.data(), starts, t.frames());
         if (t.opt.pose_noise_m > 0) {
@@ -199,7 +208,7 @@ Result<StepResult> Trainer::step() {
             float* p = t.buf.poses.data();
             for (size_t i = 0; i < starts.size() * window_values; ++i) p[i] += n[i];
         }
-        return flow::WindowBatch{t.buf.batch, t.buf.frames, t.buf.poses.data(), t.buf.controls.data()};
+        return flow::WindowBatch{t.buf.batch, t.buf.frames, t.buf.poses.data(), t.buf.controls.data(), first_position};
     };
 
     StepResult r;
@@ -254,7 +263,6 @@ Result<StepResult> Trainer::step() {
             bad = "non-finite loss (" + fmt("%g", r.loss) + ")";
         } else {
             const auto params = t.model.parameters();
-            const flow::FlowConfig& cfg = t.model.config();
             r.grad_norm = clip_gradients(params, cfg.clip_value, cfg.clip_norm);
             if (!std::isfinite(r.grad_norm)) bad = "non-finite gradient (norm " + fmt("%g", r.grad_norm) + ")";
         }

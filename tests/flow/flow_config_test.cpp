@@ -72,3 +72,28 @@ TEST_CASE("the context is the feature layout's: files state it, a config cannot 
     other.erase("context");
     CHECK(FlowConfig::from_json(other).ok());
 }
+
+TEST_CASE("wen2021 positions: trained at every position by default, wen2021 only, at least one window", "[flow][config]") {
+    CHECK(FlowConfig::named("wen2021")->positions == 4096);
+    for (const char* n : {"compact", "baseline", "lstm"}) CHECK(FlowConfig::named(n)->positions == 0);
+    nlohmann::json j = FlowConfig::named("wen2021")->to_json();
+    j["positions"] = 64;
+    auto r = FlowConfig::from_json(j);
+    REQUIRE(r.ok());
+    CHECK(r->positions == 64);
+    CHECK(FlowConfig::from_json(r->to_json())->positions == 64);
+    j["positions"] = 0;   // the reference's: every window at 0
+    CHECK(FlowConfig::from_json(j).ok());
+    j["positions"] = 21;   // fewer than the 22 predicted frames of a window
+    auto small = FlowConfig::from_json(j);
+    REQUIRE_FALSE(small.ok());
+    CHECK(small.error().message.find("at least the predicted frames") != std::string::npos);
+    j["positions"] = -1;
+    CHECK_FALSE(FlowConfig::from_json(j).ok());
+    auto compact = FlowConfig::from_json({{"conditioner", "compact"}, {"positions", 64}});
+    REQUIRE_FALSE(compact.ok());
+    CHECK(compact.error().message.find("wen2021 only") != std::string::npos);
+    // A file written before the key existed loads with the default.
+    j.erase("positions");
+    CHECK(FlowConfig::from_json(j)->positions == 4096);
+}

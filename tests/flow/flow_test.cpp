@@ -146,6 +146,30 @@ TEST_CASE("wen2021 cached synthesis equals recomputation; encode(synthesize(z)) 
     CHECK(dz < 1e-10);
 }
 
+TEST_CASE("wen2021 windows at an absolute position: the PE follows it, modulo the trained positions", "[flow][positions]") {
+    FlowConfig fc = cfg("wen2021", 2, 5);
+    fc.positions = 40;
+    auto m = BasicFlowModel<double>::create(fc, 7).value();
+    std::mt19937_64 g(21);
+    const int B = 3, N = kTau + 6;
+    auto x = randn<double>(g, size_t(B) * N * kD), c = randn<double>(g, size_t(B) * N * kDC);
+    m.data_init(BasicWindowBatch<double>{B, N, x.data(), c.data()});
+    randomize_heads(m, 9, 0.05);
+    auto nll_at = [&](int64_t p) { return m.nll(BasicWindowBatch<double>{B, N, x.data(), c.data(), p}, false); };
+    const double at0 = nll_at(0), at7 = nll_at(7);
+    CHECK(at7 != at0);              // the position reaches the tokens
+    CHECK(nll_at(7 + 40) == at7);   // and wraps at FlowConfig::positions
+    CHECK(nll_at(40) == at0);
+    // encode runs a clip from position 0: its first window's rows are the batch at 0.
+    std::vector<double> z(size_t(N - kTau) * kD), logp(size_t(N - kTau));
+    m.encode(x.data(), c.data(), N, z.data(), logp.data());
+    double first = 0;
+    for (double v : logp) first -= v;
+    const double per_frame = first / (N - kTau);
+    const double window0 = m.nll(BasicWindowBatch<double>{1, N, x.data(), c.data(), 0}, false);
+    CHECK(per_frame == Approx(window0).epsilon(1e-12));
+}
+
 TEST_CASE("compact, baseline and lstm: encode(synthesize(z)) = z in float32", "[flow][synth]") {
     for (std::string name : {"compact", "baseline", "lstm"}) {
         auto [m, x, c, z] = synth_case(cfg(name, 16), 7, 13, 30);

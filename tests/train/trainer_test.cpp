@@ -332,3 +332,40 @@ TEST_CASE("pose noise changes training and resumes exactly", "[trainer][noise]")
 
     // (Shards and ranks: tests/train/data_parallel_test.cpp.)
 }
+
+TEST_CASE("wen2021 windows start at a position drawn per step: it changes training and resumes exactly", "[trainer][positions]") {
+    TempDir dir;
+    Dataset d = test::synthetic_dataset(6, 50, 2);
+    auto config = [](int positions) {
+        auto c = flow::FlowConfig::from_json({{"conditioner", "wen2021"}, {"steps", 1}, {"layers", 1}, {"d_ff", 16},
+                                              {"window", 4}, {"train_frames", 14}, {"batch", 4}, {"lr", 1e-3},
+                                              {"warmup_steps", 0}, {"positions", positions}});
+        REQUIRE(c.ok());
+        return *c;
+    };
+    const int N = 2;
+    TrainOptions o = quiet(2 * N);
+    o.seed = 5;
+    o.eval_every_epochs = 0;
+    auto at0 = Trainer::create(new_model(config(0), 3), d, o);
+    REQUIRE(at0.ok());
+    REQUIRE(at0->run().ok());
+    auto a = Trainer::create(new_model(config(64), 3), d, o);
+    REQUIRE(a.ok());
+    REQUIRE(a->run().ok());
+    CHECK_FALSE(same_parameters(a->model(), at0->model()));
+
+    // N steps, checkpoint, N more: the positions come from (seed, step), so the same weights.
+    TrainOptions o1 = o;
+    o1.max_steps = N;
+    o1.checkpoint = dir.file("ckpt");
+    auto b = Trainer::create(new_model(config(64), 3), d, o1);
+    REQUIRE(b.ok());
+    REQUIRE(b->run().ok());
+    TrainOptions o2 = o1;
+    o2.max_steps = 2 * N;
+    auto c = Trainer::resume(o1.checkpoint, d, o2);
+    REQUIRE(c.ok());
+    REQUIRE(c->run().ok());
+    CHECK(same_parameters(a->model(), c->model()));
+}

@@ -9,7 +9,7 @@
 
 namespace fs::eval {
 
-Result<FootSliding> toe_sliding(const CanonicalMotion& m, const ContactOptions& opt) {
+Result<FootSliding> toe_sliding(const CanonicalMotion& m, const ContactThresholds& contact) {
     const int n = m.num_frames;
     if (Status st = check_motion(m, 2, "toe sliding"); !st) return st.error();
     std::vector<double> heights;
@@ -28,7 +28,7 @@ Result<FootSliding> toe_sliding(const CanonicalMotion& m, const ContactOptions& 
             const Eigen::Vector3d& p = m.at(t, j);
             const Eigen::Vector3d& q = m.at(t - 1, j);
             const double v = std::hypot(p.x() - q.x(), p.z() - q.z()) * m.fps;
-            if (p.y() - floor < opt.height_threshold && v < opt.speed_threshold) {
+            if (p.y() - floor < contact.height && v < contact.speed) {
                 sum += v;
                 ++out.contact_frames;
             }

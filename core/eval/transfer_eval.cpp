@@ -17,7 +17,7 @@ struct Figures {
 };
 
 Result<Figures> figures_of(const flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& m,
-                           const ContactOptions& contact) {
+                           const ContactThresholds& contact) {
     Figures f;
     auto s = clip_statistics(compute_features(m));
     if (!s) return s.error();
@@ -66,7 +66,7 @@ Result<Figures> flow_figures(const flow::FlowModel& model, const Standardization
 }  // namespace
 
 Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardization& stats, const std::string& path,
-                              CanonicalMotion motion, const ContactOptions& contact) {
+                              CanonicalMotion motion, const ContactThresholds& contact) {
     auto f = figures_of(model, stats, motion, contact);
     if (!f) return in_file(f.error(), path);
     EvalClip c;

@@ -48,7 +48,7 @@ struct EvalClip {
 };
 
 Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardization& stats, const std::string& path,
-                              CanonicalMotion motion, const ContactOptions& contact = {});
+                              CanonicalMotion motion, const ContactThresholds& contact = {});
 
 struct EvalPair {
     int content = 0, style = 0;   // indices into the clips
@@ -78,7 +78,7 @@ struct EvalOptions {
     // export on the content's rig writes it; false measures the raw synthesis.
     bool foot_lock = false;
     bool leave_pair_out = true;   // judges trained without the pair's S and C
-    ContactOptions contact;
+    ContactThresholds contact;
     analysis::LogisticRegressionOptions judge;
     std::function<void(int done, int total)> progress;   // optional, called after each pair
 };

@@ -88,8 +88,8 @@ Result<FootLockResult> lock_feet(const CanonicalMotion& motion, const FootFloor&
     if (!(motion.fps > 0) || !std::isfinite(motion.fps)) return make_error("the motion to lock the feet of has no valid frame rate");
     for (const Vector3d& p : motion.positions)
         if (!p.allFinite()) return make_error("the motion to lock the feet of holds non-finite positions");
-    if (!(options.contact_height >= 0) || !(options.contact_speed > 0) || !(options.gap_seconds >= 0) || !(options.blend_seconds >= 0) ||
-        !std::isfinite(options.contact_height + options.contact_speed + options.gap_seconds + options.blend_seconds))
+    if (!(options.contact.height >= 0) || !(options.contact.speed > 0) || !(options.gap_seconds >= 0) || !(options.blend_seconds >= 0) ||
+        !std::isfinite(options.contact.height + options.contact.speed + options.gap_seconds + options.blend_seconds))
         return make_error("foot lock: thresholds must be finite and non-negative (contact speed > 0)");
     if (!std::isfinite(floor.toe) || !std::isfinite(floor.foot)) return make_error("foot lock: the floor is not finite");
 
@@ -105,8 +105,8 @@ Result<FootLockResult> lock_feet(const CanonicalMotion& motion, const FootFloor&
     for (int s = 0; s < 2; ++s) {
         std::vector<char> c(static_cast<size_t>(n));
         for (int f = 0; f < n; ++f)
-            c[f] = motion.at(f, kToes[s]).y() < floor.toe + options.contact_height &&
-                   horizontal_speed(motion, f, kToes[s]) < options.contact_speed;
+            c[f] = motion.at(f, kToes[s]).y() < floor.toe + options.contact.height &&
+                   horizontal_speed(motion, f, kToes[s]) < options.contact.speed;
         int f = 0;
         while (f < n) {
             if (!c[f]) { ++f; continue; }
@@ -171,21 +171,6 @@ Result<FootLockResult> lock_feet(const CanonicalMotion& motion, const FootFloor&
         }
     }
     return out;
-}
-
-ToeSliding toe_sliding(const CanonicalMotion& motion, const FootFloor& floor, double contact_height) {
-    ToeSliding r;
-    if (!complete(motion) || motion.num_frames < 2) return r;
-    std::vector<double> speeds;
-    for (int s = 0; s < 2; ++s)
-        for (int f = 0; f < motion.num_frames; ++f)
-            if (motion.at(f, kToes[s]).y() < floor.toe + contact_height) speeds.push_back(horizontal_speed(motion, f, kToes[s]));
-    r.frames = static_cast<int>(speeds.size());
-    if (speeds.empty()) return r;
-    const size_t mid = speeds.size() / 2;
-    std::nth_element(speeds.begin(), speeds.begin() + static_cast<std::ptrdiff_t>(mid), speeds.end());
-    r.median_speed = speeds[mid];
-    return r;
 }
 
 }  // namespace fs::style

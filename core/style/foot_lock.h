@@ -6,8 +6,9 @@
 // content clip's own: for the toe and the foot (ankle) joint, the lowest height that joint
 // reaches in C (either side), so a joint centre never sinks below where C ever put it.
 //
-// Contacts, per side and frame: the toe within contact_height of its floor and moving
-// horizontally slower than contact_speed; runs of contact frames closer than gap_seconds
+// Contacts, per side and frame: the toe within contact.height of its floor and moving
+// horizontally slower than contact.speed (core/rig/foot_contact.h, the definition the
+// sliding figure counts by); runs of contact frames closer than gap_seconds
 // merge into one contact. In a contact the toe is held at one point (its mean position
 // over the contact, raised so that neither it nor the ankle is below the floor); the
 // correction fades in and out over blend_seconds outside the contact. Where the leg cannot
@@ -19,14 +20,14 @@
 
 #include "core/common/error.h"
 #include "core/rig/canonical_motion.h"
+#include "core/rig/foot_contact.h"
 
 #include <vector>
 
 namespace fs::style {
 
 struct FootLockOptions {
-    double contact_height = 0.04;   // metres above the toe's floor
-    double contact_speed = 1.5;     // metres / second, horizontal toe speed (a skating foot is still a contact)
+    ContactThresholds contact;      // above the toe's floor (FootFloor::toe)
     double gap_seconds = 0.07;      // contacts this close merge
     double blend_seconds = 0.1;     // fade in before / out after a contact
 };
@@ -56,15 +57,6 @@ Result<FootFloor> foot_floor(const CanonicalMotion& content);
 
 // Fails on an empty or non-finite motion or bad options.
 Result<FootLockResult> lock_feet(const CanonicalMotion& motion, const FootFloor& floor, const FootLockOptions& options = {});
-
-// Toe sliding: the median horizontal toe speed (m/s) over the frames where a toe is
-// within contact_height of the floor (height alone, so output and content are measured
-// alike), both sides pooled; frames = how many such frames. Forward differences.
-struct ToeSliding {
-    double median_speed = 0;
-    int frames = 0;
-};
-ToeSliding toe_sliding(const CanonicalMotion& motion, const FootFloor& floor, double contact_height = FootLockOptions{}.contact_height);
 
 // Two-bone IK: hip H, knee K, ankle A (current pose) and an ankle target T; returns the
 // new knee and ankle with |K'-H| = |K-H|, |A'-K'| = |A-K|, the knee bent towards the

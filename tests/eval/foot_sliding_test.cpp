@@ -1,8 +1,15 @@
 #include "core/eval/foot_sliding.h"
+#include "core/motion/bvh.h"
+#include "core/rig/canonical_motion.h"
+#include "core/style/foot_lock.h"
 
 #include "eval/eval_util.h"
 
 #include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
 
 TEST_CASE("toe sliding is the toes' speed while low and slow", "[eval][sliding]") {
     auto planted = fs::eval::toe_sliding(eval_test::statue(60, 0.0));
@@ -37,4 +44,35 @@ TEST_CASE("toe sliding refuses malformed motions", "[eval][sliding]") {
     m = eval_test::statue(10, 0.0);
     m.fps = 0;
     CHECK_FALSE(fs::eval::toe_sliding(m).ok());
+}
+
+TEST_CASE("the foot lock brings a skating walk's sliding figure to at most the content's own", "[eval][sliding]") {
+    // The lock (core/style/foot_lock.h) plants what this figure counts as contacts
+    // (core/rig/foot_contact.h): shins and feet of real walks wobbled by 3 cm at 2.5 Hz
+    // (~0.5 m/s of skating) and sunk 2 cm, as a generated motion gets them wrong.
+    for (const char* name : {"dataset-2_walk_normal_001.bvh", "dataset-2_walk_elderly_001.bvh", "dataset-2_walk_exhausted_001.bvh"}) {
+        INFO(name);
+        auto clip = fs::read_bvh(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/" + name);
+        REQUIRE(clip.ok());
+        auto content = fs::to_canonical(*clip);
+        REQUIRE(content.ok());
+        fs::CanonicalMotion gen = *content;
+        for (int f = 0; f < gen.num_frames; ++f) {
+            const double t = f / gen.fps;
+            const Eigen::Vector3d d(0.03 * std::sin(2 * M_PI * 2.5 * t), -0.02, 0.03 * std::cos(2 * M_PI * 2.5 * t));
+            for (int j : {fs::kLowerLegL, fs::kFootL, fs::kToesL, fs::kLowerLegR, fs::kFootR, fs::kToesR})
+                gen.positions[static_cast<size_t>(f) * fs::kCanonicalJoints + j] += d;
+        }
+        auto floor = fs::style::foot_floor(*content);
+        REQUIRE(floor.ok());
+        auto locked = fs::style::lock_feet(gen, *floor);
+        REQUIRE(locked.ok());
+        const auto before = fs::eval::toe_sliding(gen), after = fs::eval::toe_sliding(locked->motion),
+                   own = fs::eval::toe_sliding(*content);
+        REQUIRE((before.ok() && after.ok() && own.ok()));
+        std::printf("foot lock %s: toe contact sliding %.3f m/s -> %.3f m/s (content's own %.3f)\n", name, before->sliding,
+                    after->sliding, own->sliding);
+        CHECK(after->sliding < 0.5 * before->sliding);
+        CHECK(after->sliding <= own->sliding);
+    }
 }

@@ -99,12 +99,8 @@ TEST_CASE("foot lock: planted toes move less than 1 cm and nothing goes below th
         // Everything above the legs is untouched.
         for (int f = 0; f < m.num_frames; ++f)
             for (int j = 0; j <= fs::kHandR; ++j) REQUIRE(m.at(f, j) == gen.at(f, j));
-        const auto before = fs::style::toe_sliding(gen, *floor), after = fs::style::toe_sliding(m, *floor),
-                   own = fs::style::toe_sliding(content, *floor);
-        std::printf("foot lock %s: toe contact sliding %.3f m/s -> %.3f m/s (content's own %.3f), %zu contacts\n", name,
-                    before.median_speed, after.median_speed, own.median_speed, locked->contacts.size());
-        CHECK(after.median_speed < before.median_speed);
-        CHECK(after.median_speed <= own.median_speed);
+        std::printf("foot lock %s: %zu contacts\n", name, locked->contacts.size());
+        // (What the lock does to the sliding figure: tests/eval/foot_sliding_test.cpp.)
     }
 }
 
@@ -132,7 +128,7 @@ TEST_CASE("foot lock: a foot below the floor is raised even out of contact", "[s
     for (int f = 0; f < m.num_frames; ++f)
         for (int j : {fs::kFootL, fs::kToesL}) at(m, f, j).y() -= 0.1;
     fs::style::FootLockOptions o;
-    o.contact_height = 0;   // no contacts at all: only the floor acts
+    o.contact.height = 0;   // no contacts at all: only the floor acts
     auto locked = fs::style::lock_feet(m, *floor, o);
     REQUIRE(locked.ok());
     for (int f = 0; f < m.num_frames; ++f) {
@@ -156,24 +152,13 @@ TEST_CASE("foot lock: bad inputs are errors", "[style][foot_lock]") {
     slow.fps = 0;
     CHECK_FALSE(fs::style::lock_feet(slow, *floor).ok());
     fs::style::FootLockOptions o;
-    o.contact_speed = 0;
+    o.contact.speed = 0;
     CHECK_FALSE(fs::style::lock_feet(m, *floor, o).ok());
     o = {};
     o.blend_seconds = -1;
     CHECK_FALSE(fs::style::lock_feet(m, *floor, o).ok());
     fs::style::FootFloor bad{std::nan(""), 0};
     CHECK_FALSE(fs::style::lock_feet(m, bad).ok());
-}
-
-TEST_CASE("foot lock: toe sliding of a still pose is zero", "[style][foot_lock]") {
-    CanonicalMotion m = bandai_walk();
-    for (int f = 1; f < m.num_frames; ++f)
-        for (int j = 0; j < fs::kCanonicalJoints; ++j) at(m, f, j) = m.at(0, j);
-    auto floor = fs::style::foot_floor(m);
-    REQUIRE(floor.ok());
-    const auto s = fs::style::toe_sliding(m, *floor);
-    CHECK(s.frames > 0);
-    CHECK(s.median_speed == 0);
 }
 
 // The measurement of issue 9 (hidden: `test_style "[measure]"`, about a minute): toe
@@ -194,7 +179,7 @@ TEST_CASE("foot lock: toe sliding of 48 Bandai locomotion transfers, shipped mod
     const auto pool = [](const fs::CanonicalMotion& m, const fs::style::FootFloor& fl, std::vector<double>& into) {
         for (int s = 0; s < 2; ++s)
             for (int f = 0; f + 1 < m.num_frames; ++f)
-                if (m.at(f, kToes[s]).y() < fl.toe + fs::style::FootLockOptions{}.contact_height) {
+                if (m.at(f, kToes[s]).y() < fl.toe + fs::ContactThresholds{}.height) {
                     const Vector3d d = m.at(f + 1, kToes[s]) - m.at(f, kToes[s]);
                     into.push_back(std::hypot(d.x(), d.z()) * m.fps);
                 }
@@ -250,7 +235,7 @@ TEST_CASE("foot lock: toe sliding of 48 Bandai locomotion transfers, shipped mod
             }
         }
     std::printf("toe contact sliding over %d Bandai locomotion transfers (toe within %.0f cm of the content's floor):\n", transfers,
-                100 * fs::style::FootLockOptions{}.contact_height);
+                100 * fs::ContactThresholds{}.height);
     line("content clips", own);
     line("output, no foot lock", out_raw);
     line("output, foot lock", out_locked);

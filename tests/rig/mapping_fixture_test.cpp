@@ -23,6 +23,22 @@ void check_all(const Skeleton& sk, const JointMapping& m, const std::array<const
     }
 }
 
+// A fixture rig that maps completely: the clip, its mapping, and its units and axes.
+struct MappedFixture {
+    Clip clip;
+    JointMapping mapping;
+    UnitsAxes units;
+};
+MappedFixture map_fixture(const char* name) {
+    MappedFixture f{rigtest::load(rigtest::fixture(name)), {}, {}};
+    auto m = map_joints(f.clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(m->complete());
+    f.mapping = std::move(m).value();
+    f.units = detect_units_axes(f.clip.skeleton, f.clip.motion, f.mapping);
+    return f;
+}
+
 }  // namespace
 
 TEST_CASE("Mixamo: namespace stripped, fingers and HeadTop_End unmapped but kept", "[rig]") {
@@ -136,47 +152,36 @@ TEST_CASE("Blender-style Z-up file in metres, 60 fps: Z up, scale 1, lands Y up"
 }
 
 TEST_CASE("Unreal mannequin: a root bone above the pelvis stays unmapped, ball_l is the toe", "[rig]") {
-    const Clip clip = rigtest::load(rigtest::fixture("ue4_mannequin_cm.bvh"));
-    auto m = map_joints(clip.skeleton);
-    REQUIRE(m.ok());
-    CHECK(m->complete());
-    check_all(clip.skeleton, *m, {"pelvis", "spine_01", "spine_03", "neck_01", "head",
+    const MappedFixture f = map_fixture("ue4_mannequin_cm.bvh");
+    check_all(f.clip.skeleton, f.mapping, {"pelvis", "spine_01", "spine_03", "neck_01", "head",
                                   "clavicle_l", "upperarm_l", "lowerarm_l", "hand_l",
                                   "clavicle_r", "upperarm_r", "lowerarm_r", "hand_r",
                                   "thigh_l", "calf_l", "foot_l", "ball_l", "thigh_r", "calf_r", "foot_r", "ball_r"});
-    CHECK(m->unmapped == std::vector<std::string>{"root", "spine_02"});
-    const UnitsAxes u = detect_units_axes(clip.skeleton, clip.motion, *m);
-    CHECK(u.up == UpAxis::Y);
-    CHECK(u.metres_per_unit == Approx(0.01));
+    CHECK(f.mapping.unmapped == std::vector<std::string>{"root", "spine_02"});
+    CHECK(f.units.up == UpAxis::Y);
+    CHECK(f.units.metres_per_unit == Approx(0.01));
 }
 
 TEST_CASE("3ds Max Biped: joint names with spaces, inches, Bip01 above the pelvis", "[rig]") {
-    const Clip clip = rigtest::load(rigtest::fixture("max_biped_spaces_inches.bvh"));
-    auto m = map_joints(clip.skeleton);
-    REQUIRE(m.ok());
-    CHECK(m->complete());
-    check_all(clip.skeleton, *m, {"Bip01 Pelvis", "Bip01 Spine", "Bip01 Spine2", "Bip01 Neck", "Bip01 Head",
+    const MappedFixture f = map_fixture("max_biped_spaces_inches.bvh");
+    check_all(f.clip.skeleton, f.mapping, {"Bip01 Pelvis", "Bip01 Spine", "Bip01 Spine2", "Bip01 Neck", "Bip01 Head",
                                   "Bip01 L Clavicle", "Bip01 L UpperArm", "Bip01 L Forearm", "Bip01 L Hand",
                                   "Bip01 R Clavicle", "Bip01 R UpperArm", "Bip01 R Forearm", "Bip01 R Hand",
                                   "Bip01 L Thigh", "Bip01 L Calf", "Bip01 L Foot", "Bip01 L Toe0",
                                   "Bip01 R Thigh", "Bip01 R Calf", "Bip01 R Foot", "Bip01 R Toe0"});
-    CHECK(m->unmapped == std::vector<std::string>{"Bip01", "Bip01 Spine1"});
-    const UnitsAxes u = detect_units_axes(clip.skeleton, clip.motion, *m);
-    CHECK(u.unit == "inch");
-    CHECK(u.metres_per_unit == Approx(0.0254));
+    CHECK(f.mapping.unmapped == std::vector<std::string>{"Bip01", "Bip01 Spine1"});
+    CHECK(f.units.unit == "inch");
+    CHECK(f.units.metres_per_unit == Approx(0.0254));
 }
 
 TEST_CASE("Rokoko-style names at 60 fps: Thigh/Shin legs, Chest is Spine4 where the clavicles branch", "[rig]") {
-    const Clip clip = rigtest::load(rigtest::fixture("rokoko_4spine_60fps.bvh"));
-    auto m = map_joints(clip.skeleton);
-    REQUIRE(m.ok());
-    CHECK(m->complete());
-    check_all(clip.skeleton, *m, {"Hips", "Spine1", "Spine4", "Neck", "Head",
+    const MappedFixture f = map_fixture("rokoko_4spine_60fps.bvh");
+    check_all(f.clip.skeleton, f.mapping, {"Hips", "Spine1", "Spine4", "Neck", "Head",
                                   "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand",
                                   "RightShoulder", "RightArm", "RightForeArm", "RightHand",
                                   "LeftThigh", "LeftShin", "LeftFoot", "LeftToe", "RightThigh", "RightShin", "RightFoot", "RightToe"});
-    CHECK(m->unmapped == std::vector<std::string>{"Spine2", "Spine3"});
-    auto cm = to_canonical(clip);
+    CHECK(f.mapping.unmapped == std::vector<std::string>{"Spine2", "Spine3"});
+    auto cm = to_canonical(f.clip);
     REQUIRE(cm.ok());
     CHECK(cm->num_frames == 60);   // 120 frames at 60 fps = 2 s
 }

@@ -68,6 +68,28 @@ bool all_finite(flow::FlowModel& m) {
     return true;
 }
 
+// `c` trained from the seed-3 initialisation for o.max_steps.
+Trainer trained(const flow::FlowConfig& c, const Dataset& d, const TrainOptions& o) {
+    auto t = Trainer::create(new_model(c, 3), d, o);
+    REQUIRE(t.ok());
+    REQUIRE(t->run().ok());
+    return std::move(*t);
+}
+
+// The same run in two halves: half the steps, a checkpoint at `checkpoint`, then resumed.
+Trainer trained_in_halves(const flow::FlowConfig& c, const Dataset& d, const TrainOptions& o, const std::string& checkpoint) {
+    TrainOptions first = o;
+    first.max_steps = o.max_steps / 2;
+    first.checkpoint = checkpoint;
+    trained(c, d, first);
+    TrainOptions rest = first;
+    rest.max_steps = o.max_steps;
+    auto t = Trainer::resume(checkpoint, d, rest);
+    REQUIRE(t.ok());
+    REQUIRE(t->run().ok());
+    return std::move(*t);
+}
+
 }  // namespace
 
 TEST_CASE("epoch length and sampler follow the definitions", "[trainer]") {
@@ -302,34 +324,16 @@ TEST_CASE("a short training run lowers the held-out NLL", "[trainer][learn]") {
 TEST_CASE("pose noise changes training and resumes exactly", "[trainer][noise]") {
     TempDir dir;
     Dataset d = test::synthetic_dataset(6, 50, 2);
-    const int N = 4;
-    TrainOptions o = quiet(2 * N);
+    TrainOptions o = quiet(8);
     o.seed = 5;
     o.eval_every_epochs = 0;
-    auto plain = Trainer::create(new_model(tiny_config(), 3), d, o);
-    REQUIRE(plain.ok());
-    REQUIRE(plain->run().ok());
-
+    Trainer plain = trained(tiny_config(), d, o);
     o.pose_noise_m = 0.01;
-    auto a = Trainer::create(new_model(tiny_config(), 3), d, o);
-    REQUIRE(a.ok());
-    REQUIRE(a->run().ok());
-    CHECK_FALSE(same_parameters(a->model(), plain->model()));
-
-    // N steps, checkpoint, N more: the same noise, so the same weights.
-    TrainOptions o1 = o;
-    o1.max_steps = N;
-    o1.checkpoint = dir.file("ckpt");
-    auto b = Trainer::create(new_model(tiny_config(), 3), d, o1);
-    REQUIRE(b.ok());
-    REQUIRE(b->run().ok());
-    TrainOptions o2 = o1;
-    o2.max_steps = 2 * N;
-    auto c = Trainer::resume(o1.checkpoint, d, o2);
-    REQUIRE(c.ok());
-    REQUIRE(c->run().ok());
-    CHECK(same_parameters(a->model(), c->model()));
-
+    Trainer a = trained(tiny_config(), d, o);
+    CHECK_FALSE(same_parameters(a.model(), plain.model()));
+    // The noise comes from (seed, step), so the halves draw the same: the same weights.
+    Trainer c = trained_in_halves(tiny_config(), d, o, dir.file("ckpt"));
+    CHECK(same_parameters(a.model(), c.model()));
     // (Shards and ranks: tests/train/data_parallel_test.cpp.)
 }
 
@@ -343,29 +347,13 @@ TEST_CASE("wen2021 windows start at a position drawn per step: it changes traini
         REQUIRE(c.ok());
         return *c;
     };
-    const int N = 2;
-    TrainOptions o = quiet(2 * N);
+    TrainOptions o = quiet(4);
     o.seed = 5;
     o.eval_every_epochs = 0;
-    auto at0 = Trainer::create(new_model(config(0), 3), d, o);
-    REQUIRE(at0.ok());
-    REQUIRE(at0->run().ok());
-    auto a = Trainer::create(new_model(config(64), 3), d, o);
-    REQUIRE(a.ok());
-    REQUIRE(a->run().ok());
-    CHECK_FALSE(same_parameters(a->model(), at0->model()));
-
-    // N steps, checkpoint, N more: the positions come from (seed, step), so the same weights.
-    TrainOptions o1 = o;
-    o1.max_steps = N;
-    o1.checkpoint = dir.file("ckpt");
-    auto b = Trainer::create(new_model(config(64), 3), d, o1);
-    REQUIRE(b.ok());
-    REQUIRE(b->run().ok());
-    TrainOptions o2 = o1;
-    o2.max_steps = 2 * N;
-    auto c = Trainer::resume(o1.checkpoint, d, o2);
-    REQUIRE(c.ok());
-    REQUIRE(c->run().ok());
-    CHECK(same_parameters(a->model(), c->model()));
+    Trainer at0 = trained(config(0), d, o);
+    Trainer a = trained(config(64), d, o);
+    CHECK_FALSE(same_parameters(a.model(), at0.model()));
+    // The positions come from (seed, step), so the halves draw the same: the same weights.
+    Trainer c = trained_in_halves(config(64), d, o, dir.file("ckpt"));
+    CHECK(same_parameters(a.model(), c.model()));
 }

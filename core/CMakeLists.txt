@@ -45,3 +45,9 @@ check_cxx_compiler_flag("-mavx512f -mfma" FLOWSTYLE_CXX_HAS_AVX512F)
 if(FLOWSTYLE_CXX_HAS_AVX512F)
   set_source_files_properties(flow/packed_linear_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 endif()
+# The bf16 matrix-vector kernel (core/flow/bf16_kernels.h), under the same rule: only this
+# file gets -mavx512bf16, and the process calls it only where the CPU has AVX512_BF16.
+check_cxx_compiler_flag("-mavx512f -mavx512bf16 -mfma" FLOWSTYLE_CXX_HAS_AVX512BF16)
+if(FLOWSTYLE_CXX_HAS_AVX512BF16)
+  set_source_files_properties(flow/bf16_gemv_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bf16;-mfma")
+endif()

@@ -38,3 +38,21 @@ TEST_CASE("the process runs the instruction set the rule gives, and packed rows 
     if (isa == Isa::Avx512) CHECK(fs::flow::avx512_available());
     CHECK(fs::flow::kernels::packed_rows() == (isa == Isa::Avx512));
 }
+
+TEST_CASE("FLOWSTYLE_ISA and the CPU decide whether bf16 may run", "[flow][isa][bf16]") {
+    using fs::flow::choose_bf16;
+    for (const char* env : {(const char*)nullptr, "", "auto", "avx512bf16", "avx2", "avx512", "sse9"}) {
+        INFO("FLOWSTYLE_ISA=" << (env ? env : "(unset)"));
+        CHECK_FALSE(choose_bf16(env, false));   // never where the CPU or build lacks it
+        const bool ruled_out = env && (std::string(env) == "avx2" || std::string(env) == "avx512");
+        CHECK(choose_bf16(env, true) == !ruled_out);
+    }
+    const Isa none = fs::flow::choose_isa("avx512bf16", false), some = fs::flow::choose_isa("avx512bf16", true);
+    CHECK(none == Isa::Avx2);
+    CHECK(some == Isa::Avx512);
+    // The process's answer follows the rule, and says why not.
+    const bool ok = fs::flow::bf16_available();
+    CHECK(ok == choose_bf16(std::getenv("FLOWSTYLE_ISA"), fs::flow::bf16_supported()));
+    CHECK((fs::flow::bf16_unavailable_reason() == nullptr) == ok);
+    if (!ok) CHECK(std::string(fs::flow::bf16_unavailable_reason()).size() > 10);
+}

@@ -5,7 +5,9 @@
 #include "core/flow/lstm_conditioner.h"
 #include "core/flow/compact_synthesis.h"
 #include "core/flow/flow_layers.h"
+#include "core/flow/isa.h"
 #include "core/flow/wen2021_conditioner.h"
+#include "core/flow/wen2021_synthesis.h"
 
 #include <Eigen/Dense>
 
@@ -84,6 +86,7 @@ struct BasicFlowModel<T>::Impl {
     // ---------------------------------------------------------------------------------
     void rebuild(Step& s) {
         compact_synth_current = false;
+        wen_synth_current = false;
         invlinear_rebuild(s.lin, lin_params(s));
         const T* logs = ps.val(s.an_logs);
         s.an_inv.resize(kD);
@@ -227,6 +230,8 @@ struct BasicFlowModel<T>::Impl {
     // wen2021 synthesis: one token per coupling and layer per frame, against the rings.
     mutable AlignedVector<T> syn_cache, syn_tmp, syn_cond;
     void synth_wen(const T* z, int Tn, const T* init, const T* controls, T* out) const {
+        if (synth_wen_fast(z, Tn, init, controls, out)) return;
+        syn_report = {"eigen", wen_weight_bytes()};
         std::memcpy(out, init, sizeof(T) * kTau * kD);
         if (Tn <= 0) return;
         const auto* c0 = static_cast<const Wen2021Conditioner<T>*>(steps[0].cond.get());
@@ -252,6 +257,45 @@ struct BasicFlowModel<T>::Impl {
         }
     }
 
+    SynthesisOptions syn_opts;
+    mutable SynthesisReport syn_report;
+
+    // wen2021 synthesis (float): packed weights streamed over the cores, see
+    // wen2021_synthesis.h; laid out again after rebuild() or a new precision.
+    mutable Wen2021Synthesis wen_synth;
+    mutable bool wen_synth_current = false;
+    bool synth_wen_fast(const T* z, int Tn, const T* init, const T* controls, T* out) const {
+        if constexpr (!std::is_same_v<T, float>) {
+            return false;
+        } else {
+            if (!syn_opts.fast || steps.empty()) return false;
+            if (!wen_synth_current) {
+                std::vector<Wen2021StepView> views;
+                for (const Step& s : steps) {
+                    Wen2021StepView v{static_cast<const Wen2021Conditioner<float>*>(s.cond.get())->view(ps), &s.lin,
+                                      s.an_inv.data(), ps.val(s.an_b)};
+                    if (!Wen2021Synthesis::supports(v.cond, kTau)) return false;
+                    views.push_back(std::move(v));
+                }
+                wen_synth.pack(views, syn_opts.precision);
+                wen_synth_current = true;
+            }
+            wen_synth.run(z, Tn, kTau, init, controls, out, pool);
+            syn_report = {wen_synth.kernels(), wen_synth.weight_bytes_per_frame()};
+            return true;
+        }
+    }
+    int64_t wen_weight_bytes() const {
+        if constexpr (!std::is_same_v<T, float>) {
+            return 0;
+        } else {
+            int64_t n = 0;
+            for (const Step& s : steps)
+                n += Wen2021Synthesis::weights_per_step(static_cast<const Wen2021Conditioner<float>*>(s.cond.get())->view(ps));
+            return n * int64_t(sizeof(float));
+        }
+    }
+
     // compact synthesis (float): the frame split over the cores, see compact_synthesis.h.
     // Its packed weights are derived weights like W^-1: laid out again after rebuild().
     mutable CompactSynthesis compact_synth;
@@ -273,6 +317,7 @@ struct BasicFlowModel<T>::Impl {
                 compact_synth_current = true;
             }
             compact_synth.run(z, Tn, init, controls, out, pool);
+            syn_report = {std::string("rows-fp32-") + isa_name(kernel_isa()), 0};
             return true;
         }
     }
@@ -391,6 +436,12 @@ template <class T> void BasicFlowModel<T>::set_thread_pool(ThreadPool* pool) {
     impl_->pool = pool;
     impl_->single_pool = nullptr;
 }
+template <class T> void BasicFlowModel<T>::set_synthesis(const SynthesisOptions& options) {
+    impl_->syn_opts = options;
+    impl_->wen_synth_current = false;
+    impl_->compact_synth_current = false;
+}
+template <class T> SynthesisReport BasicFlowModel<T>::last_synthesis() const { return impl_->syn_report; }
 template <class T> void BasicFlowModel<T>::set_store_budget_bytes(size_t bytes) { impl_->store_budget = bytes; }
 template <class T> bool BasicFlowModel<T>::last_backward_recomputed() const { return impl_->recomputed; }
 
@@ -550,12 +601,13 @@ void BasicFlowModel<T>::synthesize(const T* z, int Tn, const T* init_poses, cons
         I.synth_wen(z, Tn, init_poses, controls, out);
         return;
     case ConditionerKind::compact:   // the frame split over the cores, where the sizes allow
-        if (I.synth_compact(z, Tn, init_poses, controls, out)) return;
+        if (I.syn_opts.fast && I.synth_compact(z, Tn, init_poses, controls, out)) return;
         break;
     case ConditionerKind::baseline:
     case ConditionerKind::lstm:
         break;
     }
+    I.syn_report = {"eigen", 0};
     synthesize_uncached(z, Tn, init_poses, controls, out);
 }
 

@@ -15,6 +15,7 @@
 #include "core/common/thread_pool.h"
 #include "core/flow/conditioner.h"
 #include "core/flow/flow_config.h"
+#include "core/flow/synthesis_options.h"
 
 #include <memory>
 #include <string>
@@ -65,6 +66,10 @@ public:
     void synthesize_uncached(const T* z, int Tn, const T* init_poses, const T* controls, T* poses_out) const;
 
     void set_thread_pool(ThreadPool* pool);
+    // How synthesize() runs (synthesis_options.h); unchecked here (FlowModel::set_synthesis
+    // checks): bf16 where it cannot run packs fp32. last_synthesis(): what the last call ran.
+    void set_synthesis(const SynthesisOptions& options);
+    SynthesisReport last_synthesis() const;
     void set_store_budget_bytes(size_t bytes);
     // Whether the last gradient pass recomputed the conditioner forwards (over budget).
     bool last_backward_recomputed() const;

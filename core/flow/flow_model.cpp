@@ -1,6 +1,7 @@
 #include "core/flow/flow_model.h"
 
 #include "core/flow/basic_flow_model.h"
+#include "core/flow/isa.h"
 
 #include <cassert>
 #include <limits>
@@ -67,6 +68,16 @@ Status FlowModel::synthesize(const float* z, int T, const float* init_poses, con
     return ok_status();
 }
 void FlowModel::set_thread_pool(ThreadPool* pool) { impl_->m.set_thread_pool(pool); }
+Status FlowModel::set_synthesis(const SynthesisOptions& options) {
+    if (options.precision == Precision::bf16) {
+        if (const char* why = bf16_unavailable_reason()) return make_error(std::string("bf16 synthesis: ") + why);
+        if (config().kind() != ConditionerKind::wen2021)
+            return make_error("bf16 synthesis: only the wen2021 configuration has a bf16 path (this model is " +
+                              config().conditioner + "); use fp32");
+    }
+    impl_->m.set_synthesis(options);
+    return ok_status();
+}
 BasicFlowModel<float>& FlowModel::basic() { return impl_->m; }
 const BasicFlowModel<float>& FlowModel::basic() const { return impl_->m; }
 

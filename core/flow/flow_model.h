@@ -14,6 +14,7 @@
 
 #include "core/common/error.h"
 #include "core/flow/flow_config.h"
+#include "core/flow/synthesis_options.h"
 
 #include <cstdint>
 #include <memory>
@@ -87,6 +88,11 @@ public:
 
     // Threads used by the batched kernels (deterministic for a given count).
     void set_thread_pool(ThreadPool* pool);
+
+    // How synthesize() runs (synthesis_options.h; a setting, not stored in model files).
+    // Refuses bf16 where it cannot run (isa.h: bf16_unavailable_reason()) and for the
+    // configurations without a bf16 path (all but wen2021), and changes nothing then.
+    Status set_synthesis(const SynthesisOptions& options);
 
     // The implementation (basic_flow_model.h): batched forward_rows / inverse_rows,
     // flops_per_frame, synthesize_uncached, the store budget.

@@ -50,6 +50,26 @@ public:
     int window() const { return W_; }
     int layers() const { return L_; }
 
+    // Read-only views of the weights (W out x in, as PyTorch) and the sizes, for batch-1
+    // synthesis (wen2021_synthesis.h); pe_row() through `self`.
+    struct LayerView {
+        const T *in_w, *in_b, *out_w, *out_b, *l1_w, *l1_b, *l2_w, *l2_b, *n1_w, *n1_b, *n2_w, *n2_b;
+    };
+    struct View {
+        int d_model, cond, heads, layers, d_ff, window;   // token width = kDA + cond
+        const Wen2021Conditioner* self;
+        std::vector<LayerView> blocks;
+        const T *head_w, *head_b;                         // 2 kDB x d_model, rows mu_0, s_0, mu_1, ...
+    };
+    View view(const ParamStore<T>& ps) const {
+        View v{kDM, kCond, H_, L_, F_, W_, this, {}, ps.val(head_w), ps.val(head_b)};
+        for (const LayerParams& y : layer_params)
+            v.blocks.push_back({ps.val(y.in_w), ps.val(y.in_b), ps.val(y.out_w), ps.val(y.out_b), ps.val(y.l1_w),
+                                ps.val(y.l1_b), ps.val(y.l2_w), ps.val(y.l2_b), ps.val(y.n1_w), ps.val(y.n1_b),
+                                ps.val(y.n2_w), ps.val(y.n2_b)});
+        return v;
+    }
+
     void init(Rng& rng, ParamStore<T>& ps) override {
         // Layer 0 as torch.nn.TransformerEncoderLayer initialises it; the others copy it.
         const LayerParams& y = layer_params[0];

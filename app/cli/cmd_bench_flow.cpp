@@ -1,4 +1,5 @@
-// flowstyle-cli bench flow [--config NAME] [--threads N] [--quick] [--only train|inference] [--json]
+// flowstyle-cli bench flow [--config NAME] [--threads N] [--quick] [--only train|inference|synthesize]
+//                          [--precision fp32|bf16] [--synthesis fast|generic] [--json]
 // Speed of the flow with the same `what` names and workloads as the peer's bench.py:
 //   train_step  frames/s through forward + backward + Adam at the configuration's batch
 //               (compact/baseline: 256 frames; wen2021: 100 windows x 22 predicted frames,
@@ -9,6 +10,11 @@
 // GFLOP/s (forward FLOPs per frame x 3 for forward + backward; x 4 when the backward
 // recomputes each step's conditioner). "isa" is the compile target, "kernels" the row
 // kernels' instruction set this process chose (FLOWSTYLE_ISA=avx2 forces AVX2).
+// synthesize also names what it ran (core/flow/synthesis_options.h): "precision" and
+// "synthesis" as asked (--synthesis generic: the Eigen reference path), "synth_kernels"
+// as run, and where counted the matrix weights one frame reads ("weight_mb_per_frame")
+// and that times the median frames/s ("weight_gb_per_s", to set against bench/peak's
+// read bandwidth).
 #include "app/cli/command.h"
 
 #include "core/common/thread_pool.h"
@@ -84,7 +90,7 @@ std::vector<float> randn(std::mt19937_64& g, size_t n) {
 }
 
 struct Options {
-    std::string config = "compact", only;
+    std::string config = "compact", only, precision = "fp32", synthesis = "fast";
     int threads = 2;
     bool json = false, quick = false;
 };
@@ -106,6 +112,8 @@ int run_bench_flow(const Options& o) {
     if (!made) return fail(made.error().str());
     flow::FlowModel m = std::move(made).value();
     if (threads > 1) m.set_thread_pool(&pool);
+    const flow::SynthesisOptions syn{*flow::parse_precision(o.precision), o.synthesis == "fast"};
+    if (Status st = m.set_synthesis(syn); !st) return fail(st.error().str());
     std::mt19937_64 g(0);
     {
         const int B = seq ? 16 : 512, N = c.frames_per_sample();
@@ -147,7 +155,7 @@ int run_bench_flow(const Options& o) {
                       B, P, fpf / 1e6, fpf * mult * B * P / med_s / 1e9, double(B) * P * reps / cpu, loss);
         row(json, cname, threads, "train_step", "frames/s", double(B) * P, secs, extra);
     }
-    if (only.empty() || only == "inference") {
+    if (only.empty() || only == "inference" || only == "synthesize") {
         // non-trivial couplings, as the peer's bench (speed does not depend on the weights)
         std::normal_distribution<float> d(0, 1);
         for (auto* p : m.parameters())
@@ -163,18 +171,28 @@ int run_bench_flow(const Options& o) {
         double cpu = 0;
         const int re = quick ? 2 : 20, rs = quick ? 1 : (seq ? 3 : 5);
         Status st = ok_status();
-        auto secs = time_it([&] { st = m.encode(x.data(), u.data(), N, zo.data(), lp.data()); }, 2, re, &cpu);
-        if (!st) return fail(st.error().str());
-        char extra[200];
-        std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"fwd_mflop_per_frame\":%.2f,\"frames_per_cpu_s\":%.1f", F,
-                      m.basic().flops_per_frame(N) / 1e6, double(F) * re / cpu);
-        row(json, cname, threads, "encode", "frames/s", F, secs, extra);
-        secs = time_it([&] { st = m.synthesize(z.data(), F, x.data(), u.data(), xo.data()); }, seq ? 0 : 1, rs, &cpu);
+        char extra[512];
+        if (only != "synthesize") {
+            auto secs = time_it([&] { st = m.encode(x.data(), u.data(), N, zo.data(), lp.data()); }, 2, re, &cpu);
+            if (!st) return fail(st.error().str());
+            std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"fwd_mflop_per_frame\":%.2f,\"frames_per_cpu_s\":%.1f", F,
+                          m.basic().flops_per_frame(N) / 1e6, double(F) * re / cpu);
+            row(json, cname, threads, "encode", "frames/s", F, secs, extra);
+        }
+        auto secs = time_it([&] { st = m.synthesize(z.data(), F, x.data(), u.data(), xo.data()); }, seq ? 0 : 1, rs, &cpu);
         if (!st) return fail(st.error().str());
         float mx = 0;
         for (float v : xo) mx = std::max(mx, std::abs(v));
-        std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"max_abs_x\":%.2f,\"frames_per_cpu_s\":%.1f", F, double(mx),
-                      double(F) * rs / cpu);
+        const flow::SynthesisReport rep = m.basic().last_synthesis();
+        std::vector<double> fps;
+        for (double sec : secs) fps.push_back(F / sec);
+        std::sort(fps.begin(), fps.end());
+        const double med_fps = fps.size() % 2 ? fps[fps.size() / 2] : 0.5 * (fps[fps.size() / 2 - 1] + fps[fps.size() / 2]);
+        std::snprintf(extra, sizeof extra,
+                      ",\"frames\":%d,\"max_abs_x\":%.2f,\"frames_per_cpu_s\":%.1f,\"precision\":\"%s\",\"synthesis\":\"%s\","
+                      "\"synth_kernels\":\"%s\",\"weight_mb_per_frame\":%.1f,\"weight_gb_per_s\":%.2f",
+                      F, double(mx), double(F) * rs / cpu, o.precision.c_str(), o.synthesis.c_str(), rep.kernels.c_str(),
+                      double(rep.weight_bytes_per_frame) / 1e6, double(rep.weight_bytes_per_frame) * med_fps / 1e9);
         row(json, cname, threads, "synthesize", "frames/s", F, secs, extra);
     }
     return 0;
@@ -184,8 +202,14 @@ void declare_bench_flow(CLI::App& app, Options& o) {
     app.add_option("--config", o.config, "compact|wen2021|baseline|FILE.json")->capture_default_str();
     add_threads(app, o.threads);
     app.add_flag("--quick", o.quick, "fewer repeats, 100 inference frames");
-    app.add_option("--only", o.only, "one half of the benchmark (default: both)")
-        ->check(CLI::IsMember({"train", "inference"}));
+    app.add_option("--only", o.only, "one half of the benchmark, or only synthesize (default: both)")
+        ->check(CLI::IsMember({"train", "inference", "synthesize"}));
+    app.add_option("--precision", o.precision, "synthesis weights: fp32, or bf16 (AVX512_BF16 CPUs, wen2021)")
+        ->check(CLI::IsMember({"fp32", "bf16"}))
+        ->capture_default_str();
+    app.add_option("--synthesis", o.synthesis, "fast paths, or generic (the Eigen reference path)")
+        ->check(CLI::IsMember({"fast", "generic"}))
+        ->capture_default_str();
     add_json(app, o.json, "one JSON object per line");
 }
 

@@ -1,7 +1,7 @@
 // flowstyle-cli transfer --style S.bvh[:W] [--style S2.bvh:W2 ...] --content C.bvh --out OUT.bvh
 //                        [--model M.fsm] [--strength A] [--latents sequence|statistics|sampled]
 //                        [--seed N] [--temperature T] [--style-start W] [--zero-init] [--random-style]
-//                        [--canonical [--keep-30fps]] [--threads N] [--json]
+//                        [--canonical [--keep-30fps]] [--threads N] [--precision fp32|bf16] [--json]
 // Style transfer (core/style/style_transfer.h): the style clip's latents drive the
 // content clip's synthesis; the result is written on the content clip's own rig, feet
 // planted (core/style/rig_export.h), or with --canonical as a 21-joint BVH in the
@@ -11,6 +11,8 @@
 // alpha (0 = C's own latents, 1 = the style's); --latents picks the style latents (S's
 // sequence, C's latents at S's latent statistics, or draws from S's statistics with
 // --seed). --random-style draws the latents from N(0, T^2) with --seed instead of a style clip.
+// --precision bf16 synthesizes with bf16 weights (core/flow/synthesis_options.h; wen2021
+// models on AVX512_BF16 CPUs, refused elsewhere); the model file is not changed.
 #include "app/cli/command.h"
 #include "app/cli/default_model.h"
 
@@ -36,7 +38,7 @@ namespace fs::cli {
 namespace {
 
 struct Options {
-    std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence";
+    std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence", precision = "fp32";
     std::vector<std::string> style_args;
     // Defaults: the start from S's first poses and temperature 0.7 measured best for style
     // recognition on held-out pairs (bench/results/style-start.md); --style-start 0
@@ -89,6 +91,8 @@ int run_transfer(const Options& o) {
     if (!loaded) return fail(loaded.error().str());
     ThreadPool pool(o.threads);
     loaded->model.set_thread_pool(&pool);
+    if (Status st = loaded->model.set_synthesis({*flow::parse_precision(o.precision)}); !st)
+        return fail(model_path + ": " + st.error().str());
     Clip content_clip;
     auto content = load_canonical(content_path, &content_clip);
     if (!content) return fail(content.error().str());
@@ -207,6 +211,8 @@ void declare_transfer(CLI::App& app, Options& o) {
     app.add_flag("--canonical", o.canonical, "write the 21-joint canonical skeleton, not the content's rig");
     app.add_flag("--keep-30fps", o.keep30, "with --canonical: keep the model's 30 fps");
     add_threads(app, o.threads);
+    app.add_option("--precision", o.precision, "synthesis weights: fp32, or bf16 (wen2021 models, AVX512_BF16 CPUs)")
+        ->check(CLI::IsMember({"fp32", "bf16"}))->capture_default_str();
     add_json(app, o.json);
 }
 

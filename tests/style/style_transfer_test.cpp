@@ -1,5 +1,7 @@
 #include "style_util.h"
 
+#include "core/flow/isa.h"
+
 #include <algorithm>
 #include <atomic>
 #include <limits>
@@ -410,4 +412,46 @@ TEST_CASE("partial frames arrive per chunk, growing, equal to the final motion's
         CHECK(err == 0.0);
         CHECK(m.mapping.rig == r->motion.mapping.rig);
     }
+}
+
+TEST_CASE("wen2021: a bf16 transfer stays near the fp32 one, which reproduces the clip", "[style][bf16]") {
+    Fixture fx = make_fixture(7, "wen2021");
+    // 40 frames (30 synthesized): an untrained random flow amplifies any difference frame
+    // after frame (over the whole 414-frame clip even the two fp32 paths' rounding grows
+    // to 0.08), so the comparison is made where it measures the products, not the chaos.
+    fx.clip = head_of(fx.clip, 40);
+    REQUIRE(fx.model.set_synthesis({fs::flow::Precision::fp32, false}).ok());
+    auto r0 = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip);
+    REQUIRE(fx.model.set_synthesis({fs::flow::Precision::fp32, true}).ok());
+    auto r32 = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip);
+    REQUIRE(r0.ok());
+    REQUIRE(r32.ok());
+    const fs::PoseFeatures want = standardized(fx, fx.clip);
+    const size_t n = want.poses.size();
+    REQUIRE(r32->poses_std.size() == n);
+    const float err32 = max_abs_diff(r32->poses_std.data(), want.poses.data(), n);
+    const float err0 = max_abs_diff(r32->poses_std.data(), r0->poses_std.data(), n);
+    INFO("fp32: max |x - x_S| (standardized) = " << err32 << "; fast vs generic " << err0);
+    CHECK(err32 < 1e-3f);
+    CHECK(err0 < 1e-4f);
+    const fs::Status st = fx.model.set_synthesis({fs::flow::Precision::bf16, true});
+    if (!fs::flow::bf16_available()) {
+        WARN("bf16 not run: " << fs::flow::bf16_unavailable_reason());
+        CHECK_FALSE(st.ok());
+        return;
+    }
+    REQUIRE(st.ok());
+    auto r16 = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip);
+    REQUIRE(r16.ok());
+    REQUIRE(r16->poses_std.size() == n);
+    float scale = 0;
+    for (float v : want.poses) scale = std::max(scale, std::abs(v));
+    const float err16 = max_abs_diff(r16->poses_std.data(), r32->poses_std.data(), n);
+    INFO("bf16 vs fp32: max diff " << err16 << " (standardized) of max |x| " << scale << " over " << fx.clip.num_frames
+                                   << " frames");
+    CHECK(err16 > 0.0f);
+    // bf16 weights and products: a few parts in a thousand per product, carried through
+    // the autoregression; bound: 5% of the largest standardized coordinate.
+    CHECK(err16 < 0.05f * scale);
+    CHECK(fx.model.set_synthesis({fs::flow::Precision::fp32, true}).ok());
 }

@@ -1,5 +1,5 @@
 // Shared fixtures of the style tests: a real clip as canonical motion, its feature
-// statistics, and an untrained but data-initialised compact flow whose conditioner heads
+// statistics, and an untrained but data-initialised flow (compact unless asked) whose conditioner heads
 // are randomised (a zero head would ignore the context and hide plumbing errors).
 #pragma once
 
@@ -71,15 +71,21 @@ struct Fixture {
     fs::flow::FlowModel model;
 };
 
-inline Fixture make_fixture(uint64_t seed = 7) {
+// config: "compact" (4 steps), or "wen2021" (2 steps, d_ff 64: the paper's conditioner at
+// a size the tests can afford).
+inline Fixture make_fixture(uint64_t seed = 7, const std::string& config = "compact") {
     fs::CanonicalMotion clip = load_canonical("dataset-2_walk_elderly_001.bvh");
     // Sanitized builds run the flow ~20x slower: a shorter clip, the same assertions.
     if (std::getenv("FLOWSTYLE_SANITIZED")) clip = head_of(clip, 120);
     fs::PoseFeatures f = fs::compute_features(clip);
     fs::Standardization stats = stats_of(f);
-    auto cfg = fs::flow::FlowConfig::named("compact");
+    auto cfg = fs::flow::FlowConfig::named(config);
     REQUIRE(cfg.ok());
     cfg->steps = 4;   // plumbing, not capacity: a short flow keeps the sanitized run fast
+    if (config == "wen2021") {
+        cfg->steps = 2;
+        cfg->d_ff = 64;
+    }
     auto model = fs::flow::FlowModel::create(*cfg, seed);
     REQUIRE(model.ok());
     // data_init on every (tau + 1)-frame window of the clip.

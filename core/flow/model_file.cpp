@@ -41,10 +41,10 @@ bool ByteReader::raw(void* p, size_t n, const char* what) {
         if (ok_)
             fail(std::string("truncated: ") + what + " needs " + std::to_string(n) + " bytes at offset " +
                  std::to_string(pos_) + ", " + std::to_string(left()) + " left");
-        std::memset(p, 0, n);
+        if (n > 0) std::memset(p, 0, n);   // p may be an empty vector's null data()
         return false;
     }
-    std::memcpy(p, b_.data() + pos_, n);
+    if (n > 0) std::memcpy(p, b_.data() + pos_, n);
     pos_ += n;
     return true;
 }

@@ -70,9 +70,7 @@ wait_quiet() {
     [ $((SECONDS - t0)) -lt 600 ] || { echo "# still busy after 10 min (idle $idle); running anyway" >&2; return; }
   done
 }
-children_cpu() {   # user + system seconds of this shell's finished children, from `times` run in this shell
-  awk 'NR == 2 { split($1, u, /[ms]/); split($2, s, /[ms]/); print u[1] * 60 + u[2] + s[1] * 60 + s[2] }' "$tmp/times"
-}
+. "$here/bench/others_share.sh"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 n=${#sides[@]}
 for ((r = 1; r <= rounds; ++r)); do
@@ -81,15 +79,7 @@ for ((r = 1; r <= rounds; ++r)); do
     wait_quiet
     load=$(cut -d' ' -f1 /proc/loadavg)
     echo "# round $r $side (idle $idle, load $load)" >&2
-    # The other jobs' share of the two cores during the run: all busy CPU time (/proc/stat)
-    # less this run's own (its children's rusage).
-    times > "$tmp/times"; c0=$(children_cpu); s0=($(head -1 /proc/stat))
-    run_side "$side" > "$tmp/rows"
-    s1=($(head -1 /proc/stat)); times > "$tmp/times"; c1=$(children_cpu)
-    tot=0; for j in 1 2 3 4 5 6 7 8; do tot=$((tot + s1[j] - s0[j])); done
-    idle_ticks=$((s1[4] + s1[5] - s0[4] - s0[5]))
-    others=$(awk -v t="$tot" -v i="$idle_ticks" -v own="$(awk -v a="$c0" -v b="$c1" 'BEGIN {print b - a}')" \
-      -v hz="$(getconf CLK_TCK)" 'BEGIN { o = (t - i) / hz - own; if (o < 0) o = 0; printf "%.2f", t ? o / (t / hz) : 0 }')
+    others_share_run "$tmp" "$tmp/rows" run_side "$side"
     echo "#   others' share of the cores during it: $others" >&2
     while IFS= read -r line; do
       case "$line" in

@@ -27,6 +27,7 @@ done
 [ -x "$cli" ] || { echo "flowstyle-cli not found at $cli; pass --cli" >&2; exit 1; }
 peer_dir="$(cd "$here/../shared/bench/peer_torch" && pwd)"
 out=${out:-/dev/stdout}
+. "$here/bench/others_share.sh"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 g++ -O3 -march=native -pthread "$here/bench/peak/read_bandwidth.cpp" -o "$tmp/read_bw"
 sides=(read-bw generic-1 fast-fp32-1 bf16-1 generic-2 fast-fp32-2 bf16-2)
@@ -46,22 +47,13 @@ run_side() {
       env -u FLOWSTYLE_ISA "$cli" bench flow --config wen2021 --only synthesize --threads "$t" --json "$@" ;;
   esac
 }
-children_cpu() {   # user + system seconds of this shell's finished children, from `times`
-  awk 'NR == 2 { split($1, u, /[ms]/); split($2, s, /[ms]/); print u[1] * 60 + u[2] + s[1] * 60 + s[2] }' "$tmp/times"
-}
 n=${#sides[@]}
 for ((r = 1; r <= rounds; ++r)); do
   for ((i = 0; i < n; ++i)); do
     side=${sides[$(((i + r - 1) % n))]}
     load=$(cut -d' ' -f1 /proc/loadavg)
     echo "# round $r $side (load $load)" >&2
-    times > "$tmp/times"; c0=$(children_cpu); s0=($(head -1 /proc/stat))
-    run_side "$side" > "$tmp/rows"
-    s1=($(head -1 /proc/stat)); times > "$tmp/times"; c1=$(children_cpu)
-    tot=0; for j in 1 2 3 4 5 6 7 8; do tot=$((tot + s1[j] - s0[j])); done
-    idle_ticks=$((s1[4] + s1[5] - s0[4] - s0[5]))
-    others=$(awk -v t="$tot" -v i="$idle_ticks" -v own="$(awk -v a="$c0" -v b="$c1" 'BEGIN {print b - a}')" \
-      -v hz="$(getconf CLK_TCK)" 'BEGIN { o = (t - i) / hz - own; if (o < 0) o = 0; printf "%.2f", t ? o / (t / hz) : 0 }')
+    others_share_run "$tmp" "$tmp/rows" run_side "$side"
     echo "#   others' share of the cores during it: $others" >&2
     while IFS= read -r line; do
       case "$line" in

@@ -124,7 +124,7 @@ TEST_CASE("log-det matches a numerical Jacobian (double)", "[flow][logdet]") {
     }
 }
 
-TEST_CASE("wen2021 cached synthesis equals recomputation; encode(synthesize(z)) = z", "[flow][synth]") {
+TEST_CASE("wen2021 cached synthesis equals recomputation, encode(synthesize(z)) = z", "[flow][synth]") {
     // double, K = 2, W = 5 over 14 frames so the rings wrap
     auto m = BasicFlowModel<double>::create(cfg("wen2021", 2, 5), 7).value();
     std::mt19937_64 g(12);

@@ -153,7 +153,7 @@ TEST_CASE("PackedGemv fp32 and bf16 equal their scalar references bit for bit", 
     }
 }
 
-TEST_CASE("PackedGemv: a split of the column blocks changes no bit; a row order is honoured", "[flow][kernels][bf16][threads]") {
+TEST_CASE("PackedGemv: a split of the column blocks changes no bit, a row order is honoured", "[flow][kernels][bf16][threads]") {
     std::mt19937_64 g(13);
     const int in = 101, out = 200;
     const std::vector<float> W = randn(g, size_t(in) * out), b = randn(g, size_t(out)), x = randn(g, size_t(in));

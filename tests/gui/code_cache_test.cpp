@@ -51,7 +51,7 @@ TEST_CASE("codes survive a reopen and are keyed by model, file hash and mtime", 
     std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("a malformed cache is empty with a reason; a missing file is an error", "[gui][cache]") {
+TEST_CASE("a malformed cache is empty with a reason, a missing file is an error", "[gui][cache]") {
     const std::string dir = temp_dir("b");
     CodeCache probe(dir, 7);
     REQUIRE(fs::write_file_atomic(probe.path(), "{not json").ok());

@@ -208,7 +208,7 @@ TEST_CASE("read: MOTION values are bit-identical to std::from_chars for every nu
     }
 }
 
-TEST_CASE("read: duplicate joint names load with a warning; End Site may say CHANNELS 0", "[motion][bvh]") {
+TEST_CASE("read: duplicate joint names load with a warning, End Site may say CHANNELS 0", "[motion][bvh]") {
     auto c = fs::parse_bvh(
         "HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\nJOINT A\n{\nOFFSET 0 1 0\nEnd Site\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n}\n}\n"
         "MOTION\nFrames: 3\nFrame Time: 0.1\n\n\n\n",

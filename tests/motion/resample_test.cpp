@@ -49,7 +49,7 @@ TEST_CASE("quaternion_to_euler_degrees round-trips in all six orders", "[resampl
     }
 }
 
-TEST_CASE("60 -> 30 fps keeps every other frame exactly; 30 -> 60 -> 30 is the identity", "[resample][real]") {
+TEST_CASE("60 -> 30 fps keeps every other frame exactly, 30 -> 60 -> 30 is the identity", "[resample][real]") {
     if (!rigtest::have_shared_data()) { WARN("shared data absent: skipped"); return; }
     const Clip clip = rigtest::load(rigtest::shared_data() + "/foreign/cmu21-60fps/walk.bvh");
     const Motion half = resample(clip.skeleton, clip.motion, 30.0);

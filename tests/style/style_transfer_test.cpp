@@ -125,7 +125,7 @@ TEST_CASE("latent edits are applied before synthesis", "[style]") {
     CHECK_FALSE(fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt).ok());
 }
 
-TEST_CASE("cancel stops synthesis; short clips are refused", "[style]") {
+TEST_CASE("cancel stops synthesis, short clips are refused", "[style]") {
     Fixture fx = make_fixture();
     std::atomic<bool> cancel{true};
     fs::style::TransferOptions opt;
@@ -277,7 +277,7 @@ TEST_CASE("latent statistics mode moves C's latents to S's mean and spread", "[s
     CHECK(a->poses_std != c->poses_std);
 }
 
-TEST_CASE("a blend with one weight 1 equals that style; weights are normalised", "[style][blend]") {
+TEST_CASE("a blend with one weight 1 equals that style, weights are normalised", "[style][blend]") {
     Fixture fx = make_fixture();
     const fs::CanonicalMotion sa = load_canonical("dataset-2_walk_exhausted_001.bvh");
     const fs::CanonicalMotion sb = load_canonical("dataset-2_walk_normal_001.bvh");

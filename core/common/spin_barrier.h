@@ -5,6 +5,8 @@
 // Use only between threads that are known to run at the same time (ThreadPool::run_team).
 #pragma once
 
+#include "core/common/thread_pool.h"
+
 #include <atomic>
 #include <thread>
 
@@ -39,5 +41,18 @@ private:
     std::atomic<int> arrived_{0};
     std::atomic<unsigned> generation_{0};
 };
+
+// fn(team, tid, barrier) on `team` threads of the pool meeting at one SpinBarrier, or on
+// the calling thread alone (team 1, a barrier of one) when team < 2 or the pool is busy
+// (run_team refused): how the batch-1 synthesis paths split a frame over the cores.
+template <class F>
+void run_spinning_team(ThreadPool* pool, int team, F&& fn) {
+    if (pool && team > 1) {
+        SpinBarrier bar(team);
+        if (pool->run_team(team, [&](int tid) { fn(team, tid, bar); })) return;
+    }
+    SpinBarrier solo(1);
+    fn(1, 0, solo);
+}
 
 }  // namespace fs

@@ -244,12 +244,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
     int P = pool ? std::min(pool->size(), 4) : 1;
     std::vector<Local> locals(size_t(std::max(P, 1)));
     for (auto& w : locals) w.size(d, F);
-    if (P > 1) {
-        SpinBarrier bar(P);
-        if (pool->run_team(P, [&](int tid) { frame_loop(P, tid, bar, locals[size_t(tid)]); })) return;
-    }
-    SpinBarrier solo(1);
-    frame_loop(1, 0, solo, locals[0]);
+    run_spinning_team(pool, P, [&](int team, int tid, SpinBarrier& bar) { frame_loop(team, tid, bar, locals[size_t(tid)]); });
 }
 
 }  // namespace fs::flow

@@ -182,12 +182,7 @@ void Wen2021Synthesis::run(const float* z, int Tn, int tau, const float* init, c
         }
     };
 
-    if (P > 1) {
-        SpinBarrier bar(P);
-        if (pool->run_team(P, [&](int tid) { frame_loop(P, tid, bar, locals_[size_t(tid)]); })) return;
-    }
-    SpinBarrier solo(1);
-    frame_loop(1, 0, solo, locals_[0]);
+    run_spinning_team(pool, P, [&](int team, int tid, SpinBarrier& bar) { frame_loop(team, tid, bar, locals_[size_t(tid)]); });
 }
 
 }  // namespace fs::flow

@@ -114,7 +114,7 @@ int run_bench_flow(const Options& o) {
     }
 
     if (only.empty() || only == "train") {
-        const int B = c.batch, N = c.frames_per_sample(), P = N - kContextFrames;
+        const int B = c.batch, N = c.frames_per_sample(), P = N - c.context;
         std::vector<std::vector<float>> xs, us;
         for (int i = 0; i < (seq ? 2 : 4); ++i) {
             xs.push_back(randn(g, size_t(B) * N * 63));
@@ -156,7 +156,7 @@ int run_bench_flow(const Options& o) {
                 for (auto& v : p->value) v = s * d(g);
             }
         m.parameters_changed();
-        const int F = quick ? 100 : 300, N = F + kContextFrames;
+        const int F = quick ? 100 : 300, N = F + c.context;
         auto x = randn(g, size_t(N) * 63), u = randn(g, size_t(N) * 3), z = randn(g, size_t(F) * 63);
         std::vector<float> zo(size_t(F) * 63), xo(size_t(N) * 63);
         std::vector<float> lp(static_cast<size_t>(F));

@@ -98,7 +98,7 @@ int run_eval(const Options& o) {
     if (!loaded) return fail(loaded.error().str());
     ThreadPool pool(threads);
     loaded->model.set_thread_pool(&pool);
-    const int tau = kContextFrames;
+    const int tau = loaded->model.context();
     auto files = find_bvh_files(data_paths);
     if (!files) return fail(files.error().str());
 

@@ -1,8 +1,8 @@
 // flowstyle-cli nll --model M --data PATH... [--all] [--json] [--threads N]
 // Held-out negative log-likelihood of a model file, nats per dimension, over every frame
-// with >= 10 earlier frames of the test clips (or of all clips with --all). The data is
-// standardized with the MODEL's statistics: features are un-standardized with their own
-// statistics and re-standardized with the model's.
+// with >= tau (the model's context) earlier frames of the test clips (or of all clips with
+// --all). The data is standardized with the MODEL's statistics: features are
+// un-standardized with their own statistics and re-standardized with the model's.
 #include "app/cli/command.h"
 #include "core/common/thread_pool.h"
 #include "core/flow/model_file.h"
@@ -46,7 +46,7 @@ int run_nll(const Options& o) {
         train::mean_nll_per_dim(loaded->model, data->poses.data(), data->controls.data(), clips, o.batch);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (r.frames == 0) return fail("nll: no clip is longer than the model's context of " +
-                                   std::to_string(kContextFrames) + " frames");
+                                   std::to_string(loaded->model.context()) + " frames");
     if (!std::isfinite(r.nll_per_dim)) return fail("nll: the likelihood is not finite on this data");
     if (json) {
         nlohmann::json j = {{"nll_per_dim", r.nll_per_dim}, {"frames", r.frames},        {"clips", r.clips},

@@ -92,7 +92,7 @@ int run_transfer(const Options& o) {
     Clip content_clip;
     auto content = load_canonical(content_path, &content_clip);
     if (!content) return fail(content.error().str());
-    const int tau = kContextFrames;
+    const int tau = loaded->model.context();
 
     style::StyleEncoding enc;
     if (random_style) {

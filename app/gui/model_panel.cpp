@@ -42,7 +42,7 @@ void draw_model_table(const flow::LoadedModel& m, const std::string& path) {
     ImGui::TableSetupColumn("v", ImGuiTableColumnFlags_WidthStretch);
     const flow::FlowConfig& c = m.model.config();
     row("File", "%s", path.c_str());
-    row("Config", "%s: %s conditioner, K = %d steps, tau = %d", c.name.c_str(), c.conditioner.c_str(), c.steps, kContextFrames);
+    row("Config", "%s: %s conditioner, K = %d steps, tau = %d", c.name.c_str(), c.conditioner.c_str(), c.steps, c.context);
     row("Parameters", "%lld (%.2f M)", static_cast<long long>(m.model.num_trainable()),
         static_cast<double>(m.model.num_trainable()) / 1.0e6);
     row("Trained", "%lld steps, %.2f epochs, %.1f min, seed %llu", static_cast<long long>(m.meta.steps), m.meta.epochs,

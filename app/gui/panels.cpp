@@ -221,7 +221,7 @@ void synthesis_section(AppState& app) {
 
         ImGui::Spacing();
         if (ImGui::Checkbox("Zero initialise", &app.zero_init)) app.synth_dirty = true;
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Start synthesis from the mean pose instead of the content's first 10 frames");
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Start synthesis from the mean pose instead of the content's first frames (the model's context)");
         ImGui::SameLine();
         ImGui::Checkbox("Auto", &app.auto_synthesize);
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Synthesize again whenever a clip, the model or an option changes");

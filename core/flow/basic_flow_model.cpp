@@ -21,8 +21,8 @@ namespace fs::flow {
 namespace {
 
 template <class T>
-bool valid_batch(const BasicWindowBatch<T>& b) {
-    return b.batch >= 1 && b.frames > kTau && b.poses && b.controls;
+bool valid_batch(const BasicWindowBatch<T>& b, int tau) {
+    return b.batch >= 1 && b.frames > tau && b.poses && b.controls;
 }
 
 // Per-thread (per chunk) workspace; buffers only grow.
@@ -70,8 +70,10 @@ struct BasicFlowModel<T>::Impl {
 
     // wen2021: windows are causal sequences, chunks split only between them.
     bool causal() const { return cfg.causal_sequences(); }
+    // Frames of context of every predicted frame.
+    int tau() const { return cfg.context; }
     // compact and lstm read context tokens [x; c] and c_t; wen2021 and baseline the flat
-    // context (663).
+    // context (cond_width(tau), 663 at tau 10).
     bool flat_context() const { return cfg.kind() == ConditionerKind::wen2021 || cfg.kind() == ConditionerKind::baseline; }
     int K() const { return static_cast<int>(steps.size()); }
     int threads() const { return pool ? pool->size() : 1; }
@@ -95,37 +97,38 @@ struct BasicFlowModel<T>::Impl {
     // ---------------------------------------------------------------------------------
     // Packs rows [r0, r1) of the batch (window-major predicted frames) into c.
     Rows<T> pack(Chunk<T>& c, const BasicWindowBatch<T>& b, int64_t r0, int64_t r1) const {
-        const int64_t Tn = b.frames - kTau, n = r1 - r0;
+        const int64_t tau = this->tau(), Tn = b.frames - tau, n = r1 - r0;
         Rows<T> r;
         r.n = n;
         r.len = Tn;
         r.nseq = Tn > 0 ? n / Tn : 0;
         r.pool = single_pool;
         if (!flat_context()) {
-            Chunk<T>::grow(c.ctx, static_cast<size_t>(n * kTau * kCtxIn));
+            Chunk<T>::grow(c.ctx, static_cast<size_t>(n * tau * kCtxIn));
             Chunk<T>::grow(c.ct, static_cast<size_t>(n * kDC));
             for (int64_t i = 0; i < n; ++i) {
-                const int64_t w = (r0 + i) / Tn, t = kTau + (r0 + i) % Tn;
+                const int64_t w = (r0 + i) / Tn, t = tau + (r0 + i) % Tn;
                 const T* xp = b.poses + (w * b.frames) * kD;
                 const T* cp = b.controls + (w * b.frames) * kDC;
-                T* dst = c.ctx.data() + i * kTau * kCtxIn;
-                for (int j = 0; j < kTau; ++j) {
-                    std::memcpy(dst + j * kCtxIn, xp + (t - kTau + j) * kD, sizeof(T) * kD);
-                    std::memcpy(dst + j * kCtxIn + kD, cp + (t - kTau + j) * kDC, sizeof(T) * kDC);
+                T* dst = c.ctx.data() + i * tau * kCtxIn;
+                for (int64_t j = 0; j < tau; ++j) {
+                    std::memcpy(dst + j * kCtxIn, xp + (t - tau + j) * kD, sizeof(T) * kD);
+                    std::memcpy(dst + j * kCtxIn + kD, cp + (t - tau + j) * kDC, sizeof(T) * kDC);
                 }
                 std::memcpy(c.ct.data() + i * kDC, cp + t * kDC, sizeof(T) * kDC);
             }
             r.ctx = c.ctx.data();
             r.ct = c.ct.data();
         } else {
-            Chunk<T>::grow(c.cond, static_cast<size_t>(n * kCond));
+            const int64_t nc = cond_width(int(tau));
+            Chunk<T>::grow(c.cond, static_cast<size_t>(n * nc));
             for (int64_t i = 0; i < n; ++i) {
-                const int64_t w = (r0 + i) / Tn, t = kTau + (r0 + i) % Tn;
+                const int64_t w = (r0 + i) / Tn, t = tau + (r0 + i) % Tn;
                 const T* xp = b.poses + (w * b.frames) * kD;
                 const T* cp = b.controls + (w * b.frames) * kDC;
-                T* dst = c.cond.data() + i * kCond;
-                std::memcpy(dst, xp + (t - kTau) * kD, sizeof(T) * kTau * kD);
-                std::memcpy(dst + kTau * kD, cp + (t - kTau) * kDC, sizeof(T) * (kTau + 1) * kDC);
+                T* dst = c.cond.data() + i * nc;
+                std::memcpy(dst, xp + (t - tau) * kD, sizeof(T) * size_t(tau * kD));
+                std::memcpy(dst + tau * kD, cp + (t - tau) * kDC, sizeof(T) * size_t((tau + 1) * kDC));
             }
             r.cond = c.cond.data();
         }
@@ -158,9 +161,9 @@ struct BasicFlowModel<T>::Impl {
     }
 
     void gather_x(Chunk<T>& c, const BasicWindowBatch<T>& b, int64_t r0, int64_t r1) const {
-        const int64_t Tn = b.frames - kTau;
+        const int64_t tau = this->tau(), Tn = b.frames - tau;
         for (int64_t i = r0; i < r1; ++i) {
-            const int64_t w = i / Tn, t = kTau + i % Tn;
+            const int64_t w = i / Tn, t = tau + i % Tn;
             std::memcpy(c.hs.data() + (i - r0) * kD, b.poses + (w * b.frames + t) * kD, sizeof(T) * kD);
         }
     }
@@ -227,18 +230,20 @@ struct BasicFlowModel<T>::Impl {
     // wen2021 synthesis: one token per coupling and layer per frame, against the rings.
     mutable AlignedVector<T> syn_cache, syn_tmp, syn_cond;
     void synth_wen(const T* z, int Tn, const T* init, const T* controls, T* out) const {
-        std::memcpy(out, init, sizeof(T) * kTau * kD);
+        const int tau = this->tau();
+        std::memcpy(out, init, sizeof(T) * size_t(tau) * kD);
         if (Tn <= 0) return;
         const auto* c0 = static_cast<const Wen2021Conditioner<T>*>(steps[0].cond.get());
         const size_t cs = c0->cache_size();
         syn_cache.assign(cs * size_t(K()), T(0));
         if (syn_tmp.size() < c0->step_scratch_size()) syn_tmp.resize(c0->step_scratch_size());
-        syn_cond.resize(kCond);
+        syn_cond.resize(size_t(cond_width(tau)));
         T h[kD], tmp[kD], mus[2 * kDB];
         for (int j = 0; j < Tn; ++j) {
-            const int t = j + kTau;
-            std::memcpy(syn_cond.data(), out + size_t(t - kTau) * kD, sizeof(T) * kTau * kD);
-            std::memcpy(syn_cond.data() + kTau * kD, controls + size_t(t - kTau) * kDC, sizeof(T) * (kTau + 1) * kDC);
+            const int t = j + tau;
+            std::memcpy(syn_cond.data(), out + size_t(t - tau) * kD, sizeof(T) * size_t(tau) * kD);
+            std::memcpy(syn_cond.data() + size_t(tau) * kD, controls + size_t(t - tau) * kDC,
+                        sizeof(T) * size_t(tau + 1) * kDC);
             std::memcpy(h, z + size_t(j) * kD, sizeof(h));
             for (int k = K() - 1; k >= 0; --k) {
                 const Step& s = steps[static_cast<size_t>(k)];
@@ -279,10 +284,10 @@ struct BasicFlowModel<T>::Impl {
 
     // Chunks: compact/baseline split rows freely, wen2021 only at window boundaries.
     int64_t units(const BasicWindowBatch<T>& b) const {
-        return causal() ? b.batch : int64_t(b.batch) * (b.frames - kTau);
+        return causal() ? b.batch : int64_t(b.batch) * (b.frames - tau());
     }
     std::pair<int64_t, int64_t> unit_rows(const BasicWindowBatch<T>& b, int64_t u0, int64_t u1) const {
-        const int64_t Tn = b.frames - kTau;
+        const int64_t Tn = b.frames - tau();
         return causal() ? std::make_pair(u0 * Tn, u1 * Tn) : std::make_pair(u0, u1);
     }
     template <class F>
@@ -335,16 +340,18 @@ Result<BasicFlowModel<T>> BasicFlowModel<T>::create(const FlowConfig& config, ui
         const std::string cp = p + "coupling.T.";
         switch (config.kind()) {
         case ConditionerKind::compact:
-            s.cond = std::make_unique<CompactConditioner<T>>(ps, cp, config.d_model, config.heads, config.layers, config.d_ff);
+            s.cond = std::make_unique<CompactConditioner<T>>(ps, cp, config.context, config.d_model, config.heads,
+                                                             config.layers, config.d_ff);
             break;
         case ConditionerKind::wen2021:
-            s.cond = std::make_unique<Wen2021Conditioner<T>>(ps, cp, config.heads, config.layers, config.d_ff, config.window);
+            s.cond = std::make_unique<Wen2021Conditioner<T>>(ps, cp, config.context, config.heads, config.layers,
+                                                             config.d_ff, config.window);
             break;
         case ConditionerKind::baseline:
-            s.cond = std::make_unique<BaselineConditioner<T>>(ps, cp, config.layers, config.d_ff);
+            s.cond = std::make_unique<BaselineConditioner<T>>(ps, cp, config.context, config.layers, config.d_ff);
             break;
         case ConditionerKind::lstm:
-            s.cond = std::make_unique<LstmConditioner<T>>(ps, cp, config.d_model, config.d_ff);
+            s.cond = std::make_unique<LstmConditioner<T>>(ps, cp, config.context, config.d_model, config.d_ff);
             break;
         }
         impl->steps.push_back(std::move(s));
@@ -397,10 +404,10 @@ template <class T> bool BasicFlowModel<T>::last_backward_recomputed() const { re
 template <class T>
 void BasicFlowModel<T>::data_init(const BasicWindowBatch<T>& b) {
     auto& I = *impl_;
-    assert(valid_batch(b));
+    assert(valid_batch(b, I.tau()));
     if (I.chunks.empty()) I.chunks.resize(1);
     Chunk<T>& c = I.chunks[0];
-    const int64_t rows = int64_t(b.batch) * (b.frames - kTau);
+    const int64_t rows = int64_t(b.batch) * (b.frames - I.tau());
     I.single_pool = I.pool;
     Rows<T> r = I.pack(c, b, 0, rows);
     I.prepare(c, r, false);
@@ -418,8 +425,8 @@ void BasicFlowModel<T>::data_init(const BasicWindowBatch<T>& b) {
 template <class T>
 double BasicFlowModel<T>::nll(const BasicWindowBatch<T>& b, bool accumulate_grad) {
     auto& I = *impl_;
-    assert(valid_batch(b));
-    const int64_t rows = int64_t(b.batch) * (b.frames - kTau);
+    assert(valid_batch(b, I.tau()));
+    const int64_t rows = int64_t(b.batch) * (b.frames - I.tau());
     std::vector<double> part(static_cast<size_t>(std::max(1, I.threads())), 0.0);
     const T scale = T(1.0 / double(rows));
     I.for_chunks(b, [&](int ci, Chunk<T>& c, int64_t r0, int64_t r1) {
@@ -466,7 +473,7 @@ double BasicFlowModel<T>::nll(const BasicWindowBatch<T>& b, bool accumulate_grad
 template <class T>
 void BasicFlowModel<T>::forward_rows(const BasicWindowBatch<T>& b, T* z, double* logdet) const {
     auto& I = *impl_;
-    assert(valid_batch(b) && z);
+    assert(valid_batch(b, I.tau()) && z);
     I.for_chunks(b, [&](int, Chunk<T>& c, int64_t r0, int64_t r1) {
         Rows<T> r = I.pack(c, b, r0, r1);
         I.prepare(c, r, false);
@@ -480,7 +487,7 @@ void BasicFlowModel<T>::forward_rows(const BasicWindowBatch<T>& b, T* z, double*
 template <class T>
 void BasicFlowModel<T>::inverse_rows(const BasicWindowBatch<T>& b, const T* z, T* x) const {
     auto& I = *impl_;
-    assert(valid_batch(b) && z && x);
+    assert(valid_batch(b, I.tau()) && z && x);
     I.for_chunks(b, [&](int, Chunk<T>& c, int64_t r0, int64_t r1) {
         Rows<T> r = I.pack(c, b, r0, r1);
         I.prepare(c, r, false);
@@ -502,8 +509,8 @@ template <class T>
 void BasicFlowModel<T>::encode(const T* poses, const T* controls, int frames, T* z, T* log_p) const {
     auto& I = *impl_;
     BasicWindowBatch<T> b{1, frames, poses, controls};
-    assert(valid_batch(b) && z);
-    const size_t rows = size_t(frames - kTau);
+    assert(valid_batch(b, I.tau()) && z);
+    const size_t rows = size_t(frames - I.tau());
     I.tmp_logdet.resize(rows);
     forward_rows(b, z, I.tmp_logdet.data());
     if (log_p)
@@ -517,19 +524,20 @@ void BasicFlowModel<T>::synthesize_uncached(const T* z, int Tn, const T* init_po
                                             T* out) const {
     auto& I = *impl_;
     assert(Tn >= 0);
-    std::memcpy(out, init_poses, sizeof(T) * kTau * kD);
+    const int tau = I.tau();
+    std::memcpy(out, init_poses, sizeof(T) * size_t(tau) * kD);
     if (Tn <= 0) return;
-    const int N = kTau + Tn;
+    const int N = tau + Tn;
     std::vector<T> zs(static_cast<size_t>(Tn) * kD), xs(static_cast<size_t>(Tn) * kD);
-    for (int t = kTau; t < N; ++t) {
-        const int j = t - kTau;
+    for (int t = tau; t < N; ++t) {
+        const int j = t - tau;
         if (!I.causal()) {
-            BasicWindowBatch<T> b{1, kTau + 1, out + (t - kTau) * kD, controls + (t - kTau) * kDC};
+            BasicWindowBatch<T> b{1, tau + 1, out + size_t(t - tau) * kD, controls + size_t(t - tau) * kDC};
             // frame t's own pose slot is not read by inverse_rows (only its context)
             inverse_rows(b, z + size_t(j) * kD, out + size_t(t) * kD);
             continue;
         }
-        // wen2021: sequence of frames 10..t; rows before j are teacher-forced by the
+        // wen2021: sequence of frames tau..t; rows before j are teacher-forced by the
         // already generated poses, so their z come from a forward pass; row j is inverted.
         BasicWindowBatch<T> b{1, t + 1, out, controls};
         // Frame t's pose is what row j inverts: the forward pass reads it only for row j,
@@ -563,7 +571,7 @@ template <class T>
 double BasicFlowModel<T>::flops_per_frame(int frames) const {
     const auto& I = *impl_;
     Rows<T> r;
-    r.len = std::max(1, frames - kTau);
+    r.len = std::max(1, frames - I.tau());
     r.n = r.len;
     r.nseq = 1;
     double f = 0;

@@ -1,10 +1,12 @@
-// `compact` conditioner (../shared/spec/reference-model.md): 10 context-frame tokens and one
-// query token, d_model 64, pre-LN encoder layers with GELU(tanh) feed-forward, final
-// LayerNorm and a zero-initialised head on the query token (mu = out[0:32], s = out[32:64]).
+// `compact` conditioner (../shared/spec/reference-model.md): tau context-frame tokens
+// (tau = the config's context, 10 in the spec) and one query token, d_model 64, pre-LN
+// encoder layers with GELU(tanh) feed-forward, final LayerNorm and a zero-initialised head
+// on the query token (mu = out[0:32], s = out[32:64]).
 //
-// Tokens per row (query first): e_0 = W_q [a'_t; c_t] + p_0, e_i = W_ctx [x; c]_{t-11+i} + p_i.
-// The last layer computes only the query row (K and V from all 11 tokens): the other rows
-// are never read, and skipping them gives the same numbers.
+// Tokens per row (query first): e_0 = W_q [a'_t; c_t] + p_0,
+// e_i = W_ctx [x; c]_{t-tau-1+i} + p_i (i = 1..tau); pos is (tau + 1) x d_model.
+// The last layer computes only the query row (K and V from all tau + 1 tokens): the other
+// rows are never read, and skipping them gives the same numbers.
 #pragma once
 
 #include "core/flow/conditioner.h"
@@ -17,13 +19,14 @@ namespace fs::flow {
 template <class T>
 class CompactConditioner final : public Conditioner<T> {
 public:
-    CompactConditioner(ParamStore<T>& ps, const std::string& prefix, int d_model, int heads, int layers, int d_ff)
-        : d_(d_model), H_(heads), L_(layers), F_(d_ff) {
+    CompactConditioner(ParamStore<T>& ps, const std::string& prefix, int context, int d_model, int heads, int layers,
+                       int d_ff)
+        : tau_(context), d_(d_model), H_(heads), L_(layers), F_(d_ff) {
         ctx_w = ps.add(prefix + "ctx_in.weight", {d_, kCtxIn});
         ctx_b = ps.add(prefix + "ctx_in.bias", {d_});
         q_w = ps.add(prefix + "q_in.weight", {d_, kDA + kDC});
         q_b = ps.add(prefix + "q_in.bias", {d_});
-        pos = ps.add(prefix + "pos", {kTau + 1, d_});
+        pos = ps.add(prefix + "pos", {tau_ + 1, d_});
         for (int l = 0; l < L_; ++l) {
             const std::string b = prefix + "blocks." + std::to_string(l) + ".";
             BlockParams bp;
@@ -67,8 +70,8 @@ public:
     size_t scratch_size(const Rows<T>& r) const override { return scratch_layout(nullptr, r.n).c.used; }
 
     double flops_per_row(const Rows<T>&) const override {
-        const double d = d_, F = F_, Tt = kTau + 1, dh = double(d_) / H_;
-        double f = 2 * (kTau * kCtxIn * d + (kDA + kDC) * d);
+        const double d = d_, F = F_, Tt = tau_ + 1, dh = double(d_) / H_;
+        double f = 2 * (tau_ * kCtxIn * d + (kDA + kDC) * d);
         for (int l = 0; l < L_; ++l) {
             const bool last = l == L_ - 1;
             const double tq = last ? 1 : Tt;
@@ -79,21 +82,21 @@ public:
 
     void forward(T* acts, const T* a, int64_t lda, const Rows<T>& r, T* mus, const ParamStore<T>& ps) const override {
         using namespace kernels;
-        const int64_t n = r.n, Tt = kTau + 1, d = d_;
+        const int64_t n = r.n, tau = tau_, Tt = tau + 1, d = d_;
         auto A = layout(acts, n);
-        // tokens: query row 0, context rows 1..10 of every row's 11-token group
+        // tokens: query row 0, context rows 1..tau of every row's (tau + 1)-token group
         for (int64_t i = 0; i < n; ++i) {
             std::memcpy(A.qin + i * (kDA + kDC), a + i * lda, sizeof(T) * kDA);
             std::memcpy(A.qin + i * (kDA + kDC) + kDA, r.ct + i * kDC, sizeof(T) * kDC);
         }
         linear_forward(A.tok, Tt * d, A.qin, kDA + kDC, ps.val(q_w), ps.val(q_b), n, kDA + kDC, d);
-        linear_forward(A.ectx, d, r.ctx, kCtxIn, ps.val(ctx_w), ps.val(ctx_b), n * kTau, kCtxIn, d);
+        linear_forward(A.ectx, d, r.ctx, kCtxIn, ps.val(ctx_w), ps.val(ctx_b), n * tau, kCtxIn, d);
         const T* P = ps.val(pos);
         for (int64_t i = 0; i < n; ++i) {
             T* t = A.tok + i * Tt * d;
             for (int64_t c = 0; c < d; ++c) t[c] += P[c];
-            const T* e = A.ectx + i * kTau * d;
-            for (int64_t j = 0; j < kTau * d; ++j) t[d + j] = e[j] + P[d + j];
+            const T* e = A.ectx + i * tau * d;
+            for (int64_t j = 0; j < tau * d; ++j) t[d + j] = e[j] + P[d + j];
         }
         const T* x = A.tok;
         for (int l = 0; l < L_; ++l) {
@@ -108,7 +111,7 @@ public:
     void backward(T* acts, T* scratch, const T*, int64_t, const Rows<T>& r, const T* dmus, T* da, int64_t ldda, T* g,
                   const ParamStore<T>& ps) const override {
         using namespace kernels;
-        const int64_t n = r.n, Tt = kTau + 1, d = d_;
+        const int64_t n = r.n, tau = tau_, Tt = tau + 1, d = d_;
         auto A = layout(acts, n);
         auto S = scratch_layout(scratch, n);
         const auto G = [&](int id) { return g + ps.offset[static_cast<size_t>(id)]; };
@@ -128,14 +131,14 @@ public:
                            l == L_ - 1, g, ps);
             std::swap(dout, dnext);
         }
-        // dout: d tokens (n x 11 x d). Query rows -> q_in, a'; context rows -> ctx_in; pos.
+        // dout: d tokens (n x (tau + 1) x d). Query rows -> q_in, a'; context rows -> ctx_in; pos.
         T* dP = G(pos);
         for (int64_t i = 0; i < n; ++i) {
             const T* t = dout + i * Tt * d;
             for (int64_t j = 0; j < Tt * d; ++j) dP[j] += t[j];
-            std::memcpy(S.dectx + i * kTau * d, t + d, sizeof(T) * static_cast<size_t>(kTau * d));
+            std::memcpy(S.dectx + i * tau * d, t + d, sizeof(T) * static_cast<size_t>(tau * d));
         }
-        linear_backward<T>(nullptr, 0, G(ctx_w), G(ctx_b), S.dectx, d, r.ctx, kCtxIn, ps.val(ctx_w), n * kTau, kCtxIn, d);
+        linear_backward<T>(nullptr, 0, G(ctx_w), G(ctx_b), S.dectx, d, r.ctx, kCtxIn, ps.val(ctx_w), n * tau, kCtxIn, d);
         linear_backward(S.dqin, kDA + kDC, G(q_w), G(q_b), dout, Tt * d, A.qin, kDA + kDC, ps.val(q_w), n, kDA + kDC, d, true);
         mat(da, n, kDA, ldda) += cmat(S.dqin, n, kDA, kDA + kDC);
     }
@@ -146,12 +149,12 @@ public:
         const T *ln1_w, *ln1_b, *qkv_w, *qkv_b, *proj_w, *proj_b, *ln2_w, *ln2_b, *ff1_w, *ff1_b, *ff2_w, *ff2_b;
     };
     struct View {
-        int d_model, heads, layers, d_ff;
+        int context, d_model, heads, layers, d_ff;
         const T *ctx_w, *ctx_b, *q_w, *q_b, *pos, *lnf_w, *lnf_b, *head_w, *head_b;
         std::vector<BlockView> blocks;
     };
     View view(const ParamStore<T>& ps) const {
-        View v{d_, H_, L_, F_, ps.val(ctx_w), ps.val(ctx_b), ps.val(q_w), ps.val(q_b), ps.val(pos),
+        View v{tau_, d_, H_, L_, F_, ps.val(ctx_w), ps.val(ctx_b), ps.val(q_w), ps.val(q_b), ps.val(pos),
                ps.val(lnf_w), ps.val(lnf_b), ps.val(head_w), ps.val(head_b), {}};
         for (const BlockParams& bp : block_params)
             v.blocks.push_back({ps.val(bp.ln1_w), ps.val(bp.ln1_b), ps.val(bp.qkv_w), ps.val(bp.qkv_b), ps.val(bp.proj_w),
@@ -182,11 +185,11 @@ private:
     }
 
     Acts layout(T* base, int64_t n) const {
-        const int64_t Tt = kTau + 1, d = d_;
+        const int64_t Tt = tau_ + 1, d = d_;
         Acts A{Carve<T>{base}, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, {}};
         A.qin = A.c.take(n * (kDA + kDC));
         A.tok = A.c.take(n * Tt * d);
-        A.ectx = A.c.take(n * kTau * d);
+        A.ectx = A.c.take(n * tau_ * d);
         for (int l = 0; l < L_; ++l) {
             const bool last = l == L_ - 1;
             const int64_t rq = last ? n : n * Tt;   // rows carried to the layer's output
@@ -213,7 +216,7 @@ private:
         return A;
     }
     Scratch scratch_layout(T* base, int64_t n) const {
-        const int64_t Tt = kTau + 1, d = d_;
+        const int64_t Tt = tau_ + 1, d = d_;
         Scratch S{Carve<T>{base}, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
                   nullptr, nullptr, nullptr, nullptr, nullptr};
         S.dlnf = S.c.take(n * d);
@@ -228,15 +231,15 @@ private:
         S.dq = S.c.take(n * d);
         S.dln1 = S.c.take(n * Tt * d);
         S.att = S.c.take(Tt * Tt);
-        S.dectx = S.c.take(n * kTau * d);
+        S.dectx = S.c.take(n * tau_ * d);
         S.dqin = S.c.take(n * (kDA + kDC));
         return S;
     }
 
-    // x: n x 11 x d input tokens. Output rows: all 11 tokens, or (last) only the query.
+    // x: n x (tau + 1) x d input tokens. Output rows: all tau + 1 tokens, or (last) only the query.
     void block_forward(const LayerActs& X, const BlockParams& b, const T* x, int64_t n, bool last, const ParamStore<T>& ps) const {
         using namespace kernels;
-        const int64_t Tt = kTau + 1, d = d_, dh = d_ / H_;
+        const int64_t Tt = tau_ + 1, d = d_, dh = d_ / H_;
         const int64_t tq = last ? 1 : Tt, rq = n * tq, ldxq = last ? Tt * d : d;
         const T scale = T(1) / std::sqrt(T(dh));
         layernorm_forward(X.ln1, d, X.m1, X.r1, x, d, ps.val(b.ln1_w), ps.val(b.ln1_b), n * Tt, d);
@@ -260,11 +263,11 @@ private:
         mat(X.hout, rq, d, d) += cmat(X.hmid, rq, d, d);
     }
 
-    // dout: rq x d (contiguous); adds into dx (n x 11 x d, zeroed by the caller).
+    // dout: rq x d (contiguous); adds into dx (n x (tau + 1) x d, zeroed by the caller).
     void block_backward(const LayerActs& X, const BlockParams& b, const Scratch& S, const T* x, const T* dout, T* dx, int64_t n,
                         bool last, T* g, const ParamStore<T>& ps) const {
         using namespace kernels;
-        const int64_t Tt = kTau + 1, d = d_, dh = d_ / H_;
+        const int64_t Tt = tau_ + 1, d = d_, dh = d_ / H_;
         const int64_t tq = last ? 1 : Tt, rq = n * tq, ldxq = last ? Tt * d : d;
         const T scale = T(1) / std::sqrt(T(dh));
         const auto G = [&](int id) { return g + ps.offset[static_cast<size_t>(id)]; };
@@ -292,7 +295,7 @@ private:
         layernorm_backward(dx, d, G(b.ln1_w), G(b.ln1_b), S.dln1, d, x, d, X.m1, X.r1, ps.val(b.ln1_w), n * Tt, d);
     }
 
-    int d_, H_, L_, F_;
+    int tau_, d_, H_, L_, F_;
     int ctx_w, ctx_b, q_w, q_b, pos, lnf_w, lnf_b, head_w, head_b;
     std::vector<BlockParams> block_params;
 };

@@ -12,52 +12,55 @@ namespace fs::flow {
 
 namespace {
 
-constexpr int kTok = kTau + 1;   // 11 tokens: query (row 0) and 10 context frames
-constexpr int kKeyPad = 16;      // row stride of the attention probabilities (64 bytes)
-
 using Buf = AlignedVector<float>;
 
-// One thread's working rows (at most all 11 tokens).
+// Row stride of the attention probabilities over `tokens` keys: whole 64-byte lines
+// (16 floats at tau 10).
+int key_pad(int tokens) { return (tokens + 15) / 16 * 16; }
+
+// One thread's working rows (at most all tau + 1 tokens).
 struct Local {
-    Buf ctxin, lnc;                 // phase A: 10 x 66 context inputs, 10 x d LayerNorm
+    Buf ctxin, lnc;                 // phase A: tau x 66 context inputs, tau x d LayerNorm
     Buf qin, e0, ln0;               // the query token, layer 0
-    Buf keys;                       // 11 x 3d: layer-0 Q|K|V of all tokens (row 0 = query)
+    Buf keys;                       // (tau + 1) x 3d: layer-0 Q|K|V of all tokens (row 0 = query)
     Buf o, hm, ln2, f1, g1, hout, lnl, mean, rstd, P;
     Buf lnf, mus, tmp;
-    void size(int d, int F) {
-        ctxin.resize(kTau * kCtxIn);
-        lnc.resize(size_t(kTau) * d);
+    void size(int tau, int d, int F) {
+        const size_t tok = size_t(tau) + 1;
+        ctxin.resize(size_t(tau) * kCtxIn);
+        lnc.resize(size_t(tau) * d);
         qin.resize(kDA + kDC);
         e0.resize(size_t(d));
         ln0.resize(size_t(d));
-        keys.resize(size_t(kTok) * 3 * d);
-        P.resize(size_t(kTok) * kKeyPad);
-        for (Buf* b : {&o, &hm, &ln2, &hout, &lnl}) b->resize(size_t(kTok) * d);
-        f1.resize(size_t(kTok) * F);
-        g1.resize(size_t(kTok) * F);
-        mean.resize(kTok);
-        rstd.resize(kTok);
+        keys.resize(tok * 3 * d);
+        P.resize(tok * size_t(key_pad(int(tok))));
+        for (Buf* b : {&o, &hm, &ln2, &hout, &lnl}) b->resize(tok * d);
+        f1.resize(tok * F);
+        g1.resize(tok * F);
+        mean.resize(tok);
+        rstd.resize(tok);
         lnf.resize(size_t(d));
         mus.resize(2 * kDB);
         tmp.resize(64);
     }
 };
 
-// Attention of nq query rows (ld apart) over the kTok keys and values of all heads:
-// o = softmax(scale q_h K_h^T) V_h. The probabilities go to P with rows kKeyPad apart
-// from an aligned base, so Eigen's vectorised softmax treats every row the same way and
-// a row's bits do not depend on how the rows were split over threads.
+// Attention of nq query rows (ld apart) over the `tokens` keys and values of all heads:
+// o = softmax(scale q_h K_h^T) V_h. The probabilities go to P with rows key_pad(tokens)
+// apart from an aligned base, so Eigen's vectorised softmax treats every row the same way
+// and a row's bits do not depend on how the rows were split over threads.
 void attend_rows(float* o, int64_t ldo, float* P, const float* q, const float* k, const float* v, int64_t ld, int nq,
-                 int H, int dh, float scale) {
+                 int tokens, int H, int dh, float scale) {
+    const int pad = key_pad(tokens);
     // (kernels::attention16_forward transposes each head's keys first, which at 1 to 6 query
     // rows costs more than it saves: measured slower here.)
     for (int h = 0; h < H; ++h) {
         auto Q = kernels::cmat(q + h * dh, nq, dh, ld);
-        auto K = kernels::cmat(k + h * dh, kTok, dh, ld);
-        auto V = kernels::cmat(v + h * dh, kTok, dh, ld);
-        auto S = kernels::mat(P, nq, kTok, kKeyPad);
+        auto K = kernels::cmat(k + h * dh, tokens, dh, ld);
+        auto V = kernels::cmat(v + h * dh, tokens, dh, ld);
+        auto S = kernels::mat(P, nq, tokens, pad);
         S.noalias() = scale * Q.lazyProduct(K.transpose());
-        kernels::softmax_rows(P, nq, kTok, kKeyPad);
+        kernels::softmax_rows(P, nq, tokens, pad);
         kernels::mat(o + h * dh, nq, dh, ldo).noalias() = S.lazyProduct(V);
     }
 }
@@ -73,6 +76,7 @@ void CompactSynthesis::pack(const std::vector<CompactStepView>& steps) {
     steps_.resize(steps.size());
     if (steps.empty()) return;
     const auto& c0 = steps[0].cond;
+    tau_ = c0.context;
     d_ = c0.d_model;
     H_ = c0.heads;
     L_ = c0.layers;
@@ -107,15 +111,16 @@ void CompactSynthesis::pack(const std::vector<CompactStepView>& steps) {
         s.lnf_b = v.lnf_b;
         s.an_inv = steps[k].an_inv;
         s.an_b = steps[k].an_b;
-        s.E.resize(size_t(kTau) * d);
-        s.qkvc.resize(size_t(kTau) * 3 * d);
-        s.ring.resize(size_t(kTau) * d);
+        s.E.resize(size_t(tau_) * d);
+        s.qkvc.resize(size_t(tau_) * 3 * d);
+        s.ring.resize(size_t(tau_) * d);
     }
 }
 
 void CompactSynthesis::run(const float* z, int Tn, const float* init, const float* controls, float* out,
                            ThreadPool* pool) {
-    std::memcpy(out, init, sizeof(float) * kTau * kD);
+    const int tau = tau_, tok = tau + 1;   // tokens: the query (row 0) and tau context frames
+    std::memcpy(out, init, sizeof(float) * size_t(tau) * kD);
     if (Tn <= 0 || steps_.empty()) return;
     const int d = d_, H = H_, L = L_, F = F_, dh = d / H, K = static_cast<int>(steps_.size());
     const int64_t ld3 = 3 * d;
@@ -125,41 +130,41 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
     // only its own rows) and two alternating Q|K|V buffers (a layer reads one while the
     // next layer's rows are written into the other).
     alignas(64) float h[64] = {};
-    Buf X(size_t(kTok) * d), QKV[2] = {Buf(size_t(kTok) * ld3), Buf(size_t(kTok) * ld3)};
+    Buf X(size_t(tok) * d), QKV[2] = {Buf(size_t(tok) * ld3), Buf(size_t(tok) * ld3)};
 
     const auto frame_loop = [&](int P, int tid, SpinBarrier& bar, Local& W) {
-        const auto [r0, r1] = ThreadPool::chunk(kTok, P, tid);
+        const auto [r0, r1] = ThreadPool::chunk(tok, P, tid);
         const int nr = static_cast<int>(r1 - r0);
         const auto [k0, k1] = ThreadPool::chunk(K, P, tid);
         for (int j = 0; j < Tn; ++j) {
-            const int t = j + kTau;
+            const int t = j + tau;
             // Phase A: context tokens of this thread's couplings.
-            for (int i = 0; i < kTau; ++i) {
-                std::memcpy(W.ctxin.data() + i * kCtxIn, out + size_t(t - kTau + i) * kD, sizeof(float) * kD);
-                std::memcpy(W.ctxin.data() + i * kCtxIn + kD, controls + size_t(t - kTau + i) * kDC, sizeof(float) * kDC);
+            for (int i = 0; i < tau; ++i) {
+                std::memcpy(W.ctxin.data() + i * kCtxIn, out + size_t(t - tau + i) * kD, sizeof(float) * kD);
+                std::memcpy(W.ctxin.data() + i * kCtxIn + kD, controls + size_t(t - tau + i) * kDC, sizeof(float) * kDC);
             }
             for (int64_t k = k0; k < k1; ++k) {
                 Step& s = steps_[size_t(k)];
                 const Layer& y = s.layers[0];
                 // W_ctx [x; c] + b of a frame does not depend on its token position: keep
-                // them in a ring (slot = frame % 10) and embed only the newest frame.
+                // them in a ring (slot = frame % tau) and embed only the newest frame.
                 if (j == 0) {
-                    for (int i = 0; i < kTau; ++i)
-                        s.ctx_in.apply(s.ring.data() + size_t((t - kTau + i) % kTau) * d, d,
+                    for (int i = 0; i < tau; ++i)
+                        s.ctx_in.apply(s.ring.data() + size_t((t - tau + i) % tau) * d, d,
                                        W.ctxin.data() + i * kCtxIn, kCtxIn, 1);
                 } else {
-                    s.ctx_in.apply(s.ring.data() + size_t((t - 1) % kTau) * d, d,
-                                   W.ctxin.data() + (kTau - 1) * kCtxIn, kCtxIn, 1);
+                    s.ctx_in.apply(s.ring.data() + size_t((t - 1) % tau) * d, d,
+                                   W.ctxin.data() + (tau - 1) * kCtxIn, kCtxIn, 1);
                 }
-                for (int i = 0; i < kTau; ++i) {
-                    const float* e = s.ring.data() + size_t((t - kTau + i) % kTau) * d;
+                for (int i = 0; i < tau; ++i) {
+                    const float* e = s.ring.data() + size_t((t - tau + i) % tau) * d;
                     const float* p = s.pos + size_t(1 + i) * d;
                     float* E = s.E.data() + size_t(i) * d;
                     for (int c = 0; c < d; ++c) E[c] = e[c] + p[c];
                 }
                 kernels::layernorm_forward(W.lnc.data(), d, W.mean.data(), W.rstd.data(), s.E.data(), d, y.ln1_w, y.ln1_b,
-                                     kTau, d);
-                y.qkv.apply(s.qkvc.data(), ld3, W.lnc.data(), d, kTau);
+                                     tau, d);
+                y.qkv.apply(s.qkvc.data(), ld3, W.lnc.data(), d, tau);
             }
             if (tid == 0) std::memcpy(h, z + size_t(j) * kD, sizeof(float) * kD);
             bar.wait();
@@ -176,7 +181,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                 kernels::layernorm_forward(W.ln0.data(), d, W.mean.data(), W.rstd.data(), W.e0.data(), d, y0.ln1_w,
                                      y0.ln1_b, 1, d);
                 y0.qkv.apply(W.keys.data(), ld3, W.ln0.data(), d, 1);
-                std::memcpy(W.keys.data() + ld3, s.qkvc.data(), sizeof(float) * size_t(kTau) * size_t(ld3));
+                std::memcpy(W.keys.data() + ld3, s.qkvc.data(), sizeof(float) * size_t(tau) * size_t(ld3));
 
                 const float* keys = W.keys.data();
                 const auto xin = [&](int l, int64_t r) -> const float* {
@@ -186,8 +191,8 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                 for (int l = 0; l + 1 < L; ++l) {
                     const Layer& y = s.layers[size_t(l)];
                     if (nr > 0) {
-                        attend_rows(W.o.data(), d, W.P.data(), keys + r0 * ld3, keys + d, keys + 2 * d, ld3, nr, H, dh,
-                                    scale);
+                        attend_rows(W.o.data(), d, W.P.data(), keys + r0 * ld3, keys + d, keys + 2 * d, ld3, nr, tok, H,
+                                    dh, scale);
                         y.proj.apply(W.hm.data(), d, W.o.data(), d, nr);
                         for (int r = 0; r < nr; ++r) {
                             const float* x = xin(l, r0 + r);
@@ -218,7 +223,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                 if (tid == 0) {
                     // Last layer, query row only; then invert the step.
                     const Layer& y = s.layers[size_t(L - 1)];
-                    attend_rows(W.o.data(), d, W.P.data(), keys, keys + d, keys + 2 * d, ld3, 1, H, dh, scale);
+                    attend_rows(W.o.data(), d, W.P.data(), keys, keys + d, keys + 2 * d, ld3, 1, tok, H, dh, scale);
                     y.proj.apply(W.hm.data(), d, W.o.data(), d, 1);
                     const float* x = xin(L - 1, 0);
                     for (int c = 0; c < d; ++c) W.hm[size_t(c)] += x[c];
@@ -243,7 +248,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
 
     int P = pool ? std::min(pool->size(), 4) : 1;
     std::vector<Local> locals(size_t(std::max(P, 1)));
-    for (auto& w : locals) w.size(d, F);
+    for (auto& w : locals) w.size(tau, d, F);
     if (P > 1) {
         SpinBarrier bar(P);
         if (pool->run_team(P, [&](int tid) { frame_loop(P, tid, bar, locals[size_t(tid)]); })) return;

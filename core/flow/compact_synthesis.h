@@ -2,14 +2,14 @@
 // frame) for the `compact` conditioner, split over the cores inside each frame.
 //
 // One frame inverts K couplings in sequence, and each coupling runs a Transformer over
-// 11 tokens: 10 context tokens (the previous frames) and the query token [a'; c_t]. The
-// work splits in two:
+// tau + 1 tokens (tau = the model's context, 10 by default): tau context tokens (the
+// previous frames) and the query token [a'; c_t]. The work splits in two:
 // - the context tokens' embeddings and their first-layer LayerNorm and Q, K, V depend
 //   only on the previous frames, not on a'. They are computed for all K couplings at the
 //   start of the frame, couplings divided over the threads (each frame's context
 //   embedding W_ctx [x; c] is kept in a ring, so only the newest frame is embedded);
 // - the rest follows a' from coupling to coupling. Every operation except attention is
-//   row-wise, so the 11 token rows are divided over the threads, which meet at a spin
+//   row-wise, so the tau + 1 token rows are divided over the threads, which meet at a spin
 //   barrier once per layer (after each has written its rows' keys and values). The last
 //   layer is needed only for the query token; thread 0 finishes it, inverts the coupling,
 //   the invertible linear and ActNorm, and the next coupling starts.
@@ -45,8 +45,8 @@ public:
     // Lays out the weights of all steps (flow order, x -> z). Buffers are re-used.
     void pack(const std::vector<CompactStepView>& steps);
 
-    // Same contract as BasicFlowModel::synthesize: z (Tn x 63), init_poses (10 x 63),
-    // controls ((10 + Tn) x 3), out ((10 + Tn) x 63; the first 10 rows are init_poses).
+    // Same contract as BasicFlowModel::synthesize: z (Tn x 63), init_poses (tau x 63),
+    // controls ((tau + Tn) x 3), out ((tau + Tn) x 63; the first tau rows are init_poses).
     // Uses up to 4 threads of the pool (fewer if the pool is busy or smaller).
     void run(const float* z, int Tn, const float* init_poses, const float* controls, float* out, ThreadPool* pool);
 
@@ -58,13 +58,13 @@ public:
         PackedLinear ctx_in, q_in, head, winv;
         std::vector<Layer> layers;
         const float *pos, *lnf_w, *lnf_b, *an_inv, *an_b;
-        AlignedVector<float> E, qkvc;   // per frame: context tokens (10 x d) and their layer-0 Q|K|V (10 x 3d)
-        AlignedVector<float> ring;      // W_ctx [x; c] + b of the last 10 frames, slot = frame % 10
+        AlignedVector<float> E, qkvc;   // per frame: context tokens (tau x d) and their layer-0 Q|K|V (tau x 3d)
+        AlignedVector<float> ring;      // W_ctx [x; c] + b of the last tau frames, slot = frame % tau
     };
 
 private:
     std::vector<Step> steps_;
-    int d_ = 0, H_ = 0, L_ = 0, F_ = 0;
+    int tau_ = 0, d_ = 0, H_ = 0, L_ = 0, F_ = 0;   // context, d_model, heads, layers, d_ff
 };
 
 }  // namespace fs::flow

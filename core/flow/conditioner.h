@@ -1,8 +1,9 @@
 // The coupling conditioner interface: (mu, s) = T(a', context), forward and backward, on a
 // chunk of rows, plus the parameter store and the random generator shared by the model.
 //
-// Fixed layout (the canonical features): pose 63 = a' (31) | a'' (32), control 3, context
-// tau = 10. A chunk is n rows = nseq sequences x len consecutive predicted frames; compact
+// Fixed layout (the canonical features): pose 63 = a' (31) | a'' (32), control 3; the
+// context tau is the model's (FlowConfig::context), given to each conditioner when it is
+// made. A chunk is n rows = nseq sequences x len consecutive predicted frames; compact
 // and baseline treat rows independently, wen2021 runs each sequence causally.
 #pragma once
 
@@ -20,10 +21,10 @@
 namespace fs::flow {
 
 // Short names for the layout's widths (core/common/feature_layout.h) in the flow's
-// formulas, and the coupling's split of the pose.
-constexpr int kD = kPoseDim, kDC = kControlDim, kDA = 31, kDB = kD - kDA, kTau = kContextFrames;
+// formulas, and the coupling's split of the pose (kDA: flow_config.h). The widths that
+// follow from tau are cond_width() and wen2021_width() (flow_config.h).
+constexpr int kD = kPoseDim, kDC = kControlDim, kDB = kD - kDA;
 constexpr int kCtxIn = kD + kDC;                 // 66: compact context token input [x; c]
-constexpr int kCond = kTau * kD + (kTau + 1) * kDC;   // 663: [x_{t-10..t-1}, c_{t-10..t}]
 
 // Parameters of a BasicFlowModel<T>: Parameter itself for float (the public contract),
 // the same fields in T otherwise (double, gradient checks).
@@ -89,9 +90,9 @@ struct Rows {
     int64_t nseq = 0;     // sequences (wen2021); n = nseq * len
     int64_t len = 0;
     int64_t pos0 = 0;     // wen2021: position of each sequence's first row
-    const T* ctx = nullptr;   // compact: n x 10 x 66, row i = [x_{t-10+i}; c_{t-10+i}]
-    const T* ct = nullptr;    // compact: n x 3 (c_t)
-    const T* cond = nullptr;  // wen2021, baseline: n x 663
+    const T* ctx = nullptr;   // compact, lstm: n x tau x 66, row i = [x_{t-tau+i}; c_{t-tau+i}]
+    const T* ct = nullptr;    // compact, lstm: n x 3 (c_t)
+    const T* cond = nullptr;  // wen2021, baseline: n x cond_width(tau)
     // Set when this chunk is the only one (one long sequence): the conditioner may then
     // split its own row ranges over the pool. Deterministic: fixed ranges per thread count.
     ThreadPool* pool = nullptr;

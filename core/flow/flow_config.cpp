@@ -7,7 +7,7 @@ namespace fs::flow {
 
 nlohmann::json FlowConfig::to_json() const {
     return {{"name", name},       {"conditioner", conditioner}, {"steps", steps},
-            {"context", kContextFrames}, {"d_model", d_model},         {"heads", heads},
+            {"context", context},         {"d_model", d_model},         {"heads", heads},
             {"layers", layers},   {"d_ff", d_ff},               {"window", window},
             {"batch", batch},     {"train_frames", train_frames}, {"lr", lr},
             {"warmup_steps", warmup_steps}, {"clip_value", clip_value}, {"clip_norm", clip_norm}};
@@ -33,7 +33,7 @@ static FlowConfig defaults_for(const std::string& conditioner) {
     c.conditioner = conditioner;
     const ConditionerKind kind = c.kind();
     if (kind == ConditionerKind::wen2021) {
-        c.d_model = 694;   // [a' (31); cond (663)], no input projection
+        c.d_model = wen2021_width(c.context);   // [a'; cond], no input projection (694 at tau 10)
         c.heads = 2;
         c.layers = 2;
         c.d_ff = 512;
@@ -73,6 +73,7 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
     if (!kind)
         return make_error("flow config: unknown conditioner '" + cond + "' (compact, wen2021, baseline, lstm)");
     FlowConfig c = defaults_for(cond);
+    bool has_d_model = false, has_train_frames = false;
     for (auto it = j.begin(); it != j.end(); ++it) {
         const std::string& k = it.key();
         const auto& v = it.value();
@@ -96,19 +97,24 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
         } else if (k == "conditioner") {
         } else if (k == "steps") st = need_int(c.steps, 1);
         else if (k == "context") {
-            // Written into every model file; the feature layout fixes it.
-            int context = 0;
-            st = need_int(context, 1);
-            if (st && context != kContextFrames)
-                return make_error("flow config: context must be " + std::to_string(kContextFrames) + " (the feature layout fixes it)");
+            st = need_int(c.context, 1);
+            if (st && c.context > kMaxContextFrames)
+                return make_error("flow config: 'context' out of range: " + std::to_string(c.context) + " (1.." +
+                                  std::to_string(kMaxContextFrames) + " frames)");
         }
-        else if (k == "d_model") st = need_int(c.d_model, 0);
+        else if (k == "d_model") {
+            st = need_int(c.d_model, 0);
+            has_d_model = true;
+        }
         else if (k == "heads") st = need_int(c.heads, 0);
         else if (k == "layers") st = need_int(c.layers, 1);
         else if (k == "d_ff") st = need_int(c.d_ff, 1);
         else if (k == "window") st = need_int(c.window, 1);
         else if (k == "batch") st = need_int(c.batch, 1);
-        else if (k == "train_frames") st = need_int(c.train_frames, 2);
+        else if (k == "train_frames") {
+            st = need_int(c.train_frames, 2);
+            has_train_frames = true;
+        }
         else if (k == "lr") st = need_num(c.lr);
         else if (k == "warmup_steps") st = need_int(c.warmup_steps, 0);
         else if (k == "clip_value") st = need_num(c.clip_value);
@@ -116,19 +122,40 @@ Result<FlowConfig> FlowConfig::from_json(const nlohmann::json& j) {
         else return make_error("flow config: unknown key '" + k + "'");
         if (!st) return st.error();
     }
-    // The pose/control layout (63 + 3, split 31/32) and the context are fixed by the features.
-    if (c.train_frames <= kContextFrames) return make_error("flow config: train_frames must exceed context");
+    // A configuration that names another context but no train_frames keeps the named
+    // one's predicted frames per sample (compact: 1, wen2021: 22).
+    if (!has_train_frames) c.train_frames += c.context - kDefaultContextFrames;
+    if (c.train_frames <= c.context)
+        return make_error("flow config: train_frames (" + std::to_string(c.train_frames) + ") must exceed the context (" +
+                          std::to_string(c.context) + ")");
     if (*kind == ConditionerKind::compact) {
         if (c.d_model < 1 || c.heads < 1 || c.d_model % c.heads != 0)
             return make_error("flow config: compact needs d_model divisible by heads");
     } else if (*kind == ConditionerKind::wen2021) {
-        if (c.d_model != 694) return make_error("flow config: wen2021 has d_model 694 ([a' (31); cond (663)])");
-        if (c.heads < 1 || c.d_model % c.heads != 0) return make_error("flow config: wen2021 needs heads dividing 694");
+        // The tokens are [a'; cond] with no input projection: d_model follows from the context.
+        const int width = wen2021_width(c.context);
+        if (has_d_model && c.d_model != width)
+            return make_error("flow config: wen2021's d_model is " + std::to_string(kDA) + " + " + std::to_string(kPoseDim) +
+                              " context + " + std::to_string(kControlDim) + " (context + 1) = " + std::to_string(width) +
+                              " at context " + std::to_string(c.context) + ", not " + std::to_string(c.d_model) +
+                              " (its tokens are [a'; flattened context]; leave d_model out to have it follow)");
+        c.d_model = width;
+        if (c.heads < 1 || c.d_model % c.heads != 0)
+            return make_error("flow config: wen2021 needs heads dividing d_model " + std::to_string(c.d_model) + " (heads " +
+                              std::to_string(c.heads) + ")");
     } else if (*kind == ConditionerKind::lstm) {
         if (c.d_model < 1) return make_error("flow config: lstm needs d_model (the hidden size) >= 1");
         if (c.layers != 1) return make_error("flow config: lstm has one LSTM layer (layers 1)");
     }
     return c;
+}
+
+Result<FlowConfig> FlowConfig::with_context(int frames) const {
+    nlohmann::json j = to_json();
+    j["context"] = frames;
+    j["train_frames"] = train_frames + frames - context;   // the same predicted frames per sample
+    if (kind() == ConditionerKind::wen2021) j.erase("d_model");   // follows the context
+    return from_json(j);
 }
 
 Result<FlowConfig> FlowConfig::named(const std::string& name_or_path) {

@@ -26,6 +26,7 @@ FlowModel& FlowModel::operator=(FlowModel&&) noexcept = default;
 FlowModel::~FlowModel() = default;
 
 const FlowConfig& FlowModel::config() const { return impl_->m.config(); }
+int FlowModel::context() const { return impl_->m.config().context; }
 int64_t FlowModel::num_trainable() const { return impl_->m.num_trainable(); }
 std::vector<Parameter*> FlowModel::parameters() { return impl_->m.parameters(); }
 Parameter* FlowModel::find(const std::string& name) { return impl_->m.find(name); }
@@ -41,19 +42,19 @@ static Status check_batch(const WindowBatch& b, int tau, const char* what) {
 }
 
 Status FlowModel::data_init(const WindowBatch& batch) {
-    if (Status st = check_batch(batch, kContextFrames, "data_init"); !st) return st;
+    if (Status st = check_batch(batch, context(), "data_init"); !st) return st;
     impl_->m.data_init(view(batch));
     return ok_status();
 }
 bool FlowModel::initialized() const { return impl_->m.initialized(); }
 double FlowModel::nll(const WindowBatch& batch, bool accumulate_grad) {
-    const bool valid = check_batch(batch, kContextFrames, "nll").ok();
+    const bool valid = check_batch(batch, context(), "nll").ok();
     assert(valid && "FlowModel::nll: batch >= 1, frames > tau, poses and controls");
     if (!valid) return std::numeric_limits<double>::quiet_NaN();
     return impl_->m.nll(view(batch), accumulate_grad);
 }
 Status FlowModel::encode(const float* poses, const float* controls, int frames, float* z, float* log_p) const {
-    if (Status st = check_batch({1, frames, poses, controls}, kContextFrames, "encode"); !st) return st;
+    if (Status st = check_batch({1, frames, poses, controls}, context(), "encode"); !st) return st;
     if (!z) return make_error("flow encode: no output for z");
     impl_->m.encode(poses, controls, frames, z, log_p);
     return ok_status();

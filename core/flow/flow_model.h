@@ -3,11 +3,12 @@
 // exact inverse, autoregressive synthesis.
 //
 // Shapes (row-major, batch first, all standardized feature units):
-//   pose x_t (63), control c_t (3), context tau = kContextFrames (10, core/common/feature_layout.h).
+//   pose x_t (63), control c_t (3), context tau = context() frames (the config's; 10 in
+//   every named configuration, core/common/feature_layout.h).
 //   A WindowBatch is B windows of N consecutive frames; frames tau..N-1 are predicted,
 //   each conditioned on x_{t-tau..t-1} and c_{t-tau..t}. compact/baseline training uses
-//   N = tau + 1 (one predicted frame per sample); wen2021 uses N = 32 (22 predicted frames,
-//   causal attention over them).
+//   N = tau + 1 (one predicted frame per sample); wen2021 uses N = train_frames (32 at
+//   tau 10: 22 predicted frames, causal attention over them).
 // Parameter names are the peer's state_dict names (../shared/bench/peer_torch/model.py),
 // so golden sets and peer checkpoints load by name.
 #pragma once
@@ -52,6 +53,8 @@ public:
     ~FlowModel();
 
     const FlowConfig& config() const;
+    // tau, the frames of context every predicted frame is conditioned on (config().context).
+    int context() const;
     int64_t num_trainable() const;
 
     // Stable order; pointers stay valid for the model's lifetime. After writing values

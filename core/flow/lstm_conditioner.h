@@ -1,19 +1,20 @@
 // `lstm` conditioner (the paper's Table 1 middle row, MoGlow's recurrent coupling): a
-// one-layer LSTM reads the 10 context frames u_j = [x_{t-10+j}; c_{t-10+j}] (66 each,
-// j = 0..9, the compact conditioner's context tokens), from a zero state; its last hidden
-// state h_9 (H) and the query [a'_t; c_t] (34) feed the coupling head, one ReLU layer of
-// width F and a zero-initialised linear layer F -> 64 (mu = out[0:32], s = out[32:64]).
+// one-layer LSTM reads the tau context frames u_j = [x_{t-tau+j}; c_{t-tau+j}] (66 each,
+// j = 0..tau-1, the compact conditioner's context tokens; tau = the config's context, 10
+// by default), from a zero state; its last hidden state h_{tau-1} (H) and the query
+// [a'_t; c_t] (34) feed the coupling head, one ReLU layer of width F and a
+// zero-initialised linear layer F -> 64 (mu = out[0:32], s = out[32:64]).
 //
 //   gates_j = u_j W_ih^T + h_{j-1} W_hh^T + b      (4H, PyTorch's order i | f | g | o)
 //   c_j = sigmoid(f) * c_{j-1} + sigmoid(i) * tanh(g),  h_j = sigmoid(o) * tanh(c_j)
-//   mus = head(relu(mlp([h_9; a'_t; c_t])))
+//   mus = head(relu(mlp([h_{tau-1}; a'_t; c_t])))
 //
-// Rows are independent (every row carries its own 10 frames), so training samples and
+// Rows are independent (every row carries its own tau frames), so training samples and
 // synthesis are as compact's. One bias per gate (PyTorch's b_ih + b_hh). H = d_model,
 // F = d_ff. Parameter names: lstm.{weight_ih,weight_hh,bias}, mlp.{weight,bias}, head.{weight,bias}.
 //
-// Activations (per row, row-major, the 10 steps of a row consecutive): the gates after
-// their nonlinearities (10 x 4H), c_j and h_j (10 x H each); then the head's input, its
+// Activations (per row, row-major, the tau steps of a row consecutive): the gates after
+// their nonlinearities (tau x 4H), c_j and h_j (tau x H each); then the head's input, its
 // hidden layer before and after ReLU. The backward pass runs through time by hand.
 #pragma once
 
@@ -27,10 +28,11 @@ namespace fs::flow {
 template <class T>
 class LstmConditioner final : public Conditioner<T> {
 public:
-    static constexpr int kSteps = kTau;          // LSTM time steps: the context frames
     static constexpr int kQuery = kDA + kDC;     // 34: [a'_t; c_t]
 
-    LstmConditioner(ParamStore<T>& ps, const std::string& prefix, int hidden, int d_ff) : H_(hidden), F_(d_ff) {
+    // context: the LSTM's time steps (the context frames).
+    LstmConditioner(ParamStore<T>& ps, const std::string& prefix, int context, int hidden, int d_ff)
+        : S_(context), H_(hidden), F_(d_ff) {
         w_ih = ps.add(prefix + "lstm.weight_ih", {4 * H_, kCtxIn});
         w_hh = ps.add(prefix + "lstm.weight_hh", {4 * H_, H_});
         b = ps.add(prefix + "lstm.bias", {4 * H_});
@@ -53,15 +55,15 @@ public:
     size_t scratch_size(const Rows<T>& r) const override { return scratch_layout(nullptr, r.n).c.used; }
     double flops_per_row(const Rows<T>&) const override {
         const double H = H_, F = F_;
-        // input projection of 10 steps, recurrence of 9 (h_{-1} = 0), head
-        return 2.0 * kSteps * kCtxIn * 4 * H + 2.0 * (kSteps - 1) * H * 4 * H + 2.0 * (H + kQuery) * F + 2.0 * F * 2 * kDB;
+        // input projection of tau steps, recurrence of tau - 1 (h_{-1} = 0), head
+        return 2.0 * S_ * kCtxIn * 4 * H + 2.0 * (S_ - 1) * H * 4 * H + 2.0 * (H + kQuery) * F + 2.0 * F * 2 * kDB;
     }
 
     void forward(T* acts, const T* a, int64_t lda, const Rows<T>& r, T* mus, const ParamStore<T>& ps) const override {
         using namespace kernels;
-        const int64_t n = r.n, H = H_, G4 = 4 * H_, S = kSteps;
+        const int64_t n = r.n, H = H_, G4 = 4 * H_, S = S_;
         auto A = layout(acts, n);
-        // every step's input projection in one product: gates (n*10 x 4H) = u W_ih^T + b
+        // every step's input projection in one product: gates (n*tau x 4H) = u W_ih^T + b
         linear_forward(A.gates, G4, r.ctx, kCtxIn, ps.val(w_ih), ps.val(b), n * S, kCtxIn, G4);
         for (int64_t j = 0; j < S; ++j) {
             T* gj = A.gates + j * G4;   // rows i at i*S*4H
@@ -84,7 +86,7 @@ public:
                 }
             }
         }
-        // head input [h_9; a'_t; c_t]
+        // head input [h_{tau-1}; a'_t; c_t]
         const int64_t Q = H + kQuery;
         for (int64_t i = 0; i < n; ++i) {
             T* q = A.q + i * Q;
@@ -100,7 +102,7 @@ public:
     void backward(T* acts, T* scratch, const T*, int64_t, const Rows<T>& r, const T* dmus, T* da, int64_t ldda, T* g,
                   const ParamStore<T>& ps) const override {
         using namespace kernels;
-        const int64_t n = r.n, H = H_, G4 = 4 * H_, S = kSteps, Q = H + kQuery;
+        const int64_t n = r.n, H = H_, G4 = 4 * H_, S = S_, Q = H + kQuery;
         auto A = layout(acts, n);
         auto D = scratch_layout(scratch, n);
         const auto Gr = [&](int id) { return g + ps.offset[static_cast<size_t>(id)]; };
@@ -109,7 +111,7 @@ public:
         relu_backward(D.dpre, D.dpost, A.post, n * F_, true);
         linear_backward(D.dq, Q, Gr(h0_w), Gr(h0_b), D.dpre, F_, A.q, Q, ps.val(h0_w), n, Q, F_, true);
         mat(da, n, kDA, ldda) += cmat(D.dq + H, n, kDA, Q);
-        // through time: dh (n x H) starts as dL/dh_9, dc (n x H) at zero
+        // through time: dh (n x H) starts as dL/dh_{tau-1}, dc (n x H) at zero
         for (int64_t i = 0; i < n; ++i) std::memcpy(D.dh + i * H, D.dq + i * Q, sizeof(T) * static_cast<size_t>(H));
         std::memset(D.dc, 0, sizeof(T) * static_cast<size_t>(n * H));
         for (int64_t j = S - 1; j >= 0; --j) {
@@ -146,9 +148,9 @@ public:
 private:
     struct Acts {
         Carve<T> c;
-        T *gates = nullptr;   // n x 10 x 4H: i, f, g, o after sigmoid / tanh
-        T *cell = nullptr;    // n x 10 x H: c_j
-        T *h = nullptr;       // n x 10 x H: h_j
+        T *gates = nullptr;   // n x tau x 4H: i, f, g, o after sigmoid / tanh
+        T *cell = nullptr;    // n x tau x H: c_j
+        T *h = nullptr;       // n x tau x H: h_j
         T *q = nullptr;       // n x (H + 34): the head's input
         T *pre = nullptr, *post = nullptr;   // n x F: the head's hidden layer before and after ReLU
     };
@@ -160,7 +162,7 @@ private:
     static T sigmoid(T x) { return T(1) / (T(1) + std::exp(-x)); }
 
     Acts layout(T* base, int64_t n) const {
-        const int64_t H = H_, S = kSteps;
+        const int64_t H = H_, S = S_;
         Acts A{Carve<T>{base}};
         A.gates = A.c.take(n * S * 4 * H);
         A.cell = A.c.take(n * S * H);
@@ -171,7 +173,7 @@ private:
         return A;
     }
     Scratch scratch_layout(T* base, int64_t n) const {
-        const int64_t H = H_, S = kSteps;
+        const int64_t H = H_, S = S_;
         Scratch D{Carve<T>{base}};
         D.dpost = D.c.take(n * F_);
         D.dpre = D.c.take(n * F_);
@@ -182,7 +184,7 @@ private:
         return D;
     }
 
-    int H_, F_;
+    int S_, H_, F_;   // time steps (the context), hidden size, head width
     int w_ih, w_hh, b, h0_w, h0_b, h1_w, h1_b;
 };
 

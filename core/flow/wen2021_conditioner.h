@@ -1,9 +1,10 @@
 // `wen2021` conditioner (Wen et al. 2021, the authors' TransformerModel): one token per
-// time step, token j = [a'_j (31); cond_j (663)] + PE(pos0 + j) (694 wide, no input
-// projection), post-LN encoder layers as torch.nn.TransformerEncoderLayer (ReLU FF, no
-// dropout) with banded causal attention (query j sees keys j-W < i <= j), and a
-// zero-initialised head 694 -> 64 on every token read interleaved: mu = out[0::2],
-// s = out[1::2]. Both encoder layers start equal (nn.TransformerEncoder deep-copies).
+// time step, token j = [a'_j (31); cond_j (cond_width(tau))] + PE(pos0 + j), no input
+// projection, so d_model = wen2021_width(tau) (694 at the paper's tau 10); post-LN encoder
+// layers as torch.nn.TransformerEncoderLayer (ReLU FF, no dropout) with banded causal
+// attention (query j sees keys j-W < i <= j), and a zero-initialised head d_model -> 64 on
+// every token read interleaved: mu = out[0::2], s = out[1::2]. Both encoder layers start
+// equal (nn.TransformerEncoder deep-copies).
 //
 // Synthesis: cached_step() computes one new token per layer against key/value ring
 // buffers of the last W tokens, which equals the banded attention of the whole sequence.
@@ -19,46 +20,48 @@ namespace fs::flow {
 template <class T>
 class Wen2021Conditioner final : public Conditioner<T> {
 public:
-    static constexpr int kDM = kDA + kCond;   // 694
-
-    Wen2021Conditioner(ParamStore<T>& ps, const std::string& prefix, int heads, int layers, int d_ff, int window)
-        : H_(heads), L_(layers), F_(d_ff), W_(window) {
+    // context: tau, which fixes the token width (the config's d_model, checked equal).
+    Wen2021Conditioner(ParamStore<T>& ps, const std::string& prefix, int context, int heads, int layers, int d_ff,
+                       int window)
+        : cond_(cond_width(context)), dm_(wen2021_width(context)), H_(heads), L_(layers), F_(d_ff), W_(window) {
+        const int dm = dm_;
         for (int l = 0; l < L_; ++l) {
             const std::string b = prefix + "encoder.layers." + std::to_string(l) + ".";
             LayerParams y;
-            y.in_w = ps.add(b + "self_attn.in_proj_weight", {3 * kDM, kDM});
-            y.in_b = ps.add(b + "self_attn.in_proj_bias", {3 * kDM});
-            y.out_w = ps.add(b + "self_attn.out_proj.weight", {kDM, kDM});
-            y.out_b = ps.add(b + "self_attn.out_proj.bias", {kDM});
-            y.l1_w = ps.add(b + "linear1.weight", {F_, kDM});
+            y.in_w = ps.add(b + "self_attn.in_proj_weight", {3 * dm, dm});
+            y.in_b = ps.add(b + "self_attn.in_proj_bias", {3 * dm});
+            y.out_w = ps.add(b + "self_attn.out_proj.weight", {dm, dm});
+            y.out_b = ps.add(b + "self_attn.out_proj.bias", {dm});
+            y.l1_w = ps.add(b + "linear1.weight", {F_, dm});
             y.l1_b = ps.add(b + "linear1.bias", {F_});
-            y.l2_w = ps.add(b + "linear2.weight", {kDM, F_});
-            y.l2_b = ps.add(b + "linear2.bias", {kDM});
-            y.n1_w = ps.add(b + "norm1.weight", {kDM});
-            y.n1_b = ps.add(b + "norm1.bias", {kDM});
-            y.n2_w = ps.add(b + "norm2.weight", {kDM});
-            y.n2_b = ps.add(b + "norm2.bias", {kDM});
+            y.l2_w = ps.add(b + "linear2.weight", {dm, F_});
+            y.l2_b = ps.add(b + "linear2.bias", {dm});
+            y.n1_w = ps.add(b + "norm1.weight", {dm});
+            y.n1_b = ps.add(b + "norm1.bias", {dm});
+            y.n2_w = ps.add(b + "norm2.weight", {dm});
+            y.n2_b = ps.add(b + "norm2.bias", {dm});
             layer_params.push_back(y);
         }
-        head_w = ps.add(prefix + "head.weight", {2 * kDB, kDM});
+        head_w = ps.add(prefix + "head.weight", {2 * kDB, dm});
         head_b = ps.add(prefix + "head.bias", {2 * kDB});
         // PE divisors in float32, as the authors' PositionalEncoding computes them.
-        const float c = static_cast<float>(-std::log(10000.0) / kDM);
-        for (int i = 0; i < kDM; i += 2) div_.push_back(std::exp(static_cast<float>(i) * c));
+        const float c = static_cast<float>(-std::log(10000.0) / dm);
+        for (int i = 0; i < dm; i += 2) div_.push_back(std::exp(static_cast<float>(i) * c));
     }
 
     int window() const { return W_; }
     int layers() const { return L_; }
 
     void init(Rng& rng, ParamStore<T>& ps) override {
+        const int dm = dm_;
         // Layer 0 as torch.nn.TransformerEncoderLayer initialises it; the others copy it.
         const LayerParams& y = layer_params[0];
-        const double xb = std::sqrt(6.0 / (kDM + 3 * kDM));   // xavier_uniform on (3d, d)
+        const double xb = std::sqrt(6.0 / (dm + 3 * dm));   // xavier_uniform on (3d, d)
         for (int64_t i = 0; i < ps.size(y.in_w); ++i) ps.val(y.in_w)[i] = T((2 * rng.uniform() - 1) * xb);
-        init_linear<T>(rng, ps.val(y.out_w), nullptr, kDM, kDM);   // out_proj bias stays 0
-        init_linear(rng, ps.val(y.l1_w), ps.val(y.l1_b), F_, kDM);
-        init_linear(rng, ps.val(y.l2_w), ps.val(y.l2_b), kDM, F_);
-        for (int64_t i = 0; i < kDM; ++i) ps.val(y.n1_w)[i] = ps.val(y.n2_w)[i] = T(1);
+        init_linear<T>(rng, ps.val(y.out_w), nullptr, dm, dm);   // out_proj bias stays 0
+        init_linear(rng, ps.val(y.l1_w), ps.val(y.l1_b), F_, dm);
+        init_linear(rng, ps.val(y.l2_w), ps.val(y.l2_b), dm, F_);
+        for (int64_t i = 0; i < dm; ++i) ps.val(y.n1_w)[i] = ps.val(y.n2_w)[i] = T(1);
         for (int l = 1; l < L_; ++l) {
             const LayerParams& c = layer_params[static_cast<size_t>(l)];
             const int src[] = {y.in_w, y.in_b, y.out_w, y.out_b, y.l1_w, y.l1_b, y.l2_w, y.l2_b, y.n1_w, y.n1_b, y.n2_w, y.n2_b};
@@ -71,7 +74,7 @@ public:
     // PE(p) row in float32 arithmetic, stored as T.
     void pe_row(int64_t p, T* out) const {
         const float pf = static_cast<float>(p);
-        for (int i = 0; i < kDM / 2; ++i) {
+        for (int i = 0; i < dm_ / 2; ++i) {
             const float a = pf * div_[static_cast<size_t>(i)];
             out[2 * i] = T(std::sin(a));
             out[2 * i + 1] = T(std::cos(a));
@@ -82,14 +85,14 @@ public:
     size_t scratch_size(const Rows<T>& r) const override { return scratch_layout(nullptr, r.n).c.used; }
 
     double flops_per_row(const Rows<T>& r) const override {
-        const double d = kDM, dh = double(kDM) / H_, Tn = double(std::max<int64_t>(1, r.len));
+        const double d = dm_, dh = double(dm_) / H_, Tn = double(std::max<int64_t>(1, r.len));
         const double keys = std::min<double>(W_, (Tn + 1) / 2);   // mean keys per query (causal, banded)
         return L_ * (2 * d * 3 * d + 2 * d * d + 2 * 2 * d * F_ + H_ * 2 * 2 * keys * dh) + 2 * d * 2 * kDB;
     }
 
     void forward(T* acts, const T* a, int64_t lda, const Rows<T>& r, T* mus, const ParamStore<T>& ps) const override {
         using namespace kernels;
-        const int64_t n = r.n, d = kDM, dh = kDM / H_;
+        const int64_t n = r.n, d = dm_, dh = dm_ / H_, nc = cond_;
         auto A = layout(acts, r);
         ThreadPool* pool = r.pool;
         par_ranges(pool, n, [&](int64_t b0, int64_t b1) {
@@ -97,8 +100,8 @@ public:
                 T* x = A.x0 + i * d;
                 pe_row(r.pos0 + i % r.len, x);
                 for (int c = 0; c < kDA; ++c) x[c] += a[i * lda + c];
-                const T* cd = r.cond + i * kCond;
-                for (int c = 0; c < kCond; ++c) x[kDA + c] += cd[c];
+                const T* cd = r.cond + i * nc;
+                for (int64_t c = 0; c < nc; ++c) x[kDA + c] += cd[c];
             }
         });
         // Row-split linear and LayerNorm, head-split attention (no-ops without a pool).
@@ -145,7 +148,7 @@ public:
     void backward(T* acts, T* scratch, const T*, int64_t, const Rows<T>& r, const T* dmus, T* da, int64_t ldda, T* g,
                   const ParamStore<T>& ps) const override {
         using namespace kernels;
-        const int64_t n = r.n, d = kDM, dh = kDM / H_;
+        const int64_t n = r.n, d = dm_, dh = dm_ / H_;
         auto A = layout(acts, r);
         auto S = scratch_layout(scratch, n);
         const auto G = [&](int id) { return g + ps.offset[static_cast<size_t>(id)]; };
@@ -163,14 +166,14 @@ public:
             const T* x = l == 0 ? A.x0 : A.L[static_cast<size_t>(l - 1)].h2;
             // h2 = LN2(r2), r2 = h1 + l2(relu(l1(h1)))
             std::memset(S.dr, 0, sizeof(T) * static_cast<size_t>(n * d));
-            layernorm_backward(S.dr, d, G(y.n2_w), G(y.n2_b), S.dx, d, X.r2, d, X.m2, X.s2, ps.val(y.n2_w), n, d);
+            ln_backward(S.dr, G(y.n2_w), G(y.n2_b), S.dx, X.r2, X.m2, X.s2, ps.val(y.n2_w), n);
             std::memcpy(S.dh1, S.dr, sizeof(T) * static_cast<size_t>(n * d));
             linear_backward(S.dg, F_, G(y.l2_w), G(y.l2_b), S.dr, d, X.g, F_, ps.val(y.l2_w), n, F_, d, true);
             relu_backward(S.df1, S.dg, X.g, n * F_, true);
             linear_backward(S.dh1, d, G(y.l1_w), G(y.l1_b), S.df1, F_, X.h1, d, ps.val(y.l1_w), n, d, F_);
             // h1 = LN1(r1), r1 = x + out(attn(qkv(x)))
             std::memset(S.dr, 0, sizeof(T) * static_cast<size_t>(n * d));
-            layernorm_backward(S.dr, d, G(y.n1_w), G(y.n1_b), S.dh1, d, X.r1, d, X.m1, X.s1, ps.val(y.n1_w), n, d);
+            ln_backward(S.dr, G(y.n1_w), G(y.n1_b), S.dh1, X.r1, X.m1, X.s1, ps.val(y.n1_w), n);
             linear_backward(S.dob, d, G(y.out_w), G(y.out_b), S.dr, d, X.o, d, ps.val(y.out_w), n, d, d, true);
             std::memset(S.dqkv, 0, sizeof(T) * static_cast<size_t>(n * 3 * d));
             band_attention_backward(
@@ -191,11 +194,11 @@ public:
     }
 
     // ---- synthesis with a key/value cache ----------------------------------------------
-    // Cache of one coupling: per layer, K and V rings of W rows x 694.
-    size_t cache_size() const { return size_t(L_) * 2 * size_t(W_) * kDM; }
-    size_t step_scratch_size() const { return size_t(8) * kDM + 3 * kDM + size_t(F_) + size_t(2 * W_) + 64; }
+    // Cache of one coupling: per layer, K and V rings of W rows x d_model.
+    size_t cache_size() const { return size_t(L_) * 2 * size_t(W_) * size_t(dm_); }
+    size_t step_scratch_size() const { return size_t(8) * size_t(dm_) + 3 * size_t(dm_) + size_t(F_) + size_t(2 * W_) + 64; }
 
-    // Token j (0-based position) of one sequence: a' (31), cond (663) -> mus (64), updating
+    // Token j (0-based position) of one sequence: a' (31), cond (cond_width(tau)) -> mus (64), updating
     // the rings (slot j % W).
     void cached_step(T* cache, T* tmp, int64_t j, const T* a, const T* cond, T* mus, const ParamStore<T>& ps,
                      ThreadPool* pool = nullptr) const {
@@ -208,7 +211,7 @@ public:
                 linear_forward(y + o0, out, x, in, ps.val(wi) + o0 * in, ps.val(bi) + o0, 1, in, o1 - o0);
             });
         };
-        const int64_t d = kDM, dh = kDM / H_;
+        const int64_t d = dm_, dh = dm_ / H_, nc = cond_;
         T* x = tmp;
         T* qkv = x + d;
         T* o = qkv + 3 * d;
@@ -220,7 +223,7 @@ public:
         T* out = sc + 2 * W_;
         pe_row(j, x);
         for (int c = 0; c < kDA; ++c) x[c] += a[c];
-        for (int c = 0; c < kCond; ++c) x[kDA + c] += cond[c];
+        for (int64_t c = 0; c < nc; ++c) x[kDA + c] += cond[c];
         const int64_t slot = j % W_, filled = std::min<int64_t>(j + 1, W_);
         const T scale = T(1) / std::sqrt(T(dh));
         for (int l = 0; l < L_; ++l) {
@@ -257,6 +260,21 @@ public:
     }
 
 private:
+    // LayerNorm backward over n rows of d_model channels (all strides d_model). At the
+    // default context the width goes in as a compile-time constant, as it did when tau was
+    // fixed: GCC compiles the inlined row sums differently then (the same sums, rounded
+    // otherwise by the FMA contraction), and this keeps the default model's training
+    // gradients bit-identical to before.
+    void ln_backward(T* dx, T* dw, T* db, const T* dy, const T* x, const T* mean, const T* rstd, const T* w,
+                     int64_t n) const {
+        constexpr int64_t kDefault = wen2021_width(kDefaultContextFrames);
+        const int64_t d = dm_;
+        if (d == kDefault)
+            kernels::layernorm_backward(dx, kDefault, dw, db, dy, kDefault, x, kDefault, mean, rstd, w, n, kDefault);
+        else
+            kernels::layernorm_backward(dx, d, dw, db, dy, d, x, d, mean, rstd, w, n, d);
+    }
+
     struct LayerParams {
         int in_w, in_b, out_w, out_b, l1_w, l1_b, l2_w, l2_b, n1_w, n1_b, n2_w, n2_b;
     };
@@ -273,7 +291,7 @@ private:
         T *dout, *dx, *dr, *dh1, *dg, *df1, *dob, *dqkv, *att;
     };
     Acts layout(T* base, const Rows<T>& r) const {
-        const int64_t n = r.n, d = kDM;
+        const int64_t n = r.n, d = dm_;
         Acts A{Carve<T>{base}, nullptr, nullptr, nullptr, {}};
         A.x0 = A.c.take(n * d);
         A.out = A.c.take(n * 2 * kDB);
@@ -298,7 +316,7 @@ private:
         return A;
     }
     Scratch scratch_layout(T* base, int64_t n) const {
-        const int64_t d = kDM;
+        const int64_t d = dm_;
         Scratch S{Carve<T>{base}, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
         S.dout = S.c.take(n * 2 * kDB);
         S.dx = S.c.take(n * d);
@@ -312,6 +330,7 @@ private:
         return S;
     }
 
+    int cond_, dm_;   // flat context width, token width (d_model)
     int H_, L_, F_, W_;
     std::vector<LayerParams> layer_params;
     int head_w, head_b;

@@ -30,7 +30,7 @@ std::vector<float> style_code(const StyleEncoding& enc) {
 Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standardization& stats,
                                      const CanonicalMotion& clip) {
     if (Status st = stats.validate(); !st) return st.error();
-    const int tau = kContextFrames;
+    const int tau = model.context();
     PoseFeatures f = compute_features(clip);
     const int n = f.num_frames;
     if (n <= tau)
@@ -62,7 +62,7 @@ Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standar
 
 Result<std::vector<float>> embed_clip(const flow::FlowModel& model, const Standardization& stats,
                                       const CanonicalMotion& clip) {
-    const int need = kContextFrames + kMinCodeFrames;
+    const int need = model.context() + kMinCodeFrames;
     if (clip.num_frames < need)
         return make_error("the clip is too short to embed: " + std::to_string(clip.num_frames) +
                           " frames at 30 fps, the model needs at least " + std::to_string(need));

@@ -62,7 +62,7 @@ void set_latent_statistics(StyleEncoding& enc) { row_statistics(enc.z.data(), en
 Result<StyleEncoding> encode_style(const flow::FlowModel& model, const Standardization& stats,
                                    const CanonicalMotion& style) {
     if (Status st = stats.validate(); !st) return st.error();
-    const int tau = kContextFrames;
+    const int tau = model.context();
     PoseFeatures f = compute_features(style);
     if (f.num_frames <= tau)
         return make_error("the style clip has " + std::to_string(f.num_frames) + " frames at 30 fps; the model needs more than " +
@@ -94,7 +94,7 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const Stand
                                        const TransferOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
     if (Status st = stats.validate(); !st) return st.error();
-    const int tau = kContextFrames;
+    const int tau = model.context();
     if (style.frames <= 0 || style.z.size() != static_cast<size_t>(style.frames) * kPoseDim)
         return make_error("the style encoding is empty");
     const LatentEdit& edit = options.edit;

@@ -10,7 +10,7 @@ namespace fs::train {
 Result<NllResult> clip_nll_per_dim(flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& clip,
                                    const std::string& path) {
     if (auto st = stats.validate(path); !st) return st.error();
-    const int tau = kContextFrames;
+    const int tau = model.context();
     if (clip.num_frames <= tau) {
         char source[64] = "";
         if (std::abs(clip.source_fps - kCanonicalFps) > 1e-4 * kCanonicalFps)

@@ -8,7 +8,7 @@ namespace fs::train {
 
 NllResult mean_nll_per_dim(flow::FlowModel& model, const float* poses, const float* controls,
                            const std::vector<ClipRange>& clips, int batch) {
-    const int tau = kContextFrames;
+    const int tau = model.context();
     NllResult r;
     double total = 0;   // sum of -log p over frames
     if (model.config().causal_sequences()) {   // each clip is one sequence

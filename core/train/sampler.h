@@ -2,9 +2,10 @@
 // the window's start uniform over every window that fits (drawn with replacement, as the
 // peer's train.py does with torch.randint).
 //
-//   compact, baseline: length = tau + 1 = 11, i.e. a sample is any frame with >= tau
-//                      earlier frames in its clip, packed with its context;
-//   wen2021:           length = config.train_frames = 32 (tau + 22 predicted frames).
+//   compact, baseline, lstm: length = tau + 1 (11 at the default tau 10), i.e. a sample
+//                      is any frame with >= tau earlier frames in its clip, packed with
+//                      its context (tau = the model's context);
+//   wen2021:           length = config.train_frames (32 = tau + 22 predicted frames).
 //
 // Frames are rows of the dataset arrays (clip_starts / num_frames as in core/features).
 #pragma once

@@ -45,7 +45,7 @@ struct Trainer::Impl {
     explicit Impl(flow::FlowModel m) : model(std::move(m)) {}
     Status prepare(const Dataset& data, const TrainOptions& options, int batch);
 
-    int tau() const { return kContextFrames; }
+    int tau() const { return model.context(); }
     int rank() const { return opt.comm ? opt.comm->rank() : 0; }
     int ranks() const { return opt.comm ? opt.comm->size() : 1; }
     int frames() const { return sampler.length(); }
@@ -87,10 +87,10 @@ Status Trainer::Impl::prepare(const Dataset& data, const TrainOptions& opt, int 
     t.stats = data.stats;
     if (auto st = t.stats.validate("training data"); !st) return st.error();
 
-    const int n = cfg.frames_per_sample();
-    if (n <= kContextFrames)
+    const int n = cfg.frames_per_sample(), tau = t.tau();
+    if (n <= tau)
         return make_error("config.train_frames (" + std::to_string(n) + ") must exceed the context (" +
-                          std::to_string(kContextFrames) + ")");
+                          std::to_string(tau) + ")");
     t.sampler = WindowSampler(clips_of_split(data.clip_starts, data.num_frames(), data.split, 0), n);
     if (t.sampler.num_windows() == 0)
         return make_error("no training clip has the " + std::to_string(n) + " frames one training sample needs (" +
@@ -105,8 +105,8 @@ Status Trainer::Impl::prepare(const Dataset& data, const TrainOptions& opt, int 
     int64_t predictable = 0;
     for (int c = 0; c < data.num_clips(); ++c)
         if (data.split[static_cast<size_t>(c)] == 0)
-            predictable += std::max<int64_t>(0, data.clip_end(c) - data.clip_starts[static_cast<size_t>(c)] - kContextFrames);
-    const int64_t per_step = static_cast<int64_t>(batch) * (n - kContextFrames);
+            predictable += std::max<int64_t>(0, data.clip_end(c) - data.clip_starts[static_cast<size_t>(c)] - tau);
+    const int64_t per_step = static_cast<int64_t>(batch) * (n - tau);
     t.steps_per_epoch = std::max<int64_t>(1, (predictable + per_step - 1) / per_step);
 
     t.schedule.base = opt.lr > 0 ? opt.lr : cfg.lr;

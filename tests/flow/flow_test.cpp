@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -28,19 +29,19 @@ FlowConfig cfg(const std::string& name, int K, int window = 22) {
 }
 bool sanitized() { return std::getenv("FLOWSTYLE_SANITIZED") != nullptr; }
 
-// A float model with ActNorm initialised on random poses x and controls c (10 + Tn frames)
-// and random heads, and latents z for Tn synthesized frames.
+// A float model with ActNorm initialised on random poses x and controls c (tau + Tn
+// frames, tau = fc.context) and random heads, and latents z for Tn synthesized frames.
 struct SynthCase {
     BasicFlowModel<float> m;
     std::vector<float> x, c, z;
 };
-SynthCase synth_case(const FlowConfig& fc, uint64_t model_seed, uint64_t data_seed, int Tn) {
+SynthCase synth_case(const FlowConfig& fc, uint64_t model_seed, uint64_t data_seed, int Tn, double head_scale = 0.1) {
     auto m = BasicFlowModel<float>::create(fc, model_seed).value();
     std::mt19937_64 g(data_seed);
-    const int N = kTau + Tn;
+    const int N = fc.context + Tn;
     auto x = randn<float>(g, size_t(N) * kD), c = randn<float>(g, size_t(N) * kDC);
     m.data_init(BasicWindowBatch<float>{1, N, x.data(), c.data()});
-    randomize_heads(m, data_seed + 1, 0.1);
+    randomize_heads(m, data_seed + 1, head_scale);
     auto z = randn<float>(g, size_t(Tn) * kD);
     return {std::move(m), std::move(x), std::move(c), std::move(z)};
 }
@@ -53,7 +54,7 @@ TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
             const int K = name == "wen2021" ? (sanitized() ? 2 : 4) : 16;
             auto m = BasicFlowModel<float>::create(cfg(name, K), 2).value();
             std::mt19937_64 g(3);
-            const int B = name == "wen2021" ? 2 : 64, N = name == "wen2021" ? 32 : 11;
+            const int tau = m.config().context, B = name == "wen2021" ? 2 : 64, N = name == "wen2021" ? 32 : 11;
             auto x = randn<float>(g, size_t(B) * N * kD, 1.5), c = randn<float>(g, size_t(B) * N * kDC);
             BasicWindowBatch<float> b{B, N, x.data(), c.data()};
             m.data_init(b);
@@ -61,7 +62,7 @@ TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
             randomize_heads(m, 4, name == "wen2021" ? 0.02 : 0.0625);
             auto x2 = randn<float>(g, x.size(), 1.0);
             BasicWindowBatch<float> b2{B, N, x2.data(), c.data()};
-            const size_t rows = size_t(B) * (N - kTau);
+            const size_t rows = size_t(B) * (N - tau);
             std::vector<float> z(rows * kD), xi(rows * kD);
             std::vector<double> ld(rows);
             m.forward_rows(b2, z.data(), ld.data());
@@ -69,7 +70,7 @@ TEST_CASE("inverse(forward(x)) = x in float32", "[flow][inverse]") {
             double err = 0, zspread = 0;
             for (size_t r = 0; r < rows; ++r)
                 for (int j = 0; j < kD; ++j) {
-                    const size_t w = r / size_t(N - kTau), t = kTau + r % size_t(N - kTau);
+                    const size_t w = r / size_t(N - tau), t = tau + r % size_t(N - tau);
                     err = std::max(err, double(std::abs(xi[r * kD + j] - x2[(w * N + t) * kD + j])));
                     zspread = std::max(zspread, double(std::abs(z[r * kD + j] - x2[(w * N + t) * kD + j])));
                 }
@@ -87,7 +88,7 @@ TEST_CASE("log-det matches a numerical Jacobian (double)", "[flow][logdet]") {
             DYNAMIC_SECTION(name << " K=" << K) {
                 auto m = BasicFlowModel<double>::create(cfg(name, K, 2), 5).value();
                 std::mt19937_64 g(9);
-                const int Tn = name == "wen2021" ? (K == 1 ? 2 : 1) : 1, N = kTau + Tn;
+                const int tau = m.config().context, Tn = name == "wen2021" ? (K == 1 ? 2 : 1) : 1, N = tau + Tn;
                 auto x = randn<double>(g, size_t(4) * N * kD), c = randn<double>(g, size_t(4) * N * kDC);
                 m.data_init(BasicWindowBatch<double>{4, N, x.data(), c.data()});
                 randomize_heads(m, 6, name == "wen2021" ? 0.05 : 0.2);
@@ -99,7 +100,7 @@ TEST_CASE("log-det matches a numerical Jacobian (double)", "[flow][logdet]") {
                 Eigen::MatrixXd J(D, D);
                 const double eps = 1e-5;
                 for (int i = 0; i < D; ++i) {
-                    double& xi = x[size_t(kTau) * kD + size_t(i)];
+                    double& xi = x[size_t(tau) * kD + size_t(i)];
                     const double keep = xi;
                     xi = keep + eps;
                     m.forward_rows(b, zp.data(), tmp.data());
@@ -128,7 +129,7 @@ TEST_CASE("wen2021 cached synthesis equals recomputation; encode(synthesize(z)) 
     // double, K = 2, W = 5 over 14 frames so the rings wrap
     auto m = BasicFlowModel<double>::create(cfg("wen2021", 2, 5), 7).value();
     std::mt19937_64 g(12);
-    const int Tn = 14, N = kTau + Tn;
+    const int Tn = 14, N = m.config().context + Tn;
     auto x = randn<double>(g, size_t(4) * N * kD), c = randn<double>(g, size_t(N) * kDC * 4);
     m.data_init(BasicWindowBatch<double>{4, N, x.data(), c.data()});
     randomize_heads(m, 8, 0.05);
@@ -149,7 +150,7 @@ TEST_CASE("wen2021 cached synthesis equals recomputation; encode(synthesize(z)) 
 TEST_CASE("compact, baseline and lstm: encode(synthesize(z)) = z in float32", "[flow][synth]") {
     for (std::string name : {"compact", "baseline", "lstm"}) {
         auto [m, x, c, z] = synth_case(cfg(name, 16), 7, 13, 30);
-        const int Tn = 30, N = kTau + Tn;
+        const int Tn = 30, N = m.config().context + Tn;
         std::mt19937_64 g(14);
         // Synthesis runs one frame at a time, encode all 30 rows at once. The second round
         // changes every coupling weight and calls parameters_changed(): derived inverse
@@ -179,7 +180,7 @@ TEST_CASE("compact split-frame synthesis equals the generic inverse, at any thre
         FlowConfig fc = cfg("compact", 16);
         fc.layers = layers;
         auto [m, x, c, z] = synth_case(fc, 3, 21, 40);
-        const int Tn = 40, N = kTau + Tn;
+        const int Tn = 40, N = m.config().context + Tn;
         std::vector<float> ref(size_t(N) * kD), one(ref.size()), two(ref.size()), three(ref.size());
         m.synthesize_uncached(z.data(), Tn, x.data(), c.data(), ref.data());
         m.synthesize(z.data(), Tn, x.data(), c.data(), one.data());
@@ -204,7 +205,7 @@ TEST_CASE("compact split-frame synthesis equals the generic inverse, at any thre
 TEST_CASE("ActNorm data init gives zero mean, unit variance at step 0", "[flow]") {
     auto m = BasicFlowModel<double>::create(cfg("compact", 2), 1).value();
     std::mt19937_64 g(2);
-    const int B = 200, N = 11;
+    const int tau = m.config().context, B = 200, N = tau + 1;
     auto x = randn<double>(g, size_t(B) * N * kD, 3.0), c = randn<double>(g, size_t(B) * N * kDC);
     for (auto& v : x) v += 0.7;
     CHECK(!m.initialized());
@@ -214,10 +215,10 @@ TEST_CASE("ActNorm data init gives zero mean, unit variance at step 0", "[flow]"
     const auto& lg = m.find("steps.0.actnorm.logs")->value;
     for (int j = 0; j < kD; ++j) {
         double mean = 0, var = 0;
-        for (int i = 0; i < B; ++i) mean += (x[(size_t(i) * N + kTau) * kD + j] + b[j]) * std::exp(lg[j]);
+        for (int i = 0; i < B; ++i) mean += (x[(size_t(i) * N + tau) * kD + j] + b[j]) * std::exp(lg[j]);
         mean /= B;
         for (int i = 0; i < B; ++i) {
-            const double y = (x[(size_t(i) * N + kTau) * kD + j] + b[j]) * std::exp(lg[j]) - mean;
+            const double y = (x[(size_t(i) * N + tau) * kD + j] + b[j]) * std::exp(lg[j]) - mean;
             var += y * y;
         }
         var /= B;

@@ -99,7 +99,7 @@ std::vector<float> logp_of(const std::vector<float>& z, const std::vector<double
 // Checks shared by both configurations: windows (B x N), their z/logdet/logp/x_inv, the clip.
 void check_golden(const Golden& g, BasicFlowModel<float>& m, const std::vector<float>& poses,
                   const std::vector<float>& controls, int B, int N, const std::string& tag) {
-    const int Tn = N - kTau;
+    const int Tn = N - m.config().context;
     BasicWindowBatch<float> b{B, N, poses.data(), controls.data()};
     std::vector<float> z(size_t(B) * Tn * kD);
     std::vector<double> ld(size_t(B) * Tn);
@@ -142,7 +142,7 @@ void check_golden(const Golden& g, BasicFlowModel<float>& m, const std::vector<f
     // the 40-frame clip: encode, log p, synthesis from its z
     const auto cx = g.get("inputs", "clip_x").to_f32();
     const auto cc = g.get("inputs", "clip_c").to_f32();
-    const int CN = static_cast<int>(cx.size() / kD), CT = CN - kTau;
+    const int CN = static_cast<int>(cx.size() / kD), CT = CN - m.config().context;
     std::vector<float> cz(size_t(CT) * kD);
     std::vector<float> clp(static_cast<size_t>(CT));
     m.encode(cx.data(), cc.data(), CN, cz.data(), clp.data());
@@ -175,11 +175,11 @@ TEST_CASE("compact matches the peer's golden set", "[flow][golden]") {
     const auto x = g.get("inputs", "x").to_f32();
     const auto cx = g.get("inputs", "ctx_x").to_f32();
     const auto cc = g.get("inputs", "ctx_c").to_f32();
-    const int B = static_cast<int>(x.size() / kD), N = kTau + 1;
+    const int tau = m.config().context, B = static_cast<int>(x.size() / kD), N = tau + 1;
     std::vector<float> poses(size_t(B) * N * kD), controls(size_t(B) * N * kDC);
     for (int w = 0; w < B; ++w) {
-        std::copy_n(cx.data() + size_t(w) * kTau * kD, kTau * kD, poses.data() + size_t(w) * N * kD);
-        std::copy_n(x.data() + size_t(w) * kD, kD, poses.data() + (size_t(w) * N + kTau) * kD);
+        std::copy_n(cx.data() + size_t(w) * tau * kD, tau * kD, poses.data() + size_t(w) * N * kD);
+        std::copy_n(x.data() + size_t(w) * kD, kD, poses.data() + (size_t(w) * N + tau) * kD);
         std::copy_n(cc.data() + size_t(w) * N * kDC, N * kDC, controls.data() + size_t(w) * N * kDC);
     }
     // the dense LU weights agree with the golden derived ones
@@ -205,6 +205,6 @@ TEST_CASE("wen2021 matches the peer's golden set (K = 2)", "[flow][golden]") {
     auto m = model_from(g);
     const auto xs = g.get("inputs", "x_seq").to_f32();
     const auto cs = g.get("inputs", "control").to_f32();
-    const int N = kTau + g.meta["window"].get<int>(), B = static_cast<int>(xs.size() / (size_t(N) * kD));
+    const int N = m.config().context + g.meta["window"].get<int>(), B = static_cast<int>(xs.size() / (size_t(N) * kD));
     check_golden(g, m, xs, cs, B, N, "wen2021");
 }

@@ -28,6 +28,7 @@ struct Case {
     ParamStore<double> ps;
     std::unique_ptr<LstmConditioner<double>> cond;
     int64_t n;
+    int tau = kDefaultContextFrames;   // LSTM steps: the context frames of every row
     V ctx, a, ct, R, acts, scratch, mus;
     Rows<double> rows() const {
         Rows<double> r;
@@ -56,27 +57,27 @@ struct Case {
     }
 };
 
-Case make_case(int64_t n, int H, int F, uint64_t seed) {
+Case make_case(int64_t n, int H, int F, uint64_t seed, int tau = kDefaultContextFrames) {
     Case c;
     c.n = n;
-    c.cond = std::make_unique<LstmConditioner<double>>(c.ps, "", H, F);
+    c.tau = tau;
+    c.cond = std::make_unique<LstmConditioner<double>>(c.ps, "", tau, H, F);
     Rng rng(seed);
     c.cond->init(rng, c.ps);
     std::mt19937_64 g(seed);
     // a non-zero head, so the head's input (and the LSTM) get gradients
     for (size_t i = 0; i < c.ps.list.size(); ++i)
         if (c.ps.list[i].name.rfind("head.", 0) == 0) c.ps.list[i].value = test::randn<double>(g, c.ps.list[i].value.size(), 0.3);
-    c.ctx = test::randn<double>(g, size_t(n) * kTau * kCtxIn);
+    c.ctx = test::randn<double>(g, size_t(n) * size_t(tau) * kCtxIn);
     c.a = test::randn<double>(g, size_t(n) * kDA);
     c.ct = test::randn<double>(g, size_t(n) * kDC);
     c.R = test::randn<double>(g, size_t(n) * 64);
     return c;
 }
 
-}  // namespace
-
-TEST_CASE("lstm conditioner: backward through time matches finite differences", "[flow][grad][lstm]") {
-    Case c = make_case(3, 5, 6, 7);
+// Every parameter tensor and a' against central differences, for tau LSTM steps.
+void check_backward_through_time(int tau) {
+    Case c = make_case(3, 5, 6, 7, tau);
     auto [da, g] = c.grads();
     test::check_grad("lstm da'", c.a, da, [&] { return c.loss(); });
     for (size_t i = 0; i < c.ps.list.size(); ++i) {
@@ -93,12 +94,18 @@ TEST_CASE("lstm conditioner: backward through time matches finite differences", 
     for (size_t i = 0; i < g.size(); ++i) CHECK(g2[i] == Approx(g[i] + 1).epsilon(1e-12));
 }
 
+}  // namespace
+
+TEST_CASE("lstm conditioner: backward through time matches finite differences", "[flow][grad][lstm]") {
+    check_backward_through_time(kDefaultContextFrames);
+}
+
 TEST_CASE("lstm conditioner: rows are independent, and the context reaches the output", "[flow][lstm]") {
     Case c = make_case(4, 8, 8, 3);
     c.loss();
     const V m0 = c.mus;
     // row 2's context, a' and c_t change: only row 2's output moves
-    c.ctx[size_t(2) * kTau * kCtxIn + 5] += 0.5;   // frame t-10, channel 5
+    c.ctx[size_t(2) * size_t(c.tau) * kCtxIn + 5] += 0.5;   // frame t-10, channel 5
     c.loss();
     for (int64_t i = 0; i < c.n; ++i)
         for (int k = 0; k < 64; ++k) {
@@ -130,7 +137,9 @@ TEST_CASE("lstm conditioner matches PyTorch's nn.LSTM (forward and backward, dou
     std::ifstream(dir / "meta.json") >> meta;
     Case c;
     c.n = meta["rows"].get<int64_t>();
-    c.cond = std::make_unique<LstmConditioner<double>>(c.ps, "", meta["hidden"].get<int>(), meta["head"].get<int>());
+    // the reference's rows carry the default context (ctx is rows x 10 x 66)
+    c.cond = std::make_unique<LstmConditioner<double>>(c.ps, "", kDefaultContextFrames, meta["hidden"].get<int>(),
+                                                       meta["head"].get<int>());
     int loaded = 0;
     for (size_t i = 0; i < c.ps.list.size(); ++i) {
         auto& p = c.ps.list[i];

@@ -33,7 +33,7 @@ TEST_CASE("the style code is the latents' per-dimension mean and spread", "[styl
 
 TEST_CASE("neutral-context latents depend on the frame itself, not on the clip's past", "[style_code]") {
     style_test::Fixture fx = style_test::make_fixture();
-    const int tau = fs::kContextFrames;
+    const int tau = fx.model.context();
     // Move the left hand 5 cm up in frames [20, 30): the root and facing do not use the
     // hand, so only those frames' pose features change.
     CanonicalMotion moved = fx.clip;
@@ -80,7 +80,7 @@ TEST_CASE("embed_clip is style_code of the clip's neutral-context encoding, and 
     REQUIRE(part.ok());
     CHECK(*part != *code);
 
-    const int tau = fs::kContextFrames;
+    const int tau = fx.model.context();
     auto shortest = style::embed_clip(fx.model, fx.stats, style_test::head_of(fx.clip, tau + style::kMinCodeFrames));
     CHECK(shortest.ok());
     auto too_short = style::embed_clip(fx.model, fx.stats, style_test::head_of(fx.clip, tau + 1));

@@ -19,7 +19,7 @@ fs::PoseFeatures standardized(const Fixture& fx, const fs::CanonicalMotion& m) {
 // z of synthesized poses under the content's controls: must equal the latents fed in.
 std::vector<float> reencode(const Fixture& fx, const fs::style::StyleResult& r, const fs::CanonicalMotion& content) {
     fs::PoseFeatures c = standardized(fx, content);
-    const int tau = fs::kContextFrames, n = c.num_frames;
+    const int tau = fx.model.context(), n = c.num_frames;
     std::vector<float> z(static_cast<size_t>(n - tau) * kPoseDim), lp(static_cast<size_t>(n - tau));
     REQUIRE(fx.model.encode(r.poses_std.data(), c.controls.data(), n, z.data(), lp.data()));
     return z;
@@ -53,7 +53,7 @@ TEST_CASE("self-transfer with init from the clip reproduces the clip", "[style]"
 
 TEST_CASE("a shorter style clip's latents are cycled", "[style]") {
     Fixture fx = make_fixture();
-    const int tau = fs::kContextFrames, L = 23;
+    const int tau = fx.model.context(), L = 23;
     const fs::CanonicalMotion style = head_of(fx.clip, tau + L);
     auto enc = fs::style::encode_style(fx.model, fx.stats, style);
     REQUIRE(enc.ok());
@@ -85,7 +85,7 @@ TEST_CASE("zero initialise gives finite output starting from the mean pose", "[s
     auto r = fs::style::transfer_style(fx.model, fx.stats, style, fx.clip, opt);
     REQUIRE(r.ok());
     CHECK(progress.load() == 1.0f);
-    const int tau = fs::kContextFrames;
+    const int tau = fx.model.context();
     for (int i = 0; i < tau * kPoseDim; ++i) REQUIRE(r->poses_std[static_cast<size_t>(i)] == 0.0f);
     for (const auto& p : r->motion.positions) REQUIRE(p.allFinite());
     // The root floor point follows the content's trajectory.
@@ -132,7 +132,7 @@ TEST_CASE("cancel stops synthesis; short clips are refused", "[style]") {
     REQUIRE_FALSE(r.ok());
     CHECK(r.error().cancelled());
 
-    const int tau = fs::kContextFrames;
+    const int tau = fx.model.context();
     auto short_style = fs::style::encode_style(fx.model, fx.stats, head_of(fx.clip, tau));
     REQUIRE_FALSE(short_style.ok());
     CHECK(short_style.error().message.find("style clip") != std::string::npos);
@@ -313,7 +313,7 @@ TEST_CASE("a blend with one weight 1 equals that style; weights are normalised",
 
 TEST_CASE("style initialisation starts from the style clip's first poses", "[style][init]") {
     Fixture fx = make_fixture();
-    const int tau = fs::kContextFrames;
+    const int tau = fx.model.context();
     const fs::CanonicalMotion style = load_canonical("dataset-2_walk_exhausted_001.bvh");
     auto enc = fs::style::encode_style(fx.model, fx.stats, style);
     REQUIRE(enc.ok());
@@ -396,7 +396,7 @@ TEST_CASE("partial frames arrive per chunk, growing, equal to the final motion's
     opt.on_frames = [&](const fs::CanonicalMotion& m) { parts.push_back(m); };
     auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
     REQUIRE(r.ok());
-    const int tau = fs::kContextFrames, steps = fx.clip.num_frames - tau;
+    const int tau = fx.model.context(), steps = fx.clip.num_frames - tau;
     const bool chunked = fx.model.config().synthesis_chunkable();
     // One call per chunk but the last (that one is the result itself).
     REQUIRE(static_cast<int>(parts.size()) == (chunked ? (steps + 6) / 7 - 1 : 0));

@@ -1,6 +1,7 @@
 // Shared fixtures of the style tests: a real clip as canonical motion, its feature
-// statistics, and an untrained but data-initialised compact flow whose conditioner heads
-// are randomised (a zero head would ignore the context and hide plumbing errors).
+// statistics, and an untrained but data-initialised compact flow (context 10, or the one
+// asked for) whose conditioner heads are randomised (a zero head would ignore the context
+// and hide plumbing errors).
 #pragma once
 
 #include "core/features/pose_features.h"
@@ -71,19 +72,19 @@ struct Fixture {
     fs::flow::FlowModel model;
 };
 
-inline Fixture make_fixture(uint64_t seed = 7) {
+inline Fixture make_fixture(uint64_t seed = 7, int context = fs::kDefaultContextFrames) {
     fs::CanonicalMotion clip = load_canonical("dataset-2_walk_elderly_001.bvh");
     // Sanitized builds run the flow ~20x slower: a shorter clip, the same assertions.
     if (std::getenv("FLOWSTYLE_SANITIZED")) clip = head_of(clip, 120);
     fs::PoseFeatures f = fs::compute_features(clip);
     fs::Standardization stats = stats_of(f);
-    auto cfg = fs::flow::FlowConfig::named("compact");
+    auto cfg = fs::flow::FlowConfig::named("compact")->with_context(context);
     REQUIRE(cfg.ok());
     cfg->steps = 4;   // plumbing, not capacity: a short flow keeps the sanitized run fast
     auto model = fs::flow::FlowModel::create(*cfg, seed);
     REQUIRE(model.ok());
     // data_init on every (tau + 1)-frame window of the clip.
-    const int tau = fs::kContextFrames, n = f.num_frames, w = tau + 1, b = n - tau;
+    const int tau = model->context(), n = f.num_frames, w = tau + 1, b = n - tau;
     std::vector<float> poses = f.poses, controls = f.controls;
     stats.standardize(poses.data(), controls.data(), n);
     std::vector<float> bp, bc;

@@ -202,6 +202,71 @@ TEST_CASE("compact split-frame synthesis equals the generic inverse, at any thre
     }
 }
 
+TEST_CASE("at contexts 4 and 17 synthesis inverts the training path, the split-frame path the generic one",
+          "[flow][synth][context]") {
+    for (int tau : {4, 17}) {
+        for (std::string name : {"compact", "baseline", "lstm"}) {
+            DYNAMIC_SECTION(name << " context " << tau) {
+                const FlowConfig fc = cfg(name, 16).with_context(tau).value();
+                // Heads half as large as at context 10: a narrower context makes the MLP's
+                // first layer wider in its init (1 / sqrt(fan in)), and the 16 couplings'
+                // scales would grow the 30 frames without bound (the baseline at tau 4: 3e10).
+                auto [m, x, c, z] = synth_case(fc, 7, 13, 30, 0.05);
+                REQUIRE(m.config().context == tau);
+                const int Tn = 30, N = tau + Tn;
+                std::vector<float> out(size_t(N) * kD), ref(out.size()), z2(size_t(Tn) * kD);
+                m.synthesize(z.data(), Tn, x.data(), c.data(), out.data());
+                CHECK(std::equal(out.begin(), out.begin() + tau * kD, x.begin()));   // the first tau are the initial poses
+                m.encode(out.data(), c.data(), N, z2.data(), nullptr);
+                double dz = 0;
+                for (size_t i = 0; i < z.size(); ++i) dz = std::max(dz, double(std::abs(z[i] - z2[i])));
+                float mx = 0;
+                for (float v : out) mx = std::max(mx, std::abs(v));
+                INFO("max |x| " << mx);
+                CHECK(mx < 100);   // a bounded synthesis, so the float round trip means something
+                CHECK(dz < 1e-3);
+                if (name != "compact") continue;
+                // the split-frame path (its rings of tau frames) against the generic inverse
+                m.synthesize_uncached(z.data(), Tn, x.data(), c.data(), ref.data());
+                double d = 0, scale = 0;
+                for (size_t i = 0; i < ref.size(); ++i) {
+                    d = std::max(d, double(std::abs(out[i] - ref[i])));
+                    scale = std::max(scale, double(std::abs(ref[i])));
+                }
+                INFO("max |fast - generic| " << d << " of max |x| " << scale);
+                CHECK(d < 1e-4 * std::max(1.0, scale));
+                ThreadPool p3(3);
+                std::vector<float> three(out.size());
+                m.set_thread_pool(&p3);
+                m.synthesize(z.data(), Tn, x.data(), c.data(), three.data());
+                m.set_thread_pool(nullptr);
+                CHECK(three == out);
+            }
+        }
+        DYNAMIC_SECTION("wen2021 context " << tau) {
+            // double, K = 2, W = 5 over 14 frames so the rings wrap
+            auto m = BasicFlowModel<double>::create(cfg("wen2021", 2, 5).with_context(tau).value(), 7).value();
+            REQUIRE(m.config().d_model == 31 + 63 * tau + 3 * (tau + 1));
+            std::mt19937_64 g(12);
+            const int Tn = 14, N = tau + Tn;
+            auto x = randn<double>(g, size_t(4) * N * kD), c = randn<double>(g, size_t(N) * kDC * 4);
+            m.data_init(BasicWindowBatch<double>{4, N, x.data(), c.data()});
+            randomize_heads(m, 8, 0.05);
+            auto z = randn<double>(g, size_t(Tn) * kD);
+            std::vector<double> a(size_t(N) * kD), bref(size_t(N) * kD), z2(size_t(Tn) * kD);
+            m.synthesize(z.data(), Tn, x.data(), c.data(), a.data());
+            m.synthesize_uncached(z.data(), Tn, x.data(), c.data(), bref.data());
+            double d = 0;
+            for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - bref[i]));
+            CHECK(d < 1e-10);
+            m.encode(a.data(), c.data(), N, z2.data(), nullptr);
+            double dz = 0;
+            for (size_t i = 0; i < z.size(); ++i) dz = std::max(dz, std::abs(z[i] - z2[i]));
+            CHECK(dz < 1e-10);
+        }
+    }
+}
+
 TEST_CASE("ActNorm data init gives zero mean, unit variance at step 0", "[flow]") {
     auto m = BasicFlowModel<double>::create(cfg("compact", 2), 1).value();
     std::mt19937_64 g(2);

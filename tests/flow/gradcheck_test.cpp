@@ -137,6 +137,64 @@ FlowConfig small_config(const std::string& name, int K) {
 using test::randn;
 using test::randomize_heads;
 
+// The whole flow's NLL gradient (K = 2, double) of config c, analytic with stored
+// activations and with per-step recomputation, against 5-point differences of a few
+// entries of every trainable tensor; B windows of N frames.
+void check_flow_gradient(const FlowConfig& c, int B, int N) {
+    const std::string name = c.conditioner;
+    auto m = BasicFlowModel<double>::create(c, 3).value();
+    std::mt19937_64 g(11);
+    auto poses = randn<double>(g, size_t(B) * N * kD), ctl = randn<double>(g, size_t(B) * N * kDC);
+    BasicWindowBatch<double> b{B, N, poses.data(), ctl.data()};
+    m.data_init(b);
+    randomize_heads(m, 5, name == "wen2021" ? 0.02 : 0.1);
+    // analytic, both with stored activations and with per-step recomputation
+    m.zero_grad();
+    m.nll(b, true);
+    std::vector<std::vector<double>> grads;
+    for (auto* p : m.parameters()) grads.push_back(p->grad);
+    m.set_store_budget_bytes(0);
+    m.zero_grad();
+    m.nll(b, true);
+    size_t pi = 0;
+    double recompute_diff = 0;
+    for (auto* p : m.parameters()) {
+        for (size_t j = 0; j < p->grad.size(); ++j)
+            recompute_diff = std::max(recompute_diff, std::abs(p->grad[j] - grads[pi][j]) / (1 + std::abs(grads[pi][j])));
+        ++pi;
+    }
+    CHECK(recompute_diff <= 1e-12);
+    // numeric, a few entries of every trainable tensor
+    std::mt19937_64 pick(1);
+    double worst = 0;
+    int checked = 0;
+    pi = 0;
+    for (auto* p : m.parameters()) {
+        const auto& gr = grads[pi++];
+        if (!p->trainable) continue;
+        const int samples = name == "wen2021" ? 1 : 3;
+        for (int s = 0; s < samples; ++s) {
+            const size_t j = pick() % p->value.size();
+            // 5-point central difference: truncation O(eps^4), rounding ~1e-10 here
+            const double keep = p->value[j], eps = 1e-4;
+            auto at = [&](double v) {
+                p->value[j] = v;
+                m.parameters_changed();
+                return m.nll(b, false);
+            };
+            const double num = (-at(keep + 2 * eps) + 8 * at(keep + eps) - 8 * at(keep - eps) + at(keep - 2 * eps)) / (12 * eps);
+            p->value[j] = keep;
+            m.parameters_changed();
+            const double err = std::abs(num - gr[j]) / (std::max(std::abs(num), std::abs(gr[j])) + 1e-3);
+            INFO(p->name << "[" << j << "]: analytic " << gr[j] << ", numeric " << num);
+            CHECK(err < 1e-6);
+            worst = std::max(worst, err);
+            ++checked;
+        }
+    }
+    WARN(name << " (context " << c.context << "): " << checked << " gradient entries checked, worst relative error " << worst);
+}
+
 }  // namespace
 
 TEST_CASE("whole-flow NLL gradient matches finite differences (K = 2, double)", "[flow][grad]") {
@@ -144,58 +202,24 @@ TEST_CASE("whole-flow NLL gradient matches finite differences (K = 2, double)", 
         DYNAMIC_SECTION(name) {
             // sanitized builds (slow): wen2021 with one step; everything else as normal
             const int K = (name == "wen2021" && std::getenv("FLOWSTYLE_SANITIZED")) ? 1 : 2;
-            auto m = BasicFlowModel<double>::create(small_config(name, K), 3).value();
-            std::mt19937_64 g(11);
             const int B = name == "wen2021" ? 2 : 3, N = name == "wen2021" ? 15 : 12;   // wen: 5 steps, W = 3
-            auto poses = randn<double>(g, size_t(B) * N * kD), ctl = randn<double>(g, size_t(B) * N * kDC);
-            BasicWindowBatch<double> b{B, N, poses.data(), ctl.data()};
-            m.data_init(b);
-            randomize_heads(m, 5, name == "wen2021" ? 0.02 : 0.1);
-            // analytic, both with stored activations and with per-step recomputation
-            m.zero_grad();
-            m.nll(b, true);
-            std::vector<std::vector<double>> grads;
-            for (auto* p : m.parameters()) grads.push_back(p->grad);
-            m.set_store_budget_bytes(0);
-            m.zero_grad();
-            m.nll(b, true);
-            size_t pi = 0;
-            double recompute_diff = 0;
-            for (auto* p : m.parameters()) {
-                for (size_t j = 0; j < p->grad.size(); ++j)
-                    recompute_diff = std::max(recompute_diff, std::abs(p->grad[j] - grads[pi][j]) / (1 + std::abs(grads[pi][j])));
-                ++pi;
+            check_flow_gradient(small_config(name, K), B, N);
+        }
+    }
+}
+
+TEST_CASE("whole-flow NLL gradient at contexts 4 and 17 (K = 2, double)", "[flow][grad][context]") {
+    for (int tau : {4, 17}) {
+        for (std::string name : {"compact", "baseline", "lstm", "wen2021"}) {
+            DYNAMIC_SECTION(name << " context " << tau) {
+                const bool wen = name == "wen2021";
+                const int K = (wen && std::getenv("FLOWSTYLE_SANITIZED")) ? 1 : 2;
+                FlowConfig c = small_config(name, K).with_context(tau).value();
+                if (wen) c.d_ff = 32;   // the width is 31 + 66 tau + 3 (1156 at 17): a narrow feed-forward keeps it quick
+                REQUIRE(c.context == tau);
+                // two predicted frames per row window (row models), five per wen2021 sequence (W = 3)
+                check_flow_gradient(c, wen ? 2 : 3, tau + (wen ? 5 : 2));
             }
-            CHECK(recompute_diff <= 1e-12);
-            // numeric, a few entries of every trainable tensor
-            std::mt19937_64 pick(1);
-            double worst = 0;
-            int checked = 0;
-            pi = 0;
-            for (auto* p : m.parameters()) {
-                const auto& gr = grads[pi++];
-                if (!p->trainable) continue;
-                const int samples = name == "wen2021" ? 1 : 3;
-                for (int s = 0; s < samples; ++s) {
-                    const size_t j = pick() % p->value.size();
-                    // 5-point central difference: truncation O(eps^4), rounding ~1e-10 here
-                    const double keep = p->value[j], eps = 1e-4;
-                    auto at = [&](double v) {
-                        p->value[j] = v;
-                        m.parameters_changed();
-                        return m.nll(b, false);
-                    };
-                    const double num = (-at(keep + 2 * eps) + 8 * at(keep + eps) - 8 * at(keep - eps) + at(keep - 2 * eps)) / (12 * eps);
-                    p->value[j] = keep;
-                    m.parameters_changed();
-                    const double err = std::abs(num - gr[j]) / (std::max(std::abs(num), std::abs(gr[j])) + 1e-3);
-                    INFO(p->name << "[" << j << "]: analytic " << gr[j] << ", numeric " << num);
-                    CHECK(err < 1e-6);
-                    worst = std::max(worst, err);
-                    ++checked;
-                }
-            }
-            WARN(name << ": " << checked << " gradient entries checked, worst relative error " << worst);
         }
     }
 }

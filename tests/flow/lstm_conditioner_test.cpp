@@ -100,6 +100,11 @@ TEST_CASE("lstm conditioner: backward through time matches finite differences", 
     check_backward_through_time(kDefaultContextFrames);
 }
 
+TEST_CASE("lstm conditioner: backward through time at contexts 4 and 17", "[flow][grad][lstm][context]") {
+    for (int tau : {4, 17})
+        DYNAMIC_SECTION("context " << tau) { check_backward_through_time(tau); }
+}
+
 TEST_CASE("lstm conditioner: rows are independent, and the context reaches the output", "[flow][lstm]") {
     Case c = make_case(4, 8, 8, 3);
     c.loss();

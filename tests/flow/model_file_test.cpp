@@ -29,10 +29,11 @@ struct TempDir {
     std::string file(const std::string& name) const { return (path / name).string(); }
 };
 
-FlowConfig tiny_config(const std::string& conditioner = "compact") {
+FlowConfig tiny_config(const std::string& conditioner = "compact", int context = fs::kDefaultContextFrames) {
     auto c = conditioner == "lstm"
-                 ? FlowConfig::from_json({{"conditioner", "lstm"}, {"steps", 2}, {"d_model", 16}, {"d_ff", 32}})
-                 : FlowConfig::from_json({{"conditioner", conditioner}, {"steps", 2}, {"d_model", 16}, {"heads", 2}, {"d_ff", 32}});
+                 ? FlowConfig::from_json({{"conditioner", "lstm"}, {"steps", 2}, {"d_model", 16}, {"d_ff", 32}, {"context", context}})
+                 : FlowConfig::from_json({{"conditioner", conditioner}, {"steps", 2}, {"d_model", 16}, {"heads", 2}, {"d_ff", 32},
+                                          {"context", context}});
     REQUIRE(c.ok());
     return *c;
 }
@@ -46,8 +47,8 @@ fs::Standardization some_stats() {
 }
 
 // A model whose every tensor (buffers too) holds distinct non-default values.
-FlowModel perturbed_model(uint64_t seed, const std::string& conditioner = "compact") {
-    auto m = FlowModel::create(tiny_config(conditioner), seed);
+FlowModel perturbed_model(uint64_t seed, const std::string& conditioner = "compact", int context = fs::kDefaultContextFrames) {
+    auto m = FlowModel::create(tiny_config(conditioner, context), seed);
     REQUIRE(m.ok());
     fs::Rng rng(seed);
     for (Parameter* p : m->parameters()) {
@@ -89,10 +90,11 @@ std::string load_error(const std::string& bytes, const TempDir& dir, const std::
 }  // namespace
 
 TEST_CASE("model file round trip is bit-identical", "[model_file]") {
-    for (std::string conditioner : {"compact", "lstm"}) {
-        DYNAMIC_SECTION(conditioner) {
+    for (auto [conditioner, context] : {std::pair<std::string, int>{"compact", 10}, {"lstm", 10}, {"compact", 20}}) {
+        DYNAMIC_SECTION(conditioner << " context " << context) {
             TempDir dir;
-            FlowModel m = perturbed_model(3, conditioner);
+            FlowModel m = perturbed_model(3, conditioner, context);
+            REQUIRE(m.context() == context);
             TrainingMeta meta;
             meta.steps = 42;
             meta.epochs = 1.25;
@@ -106,6 +108,7 @@ TEST_CASE("model file round trip is bit-identical", "[model_file]") {
             auto loaded = load_model(path);
             REQUIRE(loaded.ok());
             CHECK(loaded->model.config().to_json() == m.config().to_json());
+            CHECK(loaded->model.context() == context);
             CHECK(loaded->model.initialized());
             auto a = m.parameters();
             auto b = loaded->model.parameters();
@@ -131,11 +134,12 @@ TEST_CASE("model file round trip is bit-identical", "[model_file]") {
             CHECK(loaded->meta.note == "round trip");
 
             // The loaded model computes the same thing.
-            std::vector<float> poses(2 * 11 * 63), controls(2 * 11 * 3);
+            const int N = context + 1;
+            std::vector<float> poses(size_t(2 * N * 63)), controls(size_t(2 * N * 3));
             fs::Rng rng(5);
             for (float& v : poses) v = static_cast<float>(rng.uniform() * 2 - 1);
             for (float& v : controls) v = static_cast<float>(rng.uniform() * 2 - 1);
-            WindowBatch wb{2, 11, poses.data(), controls.data()};
+            WindowBatch wb{2, N, poses.data(), controls.data()};
             CHECK(loaded->model.nll(wb, false) == m.nll(wb, false));
 
             // Encoding the loaded model again gives the same bytes.
@@ -152,6 +156,36 @@ TEST_CASE("model file round trip is bit-identical", "[model_file]") {
             CHECK(c->skeleton.names[20] == "Toes_R");
         }
     }
+}
+
+TEST_CASE("a model file from before the context was configurable (no 'context' key) loads as context 10", "[model_file][context]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(6);
+    auto c = contents_of(m, some_stats(), TrainingMeta{});
+    REQUIRE(c.config.at("context") == 10);
+    c.config.erase("context");
+    const std::string path = dir.file("old.fsm");
+    REQUIRE(fs::write_file_atomic(path, encode_model_file(c)).ok());
+    auto loaded = load_model(path);
+    REQUIRE(loaded.ok());
+    CHECK(loaded->model.context() == fs::kDefaultContextFrames);
+    CHECK(loaded->model.config().to_json() == m.config().to_json());
+    auto a = m.parameters(), b = loaded->model.parameters();
+    REQUIRE(a.size() == b.size());
+    for (size_t i = 0; i < a.size(); ++i) CHECK(a[i]->value == b[i]->value);
+}
+
+TEST_CASE("a context-20 file's tensors must have its shapes", "[model_file][context]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(7, "compact", 20);
+    auto c = contents_of(m, some_stats(), TrainingMeta{});
+    c.config["context"] = 10;   // the tensors (pos: 21 x 16) are a context-20 model's
+    const std::string path = dir.file("mixed.fsm");
+    REQUIRE(fs::write_file_atomic(path, encode_model_file(c)).ok());
+    auto r = load_model(path);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().file == path);
+    CHECK(r.error().message.find("pos") != std::string::npos);
 }
 
 TEST_CASE("a truncated model file is a clear error", "[model_file]") {

@@ -51,6 +51,44 @@ TEST_CASE("self-transfer with init from the clip reproduces the clip", "[style]"
     CHECK(werr < 2e-3);
 }
 
+TEST_CASE("at context 20 self-transfer reproduces the clip, in chunks too, and 20-frame clips are refused", "[style][context]") {
+    Fixture fx = make_fixture(7, 20);
+    REQUIRE(fx.model.context() == 20);
+    std::vector<fs::CanonicalMotion> parts;
+    fs::style::TransferOptions opt;
+    opt.chunk_frames = 7;   // chunks seeded with the previous chunk's last 20 poses
+    opt.on_frames = [&](const fs::CanonicalMotion& m) { parts.push_back(m); };
+    auto r = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip, opt);
+    REQUIRE(r.ok());
+    const fs::PoseFeatures want = standardized(fx, fx.clip);
+    REQUIRE(r->poses_std.size() == want.poses.size());
+    const float err = max_abs_diff(r->poses_std.data(), want.poses.data(), want.poses.size());
+    INFO("max |x - x_S| (standardized) = " << err);
+    CHECK(err < 1e-3f);
+    // the synthesized poses re-encode to the latents they came from (the style's own)
+    auto enc = fs::style::encode_style(fx.model, fx.stats, fx.clip);
+    REQUIRE(enc.ok());
+    CHECK(enc->frames == fx.clip.num_frames - 20);
+    const std::vector<float> z = reencode(fx, *r, fx.clip);
+    CHECK(max_abs_diff(z.data(), enc->z.data(), z.size()) < 1e-3f);
+    REQUIRE(parts.size() > 1);
+    for (const fs::CanonicalMotion& m : parts) {
+        double d = 0;
+        for (size_t i = 0; i < m.positions.size(); ++i) d = std::max(d, (m.positions[i] - r->motion.positions[i]).norm());
+        CHECK(d == 0.0);
+    }
+
+    auto shortest = fs::style::encode_style(fx.model, fx.stats, head_of(fx.clip, 21));
+    REQUIRE(shortest.ok());
+    CHECK(shortest->frames == 1);
+    auto short_style = fs::style::encode_style(fx.model, fx.stats, head_of(fx.clip, 20));
+    REQUIRE_FALSE(short_style.ok());
+    CHECK(short_style.error().message.find("the model needs more than 20") != std::string::npos);
+    auto short_content = fs::style::synthesize_content(fx.model, fx.stats, *enc, head_of(fx.clip, 20));
+    REQUIRE_FALSE(short_content.ok());
+    CHECK(short_content.error().message.find("content clip") != std::string::npos);
+}
+
 TEST_CASE("a shorter style clip's latents are cycled", "[style]") {
     Fixture fx = make_fixture();
     const int tau = fx.model.context(), L = 23;

@@ -144,6 +144,46 @@ TEST_CASE("resume continues exactly: 2N steps == N + checkpoint + N", "[trainer]
     CHECK(with_test >= 2);
 }
 
+TEST_CASE("a model with 20 frames of context trains on 21-frame samples and resumes exactly", "[trainer][resume][context]") {
+    TempDir dir;
+    Dataset d = test::synthetic_dataset(6, 50, 2);   // clips 0-2, 4, 5 train; clip 3 is held out
+    const flow::FlowConfig cfg = tiny_config().with_context(20).value();
+    const int N = 3;
+    TrainOptions o = quiet(2 * N);
+    o.seed = 5;
+    o.eval_every_epochs = 0.5;
+    auto a = Trainer::create(new_model(cfg, 3), d, o);
+    REQUIRE(a.ok());
+    CHECK(a->model().context() == 20);
+    CHECK(a->sampler().length() == 21);
+    CHECK(a->sampler().num_windows() == 5 * 30);
+    CHECK(a->steps_per_epoch() == 5);   // 150 predictable frames / 32 per step, rounded up
+    auto ra = a->run();
+    REQUIRE(ra.ok());
+    CHECK(ra->steps == 2 * N);
+    CHECK(ra->test.frames == 30);       // the held-out clip's frames after its first 20
+    CHECK(std::isfinite(ra->test.nll_per_dim));
+
+    TrainOptions o1 = o;
+    o1.max_steps = N;
+    o1.checkpoint = dir.file("ckpt");
+    auto b = Trainer::create(new_model(cfg, 3), d, o1);
+    REQUIRE(b.ok());
+    REQUIRE(b->run().ok());
+    TrainOptions o2 = o1;
+    o2.max_steps = 2 * N;
+    auto c = Trainer::resume(o1.checkpoint, d, o2);
+    REQUIRE(c.ok());
+    CHECK(c->model().context() == 20);
+    CHECK(c->state().step == N);
+    REQUIRE(c->run().ok());
+    CHECK(same_parameters(a->model(), c->model()));
+    CHECK((a->optimizer().m == c->optimizer().m));
+    CHECK((a->optimizer().v == c->optimizer().v));
+    CHECK(a->state().rng == c->state().rng);
+    CHECK(a->state().last_test_nll == c->state().last_test_nll);
+}
+
 TEST_CASE("resume refuses a different dataset and a corrupted checkpoint", "[trainer][resume]") {
     TempDir dir;
     Dataset d = test::synthetic_dataset(6, 50, 2);

@@ -1,10 +1,11 @@
-// flowstyle-cli bench flow [--config NAME] [--threads N] [--quick] [--only train|inference] [--json]
+// flowstyle-cli bench flow [--config NAME] [--context N] [--threads N] [--quick] [--only train|inference] [--json]
 // Speed of the flow with the same `what` names and workloads as the peer's bench.py:
 //   train_step  frames/s through forward + backward + Adam at the configuration's batch
 //               (compact/baseline: 256 frames; wen2021: 100 windows x 22 predicted frames,
 //               with clip-by-value 5, clip-by-norm 100 and the Noam warm-up), random data;
 //   encode      frames/s, one 310-frame clip (300 predicted frames) in one call;
 //   synthesize  frames/s, 300 frames autoregressively at batch 1 (wen2021: K/V cache).
+// --context N: the configuration with N frames of context (FlowConfig::with_context).
 // min/median/max are rates over the repeats; train_step also reports the sustained
 // GFLOP/s (forward FLOPs per frame x 3 for forward + backward; x 4 when the backward
 // recomputes each step's conditioner). "isa" is the compile target, "kernels" the row
@@ -86,6 +87,7 @@ std::vector<float> randn(std::mt19937_64& g, size_t n) {
 struct Options {
     std::string config = "compact", only;
     int threads = 2;
+    int context = 0;   // 0: the configuration's
     bool json = false, quick = false;
 };
 
@@ -94,6 +96,8 @@ int run_bench_flow(const Options& o) {
     const int threads = o.threads;
     const std::string& only = o.only;
     auto cfg = flow::FlowConfig::named(o.config);
+    if (!cfg) return usage_error(cfg.error().str());
+    if (o.context > 0) cfg = cfg->with_context(o.context);
     if (!cfg) return usage_error(cfg.error().str());
     const flow::FlowConfig& c = cfg.value();
     // Sequence configurations (wen2021) train on windows of train_frames: fewer, heavier
@@ -182,6 +186,8 @@ int run_bench_flow(const Options& o) {
 
 void declare_bench_flow(CLI::App& app, Options& o) {
     app.add_option("--config", o.config, "compact|wen2021|baseline|FILE.json")->capture_default_str();
+    app.add_option("--context", o.context, "frames of context (default: the configuration's)")
+        ->check(integer_in(1, kMaxContextFrames));
     add_threads(app, o.threads);
     app.add_flag("--quick", o.quick, "fewer repeats, 100 inference frames");
     app.add_option("--only", o.only, "one half of the benchmark (default: both)")

@@ -1,10 +1,12 @@
-// flowstyle-cli train --data PATH... --out model.fsm [--config NAME|FILE.json]
+// flowstyle-cli train --data PATH... --out model.fsm [--config NAME|FILE.json] [--context N]
 //     [--minutes M | --epochs E | --steps S] [--resume] [--seed S] [--threads N] [--log train.csv]
 // Trains a flow by maximum likelihood (core/train/trainer.h). PATH is a features directory
 // (poses.npy ...) or BVH files/folders, whose features are cached in <out>.features/.
 // Checkpoints go to <out>.ckpt every --checkpoint-every seconds (300; 0 = only at the end),
 // at the end and on Ctrl+C (exit status 130). Budgets are totals over a run and its
 // resumptions; --minutes counts time in training steps (default: 10 minutes, as train.py).
+// --context N gives the model N frames of context instead of the configuration's (it fixes
+// the model's shapes: --resume continues the checkpoint's and refuses another).
 // Under `mpirun -np N` (a build with MPI) the N processes train one model data-parallel:
 // --batch is the global batch, split over the ranks; rank 0 writes and reports.
 // --grad-shards R fixes the gradient's summation order (core/train/data_parallel.h): one
@@ -45,6 +47,7 @@ struct Options {
     std::vector<const CLI::Option*> budget_options;
     bool resume = false, json = false, quiet = false;
     int threads = 2;
+    int context = 0;            // 0: the configuration's
     uint64_t seed = 0;
     double pose_noise_mm = 0;   // -> train.pose_noise_m
     train::TrainOptions train;
@@ -87,6 +90,10 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
 
     auto config = flow::FlowConfig::named(config_name);
     if (!config) return usage_error(config.error().str());
+    if (o.context > 0) {
+        config = config->with_context(o.context);
+        if (!config) return usage_error("train: --context " + std::to_string(o.context) + ": " + config.error().str());
+    }
 
     // Data.
     const std::string cache = o.cache.empty() ? out + ".features" : o.cache;
@@ -104,7 +111,8 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
         for (size_t i = 0; i < data->skipped.size() && i < 5; ++i)
             std::fprintf(stderr, "  skipped %s\n", data->skipped[i].c_str());
     }
-    opt.note = "flowstyle-cli train --config " + config_name + " --data";
+    opt.note = "flowstyle-cli train --config " + config_name +
+               (o.context > 0 ? " --context " + std::to_string(o.context) : std::string()) + " --data";
     for (const auto& p : data_paths) opt.note += " " + p;
 
     // Model and trainer.
@@ -120,6 +128,9 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
         return train::Trainer::create(std::move(model).value(), *data, opt);
     }();
     if (!trainer) return fail(trainer.error().str());
+    if (resume && o.context > 0 && trainer->model().context() != o.context)
+        return usage_error("train: --context " + std::to_string(o.context) + " differs from the checkpoint's context (" +
+                           std::to_string(trainer->model().context()) + " frames); a resumed run keeps its model's");
     if (resume && o.config_option->count() > 0 && trainer->model().config().to_json() != config->to_json() && !quiet)
         std::fprintf(stderr, "note: --resume continues the checkpoint's configuration '%s'; --config is ignored\n",
                      trainer->model().config().name.c_str());
@@ -168,6 +179,8 @@ void declare_train(CLI::App& app, Options& o) {
     app.add_option("--data", o.data_paths, "BVH files or folders, or one features directory")->required();
     add_out(app, o.out, "model.fsm: the trained model (atomic)");
     o.config_option = app.add_option("--config", o.config_name, "compact|wen2021|baseline|lstm|FILE.json")->capture_default_str();
+    app.add_option("--context", o.context, "frames of context tau (default: the configuration's, 10)")
+        ->check(integer_in(1, kMaxContextFrames));
     o.budget_options = {
         app.add_option("--minutes", o.train.max_minutes, "budget in training minutes (default: 10)")->check(number_in(0, inf, true, true)),
         app.add_option("--epochs", o.train.max_epochs, "budget in epochs")->check(number_in(0, inf, true, true)),

@@ -1,11 +1,13 @@
-// flowstyle-cli bench flow [--config NAME] [--threads N] [--quick] [--only train|inference|synthesize]
-//                          [--precision fp32|bf16] [--synthesis fast|generic] [--json]
+// flowstyle-cli bench flow [--config NAME] [--context N] [--threads N] [--quick]
+//                          [--only train|inference|synthesize] [--precision fp32|bf16]
+//                          [--synthesis fast|generic] [--json]
 // Speed of the flow with the same `what` names and workloads as the peer's bench.py:
 //   train_step  frames/s through forward + backward + Adam at the configuration's batch
 //               (compact/baseline: 256 frames; wen2021: 100 windows x 22 predicted frames,
 //               with clip-by-value 5, clip-by-norm 100 and the Noam warm-up), random data;
 //   encode      frames/s, one 310-frame clip (300 predicted frames) in one call;
 //   synthesize  frames/s, 300 frames autoregressively at batch 1 (wen2021: K/V cache).
+// --context N: the configuration with N frames of context (FlowConfig::with_context).
 // min/median/max are rates over the repeats; train_step also reports the sustained
 // GFLOP/s (forward FLOPs per frame x 3 for forward + backward; x 4 when the backward
 // recomputes each step's conditioner). "isa" is the compile target, "kernels" the row
@@ -92,6 +94,7 @@ std::vector<float> randn(std::mt19937_64& g, size_t n) {
 struct Options {
     std::string config = "compact", only, precision = "fp32", synthesis = "fast";
     int threads = 2;
+    int context = 0;   // 0: the configuration's
     bool json = false, quick = false;
 };
 
@@ -100,6 +103,8 @@ int run_bench_flow(const Options& o) {
     const int threads = o.threads;
     const std::string& only = o.only;
     auto cfg = flow::FlowConfig::named(o.config);
+    if (!cfg) return usage_error(cfg.error().str());
+    if (o.context > 0) cfg = cfg->with_context(o.context);
     if (!cfg) return usage_error(cfg.error().str());
     const flow::FlowConfig& c = cfg.value();
     // Sequence configurations (wen2021) train on windows of train_frames: fewer, heavier
@@ -122,7 +127,7 @@ int run_bench_flow(const Options& o) {
     }
 
     if (only.empty() || only == "train") {
-        const int B = c.batch, N = c.frames_per_sample(), P = N - kContextFrames;
+        const int B = c.batch, N = c.frames_per_sample(), P = N - c.context;
         std::vector<std::vector<float>> xs, us;
         for (int i = 0; i < (seq ? 2 : 4); ++i) {
             xs.push_back(randn(g, size_t(B) * N * 63));
@@ -164,7 +169,7 @@ int run_bench_flow(const Options& o) {
                 for (auto& v : p->value) v = s * d(g);
             }
         m.parameters_changed();
-        const int F = quick ? 100 : 300, N = F + kContextFrames;
+        const int F = quick ? 100 : 300, N = F + c.context;
         auto x = randn(g, size_t(N) * 63), u = randn(g, size_t(N) * 3), z = randn(g, size_t(F) * 63);
         std::vector<float> zo(size_t(F) * 63), xo(size_t(N) * 63);
         std::vector<float> lp(static_cast<size_t>(F));
@@ -200,6 +205,8 @@ int run_bench_flow(const Options& o) {
 
 void declare_bench_flow(CLI::App& app, Options& o) {
     app.add_option("--config", o.config, "compact|wen2021|baseline|FILE.json")->capture_default_str();
+    app.add_option("--context", o.context, "frames of context (default: the configuration's)")
+        ->check(integer_in(1, kMaxContextFrames));
     add_threads(app, o.threads);
     app.add_flag("--quick", o.quick, "fewer repeats, 100 inference frames");
     app.add_option("--only", o.only, "one half of the benchmark, or only synthesize (default: both)")

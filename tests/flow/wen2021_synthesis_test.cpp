@@ -25,7 +25,7 @@ namespace {
 struct WenCase {
     BasicFlowModel<float> m;
     std::vector<float> x, c, z;
-    static constexpr int Tn = 14, N = kTau + Tn;
+    static constexpr int Tn = 14, N = kDefaultContextFrames + Tn;
 };
 WenCase wen_case(uint64_t seed) {
     FlowConfig fc = FlowConfig::named("wen2021").value();
@@ -78,7 +78,7 @@ TEST_CASE("wen2021 fast fp32 synthesis equals the generic cached path, at any th
     CHECK(one == two);   // bit-identical: columns are split, never re-summed
     CHECK(one == three);
     // The first tau rows are the initial poses.
-    CHECK(std::equal(one.begin(), one.begin() + kTau * kD, w.x.begin()));
+    CHECK(std::equal(one.begin(), one.begin() + kDefaultContextFrames * kD, w.x.begin()));
     // Weight bytes: 3 steps x (2 layers x (3d^2 + d^2 + 2 d F) + 64 d) at 4 bytes, padded
     // to 32 columns (3d = 2082 -> 2112, d -> 704, F = 40 -> 64).
     const int64_t d_ = 694;

@@ -21,7 +21,7 @@ fs::PoseFeatures standardized(const Fixture& fx, const fs::CanonicalMotion& m) {
 // z of synthesized poses under the content's controls: must equal the latents fed in.
 std::vector<float> reencode(const Fixture& fx, const fs::style::StyleResult& r, const fs::CanonicalMotion& content) {
     fs::PoseFeatures c = standardized(fx, content);
-    const int tau = fs::kContextFrames, n = c.num_frames;
+    const int tau = fx.model.context(), n = c.num_frames;
     std::vector<float> z(static_cast<size_t>(n - tau) * kPoseDim), lp(static_cast<size_t>(n - tau));
     REQUIRE(fx.model.encode(r.poses_std.data(), c.controls.data(), n, z.data(), lp.data()));
     return z;
@@ -53,9 +53,47 @@ TEST_CASE("self-transfer with init from the clip reproduces the clip", "[style]"
     CHECK(werr < 2e-3);
 }
 
+TEST_CASE("at context 20 self-transfer reproduces the clip, in chunks too, and 20-frame clips are refused", "[style][context]") {
+    Fixture fx = make_fixture(7, "compact", 20);
+    REQUIRE(fx.model.context() == 20);
+    std::vector<fs::CanonicalMotion> parts;
+    fs::style::TransferOptions opt;
+    opt.chunk_frames = 7;   // chunks seeded with the previous chunk's last 20 poses
+    opt.on_frames = [&](const fs::CanonicalMotion& m) { parts.push_back(m); };
+    auto r = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip, opt);
+    REQUIRE(r.ok());
+    const fs::PoseFeatures want = standardized(fx, fx.clip);
+    REQUIRE(r->poses_std.size() == want.poses.size());
+    const float err = max_abs_diff(r->poses_std.data(), want.poses.data(), want.poses.size());
+    INFO("max |x - x_S| (standardized) = " << err);
+    CHECK(err < 1e-3f);
+    // the synthesized poses re-encode to the latents they came from (the style's own)
+    auto enc = fs::style::encode_style(fx.model, fx.stats, fx.clip);
+    REQUIRE(enc.ok());
+    CHECK(enc->frames == fx.clip.num_frames - 20);
+    const std::vector<float> z = reencode(fx, *r, fx.clip);
+    CHECK(max_abs_diff(z.data(), enc->z.data(), z.size()) < 1e-3f);
+    REQUIRE(parts.size() > 1);
+    for (const fs::CanonicalMotion& m : parts) {
+        double d = 0;
+        for (size_t i = 0; i < m.positions.size(); ++i) d = std::max(d, (m.positions[i] - r->motion.positions[i]).norm());
+        CHECK(d == 0.0);
+    }
+
+    auto shortest = fs::style::encode_style(fx.model, fx.stats, head_of(fx.clip, 21));
+    REQUIRE(shortest.ok());
+    CHECK(shortest->frames == 1);
+    auto short_style = fs::style::encode_style(fx.model, fx.stats, head_of(fx.clip, 20));
+    REQUIRE_FALSE(short_style.ok());
+    CHECK(short_style.error().message.find("the model needs more than 20") != std::string::npos);
+    auto short_content = fs::style::synthesize_content(fx.model, fx.stats, *enc, head_of(fx.clip, 20));
+    REQUIRE_FALSE(short_content.ok());
+    CHECK(short_content.error().message.find("content clip") != std::string::npos);
+}
+
 TEST_CASE("a shorter style clip's latents are cycled", "[style]") {
     Fixture fx = make_fixture();
-    const int tau = fs::kContextFrames, L = 23;
+    const int tau = fx.model.context(), L = 23;
     const fs::CanonicalMotion style = head_of(fx.clip, tau + L);
     auto enc = fs::style::encode_style(fx.model, fx.stats, style);
     REQUIRE(enc.ok());
@@ -87,7 +125,7 @@ TEST_CASE("zero initialise gives finite output starting from the mean pose", "[s
     auto r = fs::style::transfer_style(fx.model, fx.stats, style, fx.clip, opt);
     REQUIRE(r.ok());
     CHECK(progress.load() == 1.0f);
-    const int tau = fs::kContextFrames;
+    const int tau = fx.model.context();
     for (int i = 0; i < tau * kPoseDim; ++i) REQUIRE(r->poses_std[static_cast<size_t>(i)] == 0.0f);
     for (const auto& p : r->motion.positions) REQUIRE(p.allFinite());
     // The root floor point follows the content's trajectory.
@@ -134,7 +172,7 @@ TEST_CASE("cancel stops synthesis, short clips are refused", "[style]") {
     REQUIRE_FALSE(r.ok());
     CHECK(r.error().cancelled());
 
-    const int tau = fs::kContextFrames;
+    const int tau = fx.model.context();
     auto short_style = fs::style::encode_style(fx.model, fx.stats, head_of(fx.clip, tau));
     REQUIRE_FALSE(short_style.ok());
     CHECK(short_style.error().message.find("style clip") != std::string::npos);
@@ -315,7 +353,7 @@ TEST_CASE("a blend with one weight 1 equals that style, weights are normalised",
 
 TEST_CASE("style initialisation starts from the style clip's first poses", "[style][init]") {
     Fixture fx = make_fixture();
-    const int tau = fs::kContextFrames;
+    const int tau = fx.model.context();
     const fs::CanonicalMotion style = load_canonical("dataset-2_walk_exhausted_001.bvh");
     auto enc = fs::style::encode_style(fx.model, fx.stats, style);
     REQUIRE(enc.ok());
@@ -398,7 +436,7 @@ TEST_CASE("partial frames arrive per chunk, growing, equal to the final motion's
     opt.on_frames = [&](const fs::CanonicalMotion& m) { parts.push_back(m); };
     auto r = fs::style::synthesize_content(fx.model, fx.stats, *enc, fx.clip, opt);
     REQUIRE(r.ok());
-    const int tau = fs::kContextFrames, steps = fx.clip.num_frames - tau;
+    const int tau = fx.model.context(), steps = fx.clip.num_frames - tau;
     const bool chunked = fx.model.config().synthesis_chunkable();
     // One call per chunk but the last (that one is the result itself).
     REQUIRE(static_cast<int>(parts.size()) == (chunked ? (steps + 6) / 7 - 1 : 0));

@@ -8,6 +8,15 @@ get_filename_component(FLOWSTYLE_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLU
 set(FLOWSTYLE_SHARED_DIR ${FLOWSTYLE_SHARED_DIR} CACHE PATH "The read-only shared folder (data, bench, spec)")
 
 include(Catch)
+# CTest cuts a discovered name at ';' (a list separator): such a case would be listed under
+# half its name and never run. Refuse it at configure time, naming the file.
+file(GLOB_RECURSE ALL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${ALL_TEST_SOURCES})
+  file(STRINGS ${src} semicolon_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(semicolon_names)
+    message(FATAL_ERROR "${src}: a TEST_CASE name contains ';', which CTest would cut there: ${semicolon_names}")
+  endif()
+endforeach()
 # Every unit-test executable, for builds that run only those (the sanitizer build).
 add_custom_target(unit_tests)
 foreach(module common motion rig features flow train style analysis eval)

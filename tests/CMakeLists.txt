@@ -17,19 +17,36 @@ foreach(src ${ALL_TEST_SOURCES})
     message(FATAL_ERROR "${src}: a TEST_CASE name contains ';', which CTest would cut there: ${semicolon_names}")
   endif()
 endforeach()
+
+# What every test executable shares: the paths it finds data by, and one precompiled
+# tests/test_pch.h per build tree, made by the first test executable and reused by the
+# others (GCC takes it only where the definitions match): it saves about 3 s of each test
+# translation unit's compile, in the Release and the sanitizer tree alike.
+function(flowstyle_test_target target)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    FLOWSTYLE_SHARED_DIR="${FLOWSTYLE_SHARED_DIR}"
+    FLOWSTYLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FLOWSTYLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_options(${target} PRIVATE -Winvalid-pch)   # a header GCC cannot use is an error, not a slow build
+  get_property(owner GLOBAL PROPERTY FLOWSTYLE_TEST_PCH_OWNER)
+  if(owner)
+    target_precompile_headers(${target} REUSE_FROM ${owner})
+  else()
+    target_precompile_headers(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test_pch.h)
+    set_property(GLOBAL PROPERTY FLOWSTYLE_TEST_PCH_OWNER ${target})
+  endif()
+endfunction()
+
 # Every unit-test executable, for builds that run only those (the sanitizer build).
 add_custom_target(unit_tests)
 foreach(module common motion rig features flow train style analysis eval)
   file(GLOB MODULE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(MODULE_TESTS AND TARGET fs_${module})
     add_executable(test_${module} ${MODULE_TESTS} $<TARGET_OBJECTS:catch_main>)
+    flowstyle_test_target(test_${module})
     # Each module's tests link only that module (and what it depends on).
     target_link_libraries(test_${module} PRIVATE fs_${module} Catch2::Catch2)
-    target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_definitions(test_${module} PRIVATE
-      FLOWSTYLE_SHARED_DIR="${FLOWSTYLE_SHARED_DIR}"
-      FLOWSTYLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-      FLOWSTYLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES LABELS "unit;${module}")
     add_dependencies(unit_tests test_${module})
   endif()
@@ -39,6 +56,7 @@ endforeach()
 if(TARGET flowstyle_render)
   file(GLOB RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp)
   add_executable(test_render ${RENDER_TESTS} $<TARGET_OBJECTS:catch_main>)
+  flowstyle_test_target(test_render)
   target_link_libraries(test_render PRIVATE flowstyle_render Catch2::Catch2)
   catch_discover_tests(test_render TEST_PREFIX "render: " PROPERTIES LABELS "unit;render")
   add_dependencies(unit_tests test_render)
@@ -66,10 +84,8 @@ endif()
 if(TARGET fs_gui_logic)
   file(GLOB GUI_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*_test.cpp)
   add_executable(test_gui ${GUI_UNIT_TESTS} $<TARGET_OBJECTS:catch_main>)
+  flowstyle_test_target(test_gui)
   target_link_libraries(test_gui PRIVATE fs_gui_logic Catch2::Catch2)
-  target_include_directories(test_gui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
-  target_compile_definitions(test_gui PRIVATE FLOWSTYLE_SHARED_DIR="${FLOWSTYLE_SHARED_DIR}"
-    FLOWSTYLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" FLOWSTYLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   catch_discover_tests(test_gui TEST_PREFIX "gui: " PROPERTIES LABELS "unit;gui")
   add_dependencies(unit_tests test_gui)
   # The malformed BVH corpus (motion/bvh_malformed_cases.h) as files, for the GUI's

@@ -88,12 +88,8 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
     opt.interrupt = &g_interrupt;
     if (comm && comm->size() > 1) opt.comm = comm;
 
-    auto config = flow::FlowConfig::named(config_name);
-    if (!config) return usage_error(config.error().str());
-    if (o.context > 0) {
-        config = config->with_context(o.context);
-        if (!config) return usage_error("train: --context " + std::to_string(o.context) + ": " + config.error().str());
-    }
+    auto config = flow::FlowConfig::named(config_name, o.context);
+    if (!config) return usage_error("train: " + config.error().str());
 
     // Data.
     const std::string cache = o.cache.empty() ? out + ".features" : o.cache;
@@ -128,9 +124,9 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
         return train::Trainer::create(std::move(model).value(), *data, opt);
     }();
     if (!trainer) return fail(trainer.error().str());
-    if (resume && o.context > 0 && trainer->model().context() != o.context)
-        return usage_error("train: --context " + std::to_string(o.context) + " differs from the checkpoint's context (" +
-                           std::to_string(trainer->model().context()) + " frames); a resumed run keeps its model's");
+    if (resume) {
+        if (Status st = trainer->check_resumed_context(o.context); !st) return usage_error("train: --" + st.error().str());
+    }
     if (resume && o.config_option->count() > 0 && trainer->model().config().to_json() != config->to_json() && !quiet)
         std::fprintf(stderr, "note: --resume continues the checkpoint's configuration '%s'; --config is ignored\n",
                      trainer->model().config().name.c_str());

@@ -150,6 +150,14 @@ void train_section(AppState& app) {
     ImGui::SetNextItemWidth(-84.0f);
     ImGui::Combo("Config", &mp.config, kConfigs, IM_ARRAYSIZE(kConfigs));
     ImGui::SetNextItemWidth(-84.0f);
+    ImGui::BeginDisabled(mp.resume);
+    ImGui::SliderInt("Context", &mp.context, 1, kMaxContextFrames, "%d frames", ImGuiSliderFlags_AlwaysClamp);
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip(mp.resume ? "A resumed run keeps its model's context"
+                                    : "Frames of history each pose is predicted from (30 fps): a longer one holds a\n"
+                                      "style longer and trains slower (bench/results/style-context.md)");
+    ImGui::SetNextItemWidth(-84.0f);
     ImGui::SliderFloat("Minutes", &mp.minutes, 0.5f, 60.0f, "%.1f min", ImGuiSliderFlags_Logarithmic);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Time in training steps; a resumed run counts the time before it");
     ImGui::SetNextItemWidth(-164.0f);
@@ -231,6 +239,7 @@ void start_training(AppState& app) {
     r.folder = mp.train_folder.data();
     r.out = mp.train_out.data();
     r.config = kConfigs[std::clamp(mp.config, 0, static_cast<int>(IM_ARRAYSIZE(kConfigs)) - 1)];
+    r.context = mp.resume ? 0 : mp.context;
     r.minutes = mp.minutes;
     r.eval_every_epochs = mp.eval_every;
     r.resume = mp.resume;

@@ -7,6 +7,7 @@
 
 #include "app/gui/file_dialog.h"
 #include "app/gui/training_job.h"
+#include "core/common/feature_layout.h"
 #include "core/flow/model_file.h"
 
 #include <array>
@@ -22,6 +23,7 @@ struct ModelPanel {
     TrainingJob training;
     std::array<char, 1024> train_folder{}, train_out{};
     int config = 0;             // index into the configurations offered (compact, baseline, wen2021)
+    int context = kDefaultContextFrames;   // frames of context tau of a new model (a resumed one keeps its own)
     float minutes = 5.0f;       // training-step budget
     float eval_every = 0.25f;   // epochs between held-out evaluations
     long long max_steps = 0;    // > 0: a step budget as well (the command line's --train-steps)

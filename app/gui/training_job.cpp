@@ -26,7 +26,7 @@ Status check_training_request(const TrainingRequest& r) {
     if (!(r.eval_every_epochs > 0)) return make_error("the held-out evaluation cadence must be > 0 epochs");
     if (!(r.test_fraction > 0 && r.test_fraction < 1)) return make_error("the held-out fraction must be in (0, 1): the curve needs held-out clips");
     if (r.resume && !std::filesystem::exists(r.out + ".ckpt", ec)) return file_error(r.out + ".ckpt", "no checkpoint to resume from");
-    if (auto c = flow::FlowConfig::named(r.config); !c) return c.error();
+    if (auto c = flow::FlowConfig::named(r.config, r.context); !c) return c.error();
     return ok_status();
 }
 
@@ -76,7 +76,8 @@ Result<TrainingOutcome> run_training(const TrainingRequest& r, JobControl& contr
     opt.checkpoint_every_s = 60;
     opt.progress = false;   // the panel shows it; the terminal stays quiet
     opt.interrupt = &control.cancel;
-    opt.note = "flowstyle (editor) train --config " + r.config + " --data " + r.folder;
+    opt.note = "flowstyle (editor) train --config " + r.config +
+               (r.context > 0 ? " --context " + std::to_string(r.context) : std::string()) + " --data " + r.folder;
     opt.on_progress = [&](const train::ProgressInfo& p) {
         control.progress.store(static_cast<float>(std::clamp(p.fraction, 0.0, 1.0)), std::memory_order_relaxed);
         monitor.update([&](TrainingSnapshot& s) {
@@ -90,7 +91,7 @@ Result<TrainingOutcome> run_training(const TrainingRequest& r, JobControl& contr
         });
     };
 
-    auto config = flow::FlowConfig::named(r.config);
+    auto config = flow::FlowConfig::named(r.config, r.context);
     if (!config) return config.error();
     ThreadPool pool(std::max(r.threads, 1));
     Result<train::Trainer> trainer = [&]() -> Result<train::Trainer> {
@@ -100,6 +101,9 @@ Result<TrainingOutcome> run_training(const TrainingRequest& r, JobControl& contr
         return train::Trainer::create(std::move(model).value(), *data, opt);
     }();
     if (!trainer) return trainer.error();
+    if (r.resume) {
+        if (Status st = trainer->check_resumed_context(r.context); !st) return st.error();
+    }
     trainer->model().set_thread_pool(&pool);
     monitor.update([](TrainingSnapshot& s) { s.phase = "training"; });
     auto report = trainer->run();

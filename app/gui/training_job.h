@@ -25,6 +25,7 @@ struct TrainingRequest {
     std::string folder;            // BVH files (searched recursively) or a features directory
     std::string out;               // the model file; checkpoint <out>.ckpt, features cache <out>.features
     std::string config = "compact";   // FlowConfig::named: a name or a JSON file
+    int context = 0;               // frames of context tau (train --context); 0: the configuration's
     double minutes = 5;            // training-step time budget (the CLI's --minutes), > 0
     int64_t max_steps = 0;         // > 0: also stop after this many steps (total, as --steps)
     double eval_every_epochs = 0.25;   // held-out NLL cadence (the curve's points)
@@ -71,7 +72,7 @@ private:
     TrainingSnapshot s_;
 };
 
-// Validates the request (folder exists, out given, budget > 0, config known) before any
+// Validates the request (folder exists, out given, budget > 0, config and context known) before any
 // thread starts; the caller shows the Error.
 Status check_training_request(const TrainingRequest& r);
 

@@ -179,4 +179,12 @@ Result<FlowConfig> FlowConfig::named(const std::string& name_or_path) {
     return r;
 }
 
+Result<FlowConfig> FlowConfig::named(const std::string& name_or_path, int context) {
+    auto c = named(name_or_path);
+    if (!c || context == 0) return c;
+    auto r = c->with_context(context);
+    if (!r) return make_error("context " + std::to_string(context) + ": " + r.error().message);
+    return r;
+}
+
 }  // namespace fs::flow

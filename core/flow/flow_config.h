@@ -88,6 +88,9 @@ struct FlowConfig {
     static Result<FlowConfig> from_json(const nlohmann::json& j);
     // "compact", "wen2021", "baseline", "lstm", or a path to a JSON file.
     static Result<FlowConfig> named(const std::string& name_or_path);
+    // What a training starts from (train --config NAME --context N, the editor's Model
+    // panel): named(name_or_path) with `context` frames, or its own context when 0.
+    static Result<FlowConfig> named(const std::string& name_or_path, int context);
 };
 
 }  // namespace fs::flow

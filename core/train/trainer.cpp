@@ -154,6 +154,13 @@ Result<Trainer> Trainer::resume(const std::string& path, const Dataset& data, co
     return Trainer(std::move(impl));
 }
 
+Status Trainer::check_resumed_context(int asked) {
+    const int own = model().context();
+    if (asked == 0 || asked == own) return ok_status();
+    return make_error("context " + std::to_string(asked) + " differs from the checkpoint's context (" + std::to_string(own) +
+                      " frames); a resumed run keeps its model's");
+}
+
 flow::FlowModel& Trainer::model() { return impl_->model; }
 const TrainState& Trainer::state() const { return impl_->state; }
 const Adam& Trainer::optimizer() const { return impl_->adam; }

@@ -120,6 +120,9 @@ public:
     static Result<Trainer> create(flow::FlowModel model, const Dataset& data, const TrainOptions& options);
     // Continues from a checkpoint written by save_checkpoint on the same data.
     static Result<Trainer> resume(const std::string& checkpoint, const Dataset& data, const TrainOptions& options);
+    // A resumed run keeps its model's context: an error when `asked` (frames; 0 = any)
+    // is another.
+    Status check_resumed_context(int asked);
 
     Trainer(Trainer&&) noexcept;
     Trainer& operator=(Trainer&&) noexcept;

@@ -76,6 +76,39 @@ TEST_CASE("training requests are checked before a thread starts", "[training_job
     bad([](TrainingRequest& r) { r.test_fraction = 0; }, "held-out");
     bad([](TrainingRequest& r) { r.resume = true; }, "new.fsm.ckpt: no checkpoint");
     bad([](TrainingRequest& r) { r.config = "no-such-config"; }, "no-such-config");
+    bad([](TrainingRequest& r) { r.context = 121; }, "context 121");
+    bad([](TrainingRequest& r) { r.context = -1; }, "context -1");
+}
+
+TEST_CASE("a request's context is the model's; a resumed run keeps its own", "[training_job][context]") {
+    test::TempDir dir("training_job_test");
+    TrainingRequest r = tiny_request(dir);
+    r.context = 4;
+    r.max_steps = 2;
+    TrainingJob job;
+    REQUIRE(job.start(r).ok());
+    auto first = wait_for(job);
+    REQUIRE(first.ok());
+    auto m = flow::load_model(first->model_path);
+    REQUIRE(m.ok());
+    CHECK(m->model.context() == 4);
+    CHECK(m->meta.note.find("--context 4") != std::string::npos);
+
+    TrainingRequest other = r;
+    other.resume = true;
+    other.max_steps = 4;
+    other.context = 6;
+    REQUIRE(job.start(other).ok());   // the checkpoint's context is known only once it is read
+    auto refused = wait_for(job);
+    REQUIRE_FALSE(refused.ok());
+    CHECK(refused.error().str().find("context 6 differs from the checkpoint's context (4 frames)") != std::string::npos);
+
+    other.context = 0;   // the checkpoint's own
+    REQUIRE(job.start(other).ok());
+    auto resumed = wait_for(job);
+    REQUIRE(resumed.ok());
+    CHECK(resumed->steps == 4);
+    CHECK(flow::load_model(resumed->model_path)->model.context() == 4);
 }
 
 TEST_CASE("a training run writes a loadable model and a held-out curve", "[training_job]") {

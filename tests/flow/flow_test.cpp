@@ -125,11 +125,13 @@ TEST_CASE("log-det matches a numerical Jacobian (double)", "[flow][logdet]") {
     }
 }
 
-TEST_CASE("wen2021 cached synthesis equals recomputation, encode(synthesize(z)) = z", "[flow][synth]") {
-    // double, K = 2, W = 5 over 14 frames so the rings wrap
-    auto m = BasicFlowModel<double>::create(cfg("wen2021", 2, 5), 7).value();
+// double, K = 2, W = 5 over 14 frames so the rings wrap: the cached synthesis equals the
+// recomputation, and encode(synthesize(z)) = z.
+static void check_wen2021_cached_synthesis(int tau) {
+    auto m = BasicFlowModel<double>::create(cfg("wen2021", 2, 5).with_context(tau).value(), 7).value();
+    REQUIRE(m.config().d_model == 31 + 63 * tau + 3 * (tau + 1));
     std::mt19937_64 g(12);
-    const int Tn = 14, N = m.config().context + Tn;
+    const int Tn = 14, N = tau + Tn;
     auto x = randn<double>(g, size_t(4) * N * kD), c = randn<double>(g, size_t(N) * kDC * 4);
     m.data_init(BasicWindowBatch<double>{4, N, x.data(), c.data()});
     randomize_heads(m, 8, 0.05);
@@ -139,12 +141,16 @@ TEST_CASE("wen2021 cached synthesis equals recomputation, encode(synthesize(z)) 
     m.synthesize_uncached(z.data(), Tn, x.data(), c.data(), bref.data());
     double d = 0;
     for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - bref[i]));
-    WARN("cached vs uncached synthesis: max diff " << d);
+    INFO("cached vs uncached synthesis: max diff " << d);
     CHECK(d < 1e-10);
     m.encode(a.data(), c.data(), N, z2.data(), nullptr);
     double dz = 0;
     for (size_t i = 0; i < z.size(); ++i) dz = std::max(dz, std::abs(z[i] - z2[i]));
     CHECK(dz < 1e-10);
+}
+
+TEST_CASE("wen2021 cached synthesis equals recomputation, encode(synthesize(z)) = z", "[flow][synth]") {
+    check_wen2021_cached_synthesis(kDefaultContextFrames);
 }
 
 TEST_CASE("wen2021 windows at an absolute position: the PE follows it, modulo the trained positions", "[flow][positions]") {
@@ -267,27 +273,7 @@ TEST_CASE("at contexts 4 and 17 synthesis inverts the training path, the split-f
                 CHECK(three == out);
             }
         }
-        DYNAMIC_SECTION("wen2021 context " << tau) {
-            // double, K = 2, W = 5 over 14 frames so the rings wrap
-            auto m = BasicFlowModel<double>::create(cfg("wen2021", 2, 5).with_context(tau).value(), 7).value();
-            REQUIRE(m.config().d_model == 31 + 63 * tau + 3 * (tau + 1));
-            std::mt19937_64 g(12);
-            const int Tn = 14, N = tau + Tn;
-            auto x = randn<double>(g, size_t(4) * N * kD), c = randn<double>(g, size_t(N) * kDC * 4);
-            m.data_init(BasicWindowBatch<double>{4, N, x.data(), c.data()});
-            randomize_heads(m, 8, 0.05);
-            auto z = randn<double>(g, size_t(Tn) * kD);
-            std::vector<double> a(size_t(N) * kD), bref(size_t(N) * kD), z2(size_t(Tn) * kD);
-            m.synthesize(z.data(), Tn, x.data(), c.data(), a.data());
-            m.synthesize_uncached(z.data(), Tn, x.data(), c.data(), bref.data());
-            double d = 0;
-            for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - bref[i]));
-            CHECK(d < 1e-10);
-            m.encode(a.data(), c.data(), N, z2.data(), nullptr);
-            double dz = 0;
-            for (size_t i = 0; i < z.size(); ++i) dz = std::max(dz, std::abs(z[i] - z2[i]));
-            CHECK(dz < 1e-10);
-        }
+        DYNAMIC_SECTION("wen2021 context " << tau) { check_wen2021_cached_synthesis(tau); }
     }
 }
 

@@ -33,17 +33,22 @@ float max_abs_diff(const float* a, const float* b, size_t n) {
     return m;
 }
 
+// A self-transfer's standardized poses are the clip's own, up to float rounding.
+void check_reproduces_clip(const Fixture& fx, const fs::style::StyleResult& r) {
+    const fs::PoseFeatures want = standardized(fx, fx.clip);
+    REQUIRE(r.poses_std.size() == want.poses.size());
+    const float err = max_abs_diff(r.poses_std.data(), want.poses.data(), want.poses.size());
+    INFO("max |x - x_S| (standardized) = " << err);
+    CHECK(err < 1e-3f);
+}
+
 }  // namespace
 
 TEST_CASE("self-transfer with init from the clip reproduces the clip", "[style]") {
     Fixture fx = make_fixture();
     auto r = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip);
     REQUIRE(r.ok());
-    const fs::PoseFeatures want = standardized(fx, fx.clip);
-    REQUIRE(r->poses_std.size() == want.poses.size());
-    const float err = max_abs_diff(r->poses_std.data(), want.poses.data(), want.poses.size());
-    INFO("max |x - x_S| (standardized) = " << err);
-    CHECK(err < 1e-3f);
+    check_reproduces_clip(fx, *r);
     CHECK_FALSE(r->cycled);
     // World positions: the clip's own, up to float rounding of the features (metres).
     REQUIRE(r->motion.num_frames == fx.clip.num_frames);
@@ -62,11 +67,7 @@ TEST_CASE("at context 20 self-transfer reproduces the clip, in chunks too, and 2
     opt.on_frames = [&](const fs::CanonicalMotion& m) { parts.push_back(m); };
     auto r = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip, opt);
     REQUIRE(r.ok());
-    const fs::PoseFeatures want = standardized(fx, fx.clip);
-    REQUIRE(r->poses_std.size() == want.poses.size());
-    const float err = max_abs_diff(r->poses_std.data(), want.poses.data(), want.poses.size());
-    INFO("max |x - x_S| (standardized) = " << err);
-    CHECK(err < 1e-3f);
+    check_reproduces_clip(fx, *r);
     // the synthesized poses re-encode to the latents they came from (the style's own)
     auto enc = fs::style::encode_style(fx.model, fx.stats, fx.clip);
     REQUIRE(enc.ok());

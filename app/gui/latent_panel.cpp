@@ -30,7 +30,11 @@ void draw_latent_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(6.0f, 3.0f));   // compact: every control fits at 900 px
     ImGui::PushItemWidth(-label_w);
 
-    if (pca.k == 0) ImGui::TextDisabled("Principal directions appear once the library is embedded.");
+    if (pca.k == 0) {   // short, and wrapped on a narrow panel rather than cut off
+        ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+        ImGui::TextWrapped("PC sliders appear once the library is embedded.");
+        ImGui::PopStyleColor();
+    }
     for (int k = 0; k < std::min(pca.k, kLatentSliders); ++k) {
         char label[48];
         std::snprintf(label, sizeof(label), "PC%d  %4.1f%%", k + 1, 100.0 * pca.explained_variance_ratio[static_cast<size_t>(k)]);

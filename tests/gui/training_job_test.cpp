@@ -80,7 +80,7 @@ TEST_CASE("training requests are checked before a thread starts", "[training_job
     bad([](TrainingRequest& r) { r.context = -1; }, "context -1");
 }
 
-TEST_CASE("a request's context is the model's; a resumed run keeps its own", "[training_job][context]") {
+TEST_CASE("a request's context is the model's, and a resumed run keeps its own", "[training_job][context]") {
     test::TempDir dir("training_job_test");
     TrainingRequest r = tiny_request(dir);
     r.context = 4;

@@ -237,7 +237,7 @@ TEST_CASE("at contexts 4 and 17 synthesis inverts the training path, the split-f
     for (int tau : {4, 17}) {
         for (std::string name : {"compact", "baseline", "lstm"}) {
             DYNAMIC_SECTION(name << " context " << tau) {
-                const FlowConfig fc = cfg(name, 16).with_context(tau).value();
+                const FlowConfig fc = cfg(name, sanitized() ? 4 : 16).with_context(tau).value();   // sanitized: fewer steps
                 // Heads half as large as at context 10: a narrower context makes the MLP's
                 // first layer wider in its init (1 / sqrt(fan in)), and the 16 couplings'
                 // scales would grow the 30 frames without bound (the baseline at tau 4: 3e10).

@@ -169,10 +169,15 @@ void check_flow_gradient(const FlowConfig& c, int B, int N) {
     double worst = 0;
     int checked = 0;
     pi = 0;
+    // Sanitized builds (slow) check every fourth tensor once: the analytic pass above has
+    // already run every buffer under the sanitizers, the numeric one adds arithmetic only.
+    const bool sanitized = std::getenv("FLOWSTYLE_SANITIZED") != nullptr;
+    int tensor = 0;
     for (auto* p : m.parameters()) {
         const auto& gr = grads[pi++];
         if (!p->trainable) continue;
-        const int samples = name == "wen2021" ? 1 : 3;
+        if (sanitized && tensor++ % 4 != 0) continue;
+        const int samples = name == "wen2021" || sanitized ? 1 : 3;
         for (int s = 0; s < samples; ++s) {
             const size_t j = pick() % p->value.size();
             // 5-point central difference: truncation O(eps^4), rounding ~1e-10 here

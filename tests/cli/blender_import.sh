@@ -6,16 +6,10 @@
 # the bone names, frame count and frame rate are ours, and one joint's world position at
 # one frame matches our FK. Without Blender (not installable here) that part is skipped
 # with a notice. Usage: blender_import.sh BIN_DIR SHARED_DIR SOURCE_DIR
-set -u
-BIN="$1/flowstyle-cli"
-SRC="$3"
-T=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail() { echo "blender_import: FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/cli_test.bash" "$@"
 
 MODEL="$SRC/assets/models/flowstyle.fsm"
 [ -f "$MODEL" ] || fail "no shipped model at $MODEL"
-STYLE="$SRC/assets/clips/dataset-2_walk_elderly_001.bvh"
 RIGS="$SRC/tests/data/rigs"
 CONTENTS=("$SRC/assets/clips/dataset-2_walk_normal_001.bvh" "$RIGS/cmu31_120fps.bvh" "$RIGS/mixamo_fingers.bvh"
           "$RIGS/hik_4spine_inches_24fps.bvh" "$RIGS/blender_zup_metres_60fps.bvh" "$RIGS/kinect_one_spine.bvh"

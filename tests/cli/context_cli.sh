@@ -4,17 +4,8 @@
 # context frames is refused with an error naming the file; --resume refuses another
 # --context; a context out of range is a usage error.
 # Usage: context_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
-set -u
-BIN="$1/flowstyle-cli"
-SRC="$3"
-T=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail() { echo "context_cli: FAIL: $*" >&2; exit 1; }
-py() { /usr/bin/python3 -c "$1"; }
+source "$(dirname "$0")/cli_test.bash" "$@"
 
-STYLE="$SRC/assets/clips/dataset-2_walk_elderly_001.bvh"
-CONTENT="$SRC/assets/clips/dataset-2_walk_normal_001.bvh"
-OTHER="$SRC/assets/clips/dataset-2_walk_exhausted_001.bvh"
 COMMON="--batch 16 --test-fraction 0.34 --seed 2 --quiet"
 
 # 1. Train 3 steps at context 20 (the tiny dataset: three clips).

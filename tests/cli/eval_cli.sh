@@ -4,14 +4,7 @@
 # with every figure for the flow and the four baselines and the style space's silhouette and
 # CHI; usage errors exit 2.
 # Usage: eval_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
-set -u
-BIN="$1/flowstyle-cli"
-SHARED="$2"
-SRC="$3"
-T=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail() { echo "eval_cli: FAIL: $*" >&2; exit 1; }
-py() { /usr/bin/python3 -c "$1"; }
+source "$(dirname "$0")/cli_test.bash" "$@"
 # same A.bvh B.bvh: the motion values agree to 1e-3 (file units / degrees): float rounding
 # can differ between two syntheses from equal latents held at different addresses (SIMD).
 same() { /usr/bin/python3 - "$1" "$2" <<'PYEOF'

@@ -4,14 +4,7 @@
 # too short to encode, a model file of another version, codes files of the wrong shape or
 # dtype, bad options) fail with an error naming the file and write nothing.
 # Usage: space_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
-set -u
-BIN="$(cd "$1" && pwd)/flowstyle-cli"
-SHARED="$2"
-SRC="$3"
-T=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail() { echo "space_cli: FAIL: $*" >&2; exit 1; }
-py() { /usr/bin/python3 -c "$1"; }
+source "$(dirname "$0")/cli_test.bash" "$@"
 
 MODEL="$SRC/assets/models/flowstyle.fsm"
 [ -f "$MODEL" ] || { echo "space_cli: no shipped model at $MODEL; skipped"; exit 0; }

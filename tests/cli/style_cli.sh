@@ -4,18 +4,7 @@
 # count and rate, --json reports the style encoding; zero-init and random-style run; bad
 # inputs fail with an error naming the file and leave no output behind.
 # Usage: style_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
-set -u
-BIN="$1/flowstyle-cli"
-SHARED="$2"
-SRC="$3"
-T=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail() { echo "style_cli: FAIL: $*" >&2; exit 1; }
-py() { /usr/bin/python3 -c "$1"; }
-
-STYLE="$SRC/assets/clips/dataset-2_walk_elderly_001.bvh"
-CONTENT="$SRC/assets/clips/dataset-2_walk_normal_001.bvh"
-OTHER="$SRC/assets/clips/dataset-2_walk_exhausted_001.bvh"
+source "$(dirname "$0")/cli_test.bash" "$@"
 
 MODEL=""
 for m in "$SRC/assets/models/flowstyle.fsm" "$SRC"/assets/models/*.fsm; do

@@ -4,17 +4,12 @@
 # saves a checkpoint, corrupted and truncated model files give a clean error; the lstm
 # configuration trains, saves, loads, encodes and synthesizes.
 # Usage: train_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
-set -u
-BIN="$1/flowstyle-cli"
-SHARED="$2"
+source "$(dirname "$0")/cli_test.bash" "$@"
 D2="$SHARED/data/bandai/dataset-2"
 if [ ! -d "$D2" ]; then
   echo "train_cli: no $D2, skipped"
   exit 0
 fi
-T=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail() { echo "train_cli: FAIL: $*" >&2; exit 1; }
 json() { /usr/bin/python3 -c "import json,sys; d=json.loads(sys.stdin.read().strip().splitlines()[-1]); print(d$1)"; }
 
 CLIPS=""

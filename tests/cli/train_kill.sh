@@ -4,18 +4,12 @@
 # bit, as an uninterrupted run of the same steps, seed and thread count. Checkpoints are
 # written atomically, so a kill mid-write leaves the previous one readable.
 # Usage: train_kill.sh BIN_DIR SHARED_DIR SOURCE_DIR
-set -u
-BIN="$1/flowstyle-cli"
-SHARED="$2"
-SRC="$3"
+source "$(dirname "$0")/cli_test.bash" "$@"
 D2="$SHARED/data/bandai/dataset-2"
 if [ ! -d "$D2" ]; then
   echo "train_kill: no $D2, skipped"
   exit 0
 fi
-T=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail() { echo "train_kill: FAIL: $*" >&2; exit 1; }
 weights() { /usr/bin/python3 "$SRC/tests/cli/fsm_weights.py" "$1"; }
 
 CLIPS=""

@@ -5,16 +5,10 @@
 # count, and the default one-process run (one shard) agrees to rounding.
 # Skips with a notice where mpirun is missing or the CLI was built without MPI.
 # Usage: train_mpi.sh BIN_DIR SHARED_DIR SOURCE_DIR
-set -u
-BIN="$1/flowstyle-cli"
-SHARED="$2"
-SRC="$3"
+source "$(dirname "$0")/cli_test.bash" "$@"
 D2="$SHARED/data/bandai/dataset-2"
 if [ ! -d "$D2" ]; then echo "train_mpi: no $D2, skipped"; exit 0; fi
 if ! command -v mpirun >/dev/null; then echo "train_mpi: no mpirun (apt-get install openmpi-bin), skipped"; exit 0; fi
-T=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
-fail() { echo "train_mpi: FAIL: $*" >&2; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader OMPI_MCA_rmaps_base_oversubscribe=1
 MPIRUN="mpirun --oversubscribe -np 2"
 same() {   # A B what: bit-identical weights

@@ -7,7 +7,7 @@
 //               with clip-by-value 5, clip-by-norm 100 and the Noam warm-up), random data;
 //   encode      frames/s, one 310-frame clip (300 predicted frames) in one call;
 //   synthesize  frames/s, 300 frames autoregressively at batch 1 (wen2021: K/V cache).
-// --context N: the configuration with N frames of context (FlowConfig::with_context).
+// --context N: the configuration with N frames of context (FlowConfig::named(name, N)).
 // min/median/max are rates over the repeats; train_step also reports the sustained
 // GFLOP/s (forward FLOPs per frame x 3 for forward + backward; x 4 when the backward
 // recomputes each step's conditioner). "isa" is the compile target, "kernels" the row
@@ -102,9 +102,7 @@ int run_bench_flow(const Options& o) {
     const bool json = o.json, quick = o.quick;
     const int threads = o.threads;
     const std::string& only = o.only;
-    auto cfg = flow::FlowConfig::named(o.config);
-    if (!cfg) return usage_error(cfg.error().str());
-    if (o.context > 0) cfg = cfg->with_context(o.context);
+    auto cfg = flow::FlowConfig::named(o.config, o.context);
     if (!cfg) return usage_error(cfg.error().str());
     const flow::FlowConfig& c = cfg.value();
     // Sequence configurations (wen2021) train on windows of train_frames: fewer, heavier

@@ -107,9 +107,7 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
         for (size_t i = 0; i < data->skipped.size() && i < 5; ++i)
             std::fprintf(stderr, "  skipped %s\n", data->skipped[i].c_str());
     }
-    opt.note = "flowstyle-cli train --config " + config_name +
-               (o.context > 0 ? " --context " + std::to_string(o.context) : std::string()) + " --data";
-    for (const auto& p : data_paths) opt.note += " " + p;
+    opt.note = train::training_note("flowstyle-cli", config_name, o.context, data_paths);
 
     // Model and trainer.
     ThreadPool pool(threads);

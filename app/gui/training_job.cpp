@@ -76,8 +76,7 @@ Result<TrainingOutcome> run_training(const TrainingRequest& r, JobControl& contr
     opt.checkpoint_every_s = 60;
     opt.progress = false;   // the panel shows it; the terminal stays quiet
     opt.interrupt = &control.cancel;
-    opt.note = "flowstyle (editor) train --config " + r.config +
-               (r.context > 0 ? " --context " + std::to_string(r.context) : std::string()) + " --data " + r.folder;
+    opt.note = train::training_note("flowstyle (editor)", r.config, r.context, {r.folder});
     opt.on_progress = [&](const train::ProgressInfo& p) {
         control.progress.store(static_cast<float>(std::clamp(p.fraction, 0.0, 1.0)), std::memory_order_relaxed);
         monitor.update([&](TrainingSnapshot& s) {

@@ -11,7 +11,7 @@
 namespace fs::flow {
 
 bool Wen2021Synthesis::supports(const Wen2021Conditioner<float>::View& v, int tau) {
-    return tau >= 1 && v.cond == tau * kD + (tau + 1) * kDC && v.d_model == kDA + v.cond && v.heads > 0 &&
+    return tau >= 1 && v.cond == cond_width(tau) && v.d_model == wen2021_width(tau) && v.heads > 0 &&
            v.d_model % v.heads == 0 && v.layers >= 1 && v.window >= 1 && v.d_ff >= 1;
 }
 

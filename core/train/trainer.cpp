@@ -154,6 +154,15 @@ Result<Trainer> Trainer::resume(const std::string& path, const Dataset& data, co
     return Trainer(std::move(impl));
 }
 
+std::string training_note(const std::string& program, const std::string& config, int context,
+                          const std::vector<std::string>& data) {
+    std::string note = program + " train --config " + config;
+    if (context > 0) note += " --context " + std::to_string(context);
+    note += " --data";
+    for (const std::string& p : data) note += " " + p;
+    return note;
+}
+
 Status Trainer::check_resumed_context(int asked) {
     const int own = model().context();
     if (asked == 0 || asked == own) return ok_status();
@@ -204,7 +213,7 @@ Result<StepResult> Trainer::step() {
     const flow::FlowConfig& cfg = t.model.config();
     int64_t first_position = 0;
     if (cfg.causal_sequences() && cfg.positions > 0) {
-        const int predicted = t.frames() - cfg.context;
+        const int predicted = t.frames() - t.tau();
         Rng position_rng(t.state.seed * 0xD1B54A32D192ED03ull + static_cast<uint64_t>(t.state.step) + 1);
         first_position = static_cast<int64_t>(position_rng.below(static_cast<uint64_t>(cfg.positions - predicted + 1)));
     }

@@ -43,6 +43,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace fs::train {
 
@@ -90,7 +91,7 @@ struct TrainOptions {
     // them puts sub-millimetre variances on those directions: 0.25 mm of noise on a real
     // walk costs the shipped model 1.35 nats/dim (bench/results/pose-noise.md). 0 = off.
     double pose_noise_m = 0;
-    std::string note;              // stored in the model file's metadata
+    std::string note;              // stored in the model file's metadata (training_note())
 };
 
 struct TrainReport {
@@ -113,6 +114,12 @@ struct StepResult {
     double lr = 0;
     bool stop = false;             // a rank was interrupted: every rank stops after this step
 };
+
+// The model file's note of a training run: "<program> train --config C [--context N]
+// --data P...", as the command line and the editor's Model panel start one (context 0:
+// the configuration's, left out).
+std::string training_note(const std::string& program, const std::string& config, int context,
+                          const std::vector<std::string>& data);
 
 class Trainer {
 public:

@@ -20,7 +20,10 @@ TEST_CASE("HugePageVector aligns large buffers to 2 MiB and small ones to 64 byt
     for (int i = 0; i < 1 << 20; ++i) grown.push_back(float(i));   // reallocations cross the 2 MiB size
     CHECK(grown[123456] == 123456.0f);
     CHECK(reinterpret_cast<uintptr_t>(grown.data()) % (size_t(2) << 20) == 0);
-    HugePageVector<float> none;
-    none.assign(0, 0.0f);
-    CHECK(none.empty());
+    // a zero-size request still gets a pointer that free() takes
+    fs::flow::HugePageAllocator<float> alloc;
+    float* p = alloc.allocate(0);
+    CHECK(p != nullptr);
+    CHECK(reinterpret_cast<uintptr_t>(p) % 64 == 0);
+    alloc.deallocate(p, 0);
 }

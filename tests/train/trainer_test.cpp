@@ -397,3 +397,9 @@ TEST_CASE("wen2021 windows start at a position drawn per step: it changes traini
     Trainer c = trained_in_halves(config(64), d, o, dir.file("ckpt"));
     CHECK(same_parameters(a.model(), c.model()));
 }
+
+TEST_CASE("a training run's note is the command that starts it", "[trainer]") {
+    CHECK(training_note("flowstyle-cli", "compact", 0, {"a", "b c"}) == "flowstyle-cli train --config compact --data a b c");
+    CHECK(training_note("flowstyle (editor)", "w.json", 30, {"/clips"}) ==
+          "flowstyle (editor) train --config w.json --context 30 --data /clips");
+}

@@ -5,26 +5,13 @@
 
 namespace fs::render {
 
-MeshData make_sphere(int stacks, int slices) {
+MeshData make_quad() {
     MeshData m;
-    const float pi = std::numbers::pi_v<float>;
-    for (int i = 0; i <= stacks; ++i) {
-        const float v = static_cast<float>(i) / stacks;
-        const float theta = v * pi;   // 0 at +Y
-        for (int j = 0; j <= slices; ++j) {
-            const float phi = 2.0f * pi * static_cast<float>(j) / slices;
-            const glm::vec3 p(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
-            m.positions.push_back(p);
-            m.normals.push_back(p);
-        }
+    for (const glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(-1, 1), glm::vec2(1, 1)}) {
+        m.positions.emplace_back(c, 0.0f);
+        m.normals.emplace_back(0.0f, 0.0f, 1.0f);
     }
-    const uint32_t row = static_cast<uint32_t>(slices + 1);
-    for (uint32_t i = 0; i < static_cast<uint32_t>(stacks); ++i) {
-        for (uint32_t j = 0; j < static_cast<uint32_t>(slices); ++j) {
-            const uint32_t a = i * row + j, b = a + row;
-            m.indices.insert(m.indices.end(), {a, a + 1, b, b, a + 1, b + 1});
-        }
-    }
+    m.indices = {0, 1, 2, 2, 1, 3};
     return m;
 }
 

@@ -19,8 +19,8 @@ struct MeshData {
     std::vector<uint32_t> indices;   // triangles, counter-clockwise seen from outside
 };
 
-// Unit sphere at the origin.
-MeshData make_sphere(int stacks, int slices);
+// The square [-1, 1]^2 at z = 0, facing +z: two triangles (the skeleton's sphere impostors).
+MeshData make_quad();
 // Open cylinder of radius 1 from y = 0 to y = 1 (the ends are covered by joint spheres).
 MeshData make_cylinder(int slices);
 

@@ -94,6 +94,9 @@ void ShaderProgram::set(const char* name, const glm::vec3& v) const {
 void ShaderProgram::set(const char* name, const glm::vec4& v) const {
     glUniform4fv(glGetUniformLocation(id_, name), 1, glm::value_ptr(v));
 }
+void ShaderProgram::set(const char* name, const glm::mat3& m) const {
+    glUniformMatrix3fv(glGetUniformLocation(id_, name), 1, GL_FALSE, glm::value_ptr(m));
+}
 void ShaderProgram::set(const char* name, const glm::mat4& m) const {
     glUniformMatrix4fv(glGetUniformLocation(id_, name), 1, GL_FALSE, glm::value_ptr(m));
 }

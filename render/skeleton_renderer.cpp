@@ -2,15 +2,35 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace fs::render {
 
 namespace {
 
-constexpr const char* kVertex = R"(#version 330 core
+// The bones' shading and the joints' share one lighting (a hemisphere ambient, a key
+// light, a specular and a cool rim), given the world normal n and the direction v to the eye.
+constexpr const char* kLighting = R"(
+uniform vec3 u_light_dir;
+uniform float u_alpha;
+vec4 shade(vec3 n, vec3 v, vec3 color) {
+    vec3 l = normalize(u_light_dir);
+    float diffuse = max(dot(n, l), 0.0);
+    vec3 hemi = mix(vec3(0.20, 0.19, 0.18), vec3(0.52, 0.56, 0.64), 0.5 + 0.5 * n.y);
+    vec3 h = normalize(l + v);
+    float spec = pow(max(dot(n, h), 0.0), 40.0) * 0.30;
+    float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.22;
+    vec3 c = color * (0.55 * hemi + 0.70 * diffuse) + vec3(spec) + rim * vec3(0.55, 0.65, 0.85);
+    return vec4(c, u_alpha);
+}
+const vec3 kShadowColor = vec3(0.02, 0.02, 0.03);
+)";
+
+// Bones: the unit cylinder per instance, and its planar shadow.
+constexpr const char* kBoneVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
-// Per instance (one bone or one joint): model matrix, normal matrix columns, colour.
+// Per instance: model matrix, normal matrix columns, colour.
 layout(location = 2) in mat4 a_model;
 layout(location = 6) in vec4 a_normal0;
 layout(location = 7) in vec4 a_normal1;
@@ -37,32 +57,102 @@ void main() {
 }
 )";
 
-constexpr const char* kFragment = R"(#version 330 core
+constexpr const char* kBoneFragment = R"(
 in vec3 v_world;
 in vec3 v_normal;
 flat in vec3 v_color;
 uniform int u_shadow;
-uniform float u_alpha;
 uniform vec3 u_eye;
-uniform vec3 u_light_dir;
 out vec4 o_color;
 void main() {
     if (u_shadow != 0) {
-        o_color = vec4(0.02, 0.02, 0.03, u_alpha);
+        o_color = vec4(kShadowColor, u_alpha);
         return;
     }
-    vec3 n = normalize(v_normal);
-    vec3 l = normalize(u_light_dir);
-    vec3 v = normalize(u_eye - v_world);
-    float diffuse = max(dot(n, l), 0.0);
-    vec3 hemi = mix(vec3(0.20, 0.19, 0.18), vec3(0.52, 0.56, 0.64), 0.5 + 0.5 * n.y);
-    vec3 h = normalize(l + v);
-    float spec = pow(max(dot(n, h), 0.0), 40.0) * 0.30;
-    float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.22;
-    vec3 c = v_color * (0.55 * hemi + 0.70 * diffuse) + vec3(spec) + rim * vec3(0.55, 0.65, 0.85);
-    o_color = vec4(c, u_alpha);
+    o_color = shade(normalize(v_normal), normalize(u_eye - v_world), v_color);
 }
 )";
+
+// Joints: sphere impostors, a square per instance that the fragment shader turns into the
+// exact sphere (ray intersection, normal and depth). Why: a CPU rasteriser pays per
+// triangle, and tessellated joint spheres were 6 of every 7 triangles of a skeleton.
+// In the shadow pass the square is laid on the floor around the sphere's shadow, an
+// ellipse: semi-axis r across the light's horizontal direction, r sqrt(1 + |l.xz|^2 / l.y^2)
+// along it (the sphere's projection along l onto y = 0, as the bones' shadow projects).
+constexpr const char* kJointVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;   // square corner: x, y in {-1, 1}
+layout(location = 2) in mat4 a_model;      // scale = the radius, translation = the centre
+layout(location = 9) in vec4 a_color;
+uniform mat4 u_view_proj, u_view, u_proj;
+uniform int u_shadow;
+uniform vec3 u_light_dir;
+out vec3 v_ray;           // view space: the square's point, so a ray from the eye at 0
+out vec2 v_corner;        // the square's own coordinates, in [-1, 1]^2
+flat out vec3 v_centre;   // view space, metres
+flat out float v_radius;
+flat out vec3 v_color;
+void main() {
+    vec3 c = a_model[3].xyz;
+    float r = a_model[0][0];
+    v_corner = a_position.xy;
+    v_radius = r;
+    v_color = a_color.rgb;
+    if (u_shadow != 0) {
+        vec3 l = normalize(u_light_dir);
+        float ly = max(l.y, 0.05);
+        vec2 h = dot(l.xz, l.xz) > 1e-8 ? normalize(l.xz) : vec2(1.0, 0.0);
+        vec2 g = c.xz - l.xz * (max(c.y, 0.0) / ly);
+        float along = r * sqrt(1.0 + dot(l.xz, l.xz) / (ly * ly));
+        vec2 q = g + h * (a_position.x * along) + vec2(-h.y, h.x) * (a_position.y * r);
+        v_ray = vec3(0.0);
+        v_centre = vec3(0.0);
+        gl_Position = u_view_proj * vec4(q.x, 0.002, q.y, 1.0);
+        return;
+    }
+    vec3 cv = (u_view * vec4(c, 1.0)).xyz;
+    float d = max(length(cv), 1e-6);
+    vec3 f = cv / d;   // from the eye towards the centre
+    vec3 right = normalize(cross(f, abs(f.y) < 0.99 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
+    vec3 up = cross(right, f);
+    // A square facing the eye at the sphere's near side covers its outline: the outline's
+    // cone is (d - r) r / sqrt(d^2 - r^2) < r wide there.
+    vec3 p = f * max(d - r, 0.0) + (a_position.x * right + a_position.y * up) * r;
+    v_ray = p;
+    v_centre = cv;
+    gl_Position = u_proj * vec4(p, 1.0);
+}
+)";
+
+constexpr const char* kJointFragment = R"(
+in vec3 v_ray;
+in vec2 v_corner;
+flat in vec3 v_centre;
+flat in float v_radius;
+flat in vec3 v_color;
+uniform int u_shadow;
+uniform mat4 u_proj;
+uniform mat3 u_view_to_world;
+out vec4 o_color;
+void main() {
+    if (u_shadow != 0) {
+        if (dot(v_corner, v_corner) > 1.0) discard;
+        o_color = vec4(kShadowColor, u_alpha);
+        return;
+    }
+    vec3 d = normalize(v_ray);
+    float b = dot(d, v_centre);
+    vec3 m = v_centre - b * d;   // the ray's closest approach to the centre
+    float disc = v_radius * v_radius - dot(m, m);
+    if (disc < 0.0) discard;
+    vec3 hit = d * (b - sqrt(disc));
+    vec4 clip = u_proj * vec4(hit, 1.0);
+    gl_FragDepth = 0.5 + 0.5 * clip.z / clip.w;   // glDepthRange(0, 1)
+    o_color = shade(u_view_to_world * ((hit - v_centre) / v_radius), -(u_view_to_world * d), v_color);
+}
+)";
+
+// A fragment shader: the version line, the shared lighting, then its own body.
+std::string fragment_source(const char* body) { return std::string("#version 330 core\n") + kLighting + body; }
 
 bool finite(const glm::vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
@@ -83,23 +173,23 @@ glm::mat4 bone_matrix(const glm::vec3& a, const glm::vec3& b, float r, float len
 }  // namespace
 
 Result<SkeletonRenderer> SkeletonRenderer::create() {
-    auto program = ShaderProgram::build("skeleton shader", kVertex, kFragment);
-    if (!program) return program.error();
+    auto bones = ShaderProgram::build("skeleton bone shader", kBoneVertex, fragment_source(kBoneFragment));
+    if (!bones) return bones.error();
+    auto joints = ShaderProgram::build("skeleton joint shader", kJointVertex, fragment_source(kJointFragment));
+    if (!joints) return joints.error();
     SkeletonRenderer r;
-    r.program_ = std::move(program).value();
-    // Few triangles: a CPU rasteriser pays for each (a 12 px joint needs no more), and the
-    // head-sized joints get the fine sphere, where its outline shows.
-    r.sphere_.upload(make_sphere(6, 10));
-    r.big_sphere_.upload(make_sphere(12, 20));
+    r.bone_program_ = std::move(bones).value();
+    r.joint_program_ = std::move(joints).value();
+    // Few triangles: a CPU rasteriser pays for each.
     r.cylinder_.upload(make_cylinder(12));
-    for (Mesh* m : {&r.sphere_, &r.big_sphere_, &r.cylinder_}) m->enable_instances(kInstanceFloats / 4);
+    r.quad_.upload(make_quad());
+    for (Mesh* m : {&r.cylinder_, &r.quad_}) m->enable_instances(kInstanceFloats / 4);
     return r;
 }
 
 void SkeletonRenderer::build_instances(const SkeletonPose& pose, const SkeletonStyle& style) const {
     bones_.clear();
     joints_.clear();
-    big_joints_.clear();
     auto push = [](std::vector<float>& out, const glm::mat4& m, const glm::mat3& nm, const glm::vec3& color) {
         for (int c = 0; c < 4; ++c) out.insert(out.end(), {m[c][0], m[c][1], m[c][2], m[c][3]});
         for (int c = 0; c < 3; ++c) out.insert(out.end(), {nm[c][0], nm[c][1], nm[c][2], 0.0f});
@@ -135,28 +225,45 @@ void SkeletonRenderer::build_instances(const SkeletonPose& pose, const SkeletonS
             glm::mat4 m(1.0f);
             m[0][0] = m[1][1] = m[2][2] = r;
             m[3] = glm::vec4(p, 1.0f);
-            push(r >= kBigJointRadius ? big_joints_ : joints_, m, glm::mat3(1.0f), color);
+            push(joints_, m, glm::mat3(1.0f), color);
         }
     }
     // Once for both passes.
     cylinder_.upload_instances(bones_.data(), count(bones_));
-    sphere_.upload_instances(joints_.data(), count(joints_));
-    big_sphere_.upload_instances(big_joints_.data(), count(big_joints_));
+    quad_.upload_instances(joints_.data(), count(joints_));
 }
 
-void SkeletonRenderer::draw_pass(Pass pass) const {
-    program_.set("u_shadow", pass == Pass::Shadow ? 1 : 0);
+void SkeletonRenderer::draw_pass(Pass pass, float alpha) const {
+    const int shadow = pass == Pass::Shadow ? 1 : 0;
+    bone_program_.use();
+    bone_program_.set("u_shadow", shadow);
+    bone_program_.set("u_alpha", alpha);
     cylinder_.draw_instanced(count(bones_));
-    sphere_.draw_instanced(count(joints_));
-    big_sphere_.draw_instanced(count(big_joints_));
+    // The impostor squares face the eye, or lie on the floor: no culling.
+    GLboolean cull = glIsEnabled(GL_CULL_FACE);
+    glDisable(GL_CULL_FACE);
+    joint_program_.use();
+    joint_program_.set("u_shadow", shadow);
+    joint_program_.set("u_alpha", alpha);
+    quad_.draw_instanced(count(joints_));
+    if (cull) glEnable(GL_CULL_FACE);
 }
 
 void SkeletonRenderer::draw(const SkeletonPose& pose, const CameraMatrices& camera, const SkeletonStyle& style) const {
     build_instances(pose, style);
-    program_.use();
-    program_.set("u_view_proj", camera.projection * camera.view);
-    program_.set("u_eye", camera.eye);
-    program_.set("u_light_dir", style.light_dir);
+    const glm::mat4 view_proj = camera.projection * camera.view;
+    for (const ShaderProgram* p : {&bone_program_, &joint_program_}) {
+        p->use();
+        p->set("u_view_proj", view_proj);
+        p->set("u_light_dir", style.light_dir);
+    }
+    bone_program_.use();
+    bone_program_.set("u_eye", camera.eye);
+    joint_program_.use();
+    joint_program_.set("u_view", camera.view);
+    joint_program_.set("u_proj", camera.projection);
+    // The view is a rigid motion: its rotation's inverse is its transpose.
+    joint_program_.set("u_view_to_world", glm::transpose(glm::mat3(camera.view)));
     glEnable(GL_CULL_FACE);
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
@@ -171,8 +278,7 @@ void SkeletonRenderer::draw(const SkeletonPose& pose, const CameraMatrices& came
         glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
         // Flattened geometry folds over itself: both windings must cast.
         glDisable(GL_CULL_FACE);
-        program_.set("u_alpha", style.shadow_alpha * style.opacity);
-        draw_pass(Pass::Shadow);
+        draw_pass(Pass::Shadow, style.shadow_alpha * style.opacity);
         glDisable(GL_STENCIL_TEST);
         glEnable(GL_CULL_FACE);
     }
@@ -187,8 +293,7 @@ void SkeletonRenderer::draw(const SkeletonPose& pose, const CameraMatrices& came
     } else {
         glDisable(GL_BLEND);
     }
-    program_.set("u_alpha", style.opacity);
-    draw_pass(Pass::Lit);
+    draw_pass(Pass::Lit, style.opacity);
 
     glDepthMask(GL_TRUE);
     glDisable(GL_CULL_FACE);

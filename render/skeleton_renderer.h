@@ -1,5 +1,5 @@
 // SkeletonRenderer: draws one posed skeleton from world joint positions as shaded capsules
-// (a cylinder per bone, a sphere per joint) with a planar shadow on the floor y = 0.
+// (a cylinder per bone, a sphere impostor per joint) with a planar shadow on the floor y = 0.
 //
 // Input frame: metres, Y up, the internal frame of core/rig (to_canonical output or FK
 // scaled by UnitsAxes). The renderer knows nothing about rigs: joint i's bone runs from
@@ -48,18 +48,18 @@ private:
     enum class Pass { Shadow, Lit };
     // Per instance: model matrix (4 vec4), normal matrix columns (3 vec4), colour (1 vec4).
     static constexpr int kInstanceFloats = 32;
-    static constexpr float kBigJointRadius = 0.05f;   // metres: from here the fine sphere (heads)
-    // One instance per bone and per joint sphere into bones_, joints_ and big_joints_,
-    // uploaded to their meshes.
+    // One instance per bone and per joint sphere into bones_ and joints_, uploaded to their
+    // meshes.
     void build_instances(const SkeletonPose& pose, const SkeletonStyle& style) const;
     static int count(const std::vector<float>& instances) { return static_cast<int>(instances.size() / kInstanceFloats); }
-    // Three draw calls: all bones, all joints, all big joints (a CPU rasteriser pays per call).
-    void draw_pass(Pass pass) const;
+    // Two draw calls: all bones, all joints (a CPU rasteriser pays per call); alpha is the
+    // pass's opacity.
+    void draw_pass(Pass pass, float alpha) const;
 
-    ShaderProgram program_;
-    Mesh sphere_, big_sphere_;
+    ShaderProgram bone_program_, joint_program_;
     Mesh cylinder_;
-    mutable std::vector<float> bones_, joints_, big_joints_;   // scratch, kInstanceFloats per instance
+    Mesh quad_;                                    // the joints' impostor square
+    mutable std::vector<float> bones_, joints_;   // scratch, kInstanceFloats per instance
 };
 
 }  // namespace fs::render

@@ -1,26 +1,27 @@
 #include "render/stage.h"
 
+#include <cmath>
+
 namespace fs::render {
 
 namespace {
 
 constexpr const char* kVertex = R"(#version 330 core
-uniform mat4 u_inv_view_proj;
+uniform mat3 u_screen_to_floor;
 out vec2 v_ndc;
-out vec4 v_near, v_far;   // the pixel's ray ends, homogeneous: linear over the screen
+out vec3 v_floor;   // the pixel's floor point (x, z, 1) / clip w: linear over the screen
 void main() {
     // Vertices (-1,-1), (3,-1), (-1,3): one triangle covering the viewport.
     vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);
     v_ndc = p;
-    v_near = u_inv_view_proj * vec4(p, -1.0, 1.0);
-    v_far = u_inv_view_proj * vec4(p, 1.0, 1.0);
+    v_floor = u_screen_to_floor * vec3(p, 1.0);
     gl_Position = vec4(p, 0.0, 1.0);
 }
 )";
 
 constexpr const char* kFragment = R"(#version 330 core
 in vec2 v_ndc;
-in vec4 v_near, v_far;
+in vec3 v_floor;
 uniform vec3 u_eye;
 uniform vec3 u_top, u_bottom;
 uniform float u_vignette;
@@ -29,9 +30,9 @@ uniform vec4 u_floor, u_minor_color, u_major_color;
 uniform int u_axes;
 out vec4 o_color;
 
-// Coverage of lines of the given spacing, about `width` pixels wide; dp = fwidth(p).
-float grid(vec2 p, vec2 dp, float spacing, float width) {
-    vec2 g = abs(fract(p / spacing - 0.5) - 0.5) * spacing / dp;
+// Coverage of lines of the given spacing, about `width` pixels wide; inv_dp = 1 / fwidth(p).
+float grid(vec2 p, vec2 inv_dp, float spacing, float width) {
+    vec2 g = abs(fract(p / spacing - 0.5) - 0.5) * spacing * inv_dp;
     return 1.0 - min(min(g.x, g.y) / width, 1.0);
 }
 
@@ -41,26 +42,43 @@ void main() {
     vec2 d = uv - 0.5;
     back *= 1.0 - u_vignette * dot(d, d) * 2.0;
 
-    // The pixel's view ray from the near to the far plane, and where it crosses y = 0.
-    vec3 p0 = v_near.xyz / v_near.w, p1 = v_far.xyz / v_far.w;
-    bool hit = (p0.y > 0.0) != (p1.y > 0.0);
-    float t = clamp(p0.y / (abs(p0.y - p1.y) < 1e-9 ? 1e-9 : p0.y - p1.y), 0.0, 1.0);   // finite everywhere: fwidth below
-    vec2 p = mix(p0, p1, t).xz;
-    vec2 dp = max(fwidth(p), vec2(1e-6));
-
-    vec4 color = u_floor;
-    color = mix(color, u_minor_color, grid(p, dp, u_minor, 1.0) * u_minor_color.a);
-    color = mix(color, u_major_color, grid(p, dp, u_major, 1.4) * u_major_color.a);
-    if (u_axes != 0) {
-        vec2 ax = 1.0 - min(abs(p) / dp / 1.6, 1.0);
-        color = mix(color, vec4(0.80, 0.30, 0.30, 1.0), ax.y);   // X axis: z = 0
-        color = mix(color, vec4(0.30, 0.45, 0.85, 1.0), ax.x);   // Z axis: x = 0
+    // Finite everywhere, as fwidth needs it in every pixel of a quad; used only where
+    // v_floor.z > 0, the pixels whose view ray meets the floor in front of the eye.
+    vec2 p = v_floor.xy / max(v_floor.z, 1e-7);
+    vec2 inv_dp = 1.0 / max(fwidth(p), vec2(1e-6));
+    vec2 e = p - u_eye.xz;
+    float dist2 = dot(e, e);
+    vec3 rgb = back;
+    // Sky and the faded-out distance skip the grid: most of a viewport, on a CPU rasteriser.
+    if (v_floor.z > 0.0 && dist2 < u_fade_end * u_fade_end) {
+        vec4 color = u_floor;
+        color = mix(color, u_minor_color, grid(p, inv_dp, u_minor, 1.0) * u_minor_color.a);
+        color = mix(color, u_major_color, grid(p, inv_dp, u_major, 1.4) * u_major_color.a);
+        if (u_axes != 0) {
+            vec2 ax = 1.0 - min(abs(p) * inv_dp / 1.6, 1.0);
+            color = mix(color, vec4(0.80, 0.30, 0.30, 1.0), ax.y);   // X axis: z = 0
+            color = mix(color, vec4(0.30, 0.45, 0.85, 1.0), ax.x);   // Z axis: x = 0
+        }
+        // Lines shimmer at grazing angles far away; the fade hides that too.
+        float fade = 1.0 - smoothstep(u_fade_start, u_fade_end, sqrt(dist2));
+        rgb = mix(back, color.rgb, color.a * fade);
     }
-    // Lines shimmer at grazing angles far away; the fade hides that too.
-    float fade = 1.0 - smoothstep(u_fade_start, u_fade_end, length(p - u_eye.xz));
-    o_color = vec4(hit ? mix(back, color.rgb, color.a * fade) : back, 1.0);
+    o_color = vec4(rgb, 1.0);
 }
 )";
+
+// NDC (x, y, 1) -> homogeneous floor point (x, z, w) with w = 1 / clip w, so w > 0 in
+// front of the eye. The inverse of the map floor (x, 0, z, 1) -> clip (x, y, w), which is
+// view_proj's columns 0, 2, 3 in rows x, y, w. An eye on the floor's plane sees it edge
+// on (singular): then w = -1 everywhere, no floor.
+glm::mat3 screen_to_floor(const glm::mat4& view_proj) {
+    const glm::vec4 c0 = view_proj[0], c2 = view_proj[2], c3 = view_proj[3];
+    const glm::mat3 floor_to_screen(glm::vec3(c0.x, c0.y, c0.w), glm::vec3(c2.x, c2.y, c2.w),
+                                    glm::vec3(c3.x, c3.y, c3.w));
+    const float det = glm::determinant(floor_to_screen);
+    if (!(std::abs(det) > 1e-12f)) return glm::mat3(glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f, 0.0f, -1.0f));
+    return glm::inverse(floor_to_screen);
+}
 
 }  // namespace
 
@@ -94,7 +112,7 @@ void Stage::draw(const CameraMatrices& camera, const StageStyle& style) const {
     glDisable(GL_CULL_FACE);
     glDepthMask(GL_FALSE);
     program_.use();
-    program_.set("u_inv_view_proj", glm::inverse(camera.projection * camera.view));
+    program_.set("u_screen_to_floor", screen_to_floor(camera.projection * camera.view));
     program_.set("u_eye", camera.eye);
     program_.set("u_top", style.top);
     program_.set("u_bottom", style.bottom);

@@ -205,11 +205,16 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
     const DisplayMotion* d = clip && clip->display.num_frames > 0 ? &clip->display : nullptr;
     const int f = d ? std::clamp(frame, 0, d->num_frames - 1) : 0;
     if (d && follow) {
-        // A jump of the playhead (a seek, a new clip) snaps; playback glides.
+        // A jump of the playhead (a seek, a loop, a new clip) snaps; playback glides.
+        // Both tests: a short seek moves the character less than the gap test sees, but
+        // leaves a gliding camera a second behind it (the character walks out of view).
         const glm::vec3 root = d->root_position(f);
         const float gap = glm::length(glm::vec2(root.x - camera.target.x, root.z - camera.target.z));
-        camera.follow(root, dt_s, gap > 0.35f * camera.distance ? 0.0f : 0.25f);
+        const bool jumped = d != followed_motion_ || std::abs(f - followed_frame_) > kMaxPlaybackStep;
+        camera.follow(root, dt_s, jumped || gap > 0.35f * camera.distance ? 0.0f : 0.25f);
     }
+    followed_motion_ = d;
+    followed_frame_ = f;
     if (direct_) {
         pending_ = Pending{&scene, d, f, view};
         return;

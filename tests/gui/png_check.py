@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """Check a screenshot PNG without third-party modules (zlib only).
 
-usage: png_check.py FILE.png WIDTH HEIGHT [--skeleton-in X0 X1 ...] [--empty-in X0 X1]
-                    [--ghost-in X0 X1] [--marker-in X0 X1] [--map-in X0 X1 Y0 Y1]
+usage: png_check.py FILE.png WIDTH HEIGHT [--skeleton-in X0 X1 ...] [--centred-in X0 X1 ...]
+                    [--empty-in X0 X1] [--ghost-in X0 X1] [--marker-in X0 X1] [--map-in X0 X1 Y0 Y1]
 
 Decodes 8-bit RGB/RGBA PNGs (all five row filters), checks the size, that the picture is
 not blank (many distinct colours, real contrast) and, for each --skeleton-in column band
 given as fractions of the width (rows 12%-85% of the height, where the 3D views are), that both limb tints are drawn there: warm orange
-(left limbs) and cool blue (right limbs). --empty-in is the control: a band that must have
+(left limbs) and cool blue (right limbs). --centred-in: as --skeleton-in, and the limb pixels' mean column lies in the band's middle
+half (a viewport whose camera follows the character keeps it in view, not cut off at an
+edge). --empty-in is the control: a band that must have
 next to none of either (the world axes are also red and blue, but not these hues).
 --ghost-in: the Compare view's translucent mint skeleton is drawn in the band (green above
 red and blue, which no limb, bone, floor or axis has); --marker-in: foot-contact markers
@@ -68,11 +70,13 @@ def decode(path):
 
 def main():
     path, want_w, want_h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-    bands, empty, ghost, marker, map_rect = [], [], [], [], []
+    bands, centred, empty, ghost, marker, map_rect = [], [], [], [], [], []
     args, target = sys.argv[4:], None
     for a in args:
         if a == "--skeleton-in":
             target = bands
+        elif a == "--centred-in":
+            target = centred
         elif a == "--empty-in":
             target = empty
         elif a == "--ghost-in":
@@ -84,6 +88,7 @@ def main():
         else:
             target.append(float(a))
     bands = list(zip(bands[0::2], bands[1::2]))
+    centred = list(zip(centred[0::2], centred[1::2]))
     empty = list(zip(empty[0::2], empty[1::2]))
     ghost = list(zip(ghost[0::2], ghost[1::2]))
     marker = list(zip(marker[0::2], marker[1::2]))
@@ -106,8 +111,10 @@ def main():
     if len(colours) < 200 or std < 8.0:
         raise SystemExit(f"{path}: looks blank ({len(colours)} colours, std {std:.1f})")
     def count(x0f, x1f):
+        """(warm px, cool px, mean column of both as a fraction of the width or None)."""
         x0, x1 = int(x0f * w), int(x1f * w)
         warm = cool = 0
+        column_sum = 0
         # Rows of the 3D views only: not the menu/toolbars (accent-blue checkboxes) above,
         # nor the timeline (accent-blue slider) below.
         for y in range(int(0.12 * h), int(0.85 * h)):
@@ -117,18 +124,24 @@ def main():
                 # Orange limbs: R > G > B with a clear gap each way (the red X axis has G == B).
                 if R > 140 and R - G > 30 and G - B > 40:
                     warm += 1
+                    column_sum += x
                 # Blue limbs: B > G > R, green well above red (the Z axis is a duller blue).
                 elif B > 150 and B - G > 25 and G - R > 0.25 * B:
                     cool += 1
-        return warm, cool
+                    column_sum += x
+        return warm, cool, column_sum / (warm + cool) / w if warm + cool else None
 
-    for x0f, x1f in bands:
-        warm, cool = count(x0f, x1f)
-        print(f"  band {x0f:.2f}-{x1f:.2f}: {warm} warm (left limb) px, {cool} cool (right limb) px")
+    for x0f, x1f, must_centre in [(a, b, False) for a, b in bands] + [(a, b, True) for a, b in centred]:
+        warm, cool, mean_x = count(x0f, x1f)
+        where = f", mean column {mean_x:.3f}" if mean_x is not None else ""
+        print(f"  band {x0f:.2f}-{x1f:.2f}: {warm} warm (left limb) px, {cool} cool (right limb) px{where}")
         if warm < 150 or cool < 150:
             raise SystemExit(f"{path}: no skeleton drawn in band {x0f:.2f}-{x1f:.2f}")
+        quarter = 0.25 * (x1f - x0f)
+        if must_centre and not (x0f + quarter <= mean_x <= x1f - quarter):
+            raise SystemExit(f"{path}: the skeleton in band {x0f:.2f}-{x1f:.2f} is off centre (mean column {mean_x:.3f})")
     for x0f, x1f in empty:
-        warm, cool = count(x0f, x1f)
+        warm, cool, _ = count(x0f, x1f)
         print(f"  control band {x0f:.2f}-{x1f:.2f}: {warm} warm px, {cool} cool px")
         if warm > 30 or cool > 30:
             raise SystemExit(f"{path}: limb colours found in band {x0f:.2f}-{x1f:.2f}, which should be empty")

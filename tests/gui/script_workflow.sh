@@ -4,8 +4,9 @@
 # moves a latent slider, changes the strength and undoes it, exports, takes a screenshot.
 # Checks: one "ok" line per command; the undo restored the strength; the exported BVH
 # reloads on the content's rig (joints, channels, frames, Frame Time); the screenshot is
-# not blank, shows three skeletons and a style map with points of several label colours
-# (and the control: a run without a model has no map points). A second start takes every
+# not blank, shows three skeletons, each in its viewport's middle (the camera follows the
+# seek to frame 30), and a style map with points of several label colours (and the
+# control: a run without a model has no map points). A second start takes every
 # code from the on-disk cache. --stats prints its JSON line.
 # Usage: bash script_workflow.sh BIN_DIR SHARED_DIR SRC_DIR
 source "$(dirname "$0")/setup.bash"
@@ -42,7 +43,7 @@ cat "$TMP/stdout.txt"
 grep -q "^$TMP/script.txt:6: map 0.5 0.5: ok: blends " "$TMP/stdout.txt" || { echo "map line does not name its blend"; exit 1; }
 tail -1 "$TMP/stdout.txt" > "$TMP/stats.json"
 
-"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1600 900 --skeleton-in 0.22 0.40 0.41 0.59 0.60 0.78 \
+"$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1600 900 --centred-in 0.22 0.40 0.41 0.59 0.60 0.78 \
   --map-in 0.80 0.99 0.05 0.40
 
 "$BIN_DIR/flowstyle-cli" info "$TMP/result.bvh" --json > "$TMP/info.json"

@@ -35,7 +35,7 @@ if(FLOWSTYLE_GUI)
   # interpolation, the Style viewport's caption, slider edits, script parsing, the code cache,
   # settings, the training job):
   # a library of its own, so tests/gui's unit tests link it without a window.
-  set(GUI_LOGIC_SOURCES clip_labels.cpp code_cache.cpp edit_history.cpp latent_directions.cpp script.cpp style_map.cpp
+  set(GUI_LOGIC_SOURCES clip_labels.cpp code_cache.cpp edit_history.cpp latent_directions.cpp panel_regions.cpp script.cpp style_map.cpp
     style_caption.cpp settings.cpp training_job.cpp)
   list(TRANSFORM GUI_LOGIC_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/gui/)
   add_library(fs_gui_logic STATIC ${GUI_LOGIC_SOURCES})

@@ -298,6 +298,13 @@ void Editor::render_viewports(const Scene& scene, double dt) {
         views_[v].render(scene, v < kNumSlots ? app_.slots[v].clip() : app_.result_clip(), frames_[v], app_.view, static_cast<float>(dt));
 }
 
+void Editor::draw_window(int fb_w, int fb_h) {
+    glViewport(0, 0, fb_w, fb_h);
+    clear_window();
+    panels_.draw(*ImGui::GetDrawData(), fb_w, fb_h);
+    if (opt_.check_panel_cache) panels_.check(*ImGui::GetDrawData(), fb_w, fb_h);
+}
+
 void Editor::capture(int fb_w, int fb_h) {
     if (script_ && !script_->capture_request().empty()) {
         const std::string path = script_->capture_request();
@@ -341,7 +348,7 @@ int Editor::finish(int fb_w, int fb_h, int win_w, int win_h) {
             std::fprintf(stderr, "flowstyle: --dump-state: %s\n", st.error().str().c_str());
             exit_code_ = 1;
         }
-    if (opt_.stats) std::printf("%s\n", stats_.json(app_.synth, render::renderer_name(), app_.view.samples).c_str());
+    if (opt_.stats) std::printf("%s\n", stats_.json(app_.synth, render::renderer_name(), app_.view.samples, panels_).c_str());
     return exit_code_;
 }
 

@@ -13,11 +13,13 @@
 //   take_drops        files and folders dropped on the window
 //   render_viewports  the 3D views into their targets
 //   capture           screenshots (--screenshot, the script's) after ImGui::Render
+//   draw_window       the window cleared and ImGui's frame drawn (through the panel cache)
 //   frame_done        statistics; whether the loop goes on
 #pragma once
 
 #include "app/gui/app_state.h"
 #include "app/gui/options.h"
+#include "app/gui/panel_cache.h"
 #include "app/gui/persistence.h"
 #include "app/gui/script_runner.h"
 #include "app/gui/stats.h"
@@ -48,6 +50,7 @@ public:
     void take_drops(std::vector<std::string>& dropped);
     void render_viewports(const Scene& scene, double dt);
     void capture(int fb_width, int fb_height);
+    void draw_window(int fb_width, int fb_height);
     void frame_done(std::chrono::steady_clock::time_point frame_start);
     // After the loop: the settings saved (with the window's size), the --export check,
     // --dump-state, --stats, the script's status.
@@ -67,6 +70,7 @@ private:
     std::array<int, 3> frames_{};
     std::unique_ptr<ScriptRunner> script_;
     FrameStats stats_;
+    PanelCache panels_;   // GL objects: the editor is destroyed while the context lives
     bool screenshot_ = false;           // --screenshot
     bool exported_ = true;              // --export done (or not asked)
     bool reset_cameras_ = false;

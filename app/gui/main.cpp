@@ -131,9 +131,7 @@ int main(int argc, char** argv) {
 
             glfwGetFramebufferSize(window, &fb_w, &fb_h);
             editor.capture(fb_w, fb_h);
-            glViewport(0, 0, fb_w, fb_h);
-            clear_window();
-            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+            editor.draw_window(fb_w, fb_h);
             glfwSwapBuffers(window);
             editor.frame_done(frame_start);
         }

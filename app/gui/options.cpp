@@ -63,6 +63,8 @@ void declare(CLI::App& app, Options& o) {
                    "one line each; exits 1 on the first failure")->type_name("FILE")
         ->excludes(shot);
     app.add_flag("--stats", o.stats, "print frame and synthesis timings as one JSON line at exit");
+    app.add_flag("--check-panel-cache", o.check_panel_cache,
+                 "compare each frame's window with a full redraw (tests; the counts go to --stats)");
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 //             [--size WxH] [--dump-state OUT.json] [--samples N] [--model M.fsm | --no-model]
 //             [--zero-init] [--export OUT.bvh] [--compare] [--mapping MAP.json]
 //             [--train-folder DIR --train-out M.fsm [--train-minutes M] [--train-steps N]]
-//             [--script FILE] [--stats]
+//             [--script FILE] [--stats] [--check-panel-cache]
 // The options are declared once on CLI11 (options.cpp): --help and each usage error come
 // from there, in the wording flowstyle-cli uses. --screenshot runs N frames (default 30)
 // once every requested clip has finished loading, saves the whole window to OUT.png and
@@ -15,6 +15,8 @@
 // flowstyle-cli's --mapping). --train-folder starts training a new model on the Model tab (a
 // screenshot run waits for it to finish). --script runs the commands of FILE (script.h) and
 // exits with the script's status; --stats prints timing as one JSON line at exit (stats.h).
+// --check-panel-cache compares every frame's window with a full redraw (panel_cache.h) and
+// adds the counts to --stats, for tests.
 #pragma once
 
 #include "core/common/error.h"
@@ -38,6 +40,7 @@ struct Options {
     long long train_steps = 0;   // 0 = the minutes alone
     std::string script_path;
     bool stats = false;
+    bool check_panel_cache = false;
     bool zero_init = false;
     bool no_model = false;
     bool compare = false;

@@ -280,7 +280,13 @@ void synthesis_section(AppState& app) {
 
 float draw_main_menu(AppState& app, bool& reset_cameras) {
     float height = 0.0f;
-    if (ImGui::BeginMainMenuBar()) {
+    // No window border: ImGui strokes it with a quad that reaches a pixel below the bar,
+    // into the panels' first row, which would tie the panels to the bar in the panel cache
+    // (panel_cache.h) and redraw them every frame with it.
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0.0f);
+    const bool open = ImGui::BeginMainMenuBar();
+    ImGui::PopStyleVar();
+    if (open) {
         if (ImGui::BeginMenu("File")) {
             for (int i = 0; i < kNumSlots; ++i) {
                 const LoadedClip* c = app.slots[static_cast<size_t>(i)].clip();

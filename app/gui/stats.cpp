@@ -1,5 +1,6 @@
 #include "app/gui/stats.h"
 
+#include "app/gui/panel_cache.h"
 #include "app/gui/synthesis.h"
 
 #include <nlohmann/json.hpp>
@@ -39,7 +40,7 @@ void FrameStats::first_frame_drawn() {
     if (startup_ms_ < 0) startup_ms_ = ms_since_process_start();
 }
 
-std::string FrameStats::json(const Synthesizer& synth, const std::string& renderer, int samples) const {
+std::string FrameStats::json(const Synthesizer& synth, const std::string& renderer, int samples, const PanelCache& panels) const {
     nlohmann::json j;
     auto or_null = [](double v) { return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
     auto summarise = [&](std::vector<double> v, const char* mean, const char* p95) {
@@ -62,6 +63,11 @@ std::string FrameStats::json(const Synthesizer& synth, const std::string& render
     j["result_frames"] = synth.result_frames();
     j["renderer"] = renderer;
     j["samples"] = samples;
+    j["panel_regions_copied"] = panels.counters().regions_copied;
+    j["panel_regions_drawn"] = panels.counters().regions_drawn;
+    if (const PanelCache::Check& c = panels.checked(); c.frames > 0)
+        j["panel_cache_check"] = {{"frames", c.frames}, {"frames_differing", c.frames_differing},
+                                  {"pixels_differing", c.pixels_differing}, {"max_difference", c.max_difference}};
     return j.dump();
 }
 

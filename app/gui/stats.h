@@ -12,6 +12,11 @@
 //   startup_ms                    process start (the kernel's start time of this process)
 //                                 to the first frame swapped to the window
 //   result_frames                 frames of the shown result
+//   panel_regions_copied / _drawn the panel cache's regions copied and drawn, over all
+//                                 frames (panel_cache.h); with --check-panel-cache also
+//                                 panel_cache_check: frames compared with a full redraw,
+//                                 those that differed, differing pixels, the largest
+//                                 channel difference
 // Values that never happened are null.
 #pragma once
 
@@ -20,6 +25,7 @@
 
 namespace fs::gui {
 
+class PanelCache;
 class Synthesizer;
 
 class FrameStats {
@@ -27,7 +33,7 @@ public:
     void frame(double ms, bool playing, bool background_work);
     void first_frame_drawn();   // once, after the first swap
     // `renderer` (GL_RENDERER) and `samples` (ViewSettings::samples) say what drew the frames.
-    std::string json(const Synthesizer& synth, const std::string& renderer, int samples) const;
+    std::string json(const Synthesizer& synth, const std::string& renderer, int samples, const PanelCache& panels) const;
 
 private:
     std::vector<double> playing_ms_, idle_ms_;

@@ -164,6 +164,11 @@ CanonicalMotion features_to_motion(const PoseFeatures& features, const Canonical
     m.mapping = like.mapping;
     m.units = like.units;
     m.source_fps = like.source_fps;
+    // The poses are on the model's body as like's are: export undoes like's normalisation.
+    m.leg_scale = like.leg_scale;
+    m.floor_offset = like.floor_offset;
+    m.foot_pitch = like.foot_pitch;
+    m.proportions_applied = like.proportions_applied;
     return m;
 }
 

@@ -71,8 +71,10 @@ std::vector<RootState> integrate_controls(const PoseFeatures& features);
 // Returns positions num_frames x 21 (metres, Y up), row-major like CanonicalMotion.
 std::vector<Eigen::Vector3d> features_to_world(const PoseFeatures& features);
 
-// features_to_world as a canonical motion (30 fps) carrying `like`'s mapping, units and
-// source frame rate, so an export of it restores that clip's rig conventions.
+// features_to_world as a canonical motion (30 fps) carrying `like`'s mapping, units,
+// source frame rate and proportion parameters (leg_scale, floor_offset, foot_pitch,
+// proportions_applied: the features are on the model's body, as like's positions are), so
+// an export of it restores that clip's rig conventions and body (core/style/rig_export.h).
 CanonicalMotion features_to_motion(const PoseFeatures& features, const CanonicalMotion& like);
 
 }  // namespace fs

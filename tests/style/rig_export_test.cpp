@@ -416,10 +416,16 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
             m.values.insert(m.values.end(), last.begin(), last.end());
             ++m.num_frames;
         }
+        // The walk as a transfer onto C hands it to the export: on the model's body,
+        // carrying C's mapping, units and proportion parameters (features_to_motion).
         CanonicalMotion gen = walk;
         const CanonicalMotion ccan = canonical(content);
         gen.mapping = ccan.mapping;
         gen.units = ccan.units;
+        gen.proportions_applied = ccan.proportions_applied;
+        gen.leg_scale = ccan.leg_scale;
+        gen.floor_offset = ccan.floor_offset;
+        gen.foot_pitch = ccan.foot_pitch;
         auto out = fs::style::export_on_rig(gen, content);
         REQUIRE(out.ok());
         const CanonicalMotion back = canonical(reread(*out));
@@ -444,5 +450,46 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
         double dy = 0;
         for (int f = 0; f < n; ++f) dy += back.at(f, fs::kHips).y() - walk.at(f, fs::kHips).y();
         std::printf("    hips height %+.1f cm; root-relative cm:%s\n", 100 * dy / n, per_joint.c_str());
+    }
+}
+// A transfer onto a foreign rig is on the model's body; the export must take it back onto
+// C's (the transfer's motion carries C's proportion parameters for that): C's floor, C's
+// hip height, not the model's raised floor.
+TEST_CASE("rig export: a transfer onto a foreign rig comes back on C's body", "[style][rig_export]") {
+    auto loaded = fs::flow::load_model(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm");
+    REQUIRE(loaded.ok());
+    const CanonicalMotion style = canonical(load(bandai_clip("dataset-2_walk_elderly_001.bvh")));
+    for (const char* rig : {"cmu31_120fps.bvh", "mixamo_fingers.bvh", "hik_4spine_inches_24fps.bvh"}) {
+        INFO(rig);
+        const Clip content = load(rig_fixture(rig));
+        const CanonicalMotion ccan = canonical(content);
+        REQUIRE(ccan.proportions_applied);
+        auto r = fs::style::transfer_style(loaded->model, loaded->stats, style, ccan);
+        REQUIRE(r.ok());
+        CHECK(r->motion.proportions_applied);
+        CHECK(r->motion.leg_scale == ccan.leg_scale);
+        CHECK(r->motion.floor_offset == ccan.floor_offset);
+        CHECK(r->motion.foot_pitch == ccan.foot_pitch);
+        auto out = fs::style::export_on_rig(r->motion, content);
+        REQUIRE(out.ok());
+        const Clip back = reread(*out);
+        // Lowest toes and mean hip height of a clip on C's rig, metres in C's internal frame.
+        const auto body = [&](const Clip& c, double& toes, double& hips) {
+            const auto pos = fs::source_joint_positions(c.skeleton, c.motion, ccan.mapping, ccan.units);
+            toes = 1e9;
+            hips = 0;
+            const int n = c.motion.num_frames;
+            for (int f = 0; f < n; ++f) {
+                const Vector3d* q = pos.data() + static_cast<size_t>(f) * fs::kCanonicalJoints;
+                toes = std::min({toes, q[fs::kToesL].y(), q[fs::kToesR].y()});
+                hips += q[fs::kHips].y() / n;
+            }
+        };
+        double toes_c = 0, hips_c = 0, toes_o = 0, hips_o = 0;
+        body(content, toes_c, hips_c);
+        body(back, toes_o, hips_o);
+        std::printf("transfer onto %-28s lowest toes %+.3f m (C %+.3f), mean hips %.3f m (C %.3f)\n", rig, toes_o, toes_c, hips_o, hips_c);
+        CHECK(std::abs(toes_o - toes_c) < 0.03);
+        CHECK(std::abs(hips_o - hips_c) < 0.08 * hips_c);
     }
 }

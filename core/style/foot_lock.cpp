@@ -83,6 +83,32 @@ void two_bone_ik(const Vector3d& H, const Vector3d& K, const Vector3d& A, const 
     ankle_out = H + d * u;
 }
 
+namespace {
+
+// `shift` of side s's foot raised so that neither its ankle nor (with_toe) its toe ends
+// below the floor (where C ever has them).
+Vector3d floored(const Vector3d* row, int s, Vector3d shift, const FootFloor& floor, bool with_toe = true) {
+    shift.y() = std::max({shift.y(), floor.foot - row[kFoot[s]].y(), with_toe ? floor.toe - row[kToes[s]].y() : shift.y()});
+    return shift;
+}
+
+// Moves side s's ankle by `shift` with two-bone IK on the leg, the toe with it; false
+// (nothing changed) for a zero shift.
+bool move_foot(Vector3d* row, int s, const Vector3d& shift) {
+    if (shift.squaredNorm() == 0) return false;
+    const Vector3d H = row[kUpper[s]], K = row[kLower[s]], A = row[kFoot[s]];
+    const Vector3d across = row[kUpperLegL] - row[kUpperLegR];
+    const Vector3d forward(-across.z(), 0, across.x());
+    Vector3d knee, ankle;
+    two_bone_ik(H, K, A, A + shift, forward, knee, ankle);
+    row[kLower[s]] = knee;
+    row[kFoot[s]] = ankle;
+    row[kToes[s]] += ankle - A;
+    return true;
+}
+
+}  // namespace
+
 Result<FootLockResult> lock_feet(const CanonicalMotion& motion, const FootFloor& floor, const FootLockOptions& options) {
     if (!complete(motion)) return make_error("the motion to lock the feet of has no complete frames");
     if (!(motion.fps > 0) || !std::isfinite(motion.fps)) return make_error("the motion to lock the feet of has no valid frame rate");
@@ -156,21 +182,23 @@ Result<FootLockResult> lock_feet(const CanonicalMotion& motion, const FootFloor&
         }
         for (int f = 0; f < n; ++f) {
             Vector3d* row = m.positions.data() + static_cast<size_t>(f) * kCanonicalJoints;
-            const Vector3d H = row[kUpper[s]], K = row[kLower[s]], A = row[kFoot[s]], Tt = row[kToes[s]];
-            Vector3d shift = w[f] * (target[f] - Tt);
-            // The floor: neither the ankle nor the toe below where C ever has them.
-            shift.y() = std::max({shift.y(), floor.foot - A.y(), floor.toe - Tt.y()});
-            if (shift.squaredNorm() == 0) continue;
-            const Vector3d across = row[kUpperLegL] - row[kUpperLegR];
-            const Vector3d forward(-across.z(), 0, across.x());
-            Vector3d knee, ankle;
-            two_bone_ik(H, K, A, A + shift, forward, knee, ankle);
-            row[kLower[s]] = knee;
-            row[kFoot[s]] = ankle;
-            row[kToes[s]] = Tt + (ankle - A);
+            move_foot(row, s, floored(row, s, w[f] * (target[f] - row[kToes[s]]), floor));
         }
     }
     return out;
+}
+
+int raise_to_floor(CanonicalMotion& motion, const FootFloor& floor) {
+    if (!complete(motion) || !std::isfinite(floor.toe) || !std::isfinite(floor.foot)) return 0;
+    int changed = 0;
+    for (int f = 0; f < motion.num_frames; ++f) {
+        Vector3d* row = motion.positions.data() + static_cast<size_t>(f) * kCanonicalJoints;
+        bool moved = false;
+        for (int s = 0; s < 2; ++s)
+            moved |= move_foot(row, s, floored(row, s, Vector3d::Zero(), floor, motion.mapping.source[static_cast<size_t>(kToes[s])] >= 0));
+        changed += moved ? 1 : 0;
+    }
+    return changed;
 }
 
 }  // namespace fs::style

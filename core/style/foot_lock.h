@@ -58,6 +58,13 @@ Result<FootFloor> foot_floor(const CanonicalMotion& content);
 // Fails on an empty or non-finite motion or bad options.
 Result<FootLockResult> lock_feet(const CanonicalMotion& motion, const FootFloor& floor, const FootLockOptions& options = {});
 
+// lock_feet's floor alone, without contacts: per frame and side, a foot whose ankle or toe
+// is below `floor` is raised (two-bone IK on the leg, the toe moved with the ankle). A toe
+// the rig does not have (motion.mapping.source < 0: a stand-in) does not count.
+// Returns the number of frames changed (0 for an incomplete motion or a non-finite floor).
+// The rig export's last pass, on C's own body.
+int raise_to_floor(CanonicalMotion& motion, const FootFloor& floor);
+
 // Two-bone IK: hip H, knee K, ankle A (current pose) and an ankle target T; returns the
 // new knee and ankle with |K'-H| = |K-H|, |A'-K'| = |A-K|, the knee bent towards the
 // current pole (K's offset from the H-A line; `fallback_pole` when the leg is straight).

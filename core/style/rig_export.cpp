@@ -245,6 +245,27 @@ Result<RigExport> export_transfer_on_rig(const CanonicalMotion& generated, const
     if (!locked) return file_error(content.source, locked.error().message);
     auto clip = export_on_rig(locked->motion, content);
     if (!clip) return clip.error();
+    // The floor once more, on C's own body: the lock held it on the model's body, and C's
+    // other bone proportions move a foot by up to a few centimetres on the way back (a
+    // CMU-21 walk's toes went 2.5 cm below C's lowest). Legs below C's floor are raised on
+    // C's bones and exported again; everything else comes back as it is.
+    const auto on_c_body = [&](const Clip& c) {
+        CanonicalMotion m;
+        m.num_frames = c.motion.num_frames;
+        m.fps = c.motion.fps();
+        m.positions = source_joint_positions(c.skeleton, c.motion, generated.mapping, generated.units);
+        m.mapping = generated.mapping;
+        m.units = generated.units;
+        m.source_fps = generated.source_fps;
+        return m;
+    };
+    CanonicalMotion out_body = on_c_body(*clip);
+    auto c_floor = foot_floor(on_c_body(content));
+    if (!c_floor) return file_error(content.source, c_floor.error().message);
+    if (raise_to_floor(out_body, *c_floor) > 0) {
+        clip = export_on_rig(out_body, content);
+        if (!clip) return clip.error();
+    }
     out.clip = std::move(clip).value();
     out.contacts = std::move(locked->contacts);
     out.floor = *floor;

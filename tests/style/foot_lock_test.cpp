@@ -137,6 +137,39 @@ TEST_CASE("foot lock: a foot below the floor is raised even out of contact", "[s
     }
 }
 
+TEST_CASE("raise_to_floor: feet below the floor come up, the rest is untouched, stand-in toes do not count", "[style][foot_lock]") {
+    const CanonicalMotion walk = bandai_walk();
+    auto floor = fs::style::foot_floor(walk);
+    REQUIRE(floor.ok());
+    CanonicalMotion m = walk;
+    CHECK(fs::style::raise_to_floor(m, *floor) == 0);   // C on its own floor: nothing moves
+    CHECK(m.positions == walk.positions);
+    // The left leg 5 cm down in frames 10-19 (the hip-knee-ankle chain at its own lengths).
+    for (int f = 10; f < 20; ++f)
+        for (int j : {fs::kLowerLegL, fs::kFootL, fs::kToesL}) at(m, f, j).y() -= 0.05;
+    const CanonicalMotion lowered = m;
+    const int changed = fs::style::raise_to_floor(m, *floor);
+    CHECK(changed > 0);
+    CHECK(changed <= 10);
+    for (int f = 0; f < m.num_frames; ++f) {
+        INFO("frame " << f);
+        CHECK(m.at(f, fs::kFootL).y() >= floor->foot - 1e-9);
+        CHECK(m.at(f, fs::kToesL).y() >= floor->toe - 1e-9);
+        const double thigh = (lowered.at(f, fs::kLowerLegL) - lowered.at(f, fs::kUpperLegL)).norm();
+        const double shin = (lowered.at(f, fs::kFootL) - lowered.at(f, fs::kLowerLegL)).norm();
+        CHECK((m.at(f, fs::kLowerLegL) - m.at(f, fs::kUpperLegL)).norm() == Approx(thigh).margin(1e-9));
+        CHECK((m.at(f, fs::kFootL) - m.at(f, fs::kLowerLegL)).norm() == Approx(shin).margin(1e-9));
+        for (int j : {fs::kHips, fs::kUpperLegL, fs::kFootR, fs::kToesR, fs::kHead}) CHECK(m.at(f, j) == lowered.at(f, j));
+    }
+    // A toe the rig does not have: only the ankle's floor holds.
+    CanonicalMotion stand_in = walk;
+    stand_in.mapping.source[fs::kToesL] = -1;
+    for (int f = 0; f < stand_in.num_frames; ++f) at(stand_in, f, fs::kToesL).y() = floor->toe - 0.05;
+    const CanonicalMotion before = stand_in;
+    CHECK(fs::style::raise_to_floor(stand_in, *floor) == 0);
+    CHECK(stand_in.positions == before.positions);
+}
+
 TEST_CASE("foot lock: bad inputs are errors", "[style][foot_lock]") {
     const CanonicalMotion m = bandai_walk();
     auto floor = fs::style::foot_floor(m);

@@ -349,6 +349,45 @@ TEST_CASE("rig export: the transfer export plants the feet on C's bones", "[styl
     CHECK(held > 0);
 }
 
+// The floor on C's own body: the lock plants the feet on the model's body, and C's other
+// bone proportions move them on the way back; the export raises what ends below C's floor.
+TEST_CASE("rig export: the transfer export keeps the feet above C's floor on C's own body", "[style][rig_export]") {
+    auto loaded = fs::flow::load_model(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm");
+    REQUIRE(loaded.ok());
+    const CanonicalMotion style = canonical(load(bandai_clip("dataset-2_walk_elderly_001.bvh")));
+    std::vector<std::string> rigs = {rig_fixture("cmu31_120fps.bvh"), rig_fixture("mixamo_fingers.bvh"),
+                                     rig_fixture("hik_4spine_inches_24fps.bvh"), rig_fixture("kinect_one_spine.bvh")};
+    if (std::filesystem::is_directory(cmu21_dir())) rigs.push_back(cmu21_dir() + "/walk.bvh");
+    for (const auto& path : rigs) {
+        INFO(path);
+        const Clip content = load(path);
+        const CanonicalMotion ccan = canonical(content);
+        auto r = fs::style::transfer_style(loaded->model, loaded->stats, style, ccan);
+        REQUIRE(r.ok());
+        auto locked = fs::style::export_transfer_on_rig(r->motion, content);
+        REQUIRE(locked.ok());
+        const Clip back = reread(locked->clip);
+        check_same_rig(back, content);
+        // Lowest ankle and toe of a clip on C's rig, metres in C's internal frame.
+        const auto lowest = [&](const Clip& c, double& ankle, double& toes) {
+            const auto pos = fs::source_joint_positions(c.skeleton, c.motion, ccan.mapping, ccan.units);
+            ankle = toes = 1e9;
+            for (int f = 0; f < c.motion.num_frames; ++f) {
+                const Vector3d* q = pos.data() + static_cast<size_t>(f) * fs::kCanonicalJoints;
+                ankle = std::min({ankle, q[fs::kFootL].y(), q[fs::kFootR].y()});
+                toes = std::min({toes, q[fs::kToesL].y(), q[fs::kToesR].y()});
+            }
+        };
+        double ankle_c = 0, toes_c = 0, ankle_o = 0, toes_o = 0;
+        lowest(content, ankle_c, toes_c);
+        lowest(back, ankle_o, toes_o);
+        std::printf("transfer export onto %-28s lowest ankle %+.4f m (C %+.4f), toes %+.4f m (C %+.4f)\n",
+                    std::filesystem::path(path).filename().string().c_str(), ankle_o, ankle_c, toes_o, toes_c);
+        CHECK(ankle_o > ankle_c - 0.001);   // the file's own rounding (6 decimals) aside
+        if (ccan.mapping.source[fs::kToesL] >= 0 && ccan.mapping.source[fs::kToesR] >= 0) CHECK(toes_o > toes_c - 0.001);   // stand-in toes are not on C's rig
+    }
+}
+
 // The reproduction error of real transfers (hidden: `test_style "[measure]"`): the shipped
 // model restyles each rig's clip with a Bandai style clip; the file, read back, against the
 // generated motion. Positions differ by the bone lengths (the model's are not C's), so the

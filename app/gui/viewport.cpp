@@ -162,17 +162,21 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
             std::snprintf(line, sizeof(line), "mapping: %zu of 21 joints missing", clip->mapping.missing.size());
             text_with_shadow(dl, p, IM_COL32(250, 200, 90, 255), line);
         }
+        // Clip names are long: the ghost's line and the caption wrap at the viewport's edge.
+        const float wrap = std::max(static_cast<float>(w) - 2.0f * pad, 60.0f);
         if (overlay.ghost) {
             p.y += ImGui::GetTextLineHeightWithSpacing();
-            text_with_shadow(dl, p, to_u32(kGhostColor), ("ghost: " + overlay.ghost_label).c_str());
+            const std::string ghost = "ghost: " + overlay.ghost_label;
+            text_with_shadow(dl, p, to_u32(kGhostColor), ghost.c_str(), wrap);
+            p.y += ImGui::CalcTextSize(ghost.c_str(), nullptr, false, wrap).y - ImGui::GetTextLineHeight();
         }
         if (!overlay.marker_label.empty()) {
             p.y += ImGui::GetTextLineHeightWithSpacing();
             text_with_shadow(dl, p, to_u32(kMarkerColor), overlay.marker_label.c_str());
         }
-        if (!overlay.caption.empty()) {   // wrapped: clip names are long
+        if (!overlay.caption.empty()) {
             p.y += ImGui::GetTextLineHeightWithSpacing();
-            text_with_shadow(dl, p, to_u32(kGhostColor), overlay.caption.c_str(), std::max(static_cast<float>(w) - 2.0f * pad, 60.0f));
+            text_with_shadow(dl, p, to_u32(kGhostColor), overlay.caption.c_str(), wrap);
         }
         // Legend, top right.
         const char* l = "L";

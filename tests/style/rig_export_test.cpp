@@ -47,6 +47,14 @@ CanonicalMotion canonical(const Clip& clip) {
     return std::move(c).value();
 }
 
+// A transfer of `style` onto C by the loaded model, as the CLI runs it.
+fs::style::StyleResult transfer_onto(const fs::flow::LoadedModel& m, const CanonicalMotion& style, const CanonicalMotion& c) {
+    auto r = fs::style::transfer_style(m.model, m.stats, style, c);
+    INFO(c.mapping.rig << ": " << (r ? std::string("ok") : r.error().str()));
+    REQUIRE(r.ok());
+    return std::move(r).value();
+}
+
 // Written and read back, as a user's tool would see it.
 Clip reread(const Clip& exported) {
     auto c = fs::parse_bvh(fs::format_bvh(exported.skeleton, exported.motion), "exported.bvh");
@@ -362,9 +370,8 @@ TEST_CASE("rig export: the transfer export keeps the feet above C's floor on C's
         INFO(path);
         const Clip content = load(path);
         const CanonicalMotion ccan = canonical(content);
-        auto r = fs::style::transfer_style(loaded->model, loaded->stats, style, ccan);
-        REQUIRE(r.ok());
-        auto locked = fs::style::export_transfer_on_rig(r->motion, content);
+        const fs::style::StyleResult r = transfer_onto(*loaded, style, ccan);
+        auto locked = fs::style::export_transfer_on_rig(r.motion, content);
         REQUIRE(locked.ok());
         const Clip back = reread(locked->clip);
         check_same_rig(back, content);
@@ -406,11 +413,10 @@ TEST_CASE("rig export: reproduction of real transfers on every rig, shipped mode
     for (const auto& path : files) {
         const Clip content = load(path);
         const CanonicalMotion ccan = canonical(content);
-        auto r = fs::style::transfer_style(loaded->model, loaded->stats, style, ccan);
-        REQUIRE(r.ok());
-        auto out = fs::style::export_on_rig(r->motion, content);
+        const fs::style::StyleResult r = transfer_onto(*loaded, style, ccan);
+        auto out = fs::style::export_on_rig(r.motion, content);
         REQUIRE(out.ok());
-        const Reproduction rep = measure(reread(*out), r->motion);
+        const Reproduction rep = measure(reread(*out), r.motion);
         std::printf("rig export of a transfer onto %-30s bone directions: limbs max %.4f deg, hips/chest bones max %.2f deg (%s); "
                     "positions max %.1f mm (bone lengths differ)\n",
                     std::filesystem::path(path).filename().string().c_str(), rep.max_direction_deg, rep.max_branch_deg,
@@ -503,13 +509,12 @@ TEST_CASE("rig export: a transfer onto a foreign rig comes back on C's body", "[
         const Clip content = load(rig_fixture(rig));
         const CanonicalMotion ccan = canonical(content);
         REQUIRE(ccan.proportions_applied);
-        auto r = fs::style::transfer_style(loaded->model, loaded->stats, style, ccan);
-        REQUIRE(r.ok());
-        CHECK(r->motion.proportions_applied);
-        CHECK(r->motion.leg_scale == ccan.leg_scale);
-        CHECK(r->motion.floor_offset == ccan.floor_offset);
-        CHECK(r->motion.foot_pitch == ccan.foot_pitch);
-        auto out = fs::style::export_on_rig(r->motion, content);
+        const fs::style::StyleResult r = transfer_onto(*loaded, style, ccan);
+        CHECK(r.motion.proportions_applied);
+        CHECK(r.motion.leg_scale == ccan.leg_scale);
+        CHECK(r.motion.floor_offset == ccan.floor_offset);
+        CHECK(r.motion.foot_pitch == ccan.foot_pitch);
+        auto out = fs::style::export_on_rig(r.motion, content);
         REQUIRE(out.ok());
         const Clip back = reread(*out);
         // Lowest toes and mean hip height of a clip on C's rig, metres in C's internal frame.

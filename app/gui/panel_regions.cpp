@@ -1,6 +1,9 @@
 #include "app/gui/panel_regions.h"
 
+#include "core/flow/model_file.h"
+
 #include <algorithm>
+#include <string_view>
 
 namespace fs::gui {
 
@@ -15,13 +18,6 @@ void PixelRect::add(const PixelRect& o) {
     x1 = std::max(x1, o.x1);
     y1 = std::max(y1, o.y1);
 }
-
-namespace {
-
-// FNV-1a's multiply and xor, a step per 64-bit word.
-uint64_t mix(uint64_t h, uint64_t v) { return (h ^ v) * 0x100000001b3ull; }
-
-}  // namespace
 
 std::vector<Region> group_regions(const std::vector<ListFacts>& lists) {
     std::vector<Region> regions;
@@ -50,14 +46,14 @@ std::vector<Region> group_regions(const std::vector<ListFacts>& lists) {
     }
     for (Region& r : regions) {
         r.cacheable = true;
-        uint64_t h = 0xcbf29ce484222325ull;
-        for (int v : {r.rect.x0, r.rect.y0, r.rect.x1, r.rect.y1}) h = mix(h, static_cast<uint64_t>(static_cast<uint32_t>(v)));
+        std::vector<uint64_t> words = {static_cast<uint32_t>(r.rect.x0), static_cast<uint32_t>(r.rect.y0),
+                                       static_cast<uint32_t>(r.rect.x1), static_cast<uint32_t>(r.rect.y1)};
         for (int i : r.lists) {
             const ListFacts& l = lists[static_cast<size_t>(i)];
-            h = mix(h, l.hash);
+            words.push_back(l.hash);
             if (l.callback) r.cacheable = false;
         }
-        r.hash = h;
+        r.hash = flow::fnv1a64(std::string_view(reinterpret_cast<const char*>(words.data()), words.size() * sizeof(uint64_t)));
     }
     std::sort(regions.begin(), regions.end(), [](const Region& a, const Region& b) { return a.lists.front() < b.lists.front(); });
     return regions;

@@ -27,7 +27,7 @@ struct ListFacts {
 
 struct Region {
     PixelRect rect;          // the bounding box of its lists' rectangles
-    uint64_t hash = 0;       // its rectangle and its lists' hashes, in draw order
+    uint64_t hash = 0;       // its rectangle and its lists' hashes, in draw order (FNV-1a 64, model_file.h's)
     bool cacheable = false;  // none of its lists has a callback
     std::vector<int> lists;  // indices into the input, ascending
 };

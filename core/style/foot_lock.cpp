@@ -88,7 +88,8 @@ namespace {
 // `shift` of side s's foot raised so that neither its ankle nor (with_toe) its toe ends
 // below the floor (where C ever has them).
 Vector3d floored(const Vector3d* row, int s, Vector3d shift, const FootFloor& floor, bool with_toe = true) {
-    shift.y() = std::max({shift.y(), floor.foot - row[kFoot[s]].y(), with_toe ? floor.toe - row[kToes[s]].y() : shift.y()});
+    shift.y() = std::max(shift.y(), floor.foot - row[kFoot[s]].y());
+    if (with_toe) shift.y() = std::max(shift.y(), floor.toe - row[kToes[s]].y());
     return shift;
 }
 

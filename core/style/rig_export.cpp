@@ -68,6 +68,21 @@ void nearest_mapped(const Skeleton& sk, const std::vector<int>& canon_of, int j,
 
 Error content_error(const Clip& content, const std::string& what) { return file_error(content.source, what); }
 
+// The 21 canonical joints of a motion on skeleton `sk`, on that rig's own body at the
+// motion's own rate (stand-ins placed as to_source_body does), carrying like's mapping,
+// units and source frame rate; no proportion parameters (leg_scale 1, not applied). The
+// mapping must belong to sk and the motion match it (callers check).
+CanonicalMotion on_own_body(const Skeleton& sk, const Motion& mo, const CanonicalMotion& like) {
+    CanonicalMotion m;
+    m.num_frames = mo.num_frames;
+    m.fps = mo.fps();
+    m.positions = source_joint_positions(sk, mo, like.mapping, like.units);
+    m.mapping = like.mapping;
+    m.units = like.units;
+    m.source_fps = like.source_fps;
+    return m;
+}
+
 }  // namespace
 
 CanonicalMotion resample_positions(const CanonicalMotion& motion, int frames, double fps) {
@@ -145,13 +160,7 @@ Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content
     // proportion normalisation, against C's own joints at that frame: frame for frame, so
     // nothing of C is resampled and C's frames that fall between generated ones invert exactly too).
     CanonicalMotion g = resample_positions(generated, cm.num_frames, cm.fps());
-    if (g.proportions_applied) {
-        CanonicalMotion c_body;
-        c_body.num_frames = cm.num_frames;
-        c_body.fps = cm.fps();
-        c_body.positions = source_joint_positions(sk, cm, generated.mapping, units);
-        denormalise_proportions(g, c_body, BodyProportions{});
-    }
+    if (g.proportions_applied) denormalise_proportions(g, on_own_body(sk, cm, generated), BodyProportions{});
     const Matrix3d At = units.to_internal.transpose();   // internal -> file axes (directions)
 
     Clip out;
@@ -249,18 +258,8 @@ Result<RigExport> export_transfer_on_rig(const CanonicalMotion& generated, const
     // other bone proportions move a foot by up to a few centimetres on the way back (a
     // CMU-21 walk's toes went 2.5 cm below C's lowest). Legs below C's floor are raised on
     // C's bones and exported again; everything else comes back as it is.
-    const auto on_c_body = [&](const Clip& c) {
-        CanonicalMotion m;
-        m.num_frames = c.motion.num_frames;
-        m.fps = c.motion.fps();
-        m.positions = source_joint_positions(c.skeleton, c.motion, generated.mapping, generated.units);
-        m.mapping = generated.mapping;
-        m.units = generated.units;
-        m.source_fps = generated.source_fps;
-        return m;
-    };
-    CanonicalMotion out_body = on_c_body(*clip);
-    auto c_floor = foot_floor(on_c_body(content));
+    CanonicalMotion out_body = on_own_body(clip->skeleton, clip->motion, generated);
+    auto c_floor = foot_floor(on_own_body(content.skeleton, content.motion, generated));
     if (!c_floor) return file_error(content.source, c_floor.error().message);
     if (raise_to_floor(out_body, *c_floor) > 0) {
         clip = export_on_rig(out_body, content);
@@ -291,12 +290,15 @@ Result<CanonicalMotion> rig_positions(const Clip& clip, const CanonicalMotion& l
     }
     // C's joints (stand-ins placed as to_source_body does), then onto the model's body as
     // C was: with C's own normalisation parameters, or scaled by leg_scale.
-    CanonicalMotion out = resample_positions(like, mo.num_frames, mo.fps());
-    out.positions = source_joint_positions(sk, mo, like.mapping, like.units);
-    if (like.proportions_applied)
+    CanonicalMotion out = on_own_body(sk, mo, like);
+    if (like.proportions_applied) {
         apply_proportions(out, BodyProportions{}, like.leg_scale, like.foot_pitch, like.floor_offset);
-    else
+    } else {
         for (Vector3d& p : out.positions) p *= like.leg_scale;
+        out.leg_scale = like.leg_scale;
+        out.floor_offset = like.floor_offset;
+        out.foot_pitch = like.foot_pitch;
+    }
     return out;
 }
 

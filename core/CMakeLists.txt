@@ -51,3 +51,15 @@ check_cxx_compiler_flag("-mavx512f -mavx512bf16 -mfma" FLOWSTYLE_CXX_HAS_AVX512B
 if(FLOWSTYLE_CXX_HAS_AVX512BF16)
   set_source_files_properties(flow/bf16_gemv_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bf16;-mfma")
 endif()
+# The blocked GEMM (core/flow/gemm_kernels.h), under the same rule: its fp32 file gets
+# -mavx512f, its bf16 file -mavx512bf16. GCC 12 reports its own _mm512_undefined_* inside the
+# shuffle intrinsics as uninitialized (a false positive of its headers), so those two
+# warnings are off in these two files only.
+if(FLOWSTYLE_CXX_HAS_AVX512F)
+  set_source_files_properties(flow/gemm_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")
+endif()
+if(FLOWSTYLE_CXX_HAS_AVX512BF16)
+  set_source_files_properties(flow/gemm_bf16_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512bf16;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")
+endif()

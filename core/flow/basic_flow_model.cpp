@@ -62,6 +62,7 @@ struct BasicFlowModel<T>::Impl {
     std::vector<Step> steps;
     int init_flag = -1;
     ThreadPool* pool = nullptr;
+    Precision batched = Precision::fp32;   // the batched products' arithmetic (Rows::precision)
     // wen2021 training at batch 100 keeps ~1.4 GB of activations; recomputing them instead
     // costs a third more work (the machines this targets have 24 GB).
     size_t store_budget = size_t(3) << 30;
@@ -107,6 +108,7 @@ struct BasicFlowModel<T>::Impl {
         r.nseq = Tn > 0 ? n / Tn : 0;
         r.pos0 = b.first_position;
         r.pool = single_pool;
+        r.precision = batched;
         if (!flat_context()) {
             Chunk<T>::grow(c.ctx, static_cast<size_t>(n * tau * kCtxIn));
             Chunk<T>::grow(c.ct, static_cast<size_t>(n * kDC));
@@ -449,6 +451,8 @@ template <class T> void BasicFlowModel<T>::set_synthesis(const SynthesisOptions&
     impl_->wen_synth_current = false;
     impl_->compact_synth_current = false;
 }
+template <class T> ThreadPool* BasicFlowModel<T>::thread_pool() const { return impl_->pool; }
+template <class T> void BasicFlowModel<T>::set_batched_precision(Precision precision) { impl_->batched = precision; }
 template <class T> SynthesisReport BasicFlowModel<T>::last_synthesis() const { return impl_->syn_report; }
 template <class T> void BasicFlowModel<T>::set_store_budget_bytes(size_t bytes) { impl_->store_budget = bytes; }
 template <class T> bool BasicFlowModel<T>::last_backward_recomputed() const { return impl_->recomputed; }

@@ -67,9 +67,13 @@ public:
     void synthesize_uncached(const T* z, int Tn, const T* init_poses, const T* controls, T* poses_out) const;
 
     void set_thread_pool(ThreadPool* pool);
+    ThreadPool* thread_pool() const;
     // How synthesize() runs (synthesis_options.h); unchecked here (FlowModel::set_synthesis
     // checks): bf16 where it cannot run packs fp32. last_synthesis(): what the last call ran.
     void set_synthesis(const SynthesisOptions& options);
+    // The precision of the batched products (nll and its gradient, encode; precision.h);
+    // unchecked here (FlowModel::set_batched_precision checks).
+    void set_batched_precision(Precision precision);
     SynthesisReport last_synthesis() const;
     void set_store_budget_bytes(size_t bytes);
     // Whether the last gradient pass recomputed the conditioner forwards (over budget).

@@ -96,6 +96,9 @@ struct Rows {
     // Set when this chunk is the only one (one long sequence): the conditioner may then
     // split its own row ranges over the pool. Deterministic: fixed ranges per thread count.
     ThreadPool* pool = nullptr;
+    // The large products' arithmetic (gemm.h); bf16 only reaches conditioners with a bf16
+    // path (FlowModel::set_batched_precision checks).
+    Precision precision = Precision::fp32;
 };
 
 // fn(begin, end) over [0, n), split over the pool when there is one (else one call).

@@ -69,6 +69,7 @@ Status FlowModel::synthesize(const float* z, int T, const float* init_poses, con
     return ok_status();
 }
 void FlowModel::set_thread_pool(ThreadPool* pool) { impl_->m.set_thread_pool(pool); }
+ThreadPool* FlowModel::thread_pool() const { return impl_->m.thread_pool(); }
 Status FlowModel::set_synthesis(const SynthesisOptions& options) {
     if (options.precision == Precision::bf16) {
         if (const char* why = bf16_unavailable_reason()) return make_error(std::string("bf16 synthesis: ") + why);
@@ -77,6 +78,16 @@ Status FlowModel::set_synthesis(const SynthesisOptions& options) {
                               config().conditioner + "); use fp32");
     }
     impl_->m.set_synthesis(options);
+    return ok_status();
+}
+Status FlowModel::set_batched_precision(Precision precision) {
+    if (precision == Precision::bf16) {
+        if (const char* why = bf16_unavailable_reason()) return make_error(std::string("bf16 products: ") + why);
+        if (config().kind() != ConditionerKind::wen2021)
+            return make_error("bf16 products: only the wen2021 configuration has a bf16 path (this model is " +
+                              config().conditioner + "); use fp32");
+    }
+    impl_->m.set_batched_precision(precision);
     return ok_status();
 }
 BasicFlowModel<float>& FlowModel::basic() { return impl_->m; }

@@ -94,11 +94,16 @@ public:
 
     // Threads used by the batched kernels (deterministic for a given count).
     void set_thread_pool(ThreadPool* pool);
+    ThreadPool* thread_pool() const;
 
     // How synthesize() runs (synthesis_options.h; a setting, not stored in model files).
     // Refuses bf16 where it cannot run (isa.h: bf16_unavailable_reason()) and for the
     // configurations without a bf16 path (all but wen2021), and changes nothing then.
     Status set_synthesis(const SynthesisOptions& options);
+    // The arithmetic of the batched products: nll (training, its gradient) and encode;
+    // synthesis has set_synthesis. bf16 is refused, with the reason, where it cannot run and
+    // for the configurations without a bf16 path (all but wen2021).
+    Status set_batched_precision(Precision precision);
 
     // The implementation (basic_flow_model.h): batched forward_rows / inverse_rows,
     // flops_per_frame, synthesize_uncached, the store budget.

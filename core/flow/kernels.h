@@ -2,13 +2,15 @@
 //
 // Everything is row-major, batch first, on raw pointers with explicit leading dimensions
 // (ld = distance in elements between consecutive rows), templated on the scalar type
-// (float for the model, double for the gradient checks). Matrix products go through
-// Eigen::Map, so the hot paths are Eigen GEMMs on the caller's buffers.
+// (float for the model, double for the gradient checks). The Linear layers' large float
+// products go through gemm() (gemm.h: the blocked AVX-512 kernel where it runs, fp32 or
+// bf16); the others through Eigen::Map, as Eigen GEMMs on the caller's buffers.
 //
 // Backward functions ADD into their gradient outputs (d_in, dW, db), so a caller zeroes
 // them first or accumulates over several uses; a null gradient pointer skips that term.
 #pragma once
 
+#include "core/flow/gemm.h"
 #include "core/flow/isa.h"
 #include "core/flow/packed_linear.h"
 
@@ -70,34 +72,57 @@ inline void linear_dx_rows(float* dx, Index lddx, const float* dy, Index lddy, c
     gemm_rows(dx, lddx, dy, lddy, W, in, nullptr, N, int(out), int(in), !set);
 }
 
+// The blocked GEMM takes a float product where it runs and the product is large
+// (gemm_worth_blocking); bf16 asks for it in bfloat16 (callers check bf16_available()).
+// Products of compact's sizes (a reduction of at most 128) stay on the row kernel.
+constexpr Index kBlockedMinK = 256;
+inline bool blocked_shape(Index M, Index N, Index K, Precision p) {
+    return gemm_worth_blocking(M, N, K) && (p == Precision::bf16 || (gemm_blocked() && K >= kBlockedMinK));
+}
+
 template <class T>
-void linear_forward(T* y, Index ldy, const T* x, Index ldx, const T* W, const T* b, Index N, Index in, Index out) {
+void linear_forward(T* y, Index ldy, const T* x, Index ldx, const T* W, const T* b, Index N, Index in, Index out,
+                    Precision p = Precision::fp32) {
     if constexpr (std::is_same_v<T, float>) {
+        if (blocked_shape(N, out, in, p)) return gemm({false, true, N, out, in, x, ldx, W, in, y, ldy, b, false}, p);
         if (packed_shape(N, out)) return linear_forward_rows(y, ldy, x, ldx, W, b, N, in, out);
     }
     auto Y = mat(y, N, out, ldy);
     Y.noalias() = cmat(x, N, in, ldx) * cmat(W, out, in, in).transpose();
     if (b) Y.rowwise() += CRowVecMap<T>(b, out);
 }
-// dx += dy W (dx = dy W with set).
+// dx += dy W (dx = dy W with set). W's rows are ldw apart (default: in).
 template <class T>
-void linear_dx(T* dx, Index lddx, const T* dy, Index lddy, const T* W, Index N, Index in, Index out, bool set) {
+void linear_dx(T* dx, Index lddx, const T* dy, Index lddy, const T* W, Index N, Index in, Index out, bool set,
+               Precision p = Precision::fp32, Index ldw = 0) {
+    if (ldw == 0) ldw = in;
     if constexpr (std::is_same_v<T, float>) {
-        if (packed_shape(N, in)) return linear_dx_rows(dx, lddx, dy, lddy, W, N, in, out, set);
+        if (blocked_shape(N, in, out, p)) return gemm({false, false, N, in, out, dy, lddy, W, ldw, dx, lddx, nullptr, !set}, p);
+        if (ldw == in && packed_shape(N, in)) return linear_dx_rows(dx, lddx, dy, lddy, W, N, in, out, set);
     }
     auto DX = mat(dx, N, in, lddx);
-    if (set) DX.noalias() = cmat(dy, N, out, lddy) * cmat(W, out, in, in);
-    else DX.noalias() += cmat(dy, N, out, lddy) * cmat(W, out, in, in);
+    if (set) DX.noalias() = cmat(dy, N, out, lddy) * cmat(W, out, in, ldw);
+    else DX.noalias() += cmat(dy, N, out, lddy) * cmat(W, out, in, ldw);
 }
 // dx += dy W (dx = dy W with set_dx);  dW += dy^T x;  db += colsum(dy). Null pointers
 // skip their term.
 template <class T>
 void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, const T* x, Index ldx, const T* W,
-                     Index N, Index in, Index out, bool set_dx = false) {
-    if (dx) linear_dx(dx, lddx, dy, lddy, W, N, in, out, set_dx);
+                     Index N, Index in, Index out, bool set_dx = false, Precision p = Precision::fp32) {
+    if (dx) linear_dx(dx, lddx, dy, lddy, W, N, in, out, set_dx, p);
     auto DY = cmat(dy, N, out, lddy);
-    // (dW's long reduction over N rows: Eigen's GEMM measured faster than the row kernel.)
-    if (dW) mat(dW, out, in, in).noalias() += DY.transpose() * cmat(x, N, in, ldx);
+    if (dW) {
+        bool done = false;
+        if constexpr (std::is_same_v<T, float>) {
+            if (blocked_shape(out, in, N, p)) {
+                gemm({true, false, out, in, N, dy, lddy, x, ldx, dW, in, nullptr, true}, p);
+                done = true;
+            }
+        }
+        // (Elsewhere dW's long reduction over N rows: Eigen's GEMM measured faster than the
+        // row kernel.)
+        if (!done) mat(dW, out, in, in).noalias() += DY.transpose() * cmat(x, N, in, ldx);
+    }
     if (db) RowVecMap<T>(db, out) += DY.colwise().sum();
 }
 

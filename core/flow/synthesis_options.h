@@ -11,17 +11,12 @@
 // tested and benchmarked against.
 #pragma once
 
+#include "core/flow/precision.h"
+
 #include <cstdint>
-#include <optional>
 #include <string>
 
 namespace fs::flow {
-
-enum class Precision { fp32, bf16 };
-
-// "fp32" | "bf16"; parse_precision gives nullopt for anything else.
-const char* precision_name(Precision p);
-std::optional<Precision> parse_precision(const std::string& s);
 
 struct SynthesisOptions {
     Precision precision = Precision::fp32;

@@ -127,10 +127,20 @@ public:
                 for (int64_t c = 0; c < nc; ++c) x[kDA + c] += cd[c];
             }
         });
-        // Row-split linear and LayerNorm, head-split attention (no-ops without a pool).
+        // Row-split linear and LayerNorm, head-split attention (no-ops without a pool). A
+        // blocked product splits its output columns instead (32 at a time, the kernel's
+        // panel), so each thread packs only its share of W: one clip's few hundred rows
+        // would otherwise pack all of W on every thread. Either split gives the same bits.
         auto lin = [&](T* y, int64_t ldy, const T* x, int64_t ldx, int wi, int bi, int64_t in, int64_t out) {
+            if (pool && std::is_same_v<T, float> && blocked_shape(n, out, in, r.precision)) {
+                par_ranges(pool, (out + 31) / 32, [&](int64_t b0, int64_t b1) {
+                    const int64_t c0 = b0 * 32, c1 = std::min(out, b1 * 32);
+                    linear_forward(y + c0, ldy, x, ldx, ps.val(wi) + c0 * in, ps.val(bi) + c0, n, in, c1 - c0, r.precision);
+                });
+                return;
+            }
             par_ranges(pool, n, [&](int64_t b0, int64_t b1) {
-                linear_forward(y + b0 * ldy, ldy, x + b0 * ldx, ldx, ps.val(wi), ps.val(bi), b1 - b0, in, out);
+                linear_forward(y + b0 * ldy, ldy, x + b0 * ldx, ldx, ps.val(wi), ps.val(bi), b1 - b0, in, out, r.precision);
             });
         };
         auto ln = [&](T* y, T* m, T* s, const T* x, int wi, int bi) {
@@ -176,13 +186,14 @@ public:
         auto S = scratch_layout(scratch, n);
         const auto G = [&](int id) { return g + ps.offset[static_cast<size_t>(id)]; };
         const T scale = T(1) / std::sqrt(T(dh));
+        const Precision pr = r.precision;
         for (int64_t i = 0; i < n; ++i)
             for (int c = 0; c < kDB; ++c) {
                 S.dout[i * 2 * kDB + 2 * c] = dmus[i * 2 * kDB + c];
                 S.dout[i * 2 * kDB + 2 * c + 1] = dmus[i * 2 * kDB + kDB + c];
             }
         const T* xl = A.L.back().h2;
-        linear_backward(S.dx, d, G(head_w), G(head_b), S.dout, 2 * kDB, xl, d, ps.val(head_w), n, d, 2 * kDB, true);
+        linear_backward(S.dx, d, G(head_w), G(head_b), S.dout, 2 * kDB, xl, d, ps.val(head_w), n, d, 2 * kDB, true, pr);
         for (int l = L_ - 1; l >= 0; --l) {
             const LayerParams& y = layer_params[static_cast<size_t>(l)];
             const LActs& X = A.L[static_cast<size_t>(l)];
@@ -191,13 +202,13 @@ public:
             std::memset(S.dr, 0, sizeof(T) * static_cast<size_t>(n * d));
             ln_backward(S.dr, G(y.n2_w), G(y.n2_b), S.dx, X.r2, X.m2, X.s2, ps.val(y.n2_w), n);
             std::memcpy(S.dh1, S.dr, sizeof(T) * static_cast<size_t>(n * d));
-            linear_backward(S.dg, F_, G(y.l2_w), G(y.l2_b), S.dr, d, X.g, F_, ps.val(y.l2_w), n, F_, d, true);
+            linear_backward(S.dg, F_, G(y.l2_w), G(y.l2_b), S.dr, d, X.g, F_, ps.val(y.l2_w), n, F_, d, true, pr);
             relu_backward(S.df1, S.dg, X.g, n * F_, true);
-            linear_backward(S.dh1, d, G(y.l1_w), G(y.l1_b), S.df1, F_, X.h1, d, ps.val(y.l1_w), n, d, F_);
+            linear_backward(S.dh1, d, G(y.l1_w), G(y.l1_b), S.df1, F_, X.h1, d, ps.val(y.l1_w), n, d, F_, false, pr);
             // h1 = LN1(r1), r1 = x + out(attn(qkv(x)))
             std::memset(S.dr, 0, sizeof(T) * static_cast<size_t>(n * d));
             ln_backward(S.dr, G(y.n1_w), G(y.n1_b), S.dh1, X.r1, X.m1, X.s1, ps.val(y.n1_w), n);
-            linear_backward(S.dob, d, G(y.out_w), G(y.out_b), S.dr, d, X.o, d, ps.val(y.out_w), n, d, d, true);
+            linear_backward(S.dob, d, G(y.out_w), G(y.out_b), S.dr, d, X.o, d, ps.val(y.out_w), n, d, d, true, pr);
             std::memset(S.dqkv, 0, sizeof(T) * static_cast<size_t>(n * 3 * d));
             band_attention_backward(
                 AttentionGrads<T>{S.dqkv, 3 * d, S.dqkv + d, S.dqkv + 2 * d, 3 * d}, S.dob, d, X.P,
@@ -205,13 +216,14 @@ public:
                 int64_t(W_), S.att);
             if (l > 0) {
                 std::memcpy(S.dx, S.dr, sizeof(T) * static_cast<size_t>(n * d));
-                linear_backward(S.dx, d, G(y.in_w), G(y.in_b), S.dqkv, 3 * d, x, d, ps.val(y.in_w), n, d, 3 * d);
+                linear_backward(S.dx, d, G(y.in_w), G(y.in_b), S.dqkv, 3 * d, x, d, ps.val(y.in_w), n, d, 3 * d, false, pr);
             } else {
                 // Only the a' columns of the first layer's input carry a gradient.
-                linear_backward<T>(nullptr, 0, G(y.in_w), G(y.in_b), S.dqkv, 3 * d, x, d, ps.val(y.in_w), n, d, 3 * d);
-                auto DA = mat(da, n, kDA, ldda);
-                DA += cmat(S.dr, n, kDA, d);
-                DA.noalias() += cmat(S.dqkv, n, 3 * d, 3 * d) * cmat(ps.val(y.in_w), 3 * d, kDA, d);
+                linear_backward<T>(nullptr, 0, G(y.in_w), G(y.in_b), S.dqkv, 3 * d, x, d, ps.val(y.in_w), n, d, 3 * d, false,
+                                   pr);
+                mat(da, n, kDA, ldda) += cmat(S.dr, n, kDA, d);
+                // da += dqkv in_w[:, :kDA]: in_w's rows are d apart.
+                linear_dx(da, ldda, S.dqkv, 3 * d, ps.val(y.in_w), n, int64_t(kDA), 3 * d, false, pr, d);
             }
         }
     }

@@ -14,7 +14,60 @@ Adam::Adam(std::vector<flow::Parameter*> params, AdamOptions options) : opt_(opt
     }
 }
 
-void Adam::step(double lr) {
+namespace {
+
+// Elements per block of the passes below.
+constexpr size_t kBlock = size_t(1) << 16;
+
+struct Block {
+    size_t param, begin, end;
+};
+// The trainable parameters cut into blocks of at most kBlock elements, in order.
+std::vector<Block> blocks_of(const std::vector<flow::Parameter*>& params) {
+    std::vector<Block> b;
+    for (size_t i = 0; i < params.size(); ++i) {
+        if (!params[i]->trainable) continue;
+        const size_t n = params[i]->grad.size();
+        for (size_t k = 0; k < n; k += kBlock) b.push_back({i, k, std::min(n, k + kBlock)});
+    }
+    return b;
+}
+// fn(block index, block) for every block, split over the pool when there is one.
+template <class F>
+void for_blocks(const std::vector<Block>& blocks, ThreadPool* pool, F&& fn) {
+    const int64_t n = static_cast<int64_t>(blocks.size());
+    const auto range = [&](int, int64_t b, int64_t e) {
+        for (int64_t i = b; i < e; ++i) fn(size_t(i), blocks[size_t(i)]);
+    };
+    if (pool && pool->size() > 1 && n > 1) pool->parallel_for(n, range);
+    else range(0, 0, n);
+}
+// Sum of squares of each block's grads (after value clipping to c when c > 0).
+std::vector<double> block_squares(const std::vector<flow::Parameter*>& params, const std::vector<Block>& blocks,
+                                  float c, ThreadPool* pool) {
+    std::vector<double> part(blocks.size(), 0.0);
+    for_blocks(blocks, pool, [&](size_t i, const Block& b) {
+        float* g = params[b.param]->grad.data();
+        double s = 0;
+        for (size_t k = b.begin; k < b.end; ++k) {
+            // NaN stays NaN (std::clamp would keep it too, but be explicit): the caller
+            // sees a non-finite norm and skips the batch.
+            if (c > 0 && !std::isnan(g[k])) g[k] = std::clamp(g[k], -c, c);
+            s += static_cast<double>(g[k]) * g[k];
+        }
+        part[i] = s;
+    });
+    return part;
+}
+double root_of_sum(const std::vector<double>& part) {
+    double s = 0;
+    for (double x : part) s += x;
+    return std::sqrt(s);
+}
+
+}  // namespace
+
+void Adam::step(double lr, ThreadPool* pool) {
     ++t_;
     const double bc1 = 1.0 - std::pow(opt_.beta1, static_cast<double>(t_));
     const double bc2 = 1.0 - std::pow(opt_.beta2, static_cast<double>(t_));
@@ -25,52 +78,38 @@ void Adam::step(double lr) {
     const float step_size = static_cast<float>(lr / bc1);
     const float sqrt_bc2 = static_cast<float>(std::sqrt(bc2));
     const float eps = static_cast<float>(opt_.eps);
-    for (size_t i = 0; i < params_.size(); ++i) {
-        flow::Parameter& p = *params_[i];
-        float* mi = m[i].data();
-        float* vi = v[i].data();
+    for_blocks(blocks_of(params_), pool, [&](size_t, const Block& b) {
+        flow::Parameter& p = *params_[b.param];
+        float* mi = m[b.param].data();
+        float* vi = v[b.param].data();
         const float* g = p.grad.data();
         float* x = p.value.data();
-        const size_t n = p.value.size();
-        for (size_t k = 0; k < n; ++k) {
+        for (size_t k = b.begin; k < b.end; ++k) {
             mi[k] = b1 * mi[k] + c1 * g[k];
             vi[k] = b2 * vi[k] + c2 * g[k] * g[k];
             const float denom = std::sqrt(vi[k]) / sqrt_bc2 + eps;
             x[k] -= step_size * (mi[k] / denom);
         }
-    }
+    });
 }
 
-double grad_norm(const std::vector<flow::Parameter*>& params) {
-    double s = 0;
-    for (const flow::Parameter* p : params) {
-        if (!p->trainable) continue;
-        for (float g : p->grad) s += static_cast<double>(g) * g;
-    }
-    return std::sqrt(s);
+double grad_norm(const std::vector<flow::Parameter*>& params, ThreadPool* pool) {
+    return root_of_sum(block_squares(params, blocks_of(params), 0.0f, pool));
 }
 
-double clip_gradients(const std::vector<flow::Parameter*>& params, double clip_value, double clip_norm) {
-    if (clip_value > 0) {
-        const float c = static_cast<float>(clip_value);
-        for (flow::Parameter* p : params) {
-            if (!p->trainable) continue;
-            // NaN stays NaN (std::clamp would keep it too, but be explicit): the caller
-            // sees a non-finite norm and skips the batch.
-            for (float& g : p->grad)
-                if (!std::isnan(g)) g = std::clamp(g, -c, c);
-        }
-    }
-    const double norm = grad_norm(params);
+double clip_gradients(const std::vector<flow::Parameter*>& params, double clip_value, double clip_norm,
+                      ThreadPool* pool) {
+    const std::vector<Block> blocks = blocks_of(params);
+    const double norm = root_of_sum(block_squares(params, blocks, clip_value > 0 ? float(clip_value) : 0.0f, pool));
     if (!std::isfinite(norm)) return norm;
     if (clip_norm > 0) {
         const double coef = clip_norm / (norm + 1e-6);
         if (coef < 1) {
             const float f = static_cast<float>(coef);
-            for (flow::Parameter* p : params) {
-                if (!p->trainable) continue;
-                for (float& g : p->grad) g *= f;
-            }
+            for_blocks(blocks, pool, [&](size_t, const Block& b) {
+                float* g = params[b.param]->grad.data();
+                for (size_t k = b.begin; k < b.end; ++k) g[k] *= f;
+            });
         }
     }
     return norm;

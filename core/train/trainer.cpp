@@ -279,7 +279,7 @@ Result<StepResult> Trainer::step() {
             bad = "non-finite loss (" + fmt("%g", r.loss) + ")";
         } else {
             const auto params = t.model.parameters();
-            r.grad_norm = clip_gradients(params, cfg.clip_value, cfg.clip_norm);
+            r.grad_norm = clip_gradients(params, cfg.clip_value, cfg.clip_norm, t.model.thread_pool());
             if (!std::isfinite(r.grad_norm)) bad = "non-finite gradient (norm " + fmt("%g", r.grad_norm) + ")";
         }
     }
@@ -297,7 +297,7 @@ Result<StepResult> Trainer::step() {
                               std::to_string(t.state.step + 1) + "); no model was written");
         return r;
     }
-    t.adam.step(r.lr);
+    t.adam.step(r.lr, t.model.thread_pool());
     t.model.parameters_changed();
     ++t.state.step;
     t.state.consecutive_bad = 0;

@@ -1,4 +1,4 @@
-#include "core/flow/synthesis_options.h"
+#include "core/flow/precision.h"
 
 namespace fs::flow {
 

@@ -1,0 +1,152 @@
+// The blocked GEMM's driver and the pieces both precisions share (gemm_kernels.h),
+// included only by gemm_avx512.cpp (fp32) and gemm_bf16_avx512.cpp (bf16), after
+// <immintrin.h>, each compiled with its own AVX-512 flags. Internal linkage throughout (an
+// anonymous namespace), so neither file's copy can stand in for the other's.
+//
+// The arrangement is Goto's / BLIS's:
+//   for each block of k:                    pack op(B)'s k rows, all N columns, into
+//                                           kGemmNr-wide panels (k-major);
+//     for each block of kGemmMc rows:       pack op(A)'s rows into kGemmMr-high panels;
+//       for each B panel, each A panel:     a 12 x 32 register tile (24 zmm accumulators)
+//                                           over the block's k.
+// A B panel stays in L1 while the A panels of the row block stream past it from L2.
+// Packing turns every transpose into the same unit-stride tile and pads the tails with
+// zeros; the tile stores its valid rows, with masks for the column tail.
+#pragma once
+
+#include "core/flow/gemm_kernels.h"
+
+namespace fs::flow::detail {
+namespace {
+
+constexpr int MR = kGemmMr, NR = kGemmNr;
+constexpr int64_t KC = kGemmKc, MC = kGemmMc;
+
+inline int64_t min64(int64_t a, int64_t b) { return a < b ? a : b; }
+inline int64_t round_up(int64_t a, int64_t m) { return (a + m - 1) / m * m; }
+
+inline __mmask16 lanes(int64_t n) { return n >= 16 ? __mmask16(0xFFFF) : n <= 0 ? __mmask16(0) : __mmask16((1u << n) - 1); }
+
+// ---- packing: 16 values of k at a time, as vectors across a panel --------------------------
+// r[i] (16 lanes) becomes column i of the 16 x 16 block r[0..15] (the rows).
+inline void transpose16(__m512 (&r)[16]) {
+    __m512 t[16];
+    for (int i = 0; i < 8; ++i) {
+        t[2 * i] = _mm512_unpacklo_ps(r[2 * i], r[2 * i + 1]);
+        t[2 * i + 1] = _mm512_unpackhi_ps(r[2 * i], r[2 * i + 1]);
+    }
+    for (int i = 0; i < 4; ++i) {
+        r[4 * i] = _mm512_shuffle_ps(t[4 * i], t[4 * i + 2], 0x44);
+        r[4 * i + 1] = _mm512_shuffle_ps(t[4 * i], t[4 * i + 2], 0xEE);
+        r[4 * i + 2] = _mm512_shuffle_ps(t[4 * i + 1], t[4 * i + 3], 0x44);
+        r[4 * i + 3] = _mm512_shuffle_ps(t[4 * i + 1], t[4 * i + 3], 0xEE);
+    }
+    for (int i = 0; i < 4; ++i) {
+        t[i] = _mm512_shuffle_f32x4(r[i], r[4 + i], 0x88);
+        t[4 + i] = _mm512_shuffle_f32x4(r[i], r[4 + i], 0xDD);
+        t[8 + i] = _mm512_shuffle_f32x4(r[8 + i], r[12 + i], 0x88);
+        t[12 + i] = _mm512_shuffle_f32x4(r[8 + i], r[12 + i], 0xDD);
+    }
+    for (int i = 0; i < 8; ++i) {
+        r[i] = _mm512_shuffle_f32x4(t[i], t[8 + i], 0x88);
+        r[8 + i] = _mm512_shuffle_f32x4(t[i], t[8 + i], 0xDD);
+    }
+}
+// v[c] = row c of a block of `rows` rows (ld apart) and `cols` columns, 0 past them; with
+// transposed, v[c] = column c of it.
+inline void load_block(__m512 (&v)[16], const float* src, int64_t ld, int64_t rows, int64_t cols, bool transposed) {
+    const __mmask16 m = lanes(cols);
+    for (int i = 0; i < 16; ++i) v[i] = i < rows ? _mm512_maskz_loadu_ps(m, src + i * ld) : _mm512_setzero_ps();
+    if (transposed) transpose16(v);
+}
+// v[c], lane r = op(A)(m + r, k + c), for r < mr and c < kn (else 0).
+inline void a_vectors(__m512 (&v)[16], const GemmArgs& g, int64_t m, int64_t mr, int64_t k, int64_t kn) {
+    if (g.trans_a) load_block(v, g.A + k * g.lda + m, g.lda, kn, mr, false);   // stored K x M
+    else load_block(v, g.A + m * g.lda + k, g.lda, mr, kn, true);              // stored M x K
+}
+// v[c], lane j = op(B)(k + c, n + j), for j < nn and c < kn (else 0).
+inline void b_vectors(__m512 (&v)[16], const GemmArgs& g, int64_t n, int64_t nn, int64_t k, int64_t kn) {
+    if (g.trans_b) load_block(v, g.B + n * g.ldb + k, g.ldb, nn, kn, true);    // stored N x K
+    else load_block(v, g.B + k * g.ldb + n, g.ldb, kn, nn, false);             // stored K x N
+}
+// The packing loops of either precision: for each MR-row panel of rows [m0, m0 + mc) (A)
+// or each 16-column half of an NR-column panel (B), and each 16 values of k from k0,
+// emit(dst, v, kn, lanes) with dst the panel's start, v as above, kn the valid k.
+template <class Emit>
+void pack_a_panels(float* Ap, int64_t panel_k, const GemmArgs& g, int64_t m0, int64_t mc, int64_t k0, int64_t kc,
+                   Emit emit) {
+    __m512 v[16];
+    for (int64_t p = 0; p < mc; p += MR)
+        for (int64_t k = 0; k < kc; k += 16) {
+            a_vectors(v, g, m0 + p, min64(MR, mc - p), k0 + k, min64(16, kc - k));
+            emit(Ap + p * panel_k, k, v, min64(16, kc - k));
+        }
+}
+template <class Emit>
+void pack_b_panels(float* Bp, int64_t panel_k, const GemmArgs& g, int64_t k0, int64_t kc, Emit emit) {
+    __m512 v[16];
+    for (int64_t j = 0; j < g.N; j += NR)
+        for (int h = 0; h < NR / 16; ++h)
+            for (int64_t k = 0; k < kc; k += 16) {
+                b_vectors(v, g, j + 16 * h, min64(16, g.N - j - 16 * h), k0 + k, min64(16, kc - k));
+                emit(Bp + j * panel_k + 16 * h, k, v, min64(16, kc - k));
+            }
+}
+
+// ---- the tile's store, shared by both precisions ------------------------------------------
+// C rows [0, mr) of the tile = base + acc, base = C itself (load_c), else bias, else 0.
+inline void store_tile(__m512 (&acc)[MR][2], float* c, int64_t ldc, int mr, __mmask16 m0, __mmask16 m1,
+                       const float* bias, bool load_c) {
+    const __m512 z = _mm512_setzero_ps();
+    const __m512 b0 = bias ? _mm512_maskz_loadu_ps(m0, bias) : z, b1 = bias ? _mm512_maskz_loadu_ps(m1, bias + 16) : z;
+#pragma GCC unroll 12
+    for (int r = 0; r < MR; ++r) {
+        if (r >= mr) break;
+        float* cr = c + r * ldc;
+        const __m512 c0 = load_c ? _mm512_maskz_loadu_ps(m0, cr) : b0;
+        const __m512 c1 = load_c ? _mm512_maskz_loadu_ps(m1, cr + 16) : b1;
+        _mm512_mask_storeu_ps(cr, m0, _mm512_add_ps(c0, acc[r][0]));
+        _mm512_mask_storeu_ps(cr + 16, m1, _mm512_add_ps(c1, acc[r][1]));
+    }
+}
+
+
+// C = bias (or 0) where K is 0 and the product adds nothing.
+void fill_bias(const GemmArgs& g) {
+    for (int64_t i = 0; i < g.M; ++i)
+        for (int64_t j = 0; j < g.N; ++j) g.C[i * g.ldc + j] = g.bias ? g.bias[j] : 0.0f;
+}
+
+// The loops over blocks, panels and tiles, for either precision: Pack{A,B} pack a block,
+// Tile runs one tile over it; kb values of k per block, kstep of them per packed panel row.
+template <class PackA, class PackB, class Tile>
+void blocked(const GemmArgs& g, float* work, int64_t kb, int64_t kstep, PackA pack_a_fn, PackB pack_b_fn, Tile tile) {
+    const auto packed_k = [kstep](int64_t kc) { return (kc + kstep - 1) / kstep; };
+    if (g.M <= 0 || g.N <= 0) return;
+    if (g.K <= 0) {
+        if (!g.accumulate) fill_bias(g);
+        return;
+    }
+    float* Bp = work;
+    float* Ap = work + round_up(g.N, NR) * packed_k(kb);
+    for (int64_t k0 = 0; k0 < g.K; k0 += kb) {
+        const int64_t kc = min64(kb, g.K - k0), pk = packed_k(kc);
+        pack_b_fn(Bp, g, k0, kc);
+        const bool load_c = g.accumulate || k0 > 0;
+        const float* bias = load_c ? nullptr : g.bias;
+        for (int64_t m0 = 0; m0 < g.M; m0 += MC) {
+            const int64_t mc = min64(MC, g.M - m0);
+            pack_a_fn(Ap, g, m0, mc, k0, kc);
+            for (int64_t j = 0; j < g.N; j += NR) {
+                const int64_t nr = min64(NR, g.N - j);
+                const __mmask16 lo = lanes(nr), hi = lanes(nr - 16);
+                for (int64_t p = 0; p < mc; p += MR)
+                    tile(pk, Ap + p * pk, Bp + j * pk, g.C + (m0 + p) * g.ldc + j, g.ldc, int(min64(MR, mc - p)), lo, hi,
+                         bias ? bias + j : nullptr, load_c);
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace fs::flow::detail

@@ -140,8 +140,8 @@ int run_bench_flow(const Options& o) {
             ++it;
             m.zero_grad();
             loss = m.nll({B, N, xs[d].data(), us[d].data()}, true);
-            if (c.clip_value > 0 || c.clip_norm > 0) train::clip_gradients(adam.params(), c.clip_value, c.clip_norm);
-            adam.step(sched.at(adam.steps() + 1));
+            if (c.clip_value > 0 || c.clip_norm > 0) train::clip_gradients(adam.params(), c.clip_value, c.clip_norm, m.thread_pool());
+            adam.step(sched.at(adam.steps() + 1), m.thread_pool());
         };
         const int warm = seq ? (quick ? 1 : 2) : (quick ? 1 : 5), reps = seq ? (quick ? 1 : 10) : (quick ? 3 : 30);
         double cpu = 0;

@@ -11,7 +11,11 @@
 // min/median/max are rates over the repeats; train_step also reports the sustained
 // GFLOP/s (forward FLOPs per frame x 3 for forward + backward; x 4 when the backward
 // recomputes each step's conditioner). "isa" is the compile target, "kernels" the row
-// kernels' instruction set this process chose (FLOWSTYLE_ISA=avx2 forces AVX2).
+// kernels' instruction set this process chose (FLOWSTYLE_ISA=avx2 forces AVX2);
+// train_step and encode name the large products' kernel ("products", core/flow/gemm.h:
+// "blocked-fp32-avx512", "blocked-bf16-avx512bf16" or "eigen") and "precision".
+// --precision bf16 rounds the inputs of every large product to bfloat16 (train_step,
+// encode) and synthesizes on bf16 weights.
 // synthesize also names what it ran (core/flow/synthesis_options.h): "precision" and
 // "synthesis" as asked (--synthesis generic: the Eigen reference path), "synth_kernels"
 // as run, and where counted the matrix weights one frame reads ("weight_mb_per_frame")
@@ -22,6 +26,7 @@
 #include "core/common/thread_pool.h"
 #include "core/flow/basic_flow_model.h"
 #include "core/flow/flow_model.h"
+#include "core/flow/gemm.h"
 #include "core/flow/isa.h"
 #include "core/train/adam.h"
 #include "core/train/lr_schedule.h"
@@ -115,8 +120,13 @@ int run_bench_flow(const Options& o) {
     if (!made) return fail(made.error().str());
     flow::FlowModel m = std::move(made).value();
     if (threads > 1) m.set_thread_pool(&pool);
-    const flow::SynthesisOptions syn{*flow::parse_precision(o.precision), o.synthesis == "fast"};
+    const flow::Precision precision = *flow::parse_precision(o.precision);
+    const flow::SynthesisOptions syn{precision, o.synthesis == "fast"};
     if (Status st = m.set_synthesis(syn); !st) return fail(st.error().str());
+    if (Status st = m.set_batched_precision(precision); !st) return fail(st.error().str());
+    // What the large batched products (train_step, encode) ran on.
+    const std::string products = std::string(",\"precision\":\"") + o.precision + "\",\"products\":\"" +
+                                 flow::gemm_kernel_name(precision) + "\"";
     std::mt19937_64 g(0);
     {
         const int B = seq ? 16 : 512, N = c.frames_per_sample();
@@ -154,8 +164,8 @@ int run_bench_flow(const Options& o) {
         char extra[256];
         std::snprintf(extra, sizeof extra,
                       ",\"batch\":%d,\"frames_per_sample\":%d,\"fwd_mflop_per_frame\":%.2f,\"gflop_per_s\":%.1f,"
-                      "\"frames_per_cpu_s\":%.1f,\"last_loss\":%.3f",
-                      B, P, fpf / 1e6, fpf * mult * B * P / med_s / 1e9, double(B) * P * reps / cpu, loss);
+                      "\"frames_per_cpu_s\":%.1f,\"last_loss\":%.3f%s",
+                      B, P, fpf / 1e6, fpf * mult * B * P / med_s / 1e9, double(B) * P * reps / cpu, loss, products.c_str());
         row(json, cname, threads, "train_step", "frames/s", double(B) * P, secs, extra);
     }
     if (only.empty() || only == "inference" || only == "synthesize") {
@@ -178,8 +188,8 @@ int run_bench_flow(const Options& o) {
         if (only != "synthesize") {
             auto secs = time_it([&] { st = m.encode(x.data(), u.data(), N, zo.data(), lp.data()); }, 2, re, &cpu);
             if (!st) return fail(st.error().str());
-            std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"fwd_mflop_per_frame\":%.2f,\"frames_per_cpu_s\":%.1f", F,
-                          m.basic().flops_per_frame(N) / 1e6, double(F) * re / cpu);
+            std::snprintf(extra, sizeof extra, ",\"frames\":%d,\"fwd_mflop_per_frame\":%.2f,\"frames_per_cpu_s\":%.1f%s", F,
+                          m.basic().flops_per_frame(N) / 1e6, double(F) * re / cpu, products.c_str());
             row(json, cname, threads, "encode", "frames/s", F, secs, extra);
         }
         auto secs = time_it([&] { st = m.synthesize(z.data(), F, x.data(), u.data(), xo.data()); }, seq ? 0 : 1, rs, &cpu);
@@ -209,7 +219,8 @@ void declare_bench_flow(CLI::App& app, Options& o) {
     app.add_flag("--quick", o.quick, "fewer repeats, 100 inference frames");
     app.add_option("--only", o.only, "one half of the benchmark, or only synthesize (default: both)")
         ->check(CLI::IsMember({"train", "inference", "synthesize"}));
-    app.add_option("--precision", o.precision, "synthesis weights: fp32, or bf16 (AVX512_BF16 CPUs, wen2021)")
+    app.add_option("--precision", o.precision,
+                   "the products of train_step, encode and synthesis: fp32, or bf16 (AVX512_BF16 CPUs, wen2021)")
         ->check(CLI::IsMember({"fp32", "bf16"}))
         ->capture_default_str();
     app.add_option("--synthesis", o.synthesis, "fast paths, or generic (the Eigen reference path)")

@@ -41,7 +41,7 @@ nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 
 struct Options {
     std::vector<std::string> data_paths;
-    std::string out, config_name = "compact", log_path, checkpoint, cache;
+    std::string out, config_name = "compact", log_path, checkpoint, cache, precision = "fp32";
     // Set by the declarations: whether --config and a budget (--minutes, --epochs, --steps) were given.
     const CLI::Option* config_option = nullptr;
     std::vector<const CLI::Option*> budget_options;
@@ -129,6 +129,8 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
         std::fprintf(stderr, "note: --resume continues the checkpoint's configuration '%s'; --config is ignored\n",
                      trainer->model().config().name.c_str());
     trainer->model().set_thread_pool(&pool);
+    if (Status st = trainer->model().set_batched_precision(*flow::parse_precision(o.precision)); !st)
+        return usage_error("train: --precision " + o.precision + ": " + st.error().str());
 
     std::signal(SIGINT, on_sigint);
     auto report = trainer->run();
@@ -151,6 +153,7 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
                             {"frames_per_s", r.frames_per_s},
                             {"allreduce_s", r.allreduce_seconds},
                             {"threads", threads},
+                            {"precision", o.precision},
                             {"ranks", comm ? comm->size() : 1},
                             {"seed", trainer->state().seed},
                             {"interrupted", r.interrupted},
@@ -182,6 +185,11 @@ void declare_train(CLI::App& app, Options& o) {
     app.add_flag("--resume", o.resume, "continue from the checkpoint");
     add_seed(app, o.seed, "seed of the initialisation and sampling");
     add_threads(app, o.threads);
+    app.add_option("--precision", o.precision,
+                   "the products' arithmetic: fp32, or bf16 (bfloat16 inputs, float32 sums and weights; AVX512_BF16 "
+                   "CPUs, wen2021)")
+        ->check(CLI::IsMember({"fp32", "bf16"}))
+        ->capture_default_str();
     app.add_option("--log", o.log_path, "train.csv: the training curve");
     app.add_option("--checkpoint", o.checkpoint, "PATH (default: OUT.ckpt)");
     app.add_option("--checkpoint-every", o.train.checkpoint_every_s, "seconds between checkpoints; 0: only at the end")

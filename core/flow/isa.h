@@ -13,8 +13,9 @@
 // CPU has AVX512_BF16, AVX512BW and AVX-512F. FLOWSTYLE_ISA=avx2 or =avx512 rule it out too, which is
 // how a CPU without it is imitated; FLOWSTYLE_ISA=avx512bf16 (or auto, or unset) allows it.
 //
-// Only the row kernels and the bf16 kernel dispatch: Eigen's own products keep the
-// compile-time target.
+// The blocked GEMM (gemm.h: gemm_avx512.cpp, gemm_bf16_avx512.cpp) follows the same two
+// rules: its fp32 kernel runs where kernel_isa() is AVX-512, its bf16 kernel only where
+// bf16_available(). Eigen's own products keep the compile-time target.
 #pragma once
 
 namespace fs::flow {

@@ -103,4 +103,23 @@ grep -q '^MOTION' "$T/l_out.bvh" || fail "lstm: transfer wrote no BVH"
   || fail "lstm: resume"
 [ "$(json "['steps']" <"$T/l2.json")" = 6 ] || fail "lstm: resumed steps"
 
+# 7. --precision bf16: refused for compact (no bf16 path) and where the CPU has no
+#    AVX512_BF16; on wen2021 it trains, says so, and lands near the fp32 run of the same seed.
+"$BIN" train --data "$T/m.fsm.features" --out "$T/b.fsm" --precision bf16 --steps 1 $COMMON 2>"$T/b_compact.err"
+[ $? = 2 ] && grep -q "only the wen2021" "$T/b_compact.err" || { cat "$T/b_compact.err"; fail "bf16 on compact not refused"; }
+W21="--config wen2021 --steps 3 --batch 4 --warmup 1 --test-fraction 0.34 --seed 3 --json --quiet"
+"$BIN" train --data "$T/m.fsm.features" --out "$T/w32.fsm" $W21 >"$T/w32.json" || fail "wen2021 fp32"
+"$BIN" train --data "$T/m.fsm.features" --out "$T/w16.fsm" $W21 --precision bf16 >"$T/w16.json" 2>"$T/w16.err"
+RC=$?
+if [ $RC = 2 ] && grep -q "AVX512_BF16" "$T/w16.err"; then
+  echo "train_cli: bf16 training not checked here: $(cat "$T/w16.err")"
+else
+  [ $RC = 0 ] || { cat "$T/w16.err"; fail "wen2021 bf16 exited $RC"; }
+  [ "$(json "['precision']" <"$T/w16.json")" = bf16 ] || fail "bf16: the final line does not say bf16"
+  /usr/bin/python3 -c "
+import json, sys
+a, b = (json.loads(open(f).read().strip().splitlines()[-1])['test_nll_per_dim'] for f in sys.argv[1:])
+assert abs(a - b) < 0.05, (a, b)" "$T/w32.json" "$T/w16.json" || fail "bf16 and fp32 held-out NLL differ by more than 0.05"
+fi
+
 echo "train_cli: ok (held-out NLL after 12 steps $N1 nats/dim over $FR frames)"

@@ -4,6 +4,7 @@
 #include "core/common/thread_pool.h"
 #include "core/flow/basic_flow_model.h"
 #include "core/flow/flow_model.h"
+#include "core/flow/isa.h"
 #include "flow/flow_test_util.h"
 
 #include <Eigen/Dense>
@@ -371,4 +372,52 @@ TEST_CASE("thread pool splits deterministically", "[common][threads]") {
         const int expect = i < 34 ? 0 : (i < 67 ? 1 : 2);
         CHECK(owner[size_t(i)] == expect);
     }
+}
+
+// The batched products in bf16 (FlowModel::set_batched_precision): on wen2021 the NLL and
+// its gradient stay within bfloat16's rounding of fp32 and differ from it (the products
+// did run in bf16); compact, and CPUs without AVX512_BF16, are refused with the reason.
+TEST_CASE("wen2021 nll and gradient with bf16 products stay near fp32, compact refuses", "[flow][bf16]") {
+    FlowConfig cc = cfg("compact", 1, 5);
+    auto compact = FlowModel::create(cc, 1).value();
+    const Status sc = compact.set_batched_precision(Precision::bf16);
+    REQUIRE_FALSE(sc.ok());
+    CHECK(sc.error().str().find(bf16_available() ? "only the wen2021" : "bf16 products: ") != std::string::npos);
+    CHECK(compact.set_batched_precision(Precision::fp32).ok());
+
+    auto m = FlowModel::create(cfg("wen2021", 2, 5), 7).value();
+    const Status st = m.set_batched_precision(Precision::bf16);
+    if (!bf16_available()) {
+        REQUIRE_FALSE(st.ok());
+        CHECK(st.error().str().find(bf16_unavailable_reason()) != std::string::npos);
+        return;
+    }
+    REQUIRE(st.ok());
+    REQUIRE(m.set_batched_precision(Precision::fp32).ok());
+    std::mt19937_64 g(31);
+    const int B = 4, N = kDefaultContextFrames + 14;   // 56 predicted rows: the blocked kernel's sizes
+    auto x = randn<float>(g, size_t(B) * N * kD), c = randn<float>(g, size_t(B) * N * kDC);
+    const WindowBatch batch{B, N, x.data(), c.data()};
+    REQUIRE(m.data_init(batch).ok());
+    randomize_heads(m.basic(), 9, 0.05);
+    const auto run = [&](Precision p, std::vector<float>& grad) {
+        REQUIRE(m.set_batched_precision(p).ok());
+        m.zero_grad();
+        const double nll = m.nll(batch, true);
+        grad.clear();
+        for (const Parameter* q : m.parameters()) grad.insert(grad.end(), q->grad.begin(), q->grad.end());
+        return nll;
+    };
+    std::vector<float> g32, g16;
+    const double n32 = run(Precision::fp32, g32), n16 = run(Precision::bf16, g16);
+    double dot = 0, a2 = 0, b2 = 0;
+    for (size_t i = 0; i < g32.size(); ++i) {
+        dot += double(g32[i]) * g16[i];
+        a2 += double(g32[i]) * g32[i];
+        b2 += double(g16[i]) * g16[i];
+    }
+    INFO("nll fp32 " << n32 << " bf16 " << n16 << ", gradient cosine " << dot / std::sqrt(a2 * b2));
+    CHECK(n16 != n32);
+    CHECK(std::abs(n16 - n32) < 2e-3 * std::abs(n32) + 1e-2);
+    CHECK(dot / std::sqrt(a2 * b2) > 0.999);
 }

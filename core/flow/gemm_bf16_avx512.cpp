@@ -17,12 +17,14 @@ namespace {
 constexpr int64_t KC16 = 2 * kGemmKc;
 
 
-// The 32-bit words of k pairs (k, k + 1) for 16 lanes: bfloat16 of lo (rounded to nearest
-// even by vcvtneps2bf16) in the low half, of hi in the high half.
+// The 32-bit words of k pairs (k, k + 1) for 16 lanes: bfloat16 of lo in the low half, of hi
+// in the high half. vcvtne2ps2bf16 rounds both to nearest even into [lo 0..15, hi 0..15];
+// one word permute interleaves them.
 inline __m512 pairs(__m512 lo, __m512 hi) {
-    const __m512i l = _mm512_cvtepu16_epi32((__m256i)_mm512_cvtneps_pbh(lo));
-    const __m512i h = _mm512_cvtepu16_epi32((__m256i)_mm512_cvtneps_pbh(hi));
-    return _mm512_castsi512_ps(_mm512_or_si512(l, _mm512_slli_epi32(h, 16)));
+    const __m512i both = (__m512i)_mm512_cvtne2ps_pbh(hi, lo);
+    const __m512i order = _mm512_set_epi16(31, 15, 30, 14, 29, 13, 28, 12, 27, 11, 26, 10, 25, 9, 24, 8, 23, 7, 22, 6,
+                                           21, 5, 20, 4, 19, 3, 18, 2, 17, 1, 16, 0);
+    return _mm512_castsi512_ps(_mm512_permutexvar_epi16(order, both));
 }
 
 // As gemm_avx512.cpp's packs with a panel row per k pair: kc values of k -> ceil(kc / 2)

@@ -57,6 +57,10 @@ inline void transpose16(__m512 (&r)[16]) {
 inline void load_block(__m512 (&v)[16], const float* src, int64_t ld, int64_t rows, int64_t cols, bool transposed) {
     const __mmask16 m = lanes(cols);
     for (int i = 0; i < 16; ++i) v[i] = i < rows ? _mm512_maskz_loadu_ps(m, src + i * ld) : _mm512_setzero_ps();
+    // A transposed block reads 16 rows side by side, more streams than the hardware
+    // prefetcher follows: ask for each row's line 256 bytes ahead.
+    if (transposed)
+        for (int i = 0; i < 16 && i < rows; ++i) _mm_prefetch(reinterpret_cast<const char*>(src + i * ld + 64), _MM_HINT_T0);
     if (transposed) transpose16(v);
 }
 // v[c], lane r = op(A)(m + r, k + c), for r < mr and c < kn (else 0).
@@ -69,9 +73,10 @@ inline void b_vectors(__m512 (&v)[16], const GemmArgs& g, int64_t n, int64_t nn,
     if (g.trans_b) load_block(v, g.B + n * g.ldb + k, g.ldb, nn, kn, true);    // stored N x K
     else load_block(v, g.B + k * g.ldb + n, g.ldb, kn, nn, false);             // stored K x N
 }
-// The packing loops of either precision: for each MR-row panel of rows [m0, m0 + mc) (A)
-// or each 16-column half of an NR-column panel (B), and each 16 values of k from k0,
-// emit(dst, v, kn, lanes) with dst the panel's start, v as above, kn the valid k.
+// The packing loops of either precision: for each MR-row panel of rows [m0, m0 + mc) (A),
+// or each 16-column half of an NR-column panel (B), and each 16 values of k from k0:
+// emit(start, k, v, kn), start the panel's (or half's) first float, k the offset of these
+// 16 values in the block, v as above, kn how many of them are valid.
 template <class Emit>
 void pack_a_panels(float* Ap, int64_t panel_k, const GemmArgs& g, int64_t m0, int64_t mc, int64_t k0, int64_t kc,
                    Emit emit) {
@@ -109,7 +114,6 @@ inline void store_tile(__m512 (&acc)[MR][2], float* c, int64_t ldc, int mr, __mm
         _mm512_mask_storeu_ps(cr + 16, m1, _mm512_add_ps(c1, acc[r][1]));
     }
 }
-
 
 // C = bias (or 0) where K is 0 and the product adds nothing.
 void fill_bias(const GemmArgs& g) {

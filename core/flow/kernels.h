@@ -72,9 +72,11 @@ inline void linear_dx_rows(float* dx, Index lddx, const float* dy, Index lddy, c
     gemm_rows(dx, lddx, dy, lddy, W, in, nullptr, N, int(out), int(in), !set);
 }
 
-// The blocked GEMM takes a float product where it runs and the product is large
-// (gemm_worth_blocking); bf16 asks for it in bfloat16 (callers check bf16_available()).
-// Products of compact's sizes (a reduction of at most 128) stay on the row kernel.
+// The blocked GEMM takes a float product where it runs, the product is large
+// (gemm_worth_blocking) and its reduction is at least kBlockedMinK long; bf16 asks for it
+// in bfloat16 whatever the reduction (callers check bf16_available()). So compact's forward
+// and dx products (reductions of 64-128) stay on the row kernel, and its dW products (a
+// reduction over the chunk's rows) take the blocked one.
 constexpr Index kBlockedMinK = 256;
 inline bool blocked_shape(Index M, Index N, Index K, Precision p) {
     return gemm_worth_blocking(M, N, K) && (p == Precision::bf16 || (gemm_blocked() && K >= kBlockedMinK));

@@ -107,7 +107,11 @@ grep -q '^MOTION' "$T/l_out.bvh" || fail "lstm: transfer wrote no BVH"
 #    AVX512_BF16; on wen2021 it trains, says so, and lands near the fp32 run of the same seed.
 "$BIN" train --data "$T/m.fsm.features" --out "$T/b.fsm" --precision bf16 --steps 1 $COMMON 2>"$T/b_compact.err"
 [ $? = 2 ] && grep -q "only the wen2021" "$T/b_compact.err" || { cat "$T/b_compact.err"; fail "bf16 on compact not refused"; }
-W21="--config wen2021 --steps 3 --batch 4 --warmup 1 --test-fraction 0.34 --seed 3 --json --quiet"
+# A small wen2021 (2 flow steps, 1 layer) keeps the model and checkpoint files small.
+echo '{"name": "wen2021-small", "conditioner": "wen2021", "steps": 2, "heads": 2, "layers": 1, "d_ff": 256,
+ "window": 22, "batch": 4, "train_frames": 32, "lr": 1e-4, "warmup_steps": 1, "clip_value": 5, "clip_norm": 100}' \
+  >"$T/w21.json"
+W21="--config $T/w21.json --steps 3 --test-fraction 0.34 --seed 3 --json --quiet"
 "$BIN" train --data "$T/m.fsm.features" --out "$T/w32.fsm" $W21 >"$T/w32.json" || fail "wen2021 fp32"
 "$BIN" train --data "$T/m.fsm.features" --out "$T/w16.fsm" $W21 --precision bf16 >"$T/w16.json" 2>"$T/w16.err"
 RC=$?

@@ -19,15 +19,6 @@
 namespace fs::analysis {
 namespace {
 
-// Runs fn(begin, end) over [0, n) on the pool, or inline.
-template <class F>
-void for_range(ThreadPool* pool, int64_t n, F&& fn) {
-    if (pool && pool->size() > 1 && n > 1)
-        pool->parallel_for(n, [&](int, int64_t b, int64_t e) { fn(b, e); });
-    else
-        fn(0, n);
-}
-
 // Row i's conditional distribution p_j|i over its neighbours' squared distances d (k of
 // them), written into p: the bandwidth beta is bisected until the entropy is log(perplexity)
 // (sklearn's _binary_search_perplexity). Distances are shifted by their minimum first,
@@ -66,7 +57,7 @@ void nearest_neighbors(const float* x, int n, int d, int k, ThreadPool* pool, st
     nbr.assign(static_cast<size_t>(n) * k, 0);
     dist.assign(static_cast<size_t>(n) * k, 0.0);
     if (k == n - 1) {   // everyone: no search needed
-        for_range(pool, n, [&](int64_t b, int64_t e) {
+        for_ranges(pool, n, [&](int64_t b, int64_t e) {
             std::vector<std::pair<double, int>> row(static_cast<size_t>(n - 1));
             for (int64_t i = b; i < e; ++i) {
                 int m = 0;
@@ -95,7 +86,7 @@ void nearest_neighbors(const float* x, int n, int d, int k, ThreadPool* pool, st
     const Eigen::VectorXf norm = xc.rowwise().squaredNorm();
     constexpr int kBlock = 64;
     const int blocks = (n + kBlock - 1) / kBlock;
-    for_range(pool, blocks, [&](int64_t b0, int64_t b1) {
+    for_ranges(pool, blocks, [&](int64_t b0, int64_t b1) {
         Mat g;
         std::vector<std::pair<float, int>> row(static_cast<size_t>(n));
         for (int64_t blk = b0; blk < b1; ++blk) {
@@ -223,7 +214,7 @@ public:
     // then(i) runs right after point i, on the same thread (the caller's per-point work).
     template <class Then>
     void repulsion(double theta2, ThreadPool* pool, double* z, double* rep, const Then& then) const {
-        for_range(pool, static_cast<int64_t>(groups_.size()), [&](int64_t g0, int64_t g1) {
+        for_ranges(pool, static_cast<int64_t>(groups_.size()), [&](int64_t g0, int64_t g1) {
             std::vector<double> lx, ly, lc;
             for (int64_t g = g0; g < g1; ++g) {
                 const Node& grp = nodes[static_cast<size_t>(groups_[static_cast<size_t>(g)])];
@@ -391,7 +382,7 @@ double kl_and_gradient(const SparseP& p, const double* y, double* grad, double t
     };
     if (theta < 0) {
         // All pairs; point i's row in full (not the i < j half) so each row stands alone.
-        for_range(pool, n, [&](int64_t b, int64_t e) {
+        for_ranges(pool, n, [&](int64_t b, int64_t e) {
             for (int64_t i = b; i < e; ++i) {
                 double zs = 0, ax = 0, ay = 0;
                 for (int j = 0; j < n; ++j) {
@@ -419,7 +410,7 @@ double kl_and_gradient(const SparseP& p, const double* y, double* grad, double t
     if (grad)
         for (size_t c = 0; c < static_cast<size_t>(n) * 2; ++c) grad[c] = 4.0 * (exaggeration * ws.attr[c] - ws.rep[c] * inv_z);
     if (!want_kl) return 0;
-    for_range(pool, n, [&](int64_t b, int64_t e) {
+    for_ranges(pool, n, [&](int64_t b, int64_t e) {
         for (int64_t i = b; i < e; ++i) {
             double kl = 0;
             for (int64_t t = p.row_start[static_cast<size_t>(i)]; t < p.row_start[static_cast<size_t>(i) + 1]; ++t) {
@@ -457,7 +448,7 @@ SparseP joint_probabilities(const float* x, int n, int d, double perplexity, int
     std::vector<double> dist;
     nearest_neighbors(x, n, d, k, pool, nbr, dist);
     std::vector<double> cond(static_cast<size_t>(n) * k);
-    for_range(pool, n, [&](int64_t b, int64_t e) {
+    for_ranges(pool, n, [&](int64_t b, int64_t e) {
         for (int64_t i = b; i < e; ++i)
             calibrate_row(dist.data() + i * k, k, perplexity, cond.data() + i * k);
     });
@@ -479,7 +470,7 @@ SparseP joint_probabilities(const float* x, int n, int d, double perplexity, int
     }
     out.row_start.assign(static_cast<size_t>(n) + 1, 0);
     std::vector<std::vector<std::pair<int, double>>> rows(static_cast<size_t>(n));
-    for_range(pool, n, [&](int64_t b, int64_t e) {
+    for_ranges(pool, n, [&](int64_t b, int64_t e) {
         std::vector<std::pair<int, double>> own(static_cast<size_t>(k));
         for (int64_t i = b; i < e; ++i) {
             for (int j = 0; j < k; ++j) own[static_cast<size_t>(j)] = {nbr[static_cast<size_t>(i) * k + j], cond[static_cast<size_t>(i) * k + j]};

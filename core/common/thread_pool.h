@@ -66,4 +66,14 @@ private:
     bool busy_ = false;   // under mutex_
 };
 
+// fn(begin, end) over [0, n): split into parallel_for's chunks where there is a pool of
+// more than one thread and more than one item, else one call on this thread.
+template <class F>
+void for_ranges(ThreadPool* pool, int64_t n, F&& fn) {
+    if (pool && pool->size() > 1 && n > 1)
+        pool->parallel_for(n, [&](int, int64_t b, int64_t e) { fn(b, e); });
+    else
+        fn(int64_t(0), n);
+}
+
 }  // namespace fs

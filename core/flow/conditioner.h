@@ -101,16 +101,6 @@ struct Rows {
     Precision precision = Precision::fp32;
 };
 
-// fn(begin, end) over [0, n), split over the pool when there is one (else one call).
-template <class F>
-inline void par_ranges(ThreadPool* pool, int64_t n, F&& fn) {
-    if (!pool || pool->size() == 1 || n < 2) {
-        fn(int64_t(0), n);
-        return;
-    }
-    pool->parallel_for(n, [&](int, int64_t b, int64_t e) { fn(b, e); });
-}
-
 // Bump allocator over a caller's buffer; with base == nullptr it only counts, so one
 // layout function gives both the size and the pointers.
 template <class T>

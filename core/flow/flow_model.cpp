@@ -70,23 +70,23 @@ Status FlowModel::synthesize(const float* z, int T, const float* init_poses, con
 }
 void FlowModel::set_thread_pool(ThreadPool* pool) { impl_->m.set_thread_pool(pool); }
 ThreadPool* FlowModel::thread_pool() const { return impl_->m.thread_pool(); }
+// Whether this model can run `precision` where `what` ("bf16 synthesis", "bf16 products")
+// asks for it: bf16 needs the CPU's AVX512_BF16 and a configuration with a bf16 path.
+Status FlowModel::check_precision(Precision precision, const std::string& what) const {
+    if (precision != Precision::bf16) return ok_status();
+    if (const char* why = bf16_unavailable_reason()) return make_error(what + ": " + why);
+    if (config().kind() != ConditionerKind::wen2021)
+        return make_error(what + ": only the wen2021 configuration has a bf16 path (this model is " + config().conditioner +
+                          "); use fp32");
+    return ok_status();
+}
 Status FlowModel::set_synthesis(const SynthesisOptions& options) {
-    if (options.precision == Precision::bf16) {
-        if (const char* why = bf16_unavailable_reason()) return make_error(std::string("bf16 synthesis: ") + why);
-        if (config().kind() != ConditionerKind::wen2021)
-            return make_error("bf16 synthesis: only the wen2021 configuration has a bf16 path (this model is " +
-                              config().conditioner + "); use fp32");
-    }
+    if (Status st = check_precision(options.precision, "bf16 synthesis"); !st) return st;
     impl_->m.set_synthesis(options);
     return ok_status();
 }
 Status FlowModel::set_batched_precision(Precision precision) {
-    if (precision == Precision::bf16) {
-        if (const char* why = bf16_unavailable_reason()) return make_error(std::string("bf16 products: ") + why);
-        if (config().kind() != ConditionerKind::wen2021)
-            return make_error("bf16 products: only the wen2021 configuration has a bf16 path (this model is " +
-                              config().conditioner + "); use fp32");
-    }
+    if (Status st = check_precision(precision, "bf16 products"); !st) return st;
     impl_->m.set_batched_precision(precision);
     return ok_status();
 }

@@ -111,6 +111,7 @@ public:
     const BasicFlowModel<float>& basic() const;
 
 private:
+    Status check_precision(Precision precision, const std::string& what) const;
     struct Impl;
     explicit FlowModel(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;

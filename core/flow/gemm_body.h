@@ -57,11 +57,11 @@ inline void transpose16(__m512 (&r)[16]) {
 inline void load_block(__m512 (&v)[16], const float* src, int64_t ld, int64_t rows, int64_t cols, bool transposed) {
     const __mmask16 m = lanes(cols);
     for (int i = 0; i < 16; ++i) v[i] = i < rows ? _mm512_maskz_loadu_ps(m, src + i * ld) : _mm512_setzero_ps();
+    if (!transposed) return;
     // A transposed block reads 16 rows side by side, more streams than the hardware
     // prefetcher follows: ask for each row's line 256 bytes ahead.
-    if (transposed)
-        for (int i = 0; i < 16 && i < rows; ++i) _mm_prefetch(reinterpret_cast<const char*>(src + i * ld + 64), _MM_HINT_T0);
-    if (transposed) transpose16(v);
+    for (int i = 0; i < 16 && i < rows; ++i) _mm_prefetch(reinterpret_cast<const char*>(src + i * ld + 64), _MM_HINT_T0);
+    transpose16(v);
 }
 // v[c], lane r = op(A)(m + r, k + c), for r < mr and c < kn (else 0).
 inline void a_vectors(__m512 (&v)[16], const GemmArgs& g, int64_t m, int64_t mr, int64_t k, int64_t kn) {
@@ -73,43 +73,70 @@ inline void b_vectors(__m512 (&v)[16], const GemmArgs& g, int64_t n, int64_t nn,
     if (g.trans_b) load_block(v, g.B + n * g.ldb + k, g.ldb, nn, kn, true);    // stored N x K
     else load_block(v, g.B + k * g.ldb + n, g.ldb, kn, nn, false);             // stored K x N
 }
-// The packing loops of either precision: for each MR-row panel of rows [m0, m0 + mc) (A),
-// or each 16-column half of an NR-column panel (B), and each 16 values of k from k0:
-// emit(start, k, v, kn), start the panel's (or half's) first float, k the offset of these
-// 16 values in the block, v as above, kn how many of them are valid.
-template <class Emit>
-void pack_a_panels(float* Ap, int64_t panel_k, const GemmArgs& g, int64_t m0, int64_t mc, int64_t k0, int64_t kc,
-                   Emit emit) {
+// The packing of either precision: kstep values of k make one packed panel row, and
+// row(v, q) gives row q (q < ceil(kn / kstep)) of the 16 values of k in v (fp32: v[q];
+// bf16: v[2q] and v[2q+1] as bfloat16 pairs). Every row of a panel is written; rows and
+// columns past the matrix are 0.
+//
+// Ap: ceil(mc / MR) panels of ceil(kc / kstep) x MR, op(A)'s rows m0.., k0...
+template <int kstep, class Row>
+void pack_a_panels(float* Ap, const GemmArgs& g, int64_t m0, int64_t mc, int64_t k0, int64_t kc, Row row) {
+    const int64_t panel_k = (kc + kstep - 1) / kstep;
     __m512 v[16];
     for (int64_t p = 0; p < mc; p += MR)
         for (int64_t k = 0; k < kc; k += 16) {
-            a_vectors(v, g, m0 + p, min64(MR, mc - p), k0 + k, min64(16, kc - k));
-            emit(Ap + p * panel_k, k, v, min64(16, kc - k));
+            const int64_t kn = min64(16, kc - k);
+            a_vectors(v, g, m0 + p, min64(MR, mc - p), k0 + k, kn);
+            float* dst = Ap + p * panel_k + k / kstep * MR;
+            for (int64_t q = 0; q * kstep < kn; ++q) _mm512_mask_storeu_ps(dst + q * MR, lanes(MR), row(v, q));
         }
 }
-template <class Emit>
-void pack_b_panels(float* Bp, int64_t panel_k, const GemmArgs& g, int64_t k0, int64_t kc, Emit emit) {
+// Bp: ceil(N / NR) panels of ceil(kc / kstep) x NR, op(B)'s rows k0.., every column (as
+// two 16-column halves).
+template <int kstep, class Row>
+void pack_b_panels(float* Bp, const GemmArgs& g, int64_t k0, int64_t kc, Row row) {
+    const int64_t panel_k = (kc + kstep - 1) / kstep;
     __m512 v[16];
     for (int64_t j = 0; j < g.N; j += NR)
         for (int h = 0; h < NR / 16; ++h)
             for (int64_t k = 0; k < kc; k += 16) {
-                b_vectors(v, g, j + 16 * h, min64(16, g.N - j - 16 * h), k0 + k, min64(16, kc - k));
-                emit(Bp + j * panel_k + 16 * h, k, v, min64(16, kc - k));
+                const int64_t kn = min64(16, kc - k);
+                b_vectors(v, g, j + 16 * h, min64(16, g.N - j - 16 * h), k0 + k, kn);
+                float* dst = Bp + j * panel_k + 16 * h + k / kstep * NR;
+                for (int64_t q = 0; q * kstep < kn; ++q) _mm512_store_ps(dst + q * NR, row(v, q));
             }
 }
 
-// ---- the tile's store, shared by both precisions ------------------------------------------
-// C rows [0, mr) of the tile = base + acc, base = C itself (load_c), else bias, else 0.
-inline void store_tile(__m512 (&acc)[MR][2], float* c, int64_t ldc, int mr, __mmask16 m0, __mmask16 m1,
-                       const float* bias, bool load_c) {
+// ---- the tile -------------------------------------------------------------------------
+// steps rows of the 12 x 32 tile on packed panels a (steps x MR) and b (steps x NR), then
+// C rows [0, mr) = base + acc, base = C itself (load_c), else bias, else 0. madd(acc, a, b)
+// is one panel row's multiply-add with a broadcast value of a (fp32: an FMA; bf16: a
+// bfloat16 pair dot product).
+template <class Madd>
+inline void tile(Madd madd, int64_t steps, const float* __restrict a, const float* __restrict b, float* c, int64_t ldc,
+                 int mr, __mmask16 m0, __mmask16 m1, const float* bias, bool load_c) {
+    __m512 acc[MR][2];
+#pragma GCC unroll 12
+    for (int r = 0; r < MR; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
+    for (int64_t k = 0; k < steps; ++k) {
+        const __m512 b0 = _mm512_load_ps(b), b1 = _mm512_load_ps(b + 16);
+#pragma GCC unroll 12
+        for (int r = 0; r < MR; ++r) {
+            const __m512 ar = _mm512_set1_ps(a[r]);
+            acc[r][0] = madd(acc[r][0], ar, b0);
+            acc[r][1] = madd(acc[r][1], ar, b1);
+        }
+        a += MR;
+        b += NR;
+    }
     const __m512 z = _mm512_setzero_ps();
-    const __m512 b0 = bias ? _mm512_maskz_loadu_ps(m0, bias) : z, b1 = bias ? _mm512_maskz_loadu_ps(m1, bias + 16) : z;
+    const __m512 bias0 = bias ? _mm512_maskz_loadu_ps(m0, bias) : z, bias1 = bias ? _mm512_maskz_loadu_ps(m1, bias + 16) : z;
 #pragma GCC unroll 12
     for (int r = 0; r < MR; ++r) {
         if (r >= mr) break;
         float* cr = c + r * ldc;
-        const __m512 c0 = load_c ? _mm512_maskz_loadu_ps(m0, cr) : b0;
-        const __m512 c1 = load_c ? _mm512_maskz_loadu_ps(m1, cr + 16) : b1;
+        const __m512 c0 = load_c ? _mm512_maskz_loadu_ps(m0, cr) : bias0;
+        const __m512 c1 = load_c ? _mm512_maskz_loadu_ps(m1, cr + 16) : bias1;
         _mm512_mask_storeu_ps(cr, m0, _mm512_add_ps(c0, acc[r][0]));
         _mm512_mask_storeu_ps(cr + 16, m1, _mm512_add_ps(c1, acc[r][1]));
     }
@@ -121,32 +148,31 @@ void fill_bias(const GemmArgs& g) {
         for (int64_t j = 0; j < g.N; ++j) g.C[i * g.ldc + j] = g.bias ? g.bias[j] : 0.0f;
 }
 
-// The loops over blocks, panels and tiles, for either precision: Pack{A,B} pack a block,
-// Tile runs one tile over it; kb values of k per block, kstep of them per packed panel row.
-template <class PackA, class PackB, class Tile>
-void blocked(const GemmArgs& g, float* work, int64_t kb, int64_t kstep, PackA pack_a_fn, PackB pack_b_fn, Tile tile) {
-    const auto packed_k = [kstep](int64_t kc) { return (kc + kstep - 1) / kstep; };
+// The loops over blocks, panels and tiles, for either precision: kb values of k per block,
+// kstep of them per packed panel row; row packs them (pack_*_panels), madd multiplies (tile).
+template <int kstep, class Row, class Madd>
+void blocked(const GemmArgs& g, float* work, int64_t kb, Row row, Madd madd) {
     if (g.M <= 0 || g.N <= 0) return;
     if (g.K <= 0) {
         if (!g.accumulate) fill_bias(g);
         return;
     }
     float* Bp = work;
-    float* Ap = work + round_up(g.N, NR) * packed_k(kb);
+    float* Ap = work + round_up(g.N, NR) * ((kb + kstep - 1) / kstep);
     for (int64_t k0 = 0; k0 < g.K; k0 += kb) {
-        const int64_t kc = min64(kb, g.K - k0), pk = packed_k(kc);
-        pack_b_fn(Bp, g, k0, kc);
+        const int64_t kc = min64(kb, g.K - k0), steps = (kc + kstep - 1) / kstep;
+        pack_b_panels<kstep>(Bp, g, k0, kc, row);
         const bool load_c = g.accumulate || k0 > 0;
         const float* bias = load_c ? nullptr : g.bias;
         for (int64_t m0 = 0; m0 < g.M; m0 += MC) {
             const int64_t mc = min64(MC, g.M - m0);
-            pack_a_fn(Ap, g, m0, mc, k0, kc);
+            pack_a_panels<kstep>(Ap, g, m0, mc, k0, kc, row);
             for (int64_t j = 0; j < g.N; j += NR) {
                 const int64_t nr = min64(NR, g.N - j);
                 const __mmask16 lo = lanes(nr), hi = lanes(nr - 16);
                 for (int64_t p = 0; p < mc; p += MR)
-                    tile(pk, Ap + p * pk, Bp + j * pk, g.C + (m0 + p) * g.ldc + j, g.ldc, int(min64(MR, mc - p)), lo, hi,
-                         bias ? bias + j : nullptr, load_c);
+                    tile(madd, steps, Ap + p * steps, Bp + j * steps, g.C + (m0 + p) * g.ldc + j, g.ldc,
+                         int(min64(MR, mc - p)), lo, hi, bias ? bias + j : nullptr, load_c);
             }
         }
     }

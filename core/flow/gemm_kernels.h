@@ -1,8 +1,8 @@
 // The blocked GEMM's entry points per instruction set, for gemm.cpp's dispatch and the
-// tests. gemm_avx512.cpp is compiled alone with -mavx512f -mfma (and -mavx512bf16 where the
-// compiler takes it) and includes nothing but <cstdint>, <immintrin.h> and this header, for
-// the reason packed_linear_kernels.h gives: no inline or template code compiled with
-// AVX-512 may be shared with another object.
+// tests. gemm_avx512.cpp (-mavx512f) and gemm_bf16_avx512.cpp (-mavx512bf16) are each
+// compiled alone with their flags and include nothing but <cstdint>, <immintrin.h>, this
+// header and gemm_body.h, for the reason packed_linear_kernels.h gives: no inline or
+// template code compiled with AVX-512 may be shared with another object.
 //
 // C (M x N, row stride ldc) = op(A) op(B) + bias, or C += op(A) op(B) with accumulate.
 //   op(A) is M x K: A stored row-major M x K (lda), or with trans_a stored K x M.

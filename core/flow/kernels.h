@@ -106,26 +106,24 @@ void linear_dx(T* dx, Index lddx, const T* dy, Index lddy, const T* W, Index N, 
     if (set) DX.noalias() = cmat(dy, N, out, lddy) * cmat(W, out, in, ldw);
     else DX.noalias() += cmat(dy, N, out, lddy) * cmat(W, out, in, ldw);
 }
+// dW += dy^T x, a reduction over the N rows.
+template <class T>
+void linear_dw(T* dW, const T* dy, Index lddy, const T* x, Index ldx, Index N, Index in, Index out,
+               Precision p = Precision::fp32) {
+    if constexpr (std::is_same_v<T, float>) {
+        if (blocked_shape(out, in, N, p)) return gemm({true, false, out, in, N, dy, lddy, x, ldx, dW, in, nullptr, true}, p);
+    }
+    // (Elsewhere Eigen's GEMM: it measured faster than the row kernel on this long reduction.)
+    mat(dW, out, in, in).noalias() += cmat(dy, N, out, lddy).transpose() * cmat(x, N, in, ldx);
+}
 // dx += dy W (dx = dy W with set_dx);  dW += dy^T x;  db += colsum(dy). Null pointers
 // skip their term.
 template <class T>
 void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, const T* x, Index ldx, const T* W,
                      Index N, Index in, Index out, bool set_dx = false, Precision p = Precision::fp32) {
     if (dx) linear_dx(dx, lddx, dy, lddy, W, N, in, out, set_dx, p);
-    auto DY = cmat(dy, N, out, lddy);
-    if (dW) {
-        bool done = false;
-        if constexpr (std::is_same_v<T, float>) {
-            if (blocked_shape(out, in, N, p)) {
-                gemm({true, false, out, in, N, dy, lddy, x, ldx, dW, in, nullptr, true}, p);
-                done = true;
-            }
-        }
-        // (Elsewhere dW's long reduction over N rows: Eigen's GEMM measured faster than the
-        // row kernel.)
-        if (!done) mat(dW, out, in, in).noalias() += DY.transpose() * cmat(x, N, in, ldx);
-    }
-    if (db) RowVecMap<T>(db, out) += DY.colwise().sum();
+    if (dW) linear_dw(dW, dy, lddy, x, ldx, N, in, out, p);
+    if (db) RowVecMap<T>(db, out) += cmat(dy, N, out, lddy).colwise().sum();
 }
 
 // ---------------------------------------------------------------------------------------

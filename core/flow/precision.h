@@ -3,8 +3,9 @@
 //
 // fp32: the default, what the golden tests pin. bf16 (AVX512_BF16 CPUs only, isa.h:
 // bf16_available()): the products' inputs rounded to bfloat16 (nearest even), float32
-// accumulation; everything outside the products stays float32. Synthesis
-// (synthesis_options.h) and training (train/train_options.h) each take one.
+// accumulation; everything outside the products stays float32. Synthesis takes one
+// (synthesis_options.h, FlowModel::set_synthesis), and so do the batched products of
+// training and encoding (FlowModel::set_batched_precision).
 #pragma once
 
 #include <optional>

@@ -118,7 +118,7 @@ public:
         const int64_t n = r.n, d = dm_, dh = dm_ / H_, nc = cond_;
         auto A = layout(acts, r);
         ThreadPool* pool = r.pool;
-        par_ranges(pool, n, [&](int64_t b0, int64_t b1) {
+        for_ranges(pool, n, [&](int64_t b0, int64_t b1) {
             for (int64_t i = b0; i < b1; ++i) {
                 T* x = A.x0 + i * d;
                 pe_row(r.pos0 + i % r.len, x);
@@ -133,18 +133,18 @@ public:
         // would otherwise pack all of W on every thread. Either split gives the same bits.
         auto lin = [&](T* y, int64_t ldy, const T* x, int64_t ldx, int wi, int bi, int64_t in, int64_t out) {
             if (pool && std::is_same_v<T, float> && blocked_shape(n, out, in, r.precision)) {
-                par_ranges(pool, (out + 31) / 32, [&](int64_t b0, int64_t b1) {
+                for_ranges(pool, (out + 31) / 32, [&](int64_t b0, int64_t b1) {
                     const int64_t c0 = b0 * 32, c1 = std::min(out, b1 * 32);
                     linear_forward(y + c0, ldy, x, ldx, ps.val(wi) + c0 * in, ps.val(bi) + c0, n, in, c1 - c0, r.precision);
                 });
                 return;
             }
-            par_ranges(pool, n, [&](int64_t b0, int64_t b1) {
+            for_ranges(pool, n, [&](int64_t b0, int64_t b1) {
                 linear_forward(y + b0 * ldy, ldy, x + b0 * ldx, ldx, ps.val(wi), ps.val(bi), b1 - b0, in, out, r.precision);
             });
         };
         auto ln = [&](T* y, T* m, T* s, const T* x, int wi, int bi) {
-            par_ranges(pool, n, [&](int64_t b0, int64_t b1) {
+            for_ranges(pool, n, [&](int64_t b0, int64_t b1) {
                 layernorm_forward(y + b0 * d, d, m + b0, s + b0, x + b0 * d, d, ps.val(wi), ps.val(bi), b1 - b0, d);
             });
         };
@@ -154,7 +154,7 @@ public:
             const LayerParams& y = layer_params[static_cast<size_t>(l)];
             const LActs& X = A.L[static_cast<size_t>(l)];
             lin(X.qkv, 3 * d, x, d, y.in_w, y.in_b, d, 3 * d);
-            par_ranges(pool, H_, [&](int64_t h0, int64_t h1) {
+            for_ranges(pool, H_, [&](int64_t h0, int64_t h1) {
                 // each head range gets its own band scratch (acts holds H_ of them)
                 band_attention_forward(
                     X.o, d, X.P, AttentionInputs<T>{X.qkv, 3 * d, X.qkv + d, X.qkv + 2 * d, 3 * d, r.nseq, r.len, r.len, H_, dh, scale},
@@ -241,7 +241,7 @@ public:
         // One token: the products are matrix-vector, bound by reading the weights, so the
         // threads split the output features (each reads its share of the rows of W).
         auto gemv = [&](T* y, const T* x, int wi, int bi, int64_t in, int64_t out) {
-            par_ranges(pool, out / 16, [&](int64_t b0, int64_t b1) {
+            for_ranges(pool, out / 16, [&](int64_t b0, int64_t b1) {
                 const int64_t o0 = b0 * 16, o1 = b1 * 16 == (out / 16) * 16 ? out : b1 * 16;
                 linear_forward(y + o0, out, x, in, ps.val(wi) + o0 * in, ps.val(bi) + o0, 1, in, o1 - o0);
             });

@@ -35,16 +35,13 @@ std::vector<Block> blocks_of(const std::vector<flow::Parameter*>& params) {
 // fn(block index, block) for every block, split over the pool when there is one.
 template <class F>
 void for_blocks(const std::vector<Block>& blocks, ThreadPool* pool, F&& fn) {
-    const int64_t n = static_cast<int64_t>(blocks.size());
-    const auto range = [&](int, int64_t b, int64_t e) {
+    for_ranges(pool, static_cast<int64_t>(blocks.size()), [&](int64_t b, int64_t e) {
         for (int64_t i = b; i < e; ++i) fn(size_t(i), blocks[size_t(i)]);
-    };
-    if (pool && pool->size() > 1 && n > 1) pool->parallel_for(n, range);
-    else range(0, 0, n);
+    });
 }
-// Sum of squares of each block's grads (after value clipping to c when c > 0).
-std::vector<double> block_squares(const std::vector<flow::Parameter*>& params, const std::vector<Block>& blocks,
-                                  float c, ThreadPool* pool) {
+// Each block's sum of squared grads, after clipping them into [-c, c] in place when c > 0.
+std::vector<double> clip_and_square(const std::vector<flow::Parameter*>& params, const std::vector<Block>& blocks,
+                                    float c, ThreadPool* pool) {
     std::vector<double> part(blocks.size(), 0.0);
     for_blocks(blocks, pool, [&](size_t i, const Block& b) {
         float* g = params[b.param]->grad.data();
@@ -94,13 +91,13 @@ void Adam::step(double lr, ThreadPool* pool) {
 }
 
 double grad_norm(const std::vector<flow::Parameter*>& params, ThreadPool* pool) {
-    return root_of_sum(block_squares(params, blocks_of(params), 0.0f, pool));
+    return root_of_sum(clip_and_square(params, blocks_of(params), 0.0f, pool));
 }
 
 double clip_gradients(const std::vector<flow::Parameter*>& params, double clip_value, double clip_norm,
                       ThreadPool* pool) {
     const std::vector<Block> blocks = blocks_of(params);
-    const double norm = root_of_sum(block_squares(params, blocks, clip_value > 0 ? float(clip_value) : 0.0f, pool));
+    const double norm = root_of_sum(clip_and_square(params, blocks, clip_value > 0 ? float(clip_value) : 0.0f, pool));
     if (!std::isfinite(norm)) return norm;
     if (clip_norm > 0) {
         const double coef = clip_norm / (norm + 1e-6);

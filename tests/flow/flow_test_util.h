@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/flow/basic_flow_model.h"
+#include "core/flow/kernels.h"
 
 #include <catch2/catch.hpp>
 
@@ -61,6 +62,52 @@ void randomize_heads(BasicFlowModel<T>& m, uint64_t seed, double s = 0.05) {
         if (p->name.find("head.") != std::string::npos)
             for (auto& v : p->value) v = T(d(g));
     m.parameters_changed();
+}
+
+// The Linear layer (kernels.h) in double and in float on the same random operands (N rows,
+// x and dy with row strides ldx and ldy): forward, then backward twice, accumulated and
+// then set (dx starts at 0.5, dW at 0.25). The float results' path is whatever kernel the
+// shape takes; the double ones are the reference.
+struct LinearCase {
+    int N, in, out, ldx, ldy;
+    std::vector<double> xd, Wd, bd, dyd, yd, dxd, dWd, dbd;
+    std::vector<float> xf, Wf, bf, dyf, yf, dxf, dWf, dbf;
+};
+inline LinearCase linear_case(int N, int in, int out, int ldx, int ldy, uint64_t seed) {
+    std::mt19937_64 g(seed);
+    LinearCase c{N, in, out, ldx, ldy, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+    c.xd = randn<double>(g, size_t(N) * ldx);
+    c.Wd = randn<double>(g, size_t(out) * in);
+    c.bd = randn<double>(g, size_t(out));
+    c.dyd = randn<double>(g, size_t(N) * ldy);
+    const auto f = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
+    c.xf = f(c.xd), c.Wf = f(c.Wd), c.bf = f(c.bd), c.dyf = f(c.dyd);
+    c.yd.assign(size_t(N) * ldy, 0), c.dxd.assign(size_t(N) * ldx, 0.5), c.dWd.assign(c.Wd.size(), 0.25), c.dbd.assign(out, 0);
+    c.yf = f(c.yd), c.dxf = f(c.dxd), c.dWf = f(c.dWd), c.dbf = f(c.dbd);
+    kernels::linear_forward(c.yd.data(), ldy, c.xd.data(), ldx, c.Wd.data(), c.bd.data(), N, in, out);
+    kernels::linear_forward(c.yf.data(), ldy, c.xf.data(), ldx, c.Wf.data(), c.bf.data(), N, in, out);
+    for (bool set : {false, true}) {
+        kernels::linear_backward(c.dxd.data(), ldx, c.dWd.data(), c.dbd.data(), c.dyd.data(), ldy, c.xd.data(), ldx,
+                                 c.Wd.data(), N, in, out, set);
+        kernels::linear_backward(c.dxf.data(), ldx, c.dWf.data(), c.dbf.data(), c.dyf.data(), ldy, c.xf.data(), ldx,
+                                 c.Wf.data(), N, in, out, set);
+    }
+    return c;
+}
+// Largest |a - b| over rows x cols at row stride ld.
+inline double worst_gap(const std::vector<double>& a, const std::vector<float>& b, int rows, int cols, int ld) {
+    double w = 0;
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) w = std::max(w, std::abs(a[size_t(r * ld + c)] - double(b[size_t(r * ld + c)])));
+    return w;
+}
+// The four checks every shape must pass: y and dx to 1e-4, dW and db (sums over N rows,
+// twice) to 1e-3.
+inline void check_linear_case(const LinearCase& c) {
+    CHECK(worst_gap(c.yd, c.yf, c.N, c.out, c.ldy) < 1e-4);
+    CHECK(worst_gap(c.dxd, c.dxf, c.N, c.in, c.ldx) < 1e-4);
+    CHECK(worst_gap(c.dWd, c.dWf, c.out, c.in, c.in) < 1e-3);
+    CHECK(worst_gap(c.dbd, c.dbf, 1, c.out, c.out) < 1e-3);
 }
 
 }  // namespace fs::flow::test

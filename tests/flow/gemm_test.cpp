@@ -6,6 +6,7 @@
 #include "core/flow/gemm.h"
 #include "core/flow/isa.h"
 #include "core/flow/kernels.h"
+#include "flow/flow_test_util.h"
 
 #include <catch2/catch.hpp>
 
@@ -176,32 +177,7 @@ TEST_CASE("bf16 gemm equals the product of bfloat16-rounded inputs", "[flow][ker
 }
 
 TEST_CASE("float Linear layers on the blocked GEMM match double", "[flow][kernels][gemm]") {
-    namespace kernels = fs::flow::kernels;
-    std::mt19937_64 g(8);
-    std::normal_distribution<double> n(0, 1);
     const int N = 150, in = 300, out = 70, ldx = 310, ldy = 80;
-    REQUIRE(kernels::blocked_shape(N, out, in, Precision::fp32) == fs::flow::gemm_blocked());
-    std::vector<double> xd(size_t(N) * ldx), Wd(size_t(out) * in), bd(out), dyd(size_t(N) * ldy);
-    for (auto* v : {&xd, &Wd, &bd, &dyd})
-        for (auto& e : *v) e = n(g);
-    const auto f = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
-    auto xf = f(xd), Wf = f(Wd), bf = f(bd), dyf = f(dyd);
-    std::vector<double> yd(size_t(N) * ldy, 0), dxd(size_t(N) * ldx, 0.5), dWd(Wd.size(), 0.25), dbd(out, 0);
-    std::vector<float> yf(yd.size(), 0), dxf(dxd.size(), 0.5f), dWf(dWd.size(), 0.25f), dbf(out, 0);
-    kernels::linear_forward(yd.data(), ldy, xd.data(), ldx, Wd.data(), bd.data(), N, in, out);
-    kernels::linear_forward(yf.data(), ldy, xf.data(), ldx, Wf.data(), bf.data(), N, in, out);
-    for (bool set : {false, true}) {
-        kernels::linear_backward(dxd.data(), ldx, dWd.data(), dbd.data(), dyd.data(), ldy, xd.data(), ldx, Wd.data(), N, in, out, set);
-        kernels::linear_backward(dxf.data(), ldx, dWf.data(), dbf.data(), dyf.data(), ldy, xf.data(), ldx, Wf.data(), N, in, out, set);
-    }
-    const auto worst = [](const std::vector<double>& a, const std::vector<float>& b, int rows, int cols, int ld) {
-        double w = 0;
-        for (int r = 0; r < rows; ++r)
-            for (int c = 0; c < cols; ++c) w = std::max(w, std::abs(a[size_t(r * ld + c)] - double(b[size_t(r * ld + c)])));
-        return w;
-    };
-    CHECK(worst(yd, yf, N, out, ldy) < 1e-4);
-    CHECK(worst(dxd, dxf, N, in, ldx) < 1e-4);
-    CHECK(worst(dWd, dWf, out, in, in) < 1e-3);
-    CHECK(worst(dbd, dbf, 1, out, out) < 1e-3);
+    REQUIRE(fs::flow::kernels::blocked_shape(N, out, in, Precision::fp32) == fs::flow::gemm_blocked());
+    fs::flow::test::check_linear_case(fs::flow::test::linear_case(N, in, out, ldx, ldy, 8));
 }

@@ -4,6 +4,7 @@
 #include "core/flow/kernels.h"
 #include "core/flow/packed_linear.h"
 #include "core/flow/packed_linear_kernels.h"
+#include "flow/flow_test_util.h"
 
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
@@ -46,46 +47,24 @@ TEST_CASE("PackedLinear equals x W^T + b for 1..13 rows and padded widths", "[fl
 // rows, widths a multiple of 32) when the row kernels run on AVX-512; the double instance
 // (gradient-checked) never does. The row kernels are also called directly, so every build checks them.
 TEST_CASE("float linear_forward / linear_backward on the packed path match double", "[flow][kernels]") {
-    std::mt19937_64 g(6);
-    std::normal_distribution<double> n(0, 1);
     const int N = 150, in = 64, out = 96, ldx = 70, ldy = 100;
-    std::vector<double> xd(size_t(N) * ldx), Wd(size_t(out) * in), bd(out), dyd(size_t(N) * ldy);
-    for (auto* v : {&xd, &Wd, &bd, &dyd})
-        for (auto& e : *v) e = n(g);
-    const auto f = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
-    auto xf = f(xd), Wf = f(Wd), bf = f(bd), dyf = f(dyd);
     // (Where kernel_isa() is avx2 packed_shape() is false, and these check the Eigen path.)
     CHECK(kernels::packed_shape(N, out) == (fs::flow::kernel_isa() == fs::flow::Isa::Avx512));
-    std::vector<double> yd(size_t(N) * ldy, 0), dxd(size_t(N) * ldx, 0.5), dWd(Wd.size(), 0.25), dbd(out, 0);
-    std::vector<float> yf(yd.size(), 0), dxf(dxd.size(), 0.5f), dWf(dWd.size(), 0.25f), dbf(out, 0);
-    kernels::linear_forward(yd.data(), ldy, xd.data(), ldx, Wd.data(), bd.data(), N, in, out);
-    kernels::linear_forward(yf.data(), ldy, xf.data(), ldx, Wf.data(), bf.data(), N, in, out);
-    for (bool set : {false, true}) {
-        kernels::linear_backward(dxd.data(), ldx, dWd.data(), dbd.data(), dyd.data(), ldy, xd.data(), ldx, Wd.data(), N, in, out, set);
-        kernels::linear_backward(dxf.data(), ldx, dWf.data(), dbf.data(), dyf.data(), ldy, xf.data(), ldx, Wf.data(), N, in, out, set);
-    }
-    const auto worst = [](const std::vector<double>& a, const std::vector<float>& b, int rows, int cols, int ld) {
-        double w = 0;
-        for (int r = 0; r < rows; ++r)
-            for (int c = 0; c < cols; ++c) w = std::max(w, std::abs(a[size_t(r * ld + c)] - double(b[size_t(r * ld + c)])));
-        return w;
-    };
-    CHECK(worst(yd, yf, N, out, ldy) < 1e-4);
-    CHECK(worst(dxd, dxf, N, in, ldx) < 1e-4);
-    CHECK(worst(dWd, dWf, out, in, in) < 1e-3);   // sums over 150 rows, twice
-    CHECK(worst(dbd, dbf, 1, out, out) < 1e-3);
+    const auto c = fs::flow::test::linear_case(N, in, out, ldx, ldy, 6);
+    fs::flow::test::check_linear_case(c);
+    using fs::flow::test::worst_gap;
 
     // The row kernels themselves: forward, then dx set and accumulated (dx = 2 dy W).
-    std::vector<float> yr(yf.size(), 0), dxr(dxf.size(), 0);
-    kernels::linear_forward_rows(yr.data(), ldy, xf.data(), ldx, Wf.data(), bf.data(), N, in, out);
-    CHECK(worst(yd, yr, N, out, ldy) < 1e-4);
+    std::vector<float> yr(c.yf.size(), 0), dxr(c.dxf.size(), 0);
+    kernels::linear_forward_rows(yr.data(), ldy, c.xf.data(), ldx, c.Wf.data(), c.bf.data(), N, in, out);
+    CHECK(worst_gap(c.yd, yr, N, out, ldy) < 1e-4);
     std::vector<double> dx2(size_t(N) * ldx, 0);
-    kernels::linear_backward<double>(dx2.data(), ldx, nullptr, nullptr, dyd.data(), ldy, xd.data(), ldx, Wd.data(), N, in, out,
-                               true);
+    kernels::linear_backward<double>(dx2.data(), ldx, nullptr, nullptr, c.dyd.data(), ldy, c.xd.data(), ldx, c.Wd.data(), N,
+                                     in, out, true);
     for (auto& e : dx2) e *= 2;
-    kernels::linear_dx_rows(dxr.data(), ldx, dyf.data(), ldy, Wf.data(), N, in, out, true);
-    kernels::linear_dx_rows(dxr.data(), ldx, dyf.data(), ldy, Wf.data(), N, in, out, false);
-    CHECK(worst(dx2, dxr, N, in, ldx) < 1e-4);
+    kernels::linear_dx_rows(dxr.data(), ldx, c.dyf.data(), ldy, c.Wf.data(), N, in, out, true);
+    kernels::linear_dx_rows(dxr.data(), ldx, c.dyf.data(), ldy, c.Wf.data(), N, in, out, false);
+    CHECK(worst_gap(dx2, dxr, N, in, ldx) < 1e-4);
 }
 
 // Both variants against Eigen, set and accumulated, over panel edges (96 rows) and a row

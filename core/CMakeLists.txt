@@ -1,7 +1,7 @@
 # flowstyle_core: everything but the front ends, one static library per room so the
 # dependency direction is enforced by the linker:
 #   common <- motion <- rig <- features <- train
-#   common <- flow <- train;  style <- flow, features
+#   common <- flow <- train;  style <- flow, features, train (style_adaptation fine-tunes)
 #   common <- analysis;  eval <- style, analysis
 # No GL, GLFW or ImGui anywhere in here.
 function(flowstyle_module name)
@@ -24,7 +24,7 @@ flowstyle_module(features fs_rig)
 flowstyle_module(flow fs_common)
 flowstyle_module(train fs_flow fs_features)
 
-flowstyle_module(style fs_flow fs_features)
+flowstyle_module(style fs_flow fs_features fs_train)
 # analysis: generic numerics over arrays of codes (PCA, t-SNE, cluster scores, classifiers).
 flowstyle_module(analysis fs_common)
 # eval: quality figures of transfers against real clips and baselines.

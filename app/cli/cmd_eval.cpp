@@ -1,7 +1,7 @@
 // flowstyle-cli eval --data PATH... [--model M] [--json] [--max-pairs N] [--seed N]
 //                    [--strength A] [--latents sequence|statistics|sampled] [--temperature T]
 //                    [--zero-init] [--style-start W] [--foot-lock] [--judges leave-pair-out|all] [--test-fraction F] [--threads N]
-//                    [--max-frames N]
+//                    [--max-frames N] [--adapt-steps N [--adapt-batch B] [--adapt-lr R] [--adapt-tensors all|biases] [--adapt-mirror]]
 // The quality figures of style transfer (core/eval/transfer_eval.h) on the held-out clips
 // of the data (the features split: is_test_clip(path, F), F = 0.1 by default):
 //   held-out NLL (frame-weighted over every held-out clip);
@@ -16,7 +16,9 @@
 //   style codes, beside those of their posture statistics (core/eval/style_space_scores.h).
 // --max-pairs N keeps at most N pairs of each group, drawn with --seed (which also seeds
 // --latents sampled). --max-frames N cuts every held-out clip to its first N frames at
-// 30 fps (judges, pairs and NLL alike) to bound the synthesis time.
+// 30 fps (judges, pairs and NLL alike) to bound the synthesis time. --adapt-steps N runs
+// every style clip's transfers on a copy of the model fine-tuned on it (transfer's
+// default; off here, as the other transfer options default to the reference transfer).
 #include "app/cli/command.h"
 #include "app/cli/default_model.h"
 
@@ -73,6 +75,7 @@ struct Options {
     double style_start = 0;
     uint64_t seed = 0;
     double strength = 1, temperature = 1, test_fraction = 0.1;
+    AdaptArgs adapt;
 };
 
 int run_eval(const Options& o) {
@@ -163,6 +166,7 @@ int run_eval(const Options& o) {
     }
     eval::EvalOptions eopt;
     eopt.transfer = topt;
+    eopt.adapt = o.adapt.resolved();
     eopt.foot_lock = foot_lock;
     eopt.leave_pair_out = judges_s == "leave-pair-out";
     auto loo_style = eval::leave_one_out_accuracy(rows, styles, eopt.judge);
@@ -190,7 +194,8 @@ int run_eval(const Options& o) {
         j["held_out_nll_frames"] = nll_frames;
         j["held_out_clips"] = held_out;
         j["transfer"] = {{"strength", strength}, {"latents", latents_s}, {"temperature", temperature},
-                         {"zero_init", zero_init}, {"style_start", style_start}, {"foot_lock", foot_lock}, {"seed", seed}};
+                         {"zero_init", zero_init}, {"style_start", style_start}, {"foot_lock", foot_lock}, {"seed", seed},
+                         {"adapt", o.adapt.to_json()}};
         j["judges"] = {{"training", judges_s}, {"clips", clips.size()}, {"styles", style_set},
                        {"style_loo_accuracy", *loo_style}, {"content_loo_accuracy", *loo_content},
                        {"features", "per-clip mean, std, mean |frame-to-frame change| of the 63 facing-frame coordinates"}};
@@ -265,6 +270,7 @@ void declare_eval(CLI::App& app, Options& o) {
         ->check(CLI::IsMember({"leave-pair-out", "all"}))->capture_default_str();
     app.add_option("--test-fraction", o.test_fraction, "the held-out split (is_test_clip)")
         ->check(number_in(0, 1, true, true))->capture_default_str();
+    add_adapt_options(app, o.adapt);
     add_threads(app, o.threads);
     app.add_option("--max-frames", o.max_frames, "cut every held-out clip to its first N frames at 30 fps (0: whole)")
         ->check(integer_in(0, 1 << 30))->capture_default_str();

@@ -2,6 +2,7 @@
 //                        [--model M.fsm] [--strength A] [--latents sequence|statistics|sampled]
 //                        [--seed N] [--temperature T] [--style-start W] [--zero-init] [--random-style]
 //                        [--canonical [--keep-30fps]] [--threads N] [--precision fp32|bf16] [--json]
+//                        [--adapt-steps N] [--adapt-batch B] [--adapt-lr R] [--adapt-tensors all|biases] [--adapt-mirror]
 // Style transfer (core/style/style_transfer.h): the style clip's latents drive the
 // content clip's synthesis; the result is written on the content clip's own rig, feet
 // planted (core/style/rig_export.h), or with --canonical as a 21-joint BVH in the
@@ -11,6 +12,9 @@
 // alpha (0 = C's own latents, 1 = the style's); --latents picks the style latents (S's
 // sequence, C's latents at S's latent statistics, or draws from S's statistics with
 // --seed). --random-style draws the latents from N(0, T^2) with --seed instead of a style clip.
+// By default each style clip first fine-tunes a copy of the model (core/style/
+// style_adaptation.h; blends and --strength then act in weight space, combine_adaptations);
+// --adapt-steps 0 turns that off.
 // --precision bf16 synthesizes with bf16 weights (core/flow/synthesis_options.h; wen2021
 // models on AVX512_BF16 CPUs, refused elsewhere); the model file is not changed.
 #include "app/cli/command.h"
@@ -33,6 +37,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 namespace fs::cli {
 namespace {
@@ -40,13 +45,17 @@ namespace {
 struct Options {
     std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence", precision = "fp32";
     std::vector<std::string> style_args;
-    // Defaults: the start from S's first poses and temperature 0.7 measured best for style
-    // recognition on held-out pairs (bench/results/style-start.md); --style-start 0
-    // --temperature 1 is the reference transfer (../shared/spec/reference-model.md).
-    double strength = 1, temperature = 0.7, style_start = 1;
+    // Defaults: the model adapted to the style clip (kRecommendedAdaptSteps), C's own start
+    // and temperature 0.7 measured best for style and content recognition on held-out
+    // pairs (bench/results/style-adaptation.md). Without adaptation (--adapt-steps 0) the
+    // best was the start from S's first poses (--style-start 1, bench/results/style-start.md);
+    // --adapt-steps 0 --style-start 0 --temperature 1 is the reference transfer
+    // (../shared/spec/reference-model.md).
+    double strength = 1, temperature = 0.7, style_start = 0;
     bool zero_init = false, random_style = false, keep30 = false, canonical = false, json = false;
     uint64_t seed = 0;
     int threads = 2;
+    AdaptArgs adapt = AdaptArgs::recommended();
 };
 
 int run_transfer(const Options& o) {
@@ -98,16 +107,48 @@ int run_transfer(const Options& o) {
     if (!content) return fail(content.error().str());
     const int tau = loaded->model.context();
 
+    // With adaptation the style clips' latents and the synthesis come from a copy of the
+    // model fine-tuned on them (core/style/style_adaptation.h); C's own latents, where the
+    // options use them, from the model as loaded.
+    style::AdaptOptions adapt = o.adapt.resolved();
+    if (random_style) adapt.steps = 0;   // no clip to adapt to
+    std::vector<CanonicalMotion> style_clips;
+    for (const auto& path : style_paths) {
+        auto style_clip = load_canonical(path);
+        if (!style_clip) return fail(style_clip.error().str());
+        style_clips.push_back(std::move(style_clip).value());
+    }
+    // Each style clip adapted on its own, then blended with the strength in weight space
+    // (combine_adaptations), as the editor does.
+    std::optional<flow::FlowModel> adapted;
+    double adapt_s = 0;
+    if (adapt.active()) {
+        const auto a0 = std::chrono::steady_clock::now();
+        std::vector<flow::FlowModel> per_clip;
+        for (size_t i = 0; i < style_clips.size(); ++i) {
+            auto m = style::adapt_to_style(loaded->model, loaded->stats, style_clips[i], adapt);
+            if (!m) return fail(in_file(m.error(), style_paths[i]).str());
+            per_clip.push_back(std::move(m).value());
+        }
+        std::vector<const flow::FlowModel*> models;
+        for (const auto& m : per_clip) models.push_back(&m);
+        if (Status st = style::combine_adaptations(loaded->model, models, style_weights, static_cast<float>(strength), per_clip[0]); !st)
+            return fail(st.error().str());
+        adapted = std::move(per_clip[0]);
+        if (Status st = adapted->set_synthesis({*flow::parse_precision(o.precision)}); !st)
+            return fail(model_path + ": " + st.error().str());
+        adapt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
+    }
+    const flow::FlowModel& synthesis_model = adapted ? *adapted : loaded->model;
+
     style::StyleEncoding enc;
     if (random_style) {
         enc = style::sample_latents(std::max(1, content->num_frames - tau), seed, static_cast<float>(temperature));
     } else {
         std::vector<style::StyleEncoding> encs;
-        for (const auto& path : style_paths) {
-            auto style_clip = load_canonical(path);
-            if (!style_clip) return fail(style_clip.error().str());
-            auto e = style::encode_style(loaded->model, loaded->stats, *style_clip);
-            if (!e) return fail(in_file(e.error(), path).str());
+        for (size_t i = 0; i < style_clips.size(); ++i) {
+            auto e = style::encode_style(synthesis_model, loaded->stats, style_clips[i]);
+            if (!e) return fail(in_file(e.error(), style_paths[i]).str());
             encs.push_back(std::move(e).value());
         }
         auto blended = style::blend_styles(encs, style_weights);
@@ -122,7 +163,14 @@ int run_transfer(const Options& o) {
     opt.strength = static_cast<float>(strength);
     opt.seed = seed;
     if (!random_style) opt.edit.temperature = static_cast<float>(temperature);
-    auto result = style::synthesize_content(loaded->model, loaded->stats, enc, *content, opt);
+    style::StyleEncoding content_enc;
+    if (adapted && style::needs_content_latents(opt)) {
+        auto e = style::encode_style(loaded->model, loaded->stats, *content);
+        if (!e) return fail(in_file(e.error(), content_path).str());
+        content_enc = std::move(e).value();
+        opt.content_encoding = &content_enc;
+    }
+    auto result = style::synthesize_content(synthesis_model, loaded->stats, enc, *content, opt);
     if (!result) return fail(in_file(result.error(), content_path).str());
     const style::ExportOptions eopt = style::export_options_for(*content, !keep30);
     Clip out_clip;
@@ -168,6 +216,9 @@ int run_transfer(const Options& o) {
         j["out_joints"] = clip->skeleton.num_joints_without_end_sites();
         j["up_axis"] = up_axis_name(eopt.units);
         j["unit"] = eopt.units.unit;
+        j["adapt"] = o.adapt.to_json();
+        j["adapt"]["steps"] = adapt.steps;
+        j["adapt_seconds"] = adapt_s;
         j["load_encode_seconds"] = encode_s;
         j["synthesis_seconds"] = result->seconds;
         j["synthesis_fps"] = result->seconds > 0 ? (result->motion.num_frames - tau) / result->seconds : 0.0;
@@ -210,6 +261,7 @@ void declare_transfer(CLI::App& app, Options& o) {
         ->check(number_in(0, 1))->capture_default_str();
     app.add_flag("--canonical", o.canonical, "write the 21-joint canonical skeleton, not the content's rig");
     app.add_flag("--keep-30fps", o.keep30, "with --canonical: keep the model's 30 fps");
+    add_adapt_options(app, o.adapt);
     add_threads(app, o.threads);
     app.add_option("--precision", o.precision, "synthesis weights: fp32, or bf16 (wen2021 models, AVX512_BF16 CPUs)")
         ->check(CLI::IsMember({"fp32", "bf16"}))->capture_default_str();

@@ -11,8 +11,10 @@
 #pragma once
 
 #include "app/common/validators.h"
+#include "core/style/style_adaptation.h"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <functional>
@@ -62,5 +64,16 @@ CLI::Option* add_out(CLI::App& app, std::string& out, const std::string& what); 
 CLI::Option* add_threads(CLI::App& app, int& threads, int max = 256);              // --threads N, default as bound
 CLI::Option* add_json(CLI::App& app, bool& json, const std::string& what = "the report as JSON on stdout");
 CLI::Option* add_seed(CLI::App& app, uint64_t& seed, const std::string& what);    // --seed S >= 0
+
+// --adapt-steps, --adapt-batch, --adapt-lr, --adapt-tensors, --adapt-mirror: the style
+// adaptation of transfer and eval (core/style/style_adaptation.h), defaults as bound.
+struct AdaptArgs {
+    style::AdaptOptions options;
+    std::string tensors = "all";
+    style::AdaptOptions resolved() const;   // options with tensors parsed
+    static AdaptArgs recommended();         // kRecommendedAdaptSteps, the other defaults
+    nlohmann::json to_json() const;
+};
+void add_adapt_options(CLI::App& app, AdaptArgs& args);
 
 }  // namespace fs::cli

@@ -54,6 +54,33 @@ CLI::Option* add_seed(CLI::App& app, uint64_t& seed, const std::string& what) {
     return app.add_option("--seed", seed, what)->check(unsigned_integer())->capture_default_str();
 }
 
+style::AdaptOptions AdaptArgs::resolved() const {
+    style::AdaptOptions o = options;
+    style::adapted_tensors_from_name(tensors, o.tensors);   // the option admits only the names
+    return o;
+}
+
+AdaptArgs AdaptArgs::recommended() {
+    AdaptArgs a;
+    a.options.steps = style::kRecommendedAdaptSteps;
+    return a;
+}
+
+nlohmann::json AdaptArgs::to_json() const {
+    return {{"steps", options.steps}, {"batch", options.batch}, {"lr", options.lr}, {"tensors", tensors}, {"mirror", options.mirror}};
+}
+
+void add_adapt_options(CLI::App& app, AdaptArgs& a) {
+    app.add_option("--adapt-steps", a.options.steps, "fine-tune a copy of the model on the style clip(s) for N Adam steps (0: off)")
+        ->check(integer_in(0, 1 << 20))->capture_default_str();
+    app.add_option("--adapt-batch", a.options.batch, "windows per adaptation step")->check(integer_in(1, 1 << 16))->capture_default_str();
+    app.add_option("--adapt-lr", a.options.lr, "the adaptation's learning rate")->check(number_in(0, 1, true, true))->capture_default_str();
+    app.add_option("--adapt-tensors", a.tensors, "what adaptation changes: all|biases")
+        ->check(CLI::IsMember({"all", "biases"}))->capture_default_str();
+    app.add_flag("--adapt-mirror,!--no-adapt-mirror", a.options.mirror, "adapt on the style clip and its left-right mirror image")
+        ->capture_default_str();
+}
+
 }  // namespace fs::cli
 
 int main(int argc, char** argv) {

@@ -135,6 +135,7 @@ void AppState::synthesize() {
     r.temperature = choices.temperature;
     r.strength = choices.strength;
     r.style_start = choices.style_start;
+    r.adapt.steps = std::max(0, choices.adapt_steps);
     r.latents = static_cast<style::LatentSource>(std::clamp(choices.latents, 0, 2));
     r.seed = choices.seed;
     r.edit = sliders_to_edit(library.map().pca, choices.sliders);

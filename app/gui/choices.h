@@ -3,6 +3,8 @@
 // the model and the library's map), so restoring a Choices restores the result.
 #pragma once
 
+#include "core/style/style_adaptation.h"
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -22,8 +24,13 @@ struct Choices {
     // direction (latent_directions.h); 0 = no edit.
     std::array<float, kLatentSliders> sliders{};
     float strength = 1.0f;      // 0 = the content's own latents, 1 = the style's (TransferOptions::strength)
-    float temperature = 0.7f;   // LatentEdit::temperature (0.7: the measured best with style_start 1, bench/results/style-start.md)
-    float style_start = 1.0f;   // TransferOptions::style_start: 1 = start from the style clip's first poses
+    float temperature = 0.7f;   // LatentEdit::temperature (0.7: the measured best, bench/results/style-adaptation.md)
+    // TransferOptions::style_start: 1 = start from the style clip's first poses (the best
+    // without adaptation), 0 = from the content's (the best with it).
+    float style_start = 0.0f;
+    // Adam steps fine-tuning the model on each style clip (core/style/style_adaptation.h;
+    // 0 = off): the measured best transfer, as `flowstyle-cli transfer` does by default.
+    int adapt_steps = style::kRecommendedAdaptSteps;
     int latents = 0;            // style::LatentSource: 0 sequence, 1 statistics, 2 sampled
     uint64_t seed = 0;          // the sampled mode's draws
     std::string blend_path;     // a second style clip (empty: none)

@@ -59,7 +59,11 @@ void draw_latent_panel(AppState& app, const ImVec2& pos, const ImVec2& size) {
     follow(app, ImGui::SliderFloat("Start from style", &next.style_start, 0.0f, 1.0f, "%.2f"), next);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Where synthesis starts: 1 = the style clip's first poses, 0 = the content's own\n"
-                          "(most of a style lives in how it starts: bench/results/style-start.md)");
+                          "(0 with adaptation, 1 without: bench/results/style-adaptation.md)");
+    follow(app, ImGui::SliderInt("Adapt steps", &next.adapt_steps, 0, 1000, next.adapt_steps > 0 ? "%d" : "off"), next);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Fine-tunes a copy of the model on each style clip first (a few seconds per new clip,\n"
+                          "then cached): the style lands far more often. 0 = off.");
     static const char* modes[] = {"sequence", "statistics", "sampled"};
     if (ImGui::Combo("Latents", &next.latents, modes, 3)) {
         app.apply(next);

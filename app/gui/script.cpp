@@ -34,6 +34,7 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
                                  {"content", K::Content, Spec::Path},   {"map", K::Map, Spec::TwoNum},
                                  {"slider", K::Slider, Spec::TwoNum},   {"strength", K::Strength, Spec::Num},
                                  {"temperature", K::Temperature, Spec::Num}, {"start", K::Start, Spec::Num},
+                                 {"adapt", K::Adapt, Spec::Num},
                                  {"seed", K::Seed, Spec::Num},
                                  {"blend", K::Blend, Spec::PathNum},    {"undo", K::Undo, Spec::None},
                                  {"redo", K::Redo, Spec::None},         {"wait", K::Wait, Spec::None},
@@ -100,6 +101,9 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
             break;
         case K::Start:
             if (c.a < 0 || c.a > 1) return fail("start: W must be in [0, 1]");
+            break;
+        case K::Adapt:
+            if (c.a < 0 || c.a != std::floor(c.a) || c.a > 100000) return fail("adapt: N must be a whole number in [0, 100000]");
             break;
         case K::Seed:
             if (c.a < 0 || c.a != std::floor(c.a) || c.a > 9.0e15) return fail("seed: N must be a whole number >= 0");

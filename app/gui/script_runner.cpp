@@ -185,11 +185,13 @@ void ScriptRunner::run(AppState& app, const ScriptCommand& c) {
     case K::Strength:
     case K::Temperature:
     case K::Start:
+    case K::Adapt:
     case K::Seed: {
         Choices next = app.choices;
         if (c.kind == K::Strength) next.strength = static_cast<float>(c.a);
         if (c.kind == K::Temperature) next.temperature = static_cast<float>(c.a);
         if (c.kind == K::Start) next.style_start = static_cast<float>(c.a);
+        if (c.kind == K::Adapt) next.adapt_steps = static_cast<int>(c.a);
         if (c.kind == K::Seed) next.seed = static_cast<uint64_t>(c.a);
         app.apply(next);
         app.commit();

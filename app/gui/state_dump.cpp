@@ -107,6 +107,8 @@ std::string state_json(const AppState& app, int window_width, int window_height,
     result["strength"] = sy.output() ? sy.output()->strength : 0.0f;
     result["styles_blended"] = sy.output() ? sy.output()->styles_blended : 0;
     result["style_start"] = sy.output() ? sy.output()->style_start : 0.0f;
+    result["adapt_steps"] = sy.output() ? sy.output()->adapt_steps : 0;
+    result["adapt_seconds"] = sy.output() ? sy.output()->adapt_seconds : 0.0;
     j["result"] = result;
     j["compare"] = {{"ghost_content", app.compare.ghost_content}, {"contacts", app.compare.contacts}};
     // The Model tab's training run.
@@ -129,7 +131,7 @@ std::string state_json(const AppState& app, int window_width, int window_height,
     const Choices& c = app.choices;
     j["choices"] = {{"style", c.style_path},   {"content", c.content_path}, {"map_active", c.map_active},
                     {"map_x", c.map_x},         {"map_y", c.map_y},           {"sliders", c.sliders},
-                    {"strength", c.strength},   {"temperature", c.temperature}, {"style_start", c.style_start}, {"latents", c.latents},
+                    {"strength", c.strength},   {"temperature", c.temperature}, {"style_start", c.style_start}, {"adapt_steps", c.adapt_steps}, {"latents", c.latents},
                     {"seed", c.seed},           {"blend", c.blend_path},      {"blend_weight", c.blend_weight}};
     j["history"] = {{"entries", app.history.size()}, {"can_undo", app.history.can_undo()}, {"can_redo", app.history.can_redo()}};
     nlohmann::json lib = nlohmann::json::array();

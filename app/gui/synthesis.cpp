@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 namespace fs::gui {
@@ -17,6 +18,13 @@ namespace fs::gui {
 struct Synthesizer::EncodingCache {
     std::mutex mutex;
     std::map<std::string, std::shared_ptr<const style::StyleEncoding>> by_path;
+};
+
+// Models adapted to style clips, by clip path and adaptation options, oldest first (at
+// most kAdaptCacheSize). Transfers run one at a time; the mutex guards as above.
+struct Synthesizer::AdaptCache {
+    std::mutex mutex;
+    std::vector<std::pair<std::string, std::shared_ptr<const flow::FlowModel>>> entries;
 };
 
 // The frames a running transfer has finished so far, written by its thread per chunk and
@@ -54,6 +62,44 @@ Result<std::shared_ptr<const style::StyleEncoding>> encoding_of(const StyleSourc
     return shared;
 }
 
+std::string adapt_key(const std::string& path, const style::AdaptOptions& a) {
+    return path + "|" + std::to_string(a.steps) + "|" + std::to_string(a.batch) + "|" + std::to_string(a.lr) + "|" +
+           std::to_string(static_cast<int>(a.tensors)) + "|" + std::to_string(a.mirror) + "|" + std::to_string(a.seed);
+}
+
+// The model adapted to the clip: from the cache, else fine-tuned (progress and cancel
+// through `control`); `adapt_s` gains the time spent fine-tuning.
+template <class Cache>
+Result<std::shared_ptr<const flow::FlowModel>> adapted_to(const StyleSource& src, const flow::LoadedModel& model,
+                                                          const style::AdaptOptions& options, Cache& cache, JobControl& control,
+                                                          double& adapt_s) {
+    const std::string key = adapt_key(src.path, options);
+    {
+        std::lock_guard<std::mutex> lock(cache.mutex);
+        for (const auto& [k, m] : cache.entries)
+            if (k == key) return m;
+    }
+    std::shared_ptr<const CanonicalMotion> motion = src.motion;
+    if (!motion) {
+        auto clip = load_clip(src.path);
+        if (!clip) return clip.error();
+        if (!clip->motion) return file_error(src.path, "does not map to the canonical skeleton: " + clip->canonical_error);
+        motion = clip->motion;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    style::AdaptOptions o = options;
+    o.progress = &control.progress;
+    o.cancel = &control.cancel;
+    auto m = style::adapt_to_style(model.model, model.stats, *motion, o);
+    adapt_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!m) return m.error().cancelled() ? m.error() : file_error(src.path, "adapting the model: " + m.error().message);
+    auto shared = std::make_shared<const flow::FlowModel>(std::move(m).value());
+    std::lock_guard<std::mutex> lock(cache.mutex);
+    cache.entries.emplace_back(key, shared);
+    if (cache.entries.size() > kAdaptCacheSize) cache.entries.erase(cache.entries.begin());
+    return shared;
+}
+
 // What the Result viewport draws for `motion` (the whole result or its first frames).
 LoadedClip result_clip(const SynthRequest& request, const CanonicalMotion& motion) {
     LoadedClip c;
@@ -73,17 +119,53 @@ LoadedClip result_clip(const SynthRequest& request, const CanonicalMotion& motio
 
 // One transfer: encode (or look up) and blend the styles, synthesize the content chunk by
 // chunk (each finished chunk into `partial`), detect the result's contacts.
-template <class Cache, class Partial>
+template <class Cache, class Adapted, class Partial>
 Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::LoadedModel& model, Cache& encodings,
-                                 Partial& partial, JobControl& control) {
+                                 Adapted& adapted_cache, Partial& partial, JobControl& control) {
     const auto t0 = std::chrono::steady_clock::now();
+    // With adaptation: each style clip's adapted model (cached), combined by weight and
+    // strength into this request's own copy, which encodes the styles and synthesizes.
+    std::optional<flow::FlowModel> combined;
+    double adapt_s = 0;
+    if (request.adapt.active()) {
+        std::vector<std::shared_ptr<const flow::FlowModel>> per_clip;
+        std::vector<const flow::FlowModel*> models;
+        std::vector<float> weights;
+        for (const StyleSource& src : request.styles) {
+            if (control.cancel.load(std::memory_order_relaxed)) return cancelled_error();
+            auto m = adapted_to(src, model, request.adapt, adapted_cache, control, adapt_s);
+            if (!m) return m.error();
+            per_clip.push_back(*m);
+            models.push_back(per_clip.back().get());
+            weights.push_back(src.weight);
+        }
+        auto copy = model.model.clone();
+        if (!copy) return copy.error();
+        combined = std::move(copy).value();
+        if (Status st = style::combine_adaptations(model.model, models, weights, request.strength, *combined); !st)
+            return file_error(request.style_name, st.error().message);
+    }
+    const flow::FlowModel& synthesis_model = combined ? *combined : model.model;
     std::vector<style::StyleEncoding> encs;
     std::vector<float> weights;
     for (const StyleSource& src : request.styles) {
         if (control.cancel.load(std::memory_order_relaxed)) return cancelled_error();
-        auto enc = encoding_of(src, model, encodings);
-        if (!enc) return enc.error();
-        encs.push_back(**enc);
+        if (combined) {   // under this request's model: not cached
+            std::shared_ptr<const CanonicalMotion> motion = src.motion;
+            if (!motion) {
+                auto clip = load_clip(src.path);
+                if (!clip) return clip.error();
+                if (!clip->motion) return file_error(src.path, "does not map to the canonical skeleton: " + clip->canonical_error);
+                motion = clip->motion;
+            }
+            auto enc = style::encode_style(synthesis_model, model.stats, *motion);
+            if (!enc) return file_error(src.path, enc.error().message);
+            encs.push_back(std::move(enc).value());
+        } else {
+            auto enc = encoding_of(src, model, encodings);
+            if (!enc) return enc.error();
+            encs.push_back(**enc);
+        }
         weights.push_back(src.weight);
     }
     if (encs.empty()) return make_error("synthesis needs at least one style clip");
@@ -115,7 +197,7 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
         partial.clip = std::move(clip);
         ++partial.count;
     };
-    auto r = style::synthesize_content(model.model, model.stats, *blended, *request.content, opt);
+    auto r = style::synthesize_content(synthesis_model, model.stats, *blended, *request.content, opt);
     if (!r) return r.error().cancelled() ? r.error() : file_error(request.content_name, r.error().message);
     SynthOutput out;
     out.result = std::move(r).value();
@@ -127,6 +209,8 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
     out.temperature = request.temperature;
     out.strength = request.strength;
     out.style_start = request.style_start;
+    out.adapt_steps = request.adapt.steps;
+    out.adapt_seconds = adapt_s;
     out.styles_blended = static_cast<int>(request.styles.size());
     const std::string content = std::filesystem::path(request.content_name).stem().string();
     const std::string style_name = std::filesystem::path(request.style_name).stem().string();
@@ -147,7 +231,7 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
 
 }  // namespace
 
-Synthesizer::Synthesizer() : encodings_(std::make_shared<EncodingCache>()) {}
+Synthesizer::Synthesizer() : encodings_(std::make_shared<EncodingCache>()), adapted_(std::make_shared<AdaptCache>()) {}
 Synthesizer::~Synthesizer() = default;   // jobs cancel and join in their destructors
 
 void Synthesizer::request_model(const std::string& path) {
@@ -174,8 +258,8 @@ void Synthesizer::request(SynthRequest r) {
     partial_.reset();
     partial_seen_ = 0;
     std::string label = r.content_name;
-    job_.start([r = std::move(r), model = model_, encodings = encodings_, partial = partial_frames_](JobControl& control) {
-        return run_transfer(r, *model, *encodings, *partial, control);
+    job_.start([r = std::move(r), model = model_, encodings = encodings_, adapted = adapted_, partial = partial_frames_](JobControl& control) {
+        return run_transfer(r, *model, *encodings, *adapted, *partial, control);
     }, std::move(label));
 }
 
@@ -190,6 +274,7 @@ Synthesizer::Event Synthesizer::poll() {
         model_ = std::make_shared<flow::LoadedModel>(std::move(*r).value());
         model_path_ = requested_model_;
         encodings_ = std::make_shared<EncodingCache>();   // the old model's latents mean nothing to this one
+        adapted_ = std::make_shared<AdaptCache>();         // nor its adapted copies
         return Event::ModelLoaded;
     }
     auto since_edit_ms = [this] {

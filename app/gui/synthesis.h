@@ -8,7 +8,9 @@
 // stopped; a newer request replaces a queued one. The progress value is an atomic the UI
 // reads each frame; finished chunks of frames come back as partial results
 // (Event::Partial). Style encodings are kept per clip path for the loaded model, so
-// moving a slider or the map over known clips does not encode them again.
+// moving a slider or the map over known clips does not encode them again; so are the
+// models adapted to style clips (the last kAdaptCacheSize), so only a new style clip
+// fine-tunes.
 #pragma once
 
 #include "app/gui/background_job.h"
@@ -17,6 +19,7 @@
 #include "core/flow/model_file.h"
 #include "core/rig/canonical_motion.h"
 #include "core/style/foot_lock.h"
+#include "core/style/style_adaptation.h"
 #include "core/style/style_transfer.h"
 
 #include <chrono>
@@ -26,6 +29,8 @@
 #include <vector>
 
 namespace fs::gui {
+
+constexpr size_t kAdaptCacheSize = 8;   // adapted models kept (compact: 5 MB each; wen2021: 340 MB)
 
 // One style clip of a transfer: its encoding is blended with the others' by weight
 // (style::blend_styles; one clip of any weight is that clip). `motion` is the clip as
@@ -49,6 +54,9 @@ struct SynthRequest {
     style::LatentSource latents = style::LatentSource::sequence;
     uint64_t seed = 0;
     style::LatentEdit edit;     // the latent sliders' offset and scale (latent_directions.h); temperature set from above
+    // Adaptation to each style clip (steps 0: off). Adapted models are cached per clip and
+    // these options; blends and strength combine them in weight space (combine_adaptations).
+    style::AdaptOptions adapt;
     std::chrono::steady_clock::time_point edit_time = std::chrono::steady_clock::now();   // the edit that asked (stats)
 };
 
@@ -64,6 +72,8 @@ struct SynthOutput {
     float temperature = 1.0f;
     float strength = 1.0f;
     float style_start = 1.0f;
+    int adapt_steps = 0;                               // the adaptation's steps (0: none)
+    double adapt_seconds = 0;                          // of which fine-tuning (0 when every clip was cached)
     int styles_blended = 1;                            // clips in the style blend
     double seconds = 0;                                // encode + synthesize, wall clock
     // Foot contacts on the result (core/style/foot_lock.h's detection, the content's
@@ -128,7 +138,9 @@ private:
     double first_frame_ms_ = -1, complete_ms_ = -1;
     std::chrono::steady_clock::time_point last_edit_;
     struct EncodingCache;
+    struct AdaptCache;
     std::shared_ptr<EncodingCache> encodings_;   // style encodings by clip path, for this model
+    std::shared_ptr<AdaptCache> adapted_;        // models adapted to style clips, for this model
     struct PartialFrames;
     std::shared_ptr<PartialFrames> partial_frames_;   // the newest request's finished frames
 };

@@ -49,9 +49,19 @@ OutputFigures judged(const Figures& f, const Judge& style_judge, const Judge& co
 }
 
 // The flow's transfer for one pair, its feet locked if asked, measured.
-Result<Figures> flow_figures(const flow::FlowModel& model, const Standardization& stats, const style::StyleEncoding& enc,
-                             const EvalClip& c, const EvalOptions& opt) {
-    auto out = style::synthesize_content(model, stats, enc, c.motion, opt.transfer);
+Result<Figures> flow_figures(const flow::FlowModel& model, const flow::FlowModel& synthesis_model, const Standardization& stats,
+                             const style::StyleEncoding& enc, const EvalClip& c, const EvalOptions& opt) {
+    // C's own latents come from the unadapted model (C encoded under its own style); on the
+    // model adapted to S they would reproduce C.
+    style::TransferOptions topt = opt.transfer;
+    style::StyleEncoding content_enc;
+    if (&synthesis_model != &model && style::needs_content_latents(topt) && !topt.content_encoding) {
+        auto e = style::encode_style(model, stats, c.motion);
+        if (!e) return e.error();
+        content_enc = std::move(e).value();
+        topt.content_encoding = &content_enc;
+    }
+    auto out = style::synthesize_content(synthesis_model, stats, enc, c.motion, topt);
     if (!out) return out.error();
     if (opt.foot_lock) {
         auto floor = style::foot_floor(c.motion);
@@ -111,7 +121,10 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         if (!fixed) return fixed.error();
     }
 
-    std::map<int, style::StyleEncoding> encodings;   // per style clip, encoded once
+    // Per style clip, once: the model its transfers run on (adapted to it, or the given
+    // one) and its encoding under that model.
+    std::map<int, flow::FlowModel> adapted;
+    std::map<int, style::StyleEncoding> encodings;
     std::vector<PairResult> out;
     out.reserve(pairs.size());
     for (size_t pi = 0; pi < pairs.size(); ++pi) {
@@ -123,16 +136,30 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         const Judge& sj = judges->first;
         const Judge& cj = judges->second;
 
+        const flow::FlowModel* synthesis_model = &model;
+        if (opt.adapt.active()) {
+            auto it = adapted.find(p.style);
+            if (it == adapted.end()) {
+                style::AdaptOptions a = opt.adapt;
+                a.seed += static_cast<uint64_t>(p.style);
+                auto m = style::adapt_to_style(model, stats, s.motion, a);
+                if (!m) return in_file(m.error(), s.path);
+                if (opt.transfer.strength != 1.0f)   // the strength scales the adaptation too, as in transfer
+                    if (Status st = style::combine_adaptations(model, {&*m}, {1.0f}, opt.transfer.strength, *m); !st) return st.error();
+                it = adapted.emplace(p.style, std::move(m).value()).first;
+            }
+            synthesis_model = &it->second;
+        }
         auto enc_it = encodings.find(p.style);
         if (enc_it == encodings.end()) {
-            auto e = style::encode_style(model, stats, s.motion);
+            auto e = style::encode_style(*synthesis_model, stats, s.motion);
             if (!e) return in_file(e.error(), s.path);
             enc_it = encodings.emplace(p.style, std::move(e).value()).first;
         }
         PairResult r;
         r.pair = p;
         r.same_content = c.label.content == s.label.content;
-        auto flow_f = flow_figures(model, stats, enc_it->second, c, opt);
+        auto flow_f = flow_figures(model, *synthesis_model, stats, enc_it->second, c, opt);
         if (!flow_f && flow_f.error().cancelled()) return flow_f.error();
         if (flow_f) {
             r.methods[kFlow] = judged(*flow_f, sj, cj, c, s);

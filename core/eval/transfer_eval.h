@@ -3,7 +3,8 @@
 //
 // A pair is (content clip C, style clip S). Each method makes an output motion:
 //   flow              style::synthesize_content with EvalOptions::transfer (feet locked
-//                     with EvalOptions::foot_lock);
+//                     with EvalOptions::foot_lock), on the model adapted to S when
+//                     EvalOptions::adapt asks;
 //   content           C unchanged;
 //   style             S itself (what a judge says of the real style clip);
 //   match_mean_spread posture statistics matching (core/eval/posture_matching.h);
@@ -26,6 +27,7 @@
 #include "core/features/dataset.h"
 #include "core/flow/model_file.h"
 #include "core/rig/canonical_motion.h"
+#include "core/style/style_adaptation.h"
 #include "core/style/style_transfer.h"
 
 #include <array>
@@ -74,6 +76,11 @@ struct PairResult {
 
 struct EvalOptions {
     style::TransferOptions transfer;
+    // When active, every style clip's transfers run on a copy of the model adapted to it
+    // (style::adapt_to_style, seeded by adapt.seed + the clip's index; a strength other
+    // than 1 scales it, style::combine_adaptations); the NLL of outputs stays the
+    // unadapted model's.
+    style::AdaptOptions adapt;
     // The flow's output with its feet planted (style::lock_feet on C's floor), as the
     // export on the content's rig writes it; false measures the raw synthesis.
     bool foot_lock = false;

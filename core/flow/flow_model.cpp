@@ -21,6 +21,17 @@ Result<FlowModel> FlowModel::create(const FlowConfig& config, uint64_t seed) {
     return FlowModel(std::make_unique<Impl>(Impl{std::move(m).value()}));
 }
 
+Result<FlowModel> FlowModel::clone() const {
+    auto copy = create(config(), 0);
+    if (!copy) return copy.error();
+    const std::vector<const Parameter*> from = parameters();
+    const std::vector<Parameter*> to = copy->parameters();
+    assert(from.size() == to.size());
+    for (size_t i = 0; i < from.size(); ++i) to[i]->value = from[i]->value;
+    copy->parameters_changed();
+    return copy;
+}
+
 FlowModel::FlowModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 FlowModel::FlowModel(FlowModel&&) noexcept = default;
 FlowModel& FlowModel::operator=(FlowModel&&) noexcept = default;
@@ -30,6 +41,10 @@ const FlowConfig& FlowModel::config() const { return impl_->m.config(); }
 int FlowModel::context() const { return impl_->m.config().context; }
 int64_t FlowModel::num_trainable() const { return impl_->m.num_trainable(); }
 std::vector<Parameter*> FlowModel::parameters() { return impl_->m.parameters(); }
+std::vector<const Parameter*> FlowModel::parameters() const {
+    const std::vector<Parameter*> p = impl_->m.parameters();
+    return {p.begin(), p.end()};
+}
 Parameter* FlowModel::find(const std::string& name) { return impl_->m.find(name); }
 void FlowModel::parameters_changed() { impl_->m.parameters_changed(); }
 void FlowModel::zero_grad() { impl_->m.zero_grad(); }

@@ -52,6 +52,11 @@ struct WindowBatch {
 class FlowModel {
 public:
     static Result<FlowModel> create(const FlowConfig& config, uint64_t seed);
+    // A model with this one's configuration and every tensor (buffers included) copied;
+    // the thread pool and the synthesis / precision settings are the defaults. Gradients
+    // start at zero. Why: fine-tuning a copy (core/style/style_adaptation.h) leaves the
+    // caller's model as it is.
+    Result<FlowModel> clone() const;
     FlowModel(FlowModel&&) noexcept;
     FlowModel& operator=(FlowModel&&) noexcept;
     ~FlowModel();
@@ -65,6 +70,7 @@ public:
     // (optimiser step, loading a file) call parameters_changed() so derived weights
     // (LU products, inverses, the packed synthesis weights) are rebuilt.
     std::vector<Parameter*> parameters();
+    std::vector<const Parameter*> parameters() const;   // the same tensors, read-only
     Parameter* find(const std::string& name);
     void parameters_changed();
     void zero_grad();

@@ -103,4 +103,25 @@ Result<CanonicalMotion> to_canonical(const Clip& clip, const MappingOverride* ov
     return out;
 }
 
+CanonicalMotion mirror_left_right(const CanonicalMotion& m) {
+    // The _L and _R joints sit at the same offsets in kCanonicalJoint (5..8 / 9..12 arms,
+    // 13..16 / 17..20 legs).
+    static_assert(kShoulderR - kShoulderL == 4 && kUpperLegR - kUpperLegL == 4 && kToesR == kCanonicalJoints - 1);
+    auto twin = [](int j) {
+        if (j >= kShoulderL && j < kShoulderR) return j + 4;
+        if (j >= kShoulderR && j < kUpperLegL) return j - 4;
+        if (j >= kUpperLegL && j < kUpperLegR) return j + 4;
+        if (j >= kUpperLegR) return j - 4;
+        return j;
+    };
+    CanonicalMotion out = m;
+    for (int f = 0; f < m.num_frames; ++f)
+        for (int j = 0; j < kCanonicalJoints; ++j) {
+            Eigen::Vector3d p = m.at(f, twin(j));
+            p.x() = -p.x();
+            out.positions[static_cast<size_t>(f) * kCanonicalJoints + j] = p;
+        }
+    return out;
+}
+
 }  // namespace fs

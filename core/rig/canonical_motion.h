@@ -64,4 +64,9 @@ Result<CanonicalMotion> to_source_body(const Clip& clip, const MappingOverride* 
 std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& skeleton, const Motion& motion, const JointMapping& mapping,
                                                     const UnitsAxes& units);
 
+// The motion mirrored left to right: every world position's X negated and each _L joint
+// swapped with its _R twin (the canonical bones are symmetric, so the result is a motion of
+// the same body). A right turn becomes a left turn. Everything else is copied.
+CanonicalMotion mirror_left_right(const CanonicalMotion& m);
+
 }  // namespace fs

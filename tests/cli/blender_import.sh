@@ -83,10 +83,10 @@ EOF
 done
 
 # --canonical keeps the 21-joint canonical skeleton; --keep-30fps needs it.
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$RIGS/mixamo_fingers.bvh" --out "$T/canon.bvh" --canonical \
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$RIGS/mixamo_fingers.bvh" --out "$T/canon.bvh" --canonical \
   >/dev/null 2>"$T/canon.err" || { cat "$T/canon.err"; fail "--canonical transfer"; }
 grep -q "JOINT Toes_R" "$T/canon.bvh" && ! grep -q "mixamorig" "$T/canon.bvh" || fail "--canonical did not write the canonical skeleton"
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$RIGS/mixamo_fingers.bvh" --out "$T/k.bvh" --keep-30fps 2>/dev/null
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$RIGS/mixamo_fingers.bvh" --out "$T/k.bvh" --keep-30fps 2>/dev/null
 [ $? -eq 2 ] || fail "--keep-30fps without --canonical should be a usage error (2)"
 
 # A rig missing required joints: an error naming the file, nothing written.
@@ -112,7 +112,7 @@ n = 3 + 3 * (len(joints) - 1)
 rows = ["%g 95 0 " % (f * 4.0) + " ".join(["0"] * (n - 3)) for f in range(40)]
 open(sys.argv[1], "w").write("HIERARCHY\n" + write("Hips", 0) + "MOTION\nFrames: 40\nFrame Time: 0.0333333\n" + "\n".join(rows) + "\n")
 EOF
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$T/noarms.bvh" --out "$T/e1.bvh" 2>"$T/e1.err" && fail "a rig without a left arm was accepted"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$T/noarms.bvh" --out "$T/e1.bvh" 2>"$T/e1.err" && fail "a rig without a left arm was accepted"
 grep -q "noarms.bvh" "$T/e1.err" || fail "the rig error does not name the file: $(cat "$T/e1.err")"
 # A clip too short to encode at 30 fps.
 /usr/bin/python3 - "$RIGS/mixamo_fingers.bvh" "$T/short.bvh" <<'EOF'
@@ -121,7 +121,7 @@ head, motion = open(sys.argv[1]).read().split("MOTION", 1)
 lines = motion.strip().splitlines()
 open(sys.argv[2], "w").write(head + "MOTION\nFrames: 5\n" + lines[1] + "\n" + "\n".join(lines[2:7]) + "\n")
 EOF
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$T/short.bvh" --out "$T/e2.bvh" 2>"$T/e2.err" && fail "a 5-frame clip was accepted"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$T/short.bvh" --out "$T/e2.bvh" 2>"$T/e2.err" && fail "a 5-frame clip was accepted"
 grep -q "short.bvh" "$T/e2.err" || fail "the short-clip error does not name the file: $(cat "$T/e2.err")"
 [ ! -e "$T/e1.bvh" ] && [ ! -e "$T/e2.bvh" ] && [ ! -e "$T/k.bvh" ] || fail "a failed transfer left an output file"
 echo "blender_import: ok"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End to end: transfer with --strength, --latents and --style blends on shared clips (the
-# end points reproduce the plain forms), and `eval` on a few held-out shared clips: JSON
+# end points reproduce the plain forms), style adaptation (default, off, strength 0), and `eval` on a few held-out shared clips: JSON
 # with every figure for the flow and the four baselines and the style space's silhouette and
 # CHI; usage errors exit 2.
 # Usage: eval_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
@@ -64,11 +64,11 @@ import json; j = json.load(open('$T/b73.json'))
 assert [round(s['weight'], 3) for s in j['styles']] == [0.7, 0.3], j['styles']
 " || fail "blend JSON"
 
-# 3. Latent modes and seeds.
-"$BIN" transfer --style "$SA" --content "$C" --out "$T/st.bvh" --latents statistics >/dev/null || fail "latent statistics"
-"$BIN" transfer --style "$SA" --content "$C" --out "$T/sa1.bvh" --latents sampled --seed 3 >/dev/null || fail "sampled"
-"$BIN" transfer --style "$SA" --content "$C" --out "$T/sa2.bvh" --latents sampled --seed 3 >/dev/null || fail "sampled again"
-"$BIN" transfer --style "$SA" --content "$C" --out "$T/sa3.bvh" --latents sampled --seed 4 >/dev/null || fail "sampled seed 4"
+# 3. Latent modes and seeds (without adaptation, which section 6 covers: quicker).
+"$BIN" transfer --adapt-steps 0 --style "$SA" --content "$C" --out "$T/st.bvh" --latents statistics >/dev/null || fail "latent statistics"
+"$BIN" transfer --adapt-steps 0 --style "$SA" --content "$C" --out "$T/sa1.bvh" --latents sampled --seed 3 >/dev/null || fail "sampled"
+"$BIN" transfer --adapt-steps 0 --style "$SA" --content "$C" --out "$T/sa2.bvh" --latents sampled --seed 3 >/dev/null || fail "sampled again"
+"$BIN" transfer --adapt-steps 0 --style "$SA" --content "$C" --out "$T/sa3.bvh" --latents sampled --seed 4 >/dev/null || fail "sampled seed 4"
 cmp -s "$T/sa1.bvh" "$T/sa2.bvh" || fail "the same seed gave different samples"
 same "$T/sa1.bvh" "$T/sa3.bvh" && fail "different seeds gave the same sample"
 
@@ -128,4 +128,31 @@ assert t['style_start'] == 1 and t['foot_lock'] is True and t['zero_init'] is Fa
 "$BIN" eval --data "$T/data" --judges maybe 2>/dev/null; [ $? -eq 2 ] || fail "eval --judges maybe should exit 2"
 "$BIN" eval --data "$T/nowhere" 2>"$T/e.err"; [ $? -eq 1 ] || fail "eval on a missing folder should fail"
 grep -q "nowhere" "$T/e.err" || fail "the error does not name the missing folder"
+# 6. Adaptation (core/style/style_adaptation.h), on by default in transfer: reported; off
+# differs; at strength 0 the adapted transfer is the unadapted one (weights back at the base).
+py "
+import json; j = json.load(open('$T/plain.json'))
+assert j['adapt']['steps'] == 300 and j['adapt_seconds'] > 0 and j['style_start'] == 0, (j['adapt'], j['adapt_seconds'])
+" || fail "transfer JSON lacks the default adaptation"
+"$BIN" transfer --style "$SA" --content "$C" --out "$T/noadapt.bvh" --adapt-steps 0 --json >"$T/noadapt.json" || fail "--adapt-steps 0"
+same "$T/plain.bvh" "$T/noadapt.bvh" && fail "the adapted and the unadapted transfer gave the same output"
+py "import json; j = json.load(open('$T/noadapt.json')); assert j['adapt']['steps'] == 0 and j['adapt_seconds'] == 0, j" \
+  || fail "--adapt-steps 0 JSON"
+"$BIN" transfer --style "$SA" --content "$C" --out "$T/s0n.bvh" --strength 0 --adapt-steps 0 >/dev/null || fail "strength 0 unadapted"
+same "$T/s0.bvh" "$T/s0n.bvh" || fail "strength 0 with adaptation differs from strength 0 without"
+"$BIN" transfer --style "$SA" --content "$C" --out "$T/a20.bvh" --adapt-steps 20 --adapt-mirror --adapt-tensors biases >/dev/null \
+  || fail "--adapt-steps 20 --adapt-mirror --adapt-tensors biases"
+for bad in "--adapt-steps -1" "--adapt-tensors nope" "--adapt-lr 0" "--adapt-batch 0"; do
+  # shellcheck disable=SC2086
+  "$BIN" transfer --style "$SA" --content "$C" --out "$T/bad.bvh" $bad 2>/dev/null; rc=$?
+  [ $rc -eq 2 ] || fail "transfer $bad: exit $rc, want 2"
+done
+"$BIN" eval --data "$T/data" --max-pairs 1 --max-frames 60 --threads 1 --judges all --adapt-steps 5 --json \
+  >"$T/eval-adapt.json" 2>/dev/null || fail "eval --adapt-steps 5"
+/usr/bin/python3 -c "
+import json,sys; j=json.load(open(sys.argv[1])); a=j['transfer']['adapt']
+assert a['steps'] == 5 and a['tensors'] == 'all' and a['mirror'] is False, a
+s = {(x['group'], x['method']): x for x in j['summary']}
+assert s[('all', 'flow')]['failed'] == 0, s[('all', 'flow')]
+" "$T/eval-adapt.json" || fail "eval --adapt-steps not in the JSON"
 echo "eval_cli: ok"

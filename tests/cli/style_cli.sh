@@ -41,7 +41,7 @@ assert i['joints'] == c['joints'] and i['channels'] == c['channels'], (i['joints
 " || fail "output is not on the content's rig"
 grep -q "ROOT joint_Root" "$T/out.bvh" || fail "output lost the content's joint_Root"
 # --canonical: the output maps completely back to the canonical skeleton.
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/canon.bvh" --canonical >/dev/null || fail "--canonical"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/canon.bvh" --canonical >/dev/null || fail "--canonical"
 "$BIN" info "$T/canon.bvh" --json >"$T/info_k.json" || fail "info cannot read the canonical output"
 grep -q "Hips" "$T/canon.bvh" && grep -q "Toes_R" "$T/canon.bvh" || fail "canonical output lacks canonical joints"
 py "
@@ -51,7 +51,7 @@ assert i['up_axis'] == c['up_axis'] and abs(i['metres_per_unit'] - c['metres_per
 " || fail "canonical output does not map to the canonical skeleton in the content's units"
 
 # 2. Plain text summary, zero init, random style; reproducible.
-"$BIN" transfer --model "$MODEL" --style "$OTHER" --content "$CONTENT" --out "$T/z.bvh" --zero-init >"$T/t2.out" 2>&1 \
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$OTHER" --content "$CONTENT" --out "$T/z.bvh" --zero-init >"$T/t2.out" 2>&1 \
   || { cat "$T/t2.out"; fail "zero-init transfer"; }
 grep -q "zero initialised" "$T/t2.out" || fail "text summary does not mention zero init"
 grep -q "log p" "$T/t2.out" || fail "text summary lacks the style log p"
@@ -65,7 +65,7 @@ mkdir -p "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it"
   >/dev/null || fail "transfer to a long path"
 cmp -s "$T/out.bvh" "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it/out.bvh" \
   || fail "the same transfer gave different motion with a different output path (buffer alignment)"
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/k.bvh" --canonical --keep-30fps --json >"$T/k.json" || fail "--keep-30fps"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/k.bvh" --canonical --keep-30fps --json >"$T/k.json" || fail "--keep-30fps"
 
 # 3. Errors name the file; nothing is written.
 "$BIN" transfer --model "$T/nope.fsm" --style "$STYLE" --content "$CONTENT" --out "$T/e1.bvh" 2>"$T/e1.err" && fail "missing model accepted"
@@ -73,7 +73,7 @@ grep -q "nope.fsm" "$T/e1.err" || fail "missing model error does not name the fi
 printf 'HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 x\n' >"$T/bad.bvh"
 "$BIN" transfer --model "$MODEL" --style "$T/bad.bvh" --content "$CONTENT" --out "$T/e2.bvh" 2>"$T/e2.err" && fail "bad style accepted"
 grep -q "bad.bvh" "$T/e2.err" || fail "bad style error does not name the file: $(cat "$T/e2.err")"
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/no/such/dir/x.bvh" 2>"$T/e3.err" && fail "unwritable output accepted"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/no/such/dir/x.bvh" 2>"$T/e3.err" && fail "unwritable output accepted"
 grep -q "x.bvh" "$T/e3.err" || fail "output error does not name the file: $(cat "$T/e3.err")"
 "$BIN" transfer --model "$MODEL" --content "$CONTENT" --out "$T/e4.bvh" 2>/dev/null; [ $? -eq 2 ] || fail "missing --style should be a usage error (2)"
 [ ! -e "$T/e1.bvh" ] && [ ! -e "$T/e2.bvh" ] && [ ! -e "$T/e4.bvh" ] || fail "a failed transfer left an output file"

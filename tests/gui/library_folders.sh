@@ -2,7 +2,7 @@
 # GUI end to end, scripted: a folder added to the library is kept in the settings
 # (library_folders) and joins the library again at the next start without being asked;
 # "Start from style" (script `start W`) reaches the transfer and is undone like the other
-# choices; the default temperature is 0.7. Usage: bash library_folders.sh BIN_DIR SHARED_DIR SRC_DIR
+# choices; the default temperature is 0.7, the default adaptation 300 steps. Usage: bash library_folders.sh BIN_DIR SHARED_DIR SRC_DIR
 source "$(dirname "$0")/setup.bash"
 MODEL=$SRC_DIR/assets/models/flowstyle.fsm
 [ -f "$MODEL" ] || { echo "library_folders: no shipped model at $MODEL"; exit 1; }
@@ -26,8 +26,10 @@ assert one["result"]["synthesized"] and one["result"]["style_start"] == 0.5, one
 clips = [e for e in two["library"]["clips"] if os.path.realpath(e["path"]).startswith(folder + os.sep)]
 assert len(clips) == 1 and clips[0]["state"] == "embedded", two["library"]["clips"]
 assert folder in real(two["settings"]["library_folders"]), two["settings"]
-assert two["choices"]["style_start"] == 1.0 and two["history"]["can_redo"], (two["choices"], two["history"])   # start 0.25 undone
-assert two["result"]["style_start"] == 1.0, two["result"]
+assert two["choices"]["style_start"] == 0.0 and two["history"]["can_redo"], (two["choices"], two["history"])   # start 0.25 undone
+assert two["result"]["style_start"] == 0.0, two["result"]
+# Adaptation is on by default and reaches the transfer (core/style/style_adaptation.h).
+assert one["choices"]["adapt_steps"] == 300 and one["result"]["adapt_steps"] == 300, (one["choices"], one["result"])
 print("state ok: folder kept,", clips[0]["path"], "back in the library; start 0.5 used, 0.25 undone")
 PYEOF
 echo "gui library folders: ok"

@@ -10,7 +10,10 @@ source "$(dirname "$0")/setup.bash"
 MODEL=$SRC_DIR/assets/models/flowstyle.fsm
 [ -f "$MODEL" ] || { echo "panel_cache: no shipped model at $MODEL"; exit 1; }
 
+# Without adaptation: the map scrub would fine-tune for every clip of its blend, and this
+# test is about the panels' pixels.
 cat > "$TMP/script.txt" <<SCRIPT
+adapt 0
 style $STYLE
 content $CONTENT
 wait

@@ -51,6 +51,12 @@ TEST_CASE("every command of the scripted mode parses", "[gui][script]") {
     CHECK(c[16].path == "shot.png");
     CHECK(c[17].kind == K::Quit);
     CHECK(c[17].line == 20);
+    auto adapt = parse_script("adapt 150\nadapt 0\n", "a.txt");
+    REQUIRE(adapt.ok());
+    REQUIRE(adapt->size() == 2);
+    CHECK((*adapt)[0].kind == K::Adapt);
+    CHECK((*adapt)[0].a == 150);
+    CHECK((*adapt)[1].a == 0);
 }
 
 TEST_CASE("bad scripts name the file and line", "[gui][script]") {
@@ -73,6 +79,8 @@ TEST_CASE("bad scripts name the file and line", "[gui][script]") {
         {"temperature nan\n", "s.txt:1: temperature: expected one number, found 'nan'"},
         {"start 1.5\n", "s.txt:1: start: W must be in [0, 1]"},
         {"start\n", "s.txt:1: start: expected one number, found ''"},
+        {"adapt -1\n", "s.txt:1: adapt: N must be a whole number in [0, 100000]"},
+        {"adapt 2.5\n", "s.txt:1: adapt: N must be a whole number in [0, 100000]"},
     };
     for (const Case& c : cases) {
         INFO(c.text);

@@ -15,7 +15,8 @@ MODEL=$SRC_DIR/assets/models/flowstyle.fsm
 RUN=$SRC_DIR/assets/clips/dataset-2_run_youthful_038.bvh
 
 cat > "$TMP/script.txt" <<SCRIPT
-# the workflow of issue 10
+# the workflow of issue 10 (with a short adaptation: the map's blend adapts each clip)
+adapt 20
 load $RUN
 style $STYLE
 content $CONTENT
@@ -39,8 +40,8 @@ SCRIPT
 "$BIN_DIR/flowstyle" --script "$TMP/script.txt" --size 1600x900 --stats --dump-state "$TMP/state.json" \
   > "$TMP/stdout.txt" 2> "$TMP/stderr.txt" || { echo "flowstyle exited with $?"; cat "$TMP/stdout.txt" "$TMP/stderr.txt"; exit 1; }
 cat "$TMP/stdout.txt"
-[ "$(grep -c ': ok' "$TMP/stdout.txt")" -eq 18 ] || { echo "expected 18 ok lines"; cat "$TMP/stderr.txt"; exit 1; }
-grep -q "^$TMP/script.txt:6: map 0.5 0.5: ok: blends " "$TMP/stdout.txt" || { echo "map line does not name its blend"; exit 1; }
+[ "$(grep -c ': ok' "$TMP/stdout.txt")" -eq 19 ] || { echo "expected 19 ok lines"; cat "$TMP/stderr.txt"; exit 1; }
+grep -q "^$TMP/script.txt:7: map 0.5 0.5: ok: blends " "$TMP/stdout.txt" || { echo "map line does not name its blend"; exit 1; }
 tail -1 "$TMP/stdout.txt" > "$TMP/stats.json"
 
 "$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1600 900 --centred-in 0.22 0.40 0.41 0.59 0.60 0.78 \
@@ -59,6 +60,7 @@ assert ch["blend"].endswith("dataset-2_walk_exhausted_001.bvh") and abs(ch["blen
 r = s["result"]
 assert r["synthesized"] and not r["busy"] and r["error"] == "" and r["finite"], r
 assert r["styles_blended"] >= 2 and r["strength"] == 1.0, r
+assert r["adapt_steps"] == 20 and ch["adapt_steps"] == 20, (r, ch)
 assert s["history"]["can_undo"] and s["history"]["can_redo"] is False, s["history"]
 lib = s["library"]
 assert lib["map_points"] >= 11 and lib["pca_k"] >= 3, lib

@@ -1,0 +1,55 @@
+#include "rig_test_util.h"
+
+#include "core/rig/canonical_motion.h"
+#include "core/rig/canonical_skeleton.h"
+
+using namespace fs;
+
+namespace {
+
+CanonicalMotion turn_left() {
+    auto c = to_canonical(rigtest::load(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/dataset-2_walk-turn-left_feminine_024.bvh"));
+    REQUIRE(c.ok());
+    return std::move(c).value();
+}
+
+// Total heading change of the hip line over the clip, radians, counter-clockwise seen
+// from above (+Y) positive.
+double heading_change(const CanonicalMotion& m) {
+    auto heading = [&](int f) {
+        const Eigen::Vector3d across = m.at(f, kUpperLegR) - m.at(f, kUpperLegL);
+        return std::atan2(-across.x(), -across.z());   // the forward direction's angle, up to a constant
+    };
+    double total = 0;
+    for (int f = 1; f < m.num_frames; ++f) total += std::remainder(heading(f) - heading(f - 1), 2 * M_PI);
+    return total;
+}
+
+}  // namespace
+
+TEST_CASE("mirror_left_right swaps the sides, negates X and keeps the body", "[rig][mirror]") {
+    const CanonicalMotion m = turn_left();
+    const CanonicalMotion r = mirror_left_right(m);
+    REQUIRE(r.num_frames == m.num_frames);
+    REQUIRE(r.positions.size() == m.positions.size());
+    const int f = m.num_frames / 2;
+    CHECK(r.at(f, kHandL).x() == -m.at(f, kHandR).x());
+    CHECK(r.at(f, kHandL).y() == m.at(f, kHandR).y());
+    CHECK(r.at(f, kToesR).z() == m.at(f, kToesL).z());
+    CHECK(r.at(f, kHead).x() == -m.at(f, kHead).x());
+    // Bone lengths, every joint, every frame (the twin side's, up to the body's asymmetry).
+    double worst = 0;
+    for (int t = 0; t < m.num_frames; ++t)
+        for (int j = 1; j < kCanonicalJoints; ++j) {
+            const int p = kCanonicalParents[static_cast<size_t>(j)];
+            worst = std::max(worst, std::abs((r.at(t, j) - r.at(t, p)).norm() - (m.at(t, j) - m.at(t, p)).norm()));
+        }
+    CHECK(worst < 1e-5);   // the two sides of the canonical body differ by a few micrometres
+    // Twice is the identity; a left turn becomes a right one.
+    const CanonicalMotion back = mirror_left_right(r);
+    CHECK(back.positions == m.positions);
+    const double turn = heading_change(m);
+    INFO("heading change " << turn << " rad, mirrored " << heading_change(r));
+    CHECK(turn > 0.5);
+    CHECK(heading_change(r) == Approx(-turn).margin(1e-9));
+}

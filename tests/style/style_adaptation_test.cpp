@@ -1,0 +1,259 @@
+#include "style_util.h"
+
+#include "core/style/style_adaptation.h"
+
+#include <atomic>
+#include <limits>
+
+using namespace style_test;
+using fs::kPoseDim;
+
+namespace {
+
+// Every tensor's values, in parameters() order.
+std::vector<std::vector<float>> values_of(fs::flow::FlowModel& m) {
+    std::vector<std::vector<float>> v;
+    for (auto* p : m.parameters()) v.push_back(p->value);
+    return v;
+}
+
+double nll_of(const Fixture& fx, const fs::flow::FlowModel& m, const fs::CanonicalMotion& clip) {
+    auto nll = fs::style::motion_nll_per_dim(m, fx.stats, clip);
+    REQUIRE(nll.ok());
+    return *nll;
+}
+
+}  // namespace
+
+TEST_CASE("style adaptation: invalid options and clips are errors", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    fs::style::AdaptOptions o;
+    o.steps = 2;
+    auto bad = [&](const fs::style::AdaptOptions& a, const fs::CanonicalMotion& clip, const std::string& says) {
+        auto r = fs::style::adapt_to_style(fx.model, fx.stats, clip, a);
+        REQUIRE_FALSE(r.ok());
+        INFO(r.error().message);
+        CHECK(r.error().message.find(says) != std::string::npos);
+    };
+    fs::style::AdaptOptions a = o;
+    a.steps = -1;
+    bad(a, fx.clip, "steps");
+    a = o;
+    a.batch = 0;
+    bad(a, fx.clip, "batch");
+    for (double lr : {0.0, -1e-4, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+        a = o;
+        a.lr = lr;
+        bad(a, fx.clip, "learning rate");
+    }
+    // compact's window is tau + 1 = 11 frames.
+    bad(o, head_of(fx.clip, fx.model.context()), "frames");
+    fs::CanonicalMotion nan_clip = fx.clip;
+    nan_clip.positions[5].x() = std::numeric_limits<float>::quiet_NaN();
+    bad(o, nan_clip, "not finite");
+    fs::Standardization broken = fx.stats;
+    broken.pose_std.pop_back();
+    CHECK_FALSE(fs::style::adapt_to_style(fx.model, broken, fx.clip, o).ok());
+}
+
+TEST_CASE("style adaptation: zero steps is an exact copy, and the base model is left as it was", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    const auto before = values_of(fx.model);
+    fs::style::AdaptOptions o;
+    auto copy = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(copy.ok());
+    CHECK(values_of(*copy) == before);
+    CHECK(nll_of(fx, *copy, fx.clip) == nll_of(fx, fx.model, fx.clip));
+
+    o.steps = 5;
+    auto adapted = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(adapted.ok());
+    CHECK(values_of(fx.model) == before);
+    CHECK(values_of(*adapted) != before);
+}
+
+TEST_CASE("style adaptation fits the style clip and is reproducible by seed", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    fs::style::AdaptOptions o;
+    o.steps = 30;
+    o.batch = 16;
+    o.lr = 1e-3;
+    o.seed = 3;
+    std::atomic<float> progress{0.0f};
+    o.progress = &progress;
+    auto a = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(a.ok());
+    CHECK(progress.load() == 1.0f);
+    const double base = nll_of(fx, fx.model, fx.clip), fitted = nll_of(fx, *a, fx.clip);
+    INFO("NLL of the style clip: base " << base << ", adapted " << fitted << " nats/dim");
+    CHECK(fitted < base - 0.05);
+
+    auto again = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(again.ok());
+    CHECK(values_of(*again) == values_of(*a));
+    o.seed = 4;
+    auto other = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(other.ok());
+    CHECK(values_of(*other) != values_of(*a));
+}
+
+TEST_CASE("style adaptation: cancel stops it with a cancelled error", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    fs::style::AdaptOptions o;
+    o.steps = 1000;
+    std::atomic<bool> cancel{true};
+    o.cancel = &cancel;
+    auto r = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().cancelled());
+}
+
+TEST_CASE("style adaptation runs on wen2021 (windows of train_frames at a drawn position)", "[style][adapt]") {
+    Fixture fx = make_fixture(7, "wen2021");
+    fs::style::AdaptOptions o;
+    o.steps = 10;
+    o.batch = 4;
+    o.lr = 3e-4;
+    auto a = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(a.ok());
+    CHECK(nll_of(fx, *a, fx.clip) < nll_of(fx, fx.model, fx.clip));
+}
+
+TEST_CASE("style adaptation: the biases set holds biases, norm gains and ActNorm, no weight matrices", "[style][adapt]") {
+    using fs::style::AdaptedTensors;
+    using fs::style::is_adapted;
+    for (const char* n : {"steps.0.coupling.T.head.bias", "steps.3.coupling.T.blocks.1.ln2.weight", "steps.2.actnorm.b",
+                          "steps.2.actnorm.logs", "steps.0.coupling.T.layers.0.self_attn.in_proj_bias",
+                          "steps.0.coupling.T.layers.1.norm1.weight", "steps.0.coupling.T.ln_f.weight", "x.lstm.bias"})
+        CHECK(is_adapted(n, AdaptedTensors::biases));
+    for (const char* n : {"steps.0.coupling.T.head.weight", "steps.0.coupling.T.blocks.0.qkv.weight", "steps.1.invlin.l",
+                          "steps.1.invlin.logabs", "steps.0.coupling.T.layers.0.self_attn.in_proj_weight",
+                          "steps.0.coupling.T.pos", "initialized", "x.lstm.weight_hh"})
+        CHECK_FALSE(is_adapted(n, AdaptedTensors::biases));
+    CHECK(is_adapted("steps.0.coupling.T.head.weight", AdaptedTensors::all));
+    AdaptedTensors t = AdaptedTensors::all;
+    CHECK(fs::style::adapted_tensors_from_name("biases", t));
+    CHECK(t == AdaptedTensors::biases);
+    CHECK_FALSE(fs::style::adapted_tensors_from_name("weights", t));
+
+    // A biases-only adaptation changes those tensors and no other.
+    Fixture fx = make_fixture();
+    fs::style::AdaptOptions o;
+    o.steps = 5;
+    o.lr = 1e-3;
+    o.tensors = AdaptedTensors::biases;
+    auto a = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(a.ok());
+    const auto base = fx.model.parameters(), adapted = a->parameters();
+    int changed = 0;
+    for (size_t i = 0; i < base.size(); ++i) {
+        INFO(base[i]->name);
+        if (!is_adapted(base[i]->name, AdaptedTensors::biases)) CHECK(adapted[i]->value == base[i]->value);
+        else changed += adapted[i]->value != base[i]->value;
+    }
+    CHECK(changed > 0);
+}
+
+TEST_CASE("style adaptation with the mirror image fits the mirrored clip too", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    const fs::CanonicalMotion mirrored = fs::mirror_left_right(fx.clip);
+    fs::style::AdaptOptions o;
+    o.steps = 30;
+    o.batch = 16;
+    o.lr = 1e-3;
+    auto plain = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    o.mirror = true;
+    auto both = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(plain.ok());
+    REQUIRE(both.ok());
+    const double m_plain = nll_of(fx, *plain, mirrored), m_both = nll_of(fx, *both, mirrored);
+    INFO("NLL of the mirrored clip: adapted on S " << m_plain << ", on S and its mirror " << m_both);
+    CHECK(m_both < m_plain);
+    CHECK(nll_of(fx, *both, fx.clip) < nll_of(fx, fx.model, fx.clip));
+}
+
+namespace {
+fs::Status combine(const fs::flow::FlowModel& base, const fs::flow::FlowModel& adapted, float alpha, fs::flow::FlowModel& out) {
+    return fs::style::combine_adaptations(base, {&adapted}, {1.0f}, alpha, out);
+}
+}  // namespace
+
+TEST_CASE("combine_adaptations: strength 0 is the base model, 1 the adapted, between is between", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    fs::style::AdaptOptions o;
+    o.steps = 10;
+    o.batch = 16;
+    o.lr = 1e-3;
+    auto adapted = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(adapted.ok());
+    auto out = fx.model.clone();
+    REQUIRE(out.ok());
+    REQUIRE(combine(fx.model, *adapted, 0.0f, *out));
+    CHECK(values_of(*out) == values_of(fx.model));
+    REQUIRE(combine(fx.model, *adapted, 1.0f, *out));
+    CHECK(values_of(*out) == values_of(*adapted));
+    REQUIRE(combine(fx.model, *adapted, 0.5f, *out));
+    const auto b = fx.model.parameters(), a = adapted->parameters(), m = out->parameters();
+    for (size_t k = 0; k < m.size(); ++k)
+        for (size_t i = 0; i < m[k]->value.size(); i += 97)
+            CHECK(m[k]->value[i] == Approx(0.5 * (b[k]->value[i] + a[k]->value[i])).margin(1e-6));
+    // Strength 0 synthesizes what the base model does: the content's own latents give C.
+    fs::style::TransferOptions t;
+    t.strength = 0.0f;
+    REQUIRE(combine(fx.model, *adapted, 0.0f, *out));
+    auto content_enc = fs::style::encode_style(fx.model, fx.stats, fx.clip);
+    REQUIRE(content_enc.ok());
+    t.content_encoding = &*content_enc;
+    auto r = fs::style::synthesize_content(*out, fx.stats, *content_enc, fx.clip, t);
+    REQUIRE(r.ok());
+    const fs::PoseFeatures want = [&] {
+        fs::PoseFeatures f = fs::compute_features(fx.clip);
+        fx.stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
+        return f;
+    }();
+    float err = 0;
+    for (size_t i = 0; i < want.poses.size(); ++i) err = std::max(err, std::abs(r->poses_std[i] - want.poses[i]));
+    CHECK(err < 1e-3f);
+
+    for (float bad : {-0.1f, 2.5f, std::numeric_limits<float>::quiet_NaN()}) CHECK_FALSE(combine(fx.model, *adapted, bad, *out).ok());
+    Fixture other = make_fixture(7, "compact", 12);
+    CHECK_FALSE(combine(fx.model, other.model, 0.5f, *out).ok());
+    const std::vector<const fs::flow::FlowModel*> one{&*adapted};
+    CHECK_FALSE(fs::style::combine_adaptations(fx.model, {}, {}, 1.0f, *out).ok());
+    CHECK_FALSE(fs::style::combine_adaptations(fx.model, one, {1.0f, 1.0f}, 1.0f, *out).ok());
+    for (float w : {-1.0f, 0.0f, std::numeric_limits<float>::infinity()})
+        CHECK_FALSE(fs::style::combine_adaptations(fx.model, one, {w}, 1.0f, *out).ok());
+    CHECK_FALSE(fs::style::combine_adaptations(fx.model, {nullptr}, {1.0f}, 1.0f, *out).ok());
+}
+
+TEST_CASE("combine_adaptations blends per-clip adaptations by weight; in place on one of them", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    const fs::CanonicalMotion other = load_canonical("dataset-2_run_youthful_038.bvh");
+    fs::style::AdaptOptions o;
+    o.steps = 10;
+    o.batch = 16;
+    o.lr = 1e-3;
+    auto a = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    auto b = fs::style::adapt_to_style(fx.model, fx.stats, other, o);
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    auto out = fx.model.clone();
+    REQUIRE(out.ok());
+    // Weight 0 leaves a model out; weights are normalised (3 : 1 is 0.75 : 0.25).
+    REQUIRE(fs::style::combine_adaptations(fx.model, {&*a, &*b}, {3.0f, 1.0f}, 1.0f, *out));
+    const auto base = fx.model.parameters(), pa = a->parameters(), pb = b->parameters(), po = out->parameters();
+    for (size_t k = 0; k < po.size(); ++k)
+        for (size_t i = 0; i < po[k]->value.size(); i += 101) {
+            const double want = base[k]->value[i] + 0.75 * (pa[k]->value[i] - base[k]->value[i]) + 0.25 * (pb[k]->value[i] - base[k]->value[i]);
+            CHECK(po[k]->value[i] == Approx(want).margin(1e-6));
+        }
+    REQUIRE(fs::style::combine_adaptations(fx.model, {&*a, &*b}, {1.0f, 0.0f}, 1.0f, *out));
+    for (size_t k = 0; k < po.size(); ++k)
+        for (size_t i = 0; i < po[k]->value.size(); i += 101) CHECK(po[k]->value[i] == Approx(pa[k]->value[i]).margin(1e-6));
+    // In place: out is the adapted model itself.
+    const auto before = values_of(*a);
+    REQUIRE(fs::style::combine_adaptations(fx.model, {&*a}, {1.0f}, 0.5f, *a));
+    for (size_t k = 0; k < pa.size(); ++k)
+        for (size_t i = 0; i < pa[k]->value.size(); i += 101)
+            CHECK(pa[k]->value[i] == Approx(0.5 * (base[k]->value[i] + before[k][i])).margin(1e-6));
+}

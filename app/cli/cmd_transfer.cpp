@@ -163,13 +163,7 @@ int run_transfer(const Options& o) {
     opt.strength = static_cast<float>(strength);
     opt.seed = seed;
     if (!random_style) opt.edit.temperature = static_cast<float>(temperature);
-    style::StyleEncoding content_enc;
-    if (adapted && style::needs_content_latents(opt)) {
-        auto e = style::encode_style(loaded->model, loaded->stats, *content);
-        if (!e) return fail(in_file(e.error(), content_path).str());
-        content_enc = std::move(e).value();
-        opt.content_encoding = &content_enc;
-    }
+    if (adapted) opt.content_model = &loaded->model;   // C's own latents under its own style
     auto result = style::synthesize_content(synthesis_model, loaded->stats, enc, *content, opt);
     if (!result) return fail(in_file(result.error(), content_path).str());
     const style::ExportOptions eopt = style::export_options_for(*content, !keep30);

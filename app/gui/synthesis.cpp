@@ -38,6 +38,16 @@ struct Synthesizer::PartialFrames {
 
 namespace {
 
+// The clip's canonical motion: the UI's, else read from its file (the style map's
+// neighbours).
+Result<std::shared_ptr<const CanonicalMotion>> motion_of(const StyleSource& src) {
+    if (src.motion) return src.motion;
+    auto clip = load_clip(src.path);
+    if (!clip) return clip.error();
+    if (!clip->motion) return file_error(src.path, "does not map to the canonical skeleton: " + clip->canonical_error);
+    return std::shared_ptr<const CanonicalMotion>(clip->motion);
+}
+
 // The clip's encoding: from the cache, else encoded (reading the file when the UI has not
 // loaded it).
 template <class Cache>
@@ -47,14 +57,9 @@ Result<std::shared_ptr<const style::StyleEncoding>> encoding_of(const StyleSourc
         std::lock_guard<std::mutex> lock(cache.mutex);
         if (auto it = cache.by_path.find(src.path); it != cache.by_path.end()) return it->second;
     }
-    std::shared_ptr<const CanonicalMotion> motion = src.motion;
-    if (!motion) {
-        auto clip = load_clip(src.path);
-        if (!clip) return clip.error();
-        if (!clip->motion) return file_error(src.path, "does not map to the canonical skeleton: " + clip->canonical_error);
-        motion = clip->motion;
-    }
-    auto enc = style::encode_style(model.model, model.stats, *motion);
+    auto motion = motion_of(src);
+    if (!motion) return motion.error();
+    auto enc = style::encode_style(model.model, model.stats, **motion);
     if (!enc) return file_error(src.path, enc.error().message);
     auto shared = std::make_shared<const style::StyleEncoding>(std::move(enc).value());
     std::lock_guard<std::mutex> lock(cache.mutex);
@@ -79,18 +84,13 @@ Result<std::shared_ptr<const flow::FlowModel>> adapted_to(const StyleSource& src
         for (const auto& [k, m] : cache.entries)
             if (k == key) return m;
     }
-    std::shared_ptr<const CanonicalMotion> motion = src.motion;
-    if (!motion) {
-        auto clip = load_clip(src.path);
-        if (!clip) return clip.error();
-        if (!clip->motion) return file_error(src.path, "does not map to the canonical skeleton: " + clip->canonical_error);
-        motion = clip->motion;
-    }
+    auto motion = motion_of(src);
+    if (!motion) return motion.error();
     const auto t0 = std::chrono::steady_clock::now();
     style::AdaptOptions o = options;
     o.progress = &control.progress;
     o.cancel = &control.cancel;
-    auto m = style::adapt_to_style(model.model, model.stats, *motion, o);
+    auto m = style::adapt_to_style(model.model, model.stats, **motion, o);
     adapt_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!m) return m.error().cancelled() ? m.error() : file_error(src.path, "adapting the model: " + m.error().message);
     auto shared = std::make_shared<const flow::FlowModel>(std::move(m).value());
@@ -151,14 +151,9 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
     for (const StyleSource& src : request.styles) {
         if (control.cancel.load(std::memory_order_relaxed)) return cancelled_error();
         if (combined) {   // under this request's model: not cached
-            std::shared_ptr<const CanonicalMotion> motion = src.motion;
-            if (!motion) {
-                auto clip = load_clip(src.path);
-                if (!clip) return clip.error();
-                if (!clip->motion) return file_error(src.path, "does not map to the canonical skeleton: " + clip->canonical_error);
-                motion = clip->motion;
-            }
-            auto enc = style::encode_style(synthesis_model, model.stats, *motion);
+            auto motion = motion_of(src);
+            if (!motion) return motion.error();
+            auto enc = style::encode_style(synthesis_model, model.stats, **motion);
             if (!enc) return file_error(src.path, enc.error().message);
             encs.push_back(std::move(enc).value());
         } else {

@@ -51,16 +51,8 @@ OutputFigures judged(const Figures& f, const Judge& style_judge, const Judge& co
 // The flow's transfer for one pair, its feet locked if asked, measured.
 Result<Figures> flow_figures(const flow::FlowModel& model, const flow::FlowModel& synthesis_model, const Standardization& stats,
                              const style::StyleEncoding& enc, const EvalClip& c, const EvalOptions& opt) {
-    // C's own latents come from the unadapted model (C encoded under its own style); on the
-    // model adapted to S they would reproduce C.
     style::TransferOptions topt = opt.transfer;
-    style::StyleEncoding content_enc;
-    if (&synthesis_model != &model && style::needs_content_latents(topt) && !topt.content_encoding) {
-        auto e = style::encode_style(model, stats, c.motion);
-        if (!e) return e.error();
-        content_enc = std::move(e).value();
-        topt.content_encoding = &content_enc;
-    }
+    if (&synthesis_model != &model) topt.content_model = &model;   // C's own latents under its own style
     auto out = style::synthesize_content(synthesis_model, stats, enc, c.motion, topt);
     if (!out) return out.error();
     if (opt.foot_lock) {

@@ -130,7 +130,8 @@ Result<StyleResult> synthesize_content(const flow::FlowModel& model, const Stand
     } else if (needs_content_latents(options)) {
         zc.resize(zn);
         std::vector<float> lp(static_cast<size_t>(steps));
-        if (Status st = model.encode(poses_in.data(), controls.data(), n, zc.data(), lp.data()); !st) return st.error();
+        const flow::FlowModel& encoder = options.content_model ? *options.content_model : model;
+        if (Status st = encoder.encode(poses_in.data(), controls.data(), n, zc.data(), lp.data()); !st) return st.error();
         if (!all_finite(zc)) return make_error("the model's encoding of the content clip is not finite");
     }
     std::vector<float> mu_s, sd_s;

@@ -84,6 +84,10 @@ struct TransferOptions {
     // again (the GUI caches encodings per clip). Null: C is encoded here. Must be C's: its
     // frame count is checked, its values are not.
     const StyleEncoding* content_encoding = nullptr;
+    // The model C's own latents are encoded with when content_encoding is null (null: the
+    // synthesis model). A transfer on a model adapted to S passes the unadapted one: C's
+    // latents under its own style (under the adapted model they would only reproduce C).
+    const flow::FlowModel* content_model = nullptr;
     // Polled during synthesis: progress in [0, 1] written, cancel read (may be null).
     std::atomic<float>* progress = nullptr;
     const std::atomic<bool>* cancel = nullptr;

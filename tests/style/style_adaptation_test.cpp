@@ -201,10 +201,10 @@ TEST_CASE("combine_adaptations: strength 0 is the base model, 1 the adapted, bet
     fs::style::TransferOptions t;
     t.strength = 0.0f;
     REQUIRE(combine(fx.model, *adapted, 0.0f, *out));
-    auto content_enc = fs::style::encode_style(fx.model, fx.stats, fx.clip);
-    REQUIRE(content_enc.ok());
-    t.content_encoding = &*content_enc;
-    auto r = fs::style::synthesize_content(*out, fx.stats, *content_enc, fx.clip, t);
+    auto style_enc = fs::style::encode_style(*adapted, fx.stats, head_of(fx.clip, 40));
+    REQUIRE(style_enc.ok());
+    t.content_model = &fx.model;   // C's latents under the unadapted model, as transfer passes them
+    auto r = fs::style::synthesize_content(*out, fx.stats, *style_enc, fx.clip, t);
     REQUIRE(r.ok());
     const fs::PoseFeatures want = [&] {
         fs::PoseFeatures f = fs::compute_features(fx.clip);
@@ -256,4 +256,33 @@ TEST_CASE("combine_adaptations blends per-clip adaptations by weight; in place o
     for (size_t k = 0; k < pa.size(); ++k)
         for (size_t i = 0; i < pa[k]->value.size(); i += 101)
             CHECK(pa[k]->value[i] == Approx(0.5 * (base[k]->value[i] + before[k][i])).margin(1e-6));
+}
+
+TEST_CASE("TransferOptions::content_model: C's latents come from the model named there", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    fs::style::AdaptOptions o;
+    o.steps = 20;
+    o.batch = 16;
+    o.lr = 1e-3;
+    auto adapted = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(adapted.ok());
+    auto enc = fs::style::encode_style(*adapted, fx.stats, fx.clip);
+    REQUIRE(enc.ok());
+    fs::PoseFeatures want = fs::compute_features(fx.clip);
+    fx.stats.standardize(want.poses.data(), want.controls.data(), want.num_frames);
+    auto error_of = [&](const fs::flow::FlowModel* content_model) {
+        fs::style::TransferOptions t;
+        t.latents = fs::style::LatentSource::statistics;   // uses C's latents ...
+        t.strength = 0.0f;                                 // ... and only them
+        t.content_model = content_model;
+        auto r = fs::style::synthesize_content(*adapted, fx.stats, *enc, fx.clip, t);
+        REQUIRE(r.ok());
+        float err = 0;
+        for (size_t i = 0; i < want.poses.size(); ++i) err = std::max(err, std::abs(r->poses_std[i] - want.poses[i]));
+        return err;
+    };
+    // C's latents under the synthesis model itself give C back; under the base model they
+    // are C's innovations under its own style, which the adapted model turns into another motion.
+    CHECK(error_of(nullptr) < 1e-3f);
+    CHECK(error_of(&fx.model) > 1e-2f);
 }

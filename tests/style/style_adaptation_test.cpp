@@ -226,7 +226,7 @@ TEST_CASE("combine_adaptations: strength 0 is the base model, 1 the adapted, bet
     CHECK_FALSE(fs::style::combine_adaptations(fx.model, {nullptr}, {1.0f}, 1.0f, *out).ok());
 }
 
-TEST_CASE("combine_adaptations blends per-clip adaptations by weight; in place on one of them", "[style][adapt]") {
+TEST_CASE("combine_adaptations blends per-clip adaptations by weight, also in place on one of them", "[style][adapt]") {
     Fixture fx = make_fixture();
     const fs::CanonicalMotion other = load_canonical("dataset-2_run_youthful_038.bvh");
     fs::style::AdaptOptions o;

@@ -35,7 +35,8 @@ for C in "${CONTENTS[@]}"; do
   i=$((i + 1))
   name=$(basename "$C" .bvh)
   OUT="$T/$i-$name.bvh"
-  "$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$C" --out "$OUT" --json >"$T/$i.json" 2>"$T/$i.err" \
+  # A short adaptation: the export path is the default's, at a tenth of its fine-tuning.
+  "$BIN" transfer --adapt-steps 30 --model "$MODEL" --style "$STYLE" --content "$C" --out "$OUT" --json >"$T/$i.json" 2>"$T/$i.err" \
     || { cat "$T/$i.err"; fail "transfer onto $name exited $?"; }
   header "$C" >"$T/$i.c.json" && header "$OUT" >"$T/$i.o.json" || fail "cannot read the headers of $name"
   "$BIN" info "$OUT" --json >"$T/$i.info.json" 2>"$T/$i.info.err" || { cat "$T/$i.info.err"; fail "info cannot reload the output on $name"; }

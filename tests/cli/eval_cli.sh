@@ -40,12 +40,15 @@ C="$T/content.bvh"
 SA="$D/dataset-2_walk_exhausted_004.bvh"
 SB="$D/dataset-2_walk_active_018.bvh"
 
-# 1. Strength end points: 1 is the plain transfer (0 reproducing C is a unit test).
-"$BIN" transfer --style "$SA" --content "$C" --out "$T/plain.bvh" --json >"$T/plain.json" || fail "plain transfer (default model)"
-"$BIN" transfer --style "$SA" --content "$C" --out "$T/s1.bvh" --strength 1 >/dev/null || fail "strength 1"
+# 1. Strength end points: 1 is the plain transfer (0 reproducing C is a unit test). Sections
+# 1 and 2 adapt for 30 steps ($A): their end points hold at any step count, and section 6
+# runs the default 300 once.
+A="--adapt-steps 30"
+"$BIN" transfer $A --style "$SA" --content "$C" --out "$T/plain.bvh" --json >"$T/plain.json" || fail "plain transfer (default model)"
+"$BIN" transfer $A --style "$SA" --content "$C" --out "$T/s1.bvh" --strength 1 >/dev/null || fail "strength 1"
 same "$T/plain.bvh" "$T/s1.bvh" || fail "strength 1 differs from the plain transfer"
-"$BIN" transfer --style "$SA" --content "$C" --out "$T/s0.bvh" --strength 0 >/dev/null || fail "strength 0"
-"$BIN" transfer --style "$SA" --content "$C" --out "$T/s05.bvh" --strength 0.5 --json >"$T/s05.json" || fail "strength 0.5"
+"$BIN" transfer $A --style "$SA" --content "$C" --out "$T/s0.bvh" --strength 0 >/dev/null || fail "strength 0"
+"$BIN" transfer $A --style "$SA" --content "$C" --out "$T/s05.bvh" --strength 0.5 --json >"$T/s05.json" || fail "strength 0.5"
 same "$T/s0.bvh" "$T/s05.bvh" && fail "strength 0 and 0.5 gave the same output"
 py "
 import json; j = json.load(open('$T/s05.json')); assert j['strength'] == 0.5 and j['latents'] == 'sequence', j
@@ -53,11 +56,11 @@ assert j['model'].endswith('assets/models/flowstyle.fsm'), j['model']
 " || fail "strength JSON"
 
 # 2. Blends: one style at weight 1 (or 1 and 0) is that style; 0.7/0.3 differs from both.
-"$BIN" transfer --style "$SA:1" --content "$C" --out "$T/b1.bvh" >/dev/null || fail "blend of one"
+"$BIN" transfer $A --style "$SA:1" --content "$C" --out "$T/b1.bvh" >/dev/null || fail "blend of one"
 same "$T/plain.bvh" "$T/b1.bvh" || fail "a blend of one style at weight 1 differs from that style"
-"$BIN" transfer --style "$SA:1" --style "$SB:0" --content "$C" --out "$T/b10.bvh" >/dev/null || fail "blend 1/0"
+"$BIN" transfer $A --style "$SA:1" --style "$SB:0" --content "$C" --out "$T/b10.bvh" >/dev/null || fail "blend 1/0"
 same "$T/plain.bvh" "$T/b10.bvh" || fail "a blend 1 / 0 differs from the first style"
-"$BIN" transfer --style "$SA:0.7" --style "$SB:0.3" --content "$C" --out "$T/b73.bvh" --json >"$T/b73.json" || fail "blend 0.7/0.3"
+"$BIN" transfer $A --style "$SA:0.7" --style "$SB:0.3" --content "$C" --out "$T/b73.bvh" --json >"$T/b73.json" || fail "blend 0.7/0.3"
 same "$T/plain.bvh" "$T/b73.bvh" && fail "the 0.7/0.3 blend equals the first style"
 py "
 import json; j = json.load(open('$T/b73.json'))
@@ -130,12 +133,14 @@ assert t['style_start'] == 1 and t['foot_lock'] is True and t['zero_init'] is Fa
 grep -q "nowhere" "$T/e.err" || fail "the error does not name the missing folder"
 # 6. Adaptation (core/style/style_adaptation.h), on by default in transfer: reported; off
 # differs; at strength 0 the adapted transfer is the unadapted one (weights back at the base).
+"$BIN" transfer --style "$SA" --content "$C" --out "$T/default.bvh" --json >"$T/default.json" || fail "the default transfer"
 py "
-import json; j = json.load(open('$T/plain.json'))
+import json; j = json.load(open('$T/default.json'))
 assert j['adapt']['steps'] == 300 and j['adapt_seconds'] > 0 and j['style_start'] == 0, (j['adapt'], j['adapt_seconds'])
 " || fail "transfer JSON lacks the default adaptation"
+same "$T/plain.bvh" "$T/default.bvh" && fail "300 and 30 adaptation steps gave the same output"
 "$BIN" transfer --style "$SA" --content "$C" --out "$T/noadapt.bvh" --adapt-steps 0 --json >"$T/noadapt.json" || fail "--adapt-steps 0"
-same "$T/plain.bvh" "$T/noadapt.bvh" && fail "the adapted and the unadapted transfer gave the same output"
+same "$T/default.bvh" "$T/noadapt.bvh" && fail "the adapted and the unadapted transfer gave the same output"
 py "import json; j = json.load(open('$T/noadapt.json')); assert j['adapt']['steps'] == 0 and j['adapt_seconds'] == 0, j" \
   || fail "--adapt-steps 0 JSON"
 "$BIN" transfer --style "$SA" --content "$C" --out "$T/s0n.bvh" --strength 0 --adapt-steps 0 >/dev/null || fail "strength 0 unadapted"

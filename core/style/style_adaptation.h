@@ -13,8 +13,8 @@
 // position drawn as in training), clipped as the configuration clips, Adam at a constant
 // rate. Seeded: the same inputs give the same weights at the same thread count.
 //
-// Cost: steps x batch predicted frames of training (compact: about 1,500 frames/s a
-// thread, so kRecommendedAdaptSteps x 64 windows is about 13 s on one thread, 6 s on two).
+// Cost: steps x batch predicted frames of training: for compact, kRecommendedAdaptSteps x
+// 64 windows took 14.5 s on one thread and 8.4 s on two (measured 2026-12-22).
 #pragma once
 
 #include "core/common/error.h"

@@ -5,8 +5,9 @@
 // z_t are innovations that carry little of it, and a style started from S's poses fades
 // as C's controls pull the gait back to the library's average (bench/results/
 // style-decay.md). Fine-tuning puts the style into the conditional itself, which then
-// follows any controls. It is unsupervised, as the paper's training: S's own frames, no
-// labels, the same loss.
+// carries it under C's controls. It does so within S's content type: a model adapted to a
+// walk walks on a run's controls (bench/results/style-adaptation.md). It is unsupervised,
+// as the paper's training: S's own frames, no labels, the same loss.
 //
 // The loss is the training loss (FlowModel::nll) on windows of S drawn uniformly with
 // replacement (compact / baseline / lstm: tau + 1 frames; wen2021: train_frames, at a
@@ -31,8 +32,8 @@ namespace fs::style {
 
 // Which tensors adaptation may change. biases: every bias vector, LayerNorm gain and
 // ActNorm offset and log-scale ("BitFit"): shifts of what each layer computes, without
-// the weights that tie a pose to its history and controls (a smaller change, in the hope
-// that C's controls keep their gait).
+// the weights that tie a pose to its history and controls (a smaller change; measured, it
+// keeps more of C's gait and carries far less style).
 enum class AdaptedTensors { all, biases };
 // "all" / "biases" (the command line's --adapt-tensors); false for another name.
 bool adapted_tensors_from_name(const std::string& name, AdaptedTensors& out);
@@ -50,8 +51,8 @@ struct AdaptOptions {
     uint64_t seed = 0;      // window draws
     AdaptedTensors tensors = AdaptedTensors::all;
     // Adapt on S and S mirrored left to right (mirror_left_right), windows drawn from both:
-    // a style is mostly symmetric, its turning is not, so a right-turning S does not teach
-    // the model to lean right whatever C's controls say.
+    // a style is mostly symmetric, its turning is not, so a right-turning S should not teach
+    // the model to lean right whatever C's controls say (measured: no gain, off by default).
     bool mirror = false;
     bool active() const { return steps > 0; }
     // progress in [0, 1] written, cancel read (both may be null), polled every step.
@@ -69,10 +70,10 @@ Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standa
 // Blends and the style strength, in weight space: every trainable tensor of `out` set to
 //   base + alpha x sum_i w_i (adapted_i - base),   w = weights / sum(weights),
 // (buffers copied from base). A model of weight 1 (the others 0) at alpha 1 gives it
-// exactly, alpha 0 the base model exactly, so strength 0 still synthesizes C with C's own latents; > 1
-// extrapolates (TransferOptions::strength's range, [0, 2]). Why not adapt on the blend's
-// clips together: then every move of a blend weight (the GUI's map) would fine-tune
-// again, while this costs one pass over the weights. `out` is a model of the same
+// exactly, alpha 0 the base model exactly, so strength 0 still synthesizes C with C's own
+// latents; > 1 extrapolates (TransferOptions::strength's range, [0, 2]). Why not adapt on
+// the blend's clips together: then every move of a blend weight (the GUI's map) would
+// fine-tune again, while this costs one pass over the weights. `out` is a model of the same
 // configuration (a clone of base, or one of the adapted models itself). Fails on an empty
 // list, mismatched sizes or configurations, or bad weights or alpha.
 Status combine_adaptations(const flow::FlowModel& base, const std::vector<const flow::FlowModel*>& adapted,

@@ -124,8 +124,10 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
                                  Adapted& adapted_cache, Partial& partial, JobControl& control) {
     const auto t0 = std::chrono::steady_clock::now();
     // With adaptation: each style clip's adapted model (cached), combined by weight and
-    // strength into this request's own copy, which encodes the styles and synthesizes.
+    // strength into this request's own copy, which encodes the styles and synthesizes. One
+    // clip at strength 1 is its cached model itself (no copy: wen2021's is 340 MB).
     std::optional<flow::FlowModel> combined;
+    std::shared_ptr<const flow::FlowModel> adapted;
     double adapt_s = 0;
     if (request.adapt.active()) {
         std::vector<std::shared_ptr<const flow::FlowModel>> per_clip;
@@ -139,18 +141,22 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
             models.push_back(per_clip.back().get());
             weights.push_back(src.weight);
         }
-        auto copy = model.model.clone();
-        if (!copy) return copy.error();
-        combined = std::move(copy).value();
-        if (Status st = style::combine_adaptations(model.model, models, weights, request.strength, *combined); !st)
-            return file_error(request.style_name, st.error().message);
+        if (per_clip.size() == 1 && request.strength == 1.0f) {
+            adapted = per_clip[0];
+        } else {
+            auto copy = model.model.clone();
+            if (!copy) return copy.error();
+            combined = std::move(copy).value();
+            if (Status st = style::combine_adaptations(model.model, models, weights, request.strength, *combined); !st)
+                return file_error(request.style_name, st.error().message);
+        }
     }
-    const flow::FlowModel& synthesis_model = combined ? *combined : model.model;
+    const flow::FlowModel& synthesis_model = adapted ? *adapted : combined ? *combined : model.model;
     std::vector<style::StyleEncoding> encs;
     std::vector<float> weights;
     for (const StyleSource& src : request.styles) {
         if (control.cancel.load(std::memory_order_relaxed)) return cancelled_error();
-        if (combined) {   // under this request's model: not cached
+        if (request.adapt.active()) {   // under this request's model: not cached
             auto motion = motion_of(src);
             if (!motion) return motion.error();
             auto enc = style::encode_style(synthesis_model, model.stats, **motion);

@@ -25,9 +25,10 @@ bool is_adapted(const std::string& name, AdaptedTensors which) {
     // "<...>.<layer>.<leaf>": biases end in "bias" (wen2021's in_proj_bias too); LayerNorm
     // gains are the "weight" of a layer named ln* (compact) or norm* (wen2021).
     const size_t dot = name.rfind('.');
-    const std::string leaf = name.substr(dot == std::string::npos ? 0 : dot + 1);
-    const size_t before = dot == std::string::npos || dot == 0 ? std::string::npos : name.rfind('.', dot - 1);
-    const std::string layer = dot == std::string::npos ? "" : name.substr(before == std::string::npos ? 0 : before + 1, dot - (before == std::string::npos ? 0 : before + 1));
+    if (dot == std::string::npos) return false;   // "initialized" and other top-level buffers
+    const std::string leaf = name.substr(dot + 1);
+    const size_t start = dot == 0 ? std::string::npos : name.rfind('.', dot - 1);
+    const std::string layer = name.substr(start == std::string::npos ? 0 : start + 1, dot - (start == std::string::npos ? 0 : start + 1));
     const bool bias = leaf.size() >= 4 && leaf.compare(leaf.size() - 4, 4, "bias") == 0;
     const bool norm_gain = leaf == "weight" && (layer.rfind("ln", 0) == 0 || layer.rfind("norm", 0) == 0);
     const bool actnorm = layer == "actnorm" && (leaf == "b" || leaf == "logs");

@@ -17,6 +17,15 @@ std::vector<std::vector<float>> values_of(fs::flow::FlowModel& m) {
     return v;
 }
 
+// A short adaptation for the tests: `steps` Adam steps of 16 windows at lr 1e-3.
+fs::style::AdaptOptions quick_adapt(int steps) {
+    fs::style::AdaptOptions o;
+    o.steps = steps;
+    o.batch = 16;
+    o.lr = 1e-3;
+    return o;
+}
+
 double nll_of(const Fixture& fx, const fs::flow::FlowModel& m, const fs::CanonicalMotion& clip) {
     auto nll = fs::style::motion_nll_per_dim(m, fx.stats, clip);
     REQUIRE(nll.ok());
@@ -74,10 +83,7 @@ TEST_CASE("style adaptation: zero steps is an exact copy, and the base model is 
 
 TEST_CASE("style adaptation fits the style clip and is reproducible by seed", "[style][adapt]") {
     Fixture fx = make_fixture();
-    fs::style::AdaptOptions o;
-    o.steps = 30;
-    o.batch = 16;
-    o.lr = 1e-3;
+    fs::style::AdaptOptions o = quick_adapt(30);
     o.seed = 3;
     std::atomic<float> progress{0.0f};
     o.progress = &progress;
@@ -157,10 +163,7 @@ TEST_CASE("style adaptation: the biases set holds biases, norm gains and ActNorm
 TEST_CASE("style adaptation with the mirror image fits the mirrored clip too", "[style][adapt]") {
     Fixture fx = make_fixture();
     const fs::CanonicalMotion mirrored = fs::mirror_left_right(fx.clip);
-    fs::style::AdaptOptions o;
-    o.steps = 30;
-    o.batch = 16;
-    o.lr = 1e-3;
+    fs::style::AdaptOptions o = quick_adapt(30);
     auto plain = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
     o.mirror = true;
     auto both = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
@@ -180,10 +183,7 @@ fs::Status combine(const fs::flow::FlowModel& base, const fs::flow::FlowModel& a
 
 TEST_CASE("combine_adaptations: strength 0 is the base model, 1 the adapted, between is between", "[style][adapt]") {
     Fixture fx = make_fixture();
-    fs::style::AdaptOptions o;
-    o.steps = 10;
-    o.batch = 16;
-    o.lr = 1e-3;
+    fs::style::AdaptOptions o = quick_adapt(10);
     auto adapted = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
     REQUIRE(adapted.ok());
     auto out = fx.model.clone();
@@ -206,14 +206,8 @@ TEST_CASE("combine_adaptations: strength 0 is the base model, 1 the adapted, bet
     t.content_model = &fx.model;   // C's latents under the unadapted model, as transfer passes them
     auto r = fs::style::synthesize_content(*out, fx.stats, *style_enc, fx.clip, t);
     REQUIRE(r.ok());
-    const fs::PoseFeatures want = [&] {
-        fs::PoseFeatures f = fs::compute_features(fx.clip);
-        fx.stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
-        return f;
-    }();
-    float err = 0;
-    for (size_t i = 0; i < want.poses.size(); ++i) err = std::max(err, std::abs(r->poses_std[i] - want.poses[i]));
-    CHECK(err < 1e-3f);
+    const fs::PoseFeatures want = standardized(fx, fx.clip);
+    CHECK(max_abs_diff(r->poses_std.data(), want.poses.data(), want.poses.size()) < 1e-3f);
 
     for (float bad : {-0.1f, 2.5f, std::numeric_limits<float>::quiet_NaN()}) CHECK_FALSE(combine(fx.model, *adapted, bad, *out).ok());
     Fixture other = make_fixture(7, "compact", 12);
@@ -229,10 +223,7 @@ TEST_CASE("combine_adaptations: strength 0 is the base model, 1 the adapted, bet
 TEST_CASE("combine_adaptations blends per-clip adaptations by weight, also in place on one of them", "[style][adapt]") {
     Fixture fx = make_fixture();
     const fs::CanonicalMotion other = load_canonical("dataset-2_run_youthful_038.bvh");
-    fs::style::AdaptOptions o;
-    o.steps = 10;
-    o.batch = 16;
-    o.lr = 1e-3;
+    fs::style::AdaptOptions o = quick_adapt(10);
     auto a = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
     auto b = fs::style::adapt_to_style(fx.model, fx.stats, other, o);
     REQUIRE(a.ok());
@@ -260,16 +251,12 @@ TEST_CASE("combine_adaptations blends per-clip adaptations by weight, also in pl
 
 TEST_CASE("TransferOptions::content_model: C's latents come from the model named there", "[style][adapt]") {
     Fixture fx = make_fixture();
-    fs::style::AdaptOptions o;
-    o.steps = 20;
-    o.batch = 16;
-    o.lr = 1e-3;
+    fs::style::AdaptOptions o = quick_adapt(20);
     auto adapted = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
     REQUIRE(adapted.ok());
     auto enc = fs::style::encode_style(*adapted, fx.stats, fx.clip);
     REQUIRE(enc.ok());
-    fs::PoseFeatures want = fs::compute_features(fx.clip);
-    fx.stats.standardize(want.poses.data(), want.controls.data(), want.num_frames);
+    const fs::PoseFeatures want = standardized(fx, fx.clip);
     auto error_of = [&](const fs::flow::FlowModel* content_model) {
         fs::style::TransferOptions t;
         t.latents = fs::style::LatentSource::statistics;   // uses C's latents ...
@@ -277,9 +264,7 @@ TEST_CASE("TransferOptions::content_model: C's latents come from the model named
         t.content_model = content_model;
         auto r = fs::style::synthesize_content(*adapted, fx.stats, *enc, fx.clip, t);
         REQUIRE(r.ok());
-        float err = 0;
-        for (size_t i = 0; i < want.poses.size(); ++i) err = std::max(err, std::abs(r->poses_std[i] - want.poses[i]));
-        return err;
+        return max_abs_diff(r->poses_std.data(), want.poses.data(), want.poses.size());
     };
     // C's latents under the synthesis model itself give C back; under the base model they
     // are C's innovations under its own style, which the adapted model turns into another motion.

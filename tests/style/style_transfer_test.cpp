@@ -11,13 +11,6 @@ using fs::kPoseDim;
 
 namespace {
 
-// Standardized features of a motion, as the model sees them.
-fs::PoseFeatures standardized(const Fixture& fx, const fs::CanonicalMotion& m) {
-    fs::PoseFeatures f = fs::compute_features(m);
-    fx.stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
-    return f;
-}
-
 // z of synthesized poses under the content's controls: must equal the latents fed in.
 std::vector<float> reencode(const Fixture& fx, const fs::style::StyleResult& r, const fs::CanonicalMotion& content) {
     fs::PoseFeatures c = standardized(fx, content);
@@ -25,12 +18,6 @@ std::vector<float> reencode(const Fixture& fx, const fs::style::StyleResult& r, 
     std::vector<float> z(static_cast<size_t>(n - tau) * kPoseDim), lp(static_cast<size_t>(n - tau));
     REQUIRE(fx.model.encode(r.poses_std.data(), c.controls.data(), n, z.data(), lp.data()));
     return z;
-}
-
-float max_abs_diff(const float* a, const float* b, size_t n) {
-    float m = 0;
-    for (size_t i = 0; i < n; ++i) m = std::max(m, std::abs(a[i] - b[i]));
-    return m;
 }
 
 // A self-transfer's standardized poses are the clip's own, up to float rounding.

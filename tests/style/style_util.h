@@ -110,4 +110,18 @@ inline Fixture make_fixture(uint64_t seed = 7, const std::string& config = "comp
     return Fixture{std::move(clip), std::move(stats), std::move(model).value()};
 }
 
+// Standardized features of a motion, as the model sees them.
+inline fs::PoseFeatures standardized(const Fixture& fx, const fs::CanonicalMotion& m) {
+    fs::PoseFeatures f = fs::compute_features(m);
+    fx.stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
+    return f;
+}
+
+// Largest |a_i - b_i| over n values.
+inline float max_abs_diff(const float* a, const float* b, size_t n) {
+    float m = 0;
+    for (size_t i = 0; i < n; ++i) m = std::max(m, std::abs(a[i] - b[i]));
+    return m;
+}
+
 }  // namespace style_test

@@ -12,8 +12,9 @@ cp "$OTHER" "$TMP/lib/added_clip.bvh"
 printf 'load %s\nstyle %s\ncontent %s\nstart 0.5\nwait\nquit\n' "$TMP/lib" "$STYLE" "$CONTENT" > "$TMP/one.txt"
 "$BIN_DIR/flowstyle" --model "$MODEL" --script "$TMP/one.txt" --size 1200x700 --dump-state "$TMP/one.json" \
   > "$TMP/one.out" 2> "$TMP/one.err" || { echo "first start exited with $?"; cat "$TMP/one.out" "$TMP/one.err"; exit 1; }
-# Second start, same settings: the folder is not loaded by the script.
-printf 'wait\nstart 0.25\nwait\nundo\nwait\nquit\n' > "$TMP/two.txt"
+# Second start, same settings: the folder is not loaded by the script. (adapt 20: the
+# default was checked above; a second 300-step fine-tune would only cost time.)
+printf 'adapt 20\nwait\nstart 0.25\nwait\nundo\nwait\nquit\n' > "$TMP/two.txt"
 "$BIN_DIR/flowstyle" --model "$MODEL" --script "$TMP/two.txt" --size 1200x700 --dump-state "$TMP/two.json" \
   > "$TMP/two.out" 2> "$TMP/two.err" || { echo "second start exited with $?"; cat "$TMP/two.out" "$TMP/two.err"; exit 1; }
 "$PY" - "$TMP/one.json" "$TMP/two.json" "$TMP/lib" <<'PYEOF'

@@ -28,14 +28,5 @@ for arg in "$@"; do
   "$cli" eval --model "$model" --data "$here/../shared/data/bandai/dataset-2" --max-pairs 40 --max-frames 150 \
     --seed "$seed" --threads 1 --json $opts > "$json.tmp"
   mv "$json.tmp" "$json"
-  /usr/bin/python3 - "$json" "$tag" <<'PY'
-import json, sys
-d = json.load(open(sys.argv[1]))
-r = {(s["group"], s["method"]): s for s in d["summary"]}
-for m in ("flow", "match_mean", "match_mean_spread"):
-    a, b = r[("same", m)], r[("across", m)]
-    print(f"| {sys.argv[2]} | {m} | {a['sra']:.2f} | {b['sra']:.2f} | {a['content_accuracy']:.2f} | {b['content_accuracy']:.2f} "
-          f"| {a['sliding_ratio']:.2f} / {b['sliding_ratio']:.2f} | {a['jitter_ratio']:.2f} / {b['jitter_ratio']:.2f} "
-          f"| {r[('all', m)]['nll_per_dim']:.2f} |")
-PY
+  /usr/bin/python3 "$here/bench/style_adaptation/model_card.py" --row "$tag" "$json"
 done

@@ -5,6 +5,8 @@ rows of assets/models/README.md: held-out NLL, style-space silhouette and CHI, a
 SC, CC, sliding and jitter against the content's, and the outputs' NLL under the model.
 
 usage: model_card.py EVAL.json [LABEL]   (LABEL names the flow's row, e.g. "flow, feet locked")
+       model_card.py --row TAG EVAL.json  (one row a method, same and across side by side: the
+                                           rows of bench/results/style-adaptation.md; eval.sh)
 """
 import json
 import sys
@@ -18,7 +20,23 @@ NAMES = {
 }
 
 
+def summary_rows(d):
+    return {(s["method"], s["group"]): s for s in d["summary"]}
+
+
+def print_rows(tag, d):
+    r = summary_rows(d)
+    for m in ("flow", "match_mean", "match_mean_spread"):
+        a, b = r[(m, "same")], r[(m, "across")]
+        print(f"| {tag} | {m} | {a['sra']:.2f} | {b['sra']:.2f} | {a['content_accuracy']:.2f} | {b['content_accuracy']:.2f} "
+              f"| {a['sliding_ratio']:.2f} / {b['sliding_ratio']:.2f} | {a['jitter_ratio']:.2f} / {b['jitter_ratio']:.2f} "
+              f"| {r[(m, 'all')]['nll_per_dim']:.2f} |")
+
+
 def main():
+    if len(sys.argv) == 4 and sys.argv[1] == "--row":
+        print_rows(sys.argv[2], json.load(open(sys.argv[3])))
+        return
     if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
     d = json.load(open(sys.argv[1]))
@@ -35,7 +53,7 @@ def main():
     print()
     print("| method | group | SRA | content acc | SC | CC | sliding / C | jitter / C | NLL of outputs |")
     print("|---|---|---|---|---|---|---|---|---|")
-    rows = {(s["method"], s["group"]): s for s in d["summary"]}
+    rows = summary_rows(d)
     for m in NAMES:
         for g in ("same", "across"):
             s = rows[(m, g)]

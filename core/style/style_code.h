@@ -20,7 +20,8 @@
 //
 // Measured (bench/style_space/, rows in bench/results/style_space.md): silhouette by
 // style label on the 83 held-out Bandai locomotion clips, the 20-minute compact
-// model shipped until stop 21 (the 70-minute one: 0.120, CHI 9.95, assets/models/README.md):
+// model shipped until stop 21 (eval's style space, the same code: 0.117, CHI 9.13 for it,
+// 0.120, CHI 9.95 for the 70-minute one shipped now, assets/models/README.md):
 //   neutral-context z mean+std (this code)      0.120 (CHI 9.30)
 //   own-context z mean+std (style_code of encode_style)   0.084 (CHI 6.36)
 //   posture statistics (pose features' mean+std, metres)  0.097 (CHI 7.22)

@@ -89,7 +89,8 @@ struct TrainOptions {
     // run's seed and the step, so a resumed run and any rank count draw the same noise).
     // Why: the canonical poses satisfy exact constraints (bone lengths), and a flow fit to
     // them puts sub-millimetre variances on those directions: 0.25 mm of noise on a real
-    // walk costs the shipped model 1.35 nats/dim (bench/results/pose-noise.md). 0 = off.
+    // walk cost the 20-minute model (shipped until stop 21) 1.35 nats/dim
+    // (bench/results/pose-noise.md). 0 = off.
     double pose_noise_m = 0;
     std::string note;              // stored in the model file's metadata (training_note())
 };

@@ -21,7 +21,7 @@ PYEOF
 D="$SHARED/data/bandai/dataset-2"
 if [ ! -d "$D" ]; then echo "eval_cli: $D absent, skipped"; exit 0; fi
 MODEL="$SRC/assets/models/flowstyle.fsm"
-[ -f "$MODEL" ] || { echo "eval_cli: no shipped model, skipped"; exit 0; }
+[ -f "$MODEL" ] || fail "no shipped model at $MODEL"
 
 # Held-out clips of the features split (is_test_clip(name, 0.1)), cut short for speed below.
 CLIPS=(dataset-2_walk_normal_002 dataset-2_run_normal_003 dataset-2_walk_exhausted_004 dataset-2_run_exhausted_001

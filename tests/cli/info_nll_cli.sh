@@ -18,7 +18,7 @@ info() {   # info FILE [args] -> $TMP/info.json
 # is_number V [MIN MAX]
 in_range() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 
-if [ ! -f "$MODEL" ]; then echo "notice: $MODEL absent, skipped"; exit 0; fi
+[ -f "$MODEL" ] || { echo "FAIL: no shipped model at $MODEL"; exit 1; }
 
 # A foreign rig (CMU 31 joints, 120 fps, 'cmu' units): brought to the body, scored.
 info "$RIGS/cmu31_120fps.bvh"

@@ -7,7 +7,7 @@
 source "$(dirname "$0")/cli_test.bash" "$@"
 
 MODEL="$SRC/assets/models/flowstyle.fsm"
-[ -f "$MODEL" ] || { echo "space_cli: no shipped model at $MODEL; skipped"; exit 0; }
+[ -f "$MODEL" ] || fail "no shipped model at $MODEL"
 CLIPS=("$SRC"/assets/clips/*.bvh)
 B="$SHARED/data/bandai/dataset-2"
 if [ -d "$B" ]; then

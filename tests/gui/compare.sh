@@ -7,7 +7,7 @@
 # 260 px: editor.cpp's draw_ui), a third each.
 source "$(dirname "$0")/setup.bash"
 MODEL=$SRC_DIR/assets/models/flowstyle.fsm
-[ -f "$MODEL" ] || { echo "compare: no shipped model, skipped"; exit 0; }
+[ -f "$MODEL" ] || { echo "compare: no shipped model at $MODEL"; exit 1; }
 
 "$BIN_DIR/flowstyle" --model "$MODEL" --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 40 --compare \
   --screenshot "$TMP/shot.png" --dump-state "$TMP/state.json" 2> "$TMP/stderr.txt" || {

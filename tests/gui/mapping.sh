@@ -7,7 +7,7 @@
 # Usage: bash mapping.sh BIN_DIR SHARED_DIR SRC_DIR
 source "$(dirname "$0")/setup.bash"
 MODEL=$SRC_DIR/assets/models/flowstyle.fsm
-[ -f "$MODEL" ] || { echo "mapping: no shipped model, skipped"; exit 0; }
+[ -f "$MODEL" ] || { echo "mapping: no shipped model at $MODEL"; exit 1; }
 
 # The Blender fixture with every joint renamed, and the mapping back (from `info --json`).
 "$BIN_DIR/flowstyle-cli" info "$SRC_DIR/tests/data/rigs/blender_zup_metres_60fps.bvh" --json > "$TMP/orig.json"

@@ -67,7 +67,7 @@ AdaptArgs AdaptArgs::recommended() {
 }
 
 nlohmann::json AdaptArgs::to_json() const {
-    return {{"steps", options.steps}, {"batch", options.batch}, {"lr", options.lr}, {"tensors", tensors}, {"mirror", options.mirror}};
+    return {{"steps", options.steps}, {"batch", options.batch}, {"lr", options.lr}, {"tensors", tensors}, {"mirror", options.mirror}, {"rank", options.rank}, {"neutral_reference", options.neutral_reference}};
 }
 
 void add_adapt_options(CLI::App& app, AdaptArgs& a) {
@@ -79,6 +79,11 @@ void add_adapt_options(CLI::App& app, AdaptArgs& a) {
         ->check(CLI::IsMember({"all", "biases"}))->capture_default_str();
     app.add_flag("--adapt-mirror,!--no-adapt-mirror", a.options.mirror, "adapt on the style clip and its left-right mirror image")
         ->capture_default_str();
+    app.add_option("--adapt-rank", a.options.rank, "low-rank adaptation: each weight matrix changes by a product of this rank (0: in full)")
+        ->check(integer_in(0, 1 << 16))->capture_default_str();
+    app.add_option("--adapt-neutral", a.options.neutral_reference,
+                   "subtract this much of an adaptation to the base model's own rendition of the style clip (0: off)")
+        ->check(number_in(0, 2))->capture_default_str();
 }
 
 }  // namespace fs::cli

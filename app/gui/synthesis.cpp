@@ -69,7 +69,7 @@ Result<std::shared_ptr<const style::StyleEncoding>> encoding_of(const StyleSourc
 
 std::string adapt_key(const std::string& path, const style::AdaptOptions& a) {
     return path + "|" + std::to_string(a.steps) + "|" + std::to_string(a.batch) + "|" + std::to_string(a.lr) + "|" +
-           std::to_string(static_cast<int>(a.tensors)) + "|" + std::to_string(a.mirror) + "|" + std::to_string(a.seed);
+           std::to_string(static_cast<int>(a.tensors)) + "|" + std::to_string(a.mirror) + "|" + std::to_string(a.rank) + "|" + std::to_string(a.neutral_reference) + "|" + std::to_string(a.seed);
 }
 
 // The model adapted to the clip: from the cache, else fine-tuned (progress and cancel

@@ -4,7 +4,7 @@
 // shipped model was trained with); locomotion = dataset-2 walk, run, walk-turn-left/right.
 //
 //   g++ -O2 -mavx2 -mfma -std=c++20 -I. -I/usr/include/eigen3 bench/style_space/style_code_variants.cpp \
-//       build/core/libfs_style.a build/core/libfs_analysis.a build/core/libfs_features.a build/core/libfs_rig.a \
+//       build/core/libfs_style.a build/core/libfs_train.a build/core/libfs_analysis.a build/core/libfs_features.a build/core/libfs_rig.a \
 //       build/core/libfs_motion.a build/core/libfs_flow.a build/core/libfs_common.a -pthread -o /tmp/style_code_variants
 //   /tmp/style_code_variants assets/models/flowstyle.fsm ../shared/data/bandai/dataset-2 [--all] [--codes-out DIR]
 //                            [--latents-out DIR]
@@ -22,6 +22,7 @@
 #include "core/features/pose_features.h"
 #include "core/flow/model_file.h"
 #include "core/motion/bvh.h"
+#include "core/style/style_adaptation.h"
 #include "core/style/style_code.h"
 #include "core/style/style_transfer.h"
 
@@ -180,6 +181,38 @@ int main(int argc, char** argv) {
                 char stem[32];
                 std::snprintf(stem, sizeof stem, "/clip%03zu_", styles.size());
                 (void)write_npy(latents_out + stem + "z0.npy", {L0, D}, z0.data());
+            }
+        }
+        // Fisher vectors (Jaakkola & Haussler 1999): the gradient of the clip's mean NLL
+        // over all its windows (own context) with respect to a set of the model's tensors,
+        // what the model would have to change to fit the clip. The controls explain the
+        // content, so the hope is that the gradient is mostly style. Scored z-scored too
+        // (the diagonal Fisher information over the clips).
+        {
+            const int len = loaded->model.config().frames_per_sample();
+            const int windows = feat.num_frames - len + 1;
+            if (windows >= 1) {
+                std::vector<float> wp(static_cast<size_t>(windows) * len * D), wc(static_cast<size_t>(windows) * len * kControlDim);
+                for (int w = 0; w < windows; ++w) {
+                    std::copy_n(ps.data() + static_cast<size_t>(w) * D, static_cast<size_t>(len) * D, wp.data() + static_cast<size_t>(w) * len * D);
+                    std::copy_n(cs.data() + static_cast<size_t>(w) * kControlDim, static_cast<size_t>(len) * kControlDim,
+                                wc.data() + static_cast<size_t>(w) * len * kControlDim);
+                }
+                loaded->model.zero_grad();
+                (void)loaded->model.nll({windows, len, wp.data(), wc.data(), 0}, true);
+                Code g_bias, g_all, g_head, g_actnorm;
+                for (const flow::Parameter* p : loaded->model.parameters()) {
+                    if (!p->trainable) continue;
+                    g_all.insert(g_all.end(), p->grad.begin(), p->grad.end());
+                    if (style::is_adapted(p->name, style::AdaptedTensors::biases)) g_bias.insert(g_bias.end(), p->grad.begin(), p->grad.end());
+                    if (p->name.find("head") != std::string::npos) g_head.insert(g_head.end(), p->grad.begin(), p->grad.end());
+                    if (p->name.find("actnorm") != std::string::npos) g_actnorm.insert(g_actnorm.end(), p->grad.begin(), p->grad.end());
+                }
+                loaded->model.zero_grad();
+                variants["fisher_biases"].push_back(g_bias);
+                variants["fisher_all"].push_back(g_all);
+                variants["fisher_heads"].push_back(g_head);
+                variants["fisher_actnorm"].push_back(g_actnorm);
             }
         }
         Code raw;

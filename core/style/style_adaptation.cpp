@@ -2,8 +2,10 @@
 
 #include "core/common/rng.h"
 #include "core/features/pose_features.h"
+#include "core/style/style_transfer.h"
 #include "core/train/adam.h"
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -35,9 +37,63 @@ bool is_adapted(const std::string& name, AdaptedTensors which) {
     return bias || norm_gain || actnorm;
 }
 
+namespace {
+
+// One weight matrix W (out x in, row-major) adapted as W0 + B A: W0 the base values,
+// B out x rank, A rank x in. The factors are Parameters of their own, so that Adam and the
+// gradient clipping treat them as any tensor.
+struct LowRank {
+    flow::Parameter* w = nullptr;
+    std::vector<float> w0;
+    flow::Parameter a, b;
+    // W = W0 + B A.
+    void forward() {
+        const auto out = static_cast<Eigen::Index>(w->shape[0]), in = static_cast<Eigen::Index>(w->shape[1]);
+        const auto r = static_cast<Eigen::Index>(a.shape[0]);
+        using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+        Eigen::Map<RowMajor> W(w->value.data(), out, in);
+        W = Eigen::Map<const RowMajor>(w0.data(), out, in) +
+            Eigen::Map<const RowMajor>(b.value.data(), out, r) * Eigen::Map<const RowMajor>(a.value.data(), r, in);
+    }
+    // From dL/dW (in w->grad): dL/dA = B^T dL/dW (rank x in), dL/dB = dL/dW A^T (out x rank).
+    void backward() {
+        const auto out = static_cast<Eigen::Index>(w->shape[0]), in = static_cast<Eigen::Index>(w->shape[1]);
+        const auto r = static_cast<Eigen::Index>(a.shape[0]);
+        using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+        Eigen::Map<const RowMajor> G(w->grad.data(), out, in);
+        Eigen::Map<RowMajor>(a.grad.data(), r, in).noalias() = Eigen::Map<const RowMajor>(b.value.data(), out, r).transpose() * G;
+        Eigen::Map<RowMajor>(b.grad.data(), out, r).noalias() = G * Eigen::Map<const RowMajor>(a.value.data(), r, in).transpose();
+    }
+};
+
+// A as LoRA's reference initialises it (Kaiming-uniform with a = sqrt(5): U(-1/sqrt(in),
+// 1/sqrt(in))), B = 0: the adapted model starts as the base model.
+LowRank make_low_rank(flow::Parameter& w, int rank, Rng& rng) {
+    LowRank l;
+    l.w = &w;
+    l.w0 = w.value;
+    const int64_t out = w.shape[0], in = w.shape[1];
+    l.a.name = w.name + ".lora_a";
+    l.a.shape = {rank, in};
+    l.a.value.resize(static_cast<size_t>(rank * in));
+    const double bound = 1.0 / std::sqrt(static_cast<double>(in));
+    for (float& v : l.a.value) v = static_cast<float>((2.0 * rng.uniform() - 1.0) * bound);
+    l.a.grad.assign(l.a.value.size(), 0.0f);
+    l.b.name = w.name + ".lora_b";
+    l.b.shape = {out, rank};
+    l.b.value.assign(static_cast<size_t>(out * rank), 0.0f);
+    l.b.grad.assign(l.b.value.size(), 0.0f);
+    return l;
+}
+
+}  // namespace
+
 Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standardization& stats,
                                        const CanonicalMotion& style, const AdaptOptions& options) {
     if (options.steps < 0) return make_error("style adaptation: steps must be >= 0");
+    if (options.rank < 0) return make_error("style adaptation: the rank must be >= 0");
+    if (!(std::isfinite(options.neutral_reference) && options.neutral_reference >= 0.0f && options.neutral_reference <= 2.0f))
+        return make_error("style adaptation: the neutral reference's weight must be in [0, 2]");
     if (options.batch < 1) return make_error("style adaptation: the batch must be >= 1 window");
     if (!(std::isfinite(options.lr) && options.lr > 0)) return make_error("style adaptation: the learning rate must be finite and > 0");
     if (Status st = stats.validate(); !st) return st.error();
@@ -63,16 +119,27 @@ Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standa
     if (!model) return model.error();
     model->set_thread_pool(base.thread_pool());
     if (options.steps == 0) return model;
+    Rng rng(options.seed);
+    // What Adam steps: the tensors themselves, or for a low-rank matrix its factors.
     std::vector<flow::Parameter*> params;
-    for (flow::Parameter* p : model->parameters())
-        if (p->trainable && is_adapted(p->name, options.tensors)) params.push_back(p);
+    std::vector<LowRank> low_rank;
+    low_rank.reserve(model->parameters().size());
+    for (flow::Parameter* p : model->parameters()) {
+        if (!p->trainable || !is_adapted(p->name, options.tensors)) continue;
+        if (options.rank > 0 && p->shape.size() == 2 && std::min(p->shape[0], p->shape[1]) > options.rank) {
+            low_rank.push_back(make_low_rank(*p, options.rank, rng));
+            params.push_back(&low_rank.back().a);
+            params.push_back(&low_rank.back().b);
+        } else {
+            params.push_back(p);
+        }
+    }
     train::Adam adam(params);
 
     // B windows of `length` frames: B x length x 63 poses, B x length x 3 controls.
     const size_t b = static_cast<size_t>(options.batch), len = static_cast<size_t>(length);
     std::vector<float> poses(b * len * kPoseDim), controls(b * len * kControlDim);
     const uint64_t per_version = static_cast<uint64_t>(versions[0].num_frames - length + 1);
-    Rng rng(options.seed);
     int good = 0;
     for (int step = 0; step < options.steps; ++step) {
         if (options.cancel && options.cancel->load(std::memory_order_relaxed)) return cancelled_error();
@@ -89,10 +156,12 @@ Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standa
             first_position = static_cast<int64_t>(rng.below(static_cast<uint64_t>(cfg.positions - (length - cfg.context) + 1)));
         model->zero_grad();
         const double loss = model->nll({options.batch, length, poses.data(), controls.data(), first_position}, true);
+        for (LowRank& l : low_rank) l.backward();
         const double norm = std::isfinite(loss) ? train::clip_gradients(params, cfg.clip_value, cfg.clip_norm, model->thread_pool())
                                                 : loss;
         if (std::isfinite(norm)) {   // a non-finite batch is skipped, as in training
             adam.step(options.lr, model->thread_pool());
+            for (LowRank& l : low_rank) l.forward();
             model->parameters_changed();
             ++good;
         }
@@ -100,6 +169,27 @@ Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standa
     }
     model->zero_grad();
     if (good == 0) return make_error("style adaptation: every step's loss or gradient was non-finite");
+    if (options.neutral_reference > 0.0f) {
+        TransferOptions t;
+        t.zero_init = true;
+        t.edit.temperature = kNeutralTemperature;
+        auto neutral_clip = transfer_style(base, stats, style, style, t);
+        if (!neutral_clip) return neutral_clip.error();
+        AdaptOptions n = options;
+        n.neutral_reference = 0.0f;
+        n.progress = nullptr;
+        auto neutral = adapt_to_style(base, stats, neutral_clip->motion, n);
+        if (!neutral) return neutral.error();
+        const auto bp = base.parameters();
+        const auto np = neutral->parameters(), mp = model->parameters();
+        const float beta = options.neutral_reference;
+        for (size_t k = 0; k < mp.size(); ++k) {
+            if (!mp[k]->trainable) continue;
+            std::vector<float>& v = mp[k]->value;
+            for (size_t i = 0; i < v.size(); ++i) v[i] -= beta * (np[k]->value[i] - bp[k]->value[i]);
+        }
+        model->parameters_changed();
+    }
     return model;
 }
 

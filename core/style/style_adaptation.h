@@ -43,6 +43,9 @@ bool is_adapted(const std::string& tensor_name, AdaptedTensors which);
 // What `flowstyle-cli transfer` and the editor adapt with unless told otherwise: the
 // measured best of bench/results/style-adaptation.md (with C's own start, temperature 0.7).
 constexpr int kRecommendedAdaptSteps = 300;
+// The temperature of the neutral reference's synthesis (AdaptOptions::neutral_reference):
+// the transfer's default.
+constexpr float kNeutralTemperature = 0.7f;
 
 struct AdaptOptions {
     int steps = 0;          // Adam steps; 0 = no adaptation
@@ -54,13 +57,33 @@ struct AdaptOptions {
     // a style is mostly symmetric, its turning is not, so a right-turning S should not teach
     // the model to lean right whatever C's controls say (measured: no gain, off by default).
     bool mirror = false;
+    // Low-rank adaptation (LoRA, Hu et al. 2021): every weight matrix (out x in) changes
+    // only by B x A, B out x rank (starting at 0), A rank x in (random); vectors change in
+    // full. Why: a change of few directions should learn S's style and forget less of how
+    // the base model follows C's controls. 0: every tensor changes in full. A matrix
+    // with min(out, in) <= rank changes in full. Measured (rank 8, bench/results/
+    // style-adaptation.md, stop 22): far less style, as much gait lost; off by default.
+    int rank = 0;
+    // Task arithmetic against a neutral reference (after Ilharco et al. 2023, "Editing
+    // models with task arithmetic"): also adapt the base model, with the same options, on
+    // N = the base model's own rendition of S's motion (S's latents and controls from the
+    // mean-pose start, temperature kNeutralTemperature: S's content in the library's
+    // average style), and return
+    //   adapted_S - neutral_reference x (adapted_N - base).
+    // Why: fine-tuning on a walk teaches the model to walk whatever the controls say as
+    // well as S's style; N shares the first and lacks the second, so the difference keeps
+    // the style and cancels S's content. 0: off; twice the cost. Measured (same table):
+    // at 1 it breaks the model (jitter 2x), at 0.25 it keeps the gait and loses style
+    // across content types; off by default.
+    float neutral_reference = 0.0f;
     bool active() const { return steps > 0; }
     // progress in [0, 1] written, cancel read (both may be null), polled every step.
     std::atomic<float>* progress = nullptr;
     const std::atomic<bool>* cancel = nullptr;
 };
 
-// Fails when the options are out of range (steps < 0, batch < 1, lr not finite and > 0),
+// Fails when the options are out of range (steps < 0, batch < 1, lr not finite and > 0, rank < 0,
+// neutral_reference not in [0, 2]),
 // when the clip has too few frames for one window or its features are not finite, or when
 // every step's loss was non-finite; returns Error::cancelled() when cancelled. The copy
 // uses `base`'s thread pool. The clip is not named in errors (the caller knows its file).

@@ -147,7 +147,11 @@ py "import json; j = json.load(open('$T/noadapt.json')); assert j['adapt']['step
 same "$T/s0.bvh" "$T/s0n.bvh" || fail "strength 0 with adaptation differs from strength 0 without"
 "$BIN" transfer --style "$SA" --content "$C" --out "$T/a20.bvh" --adapt-steps 20 --adapt-mirror --adapt-tensors biases >/dev/null \
   || fail "--adapt-steps 20 --adapt-mirror --adapt-tensors biases"
-for bad in "--adapt-steps -1" "--adapt-tensors nope" "--adapt-lr 0" "--adapt-batch 0"; do
+"$BIN" transfer --style "$SA" --content "$C" --out "$T/r2.bvh" --adapt-steps 20 --adapt-rank 2 --adapt-neutral 0.5 --json >"$T/r2.json" \
+  || fail "--adapt-steps 20 --adapt-rank 2 --adapt-neutral 0.5"
+py "import json; a = json.load(open('$T/r2.json'))['adapt']; assert a['rank'] == 2 and a['neutral_reference'] == 0.5, a" \
+  || fail "--adapt-rank / --adapt-neutral not in the transfer JSON"
+for bad in "--adapt-steps -1" "--adapt-tensors nope" "--adapt-lr 0" "--adapt-batch 0" "--adapt-rank -1" "--adapt-neutral 3"; do
   # shellcheck disable=SC2086
   "$BIN" transfer --style "$SA" --content "$C" --out "$T/bad.bvh" $bad 2>/dev/null; rc=$?
   [ $rc -eq 2 ] || fail "transfer $bad: exit $rc, want 2"

@@ -1,7 +1,11 @@
 #include "style_util.h"
 
 #include "core/style/style_adaptation.h"
+#include "core/style/style_transfer.h"
 
+#include <Eigen/SVD>
+
+#include <algorithm>
 #include <atomic>
 #include <limits>
 
@@ -32,6 +36,17 @@ double nll_of(const Fixture& fx, const fs::flow::FlowModel& m, const fs::Canonic
     return *nll;
 }
 
+// `adapted` (adapt_to_style with `o`) fits the style clip better than the base model by
+// 0.05 nats/dim, and adapting again with the same options gives the same values.
+void check_fits_and_repeats(const Fixture& fx, const fs::style::AdaptOptions& o, fs::flow::FlowModel& adapted) {
+    const double base = nll_of(fx, fx.model, fx.clip), fitted = nll_of(fx, adapted, fx.clip);
+    INFO("NLL of the style clip: base " << base << ", adapted " << fitted << " nats/dim");
+    CHECK(fitted < base - 0.05);
+    auto again = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(again.ok());
+    CHECK(values_of(*again) == values_of(adapted));
+}
+
 }  // namespace
 
 TEST_CASE("style adaptation: invalid options and clips are errors", "[style][adapt]") {
@@ -50,6 +65,14 @@ TEST_CASE("style adaptation: invalid options and clips are errors", "[style][ada
     a = o;
     a.batch = 0;
     bad(a, fx.clip, "batch");
+    a = o;
+    a.rank = -1;
+    bad(a, fx.clip, "rank");
+    for (float w : {-0.5f, 2.5f, std::numeric_limits<float>::quiet_NaN()}) {
+        a = o;
+        a.neutral_reference = w;
+        bad(a, fx.clip, "neutral reference");
+    }
     for (double lr : {0.0, -1e-4, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
         a = o;
         a.lr = lr;
@@ -90,13 +113,7 @@ TEST_CASE("style adaptation fits the style clip and is reproducible by seed", "[
     auto a = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
     REQUIRE(a.ok());
     CHECK(progress.load() == 1.0f);
-    const double base = nll_of(fx, fx.model, fx.clip), fitted = nll_of(fx, *a, fx.clip);
-    INFO("NLL of the style clip: base " << base << ", adapted " << fitted << " nats/dim");
-    CHECK(fitted < base - 0.05);
-
-    auto again = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
-    REQUIRE(again.ok());
-    CHECK(values_of(*again) == values_of(*a));
+    check_fits_and_repeats(fx, o, *a);
     o.seed = 4;
     auto other = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
     REQUIRE(other.ok());
@@ -158,6 +175,78 @@ TEST_CASE("style adaptation: the biases set holds biases, norm gains and ActNorm
         else changed += adapted[i]->value != base[i]->value;
     }
     CHECK(changed > 0);
+}
+
+TEST_CASE("style adaptation of low rank: each weight matrix changes by at most that rank, and it fits the clip", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    fs::style::AdaptOptions o = quick_adapt(30);
+    o.rank = 2;
+    auto a = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(a.ok());
+    const auto base = fx.model.parameters(), adapted = a->parameters();
+    int low = 0, full = 0;
+    for (size_t i = 0; i < base.size(); ++i) {
+        const fs::flow::Parameter& p = *base[i];
+        INFO(p.name);
+        if (!p.trainable) {
+            CHECK(adapted[i]->value == p.value);
+            continue;
+        }
+        CHECK(adapted[i]->value != p.value);   // vectors and matrices both move
+        if (p.shape.size() != 2 || std::min(p.shape[0], p.shape[1]) <= o.rank) {
+            ++full;
+            continue;
+        }
+        ++low;
+        // The change's singular values past the rank are rounding, against the largest.
+        Eigen::MatrixXd d(p.shape[0], p.shape[1]);
+        for (int64_t r = 0; r < p.shape[0]; ++r)
+            for (int64_t c = 0; c < p.shape[1]; ++c) {
+                const size_t k = static_cast<size_t>(r * p.shape[1] + c);
+                d(r, c) = static_cast<double>(adapted[i]->value[k]) - static_cast<double>(p.value[k]);
+            }
+        const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(d).singularValues();
+        REQUIRE(sv.size() > o.rank);
+        CHECK(sv(0) > 0);
+        CHECK(sv(o.rank) < 1e-4 * sv(0));
+    }
+    CHECK(low > 0);
+    CHECK(full > 0);
+    check_fits_and_repeats(fx, o, *a);
+}
+
+TEST_CASE("style adaptation against a neutral reference subtracts the adaptation to the base model's rendition of S", "[style][adapt]") {
+    Fixture fx = make_fixture();
+    fs::style::AdaptOptions o = quick_adapt(10);
+    o.seed = 5;
+    auto plain = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(plain.ok());
+    // N by hand: S's latents and controls under the base model from the mean-pose start.
+    fs::style::TransferOptions t;
+    t.zero_init = true;
+    t.edit.temperature = fs::style::kNeutralTemperature;
+    auto neutral_clip = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip, t);
+    REQUIRE(neutral_clip.ok());
+    auto neutral = fs::style::adapt_to_style(fx.model, fx.stats, neutral_clip->motion, o);
+    REQUIRE(neutral.ok());
+    o.neutral_reference = 0.5f;
+    auto task = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
+    REQUIRE(task.ok());
+    const auto base = fx.model.parameters(), s_p = plain->parameters(), n_p = neutral->parameters(), t_p = task->parameters();
+    double moved = 0;
+    for (size_t k = 0; k < base.size(); ++k) {
+        INFO(base[k]->name);
+        if (!base[k]->trainable) {
+            CHECK(t_p[k]->value == base[k]->value);
+            continue;
+        }
+        for (size_t i = 0; i < base[k]->value.size(); ++i) {
+            const float want = s_p[k]->value[i] - 0.5f * (n_p[k]->value[i] - base[k]->value[i]);
+            REQUIRE(t_p[k]->value[i] == want);
+            moved += std::abs(t_p[k]->value[i] - s_p[k]->value[i]);
+        }
+    }
+    CHECK(moved > 0);
 }
 
 TEST_CASE("style adaptation with the mirror image fits the mirrored clip too", "[style][adapt]") {

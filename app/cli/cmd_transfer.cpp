@@ -46,12 +46,12 @@ struct Options {
     std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence", precision = "fp32";
     std::vector<std::string> style_args;
     // Defaults: the model adapted to the style clip (kRecommendedAdaptSteps), C's own start
-    // and temperature 0.7 measured best for style and content recognition on held-out
+    // and temperature kRecommendedTemperature (0.7) measured best for style and content recognition on held-out
     // pairs (bench/results/style-adaptation.md). Without adaptation (--adapt-steps 0) the
     // best was the start from S's first poses (--style-start 1, bench/results/style-start.md);
     // --adapt-steps 0 --style-start 0 --temperature 1 is the reference transfer
     // (../shared/spec/reference-model.md).
-    double strength = 1, temperature = 0.7, style_start = 0;
+    double strength = 1, temperature = style::kRecommendedTemperature, style_start = 0;
     bool zero_init = false, random_style = false, keep30 = false, canonical = false, json = false;
     uint64_t seed = 0;
     int threads = 2;

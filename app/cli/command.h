@@ -65,7 +65,8 @@ CLI::Option* add_threads(CLI::App& app, int& threads, int max = 256);           
 CLI::Option* add_json(CLI::App& app, bool& json, const std::string& what = "the report as JSON on stdout");
 CLI::Option* add_seed(CLI::App& app, uint64_t& seed, const std::string& what);    // --seed S >= 0
 
-// --adapt-steps, --adapt-batch, --adapt-lr, --adapt-tensors, --adapt-mirror, --adapt-rank: the style
+// --adapt-steps, --adapt-batch, --adapt-lr, --adapt-tensors, --adapt-mirror, --adapt-rank,
+// --adapt-neutral: the style
 // adaptation of transfer and eval (core/style/style_adaptation.h), defaults as bound.
 struct AdaptArgs {
     style::AdaptOptions options;

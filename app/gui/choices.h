@@ -24,7 +24,7 @@ struct Choices {
     // direction (latent_directions.h); 0 = no edit.
     std::array<float, kLatentSliders> sliders{};
     float strength = 1.0f;      // 0 = the content's own latents, 1 = the style's (TransferOptions::strength)
-    float temperature = 0.7f;   // LatentEdit::temperature (0.7: the measured best, bench/results/style-adaptation.md)
+    float temperature = style::kRecommendedTemperature;   // LatentEdit::temperature (the measured best)
     // TransferOptions::style_start: 1 = start from the style clip's first poses (the best
     // without adaptation), 0 = from the content's (the best with it).
     float style_start = 0.0f;

@@ -43,26 +43,23 @@ namespace {
 // B out x rank, A rank x in. The factors are Parameters of their own, so that Adam and the
 // gradient clipping treat them as any tensor.
 struct LowRank {
+    using Matrix = Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
     flow::Parameter* w = nullptr;
     std::vector<float> w0;
     flow::Parameter a, b;
+    Eigen::Index out() const { return static_cast<Eigen::Index>(w->shape[0]); }
+    Eigen::Index in() const { return static_cast<Eigen::Index>(w->shape[1]); }
+    Eigen::Index rank() const { return static_cast<Eigen::Index>(a.shape[0]); }
     // W = W0 + B A.
     void forward() {
-        const auto out = static_cast<Eigen::Index>(w->shape[0]), in = static_cast<Eigen::Index>(w->shape[1]);
-        const auto r = static_cast<Eigen::Index>(a.shape[0]);
-        using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-        Eigen::Map<RowMajor> W(w->value.data(), out, in);
-        W = Eigen::Map<const RowMajor>(w0.data(), out, in) +
-            Eigen::Map<const RowMajor>(b.value.data(), out, r) * Eigen::Map<const RowMajor>(a.value.data(), r, in);
+        Matrix(w->value.data(), out(), in()) =
+            Matrix(w0.data(), out(), in()) + Matrix(b.value.data(), out(), rank()) * Matrix(a.value.data(), rank(), in());
     }
     // From dL/dW (in w->grad): dL/dA = B^T dL/dW (rank x in), dL/dB = dL/dW A^T (out x rank).
     void backward() {
-        const auto out = static_cast<Eigen::Index>(w->shape[0]), in = static_cast<Eigen::Index>(w->shape[1]);
-        const auto r = static_cast<Eigen::Index>(a.shape[0]);
-        using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-        Eigen::Map<const RowMajor> G(w->grad.data(), out, in);
-        Eigen::Map<RowMajor>(a.grad.data(), r, in).noalias() = Eigen::Map<const RowMajor>(b.value.data(), out, r).transpose() * G;
-        Eigen::Map<RowMajor>(b.grad.data(), out, r).noalias() = G * Eigen::Map<const RowMajor>(a.value.data(), r, in).transpose();
+        const Matrix g(w->grad.data(), out(), in());
+        Matrix(a.grad.data(), rank(), in()).noalias() = Matrix(b.value.data(), out(), rank()).transpose() * g;
+        Matrix(b.grad.data(), out(), rank()).noalias() = g * Matrix(a.value.data(), rank(), in()).transpose();
     }
 };
 
@@ -172,7 +169,7 @@ Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standa
     if (options.neutral_reference > 0.0f) {
         TransferOptions t;
         t.zero_init = true;
-        t.edit.temperature = kNeutralTemperature;
+        t.edit.temperature = kRecommendedTemperature;
         auto neutral_clip = transfer_style(base, stats, style, style, t);
         if (!neutral_clip) return neutral_clip.error();
         AdaptOptions n = options;

@@ -43,9 +43,9 @@ bool is_adapted(const std::string& tensor_name, AdaptedTensors which);
 // What `flowstyle-cli transfer` and the editor adapt with unless told otherwise: the
 // measured best of bench/results/style-adaptation.md (with C's own start, temperature 0.7).
 constexpr int kRecommendedAdaptSteps = 300;
-// The temperature of the neutral reference's synthesis (AdaptOptions::neutral_reference):
-// the transfer's default.
-constexpr float kNeutralTemperature = 0.7f;
+// The latent temperature measured best with it (the transfer's and the editor's default,
+// and the neutral reference's synthesis, AdaptOptions::neutral_reference).
+constexpr float kRecommendedTemperature = 0.7f;
 
 struct AdaptOptions {
     int steps = 0;          // Adam steps; 0 = no adaptation
@@ -67,7 +67,7 @@ struct AdaptOptions {
     // Task arithmetic against a neutral reference (after Ilharco et al. 2023, "Editing
     // models with task arithmetic"): also adapt the base model, with the same options, on
     // N = the base model's own rendition of S's motion (S's latents and controls from the
-    // mean-pose start, temperature kNeutralTemperature: S's content in the library's
+    // mean-pose start, temperature kRecommendedTemperature: S's content in the library's
     // average style), and return
     //   adapted_S - neutral_reference x (adapted_N - base).
     // Why: fine-tuning on a walk teaches the model to walk whatever the controls say as

@@ -224,7 +224,7 @@ TEST_CASE("style adaptation against a neutral reference subtracts the adaptation
     // N by hand: S's latents and controls under the base model from the mean-pose start.
     fs::style::TransferOptions t;
     t.zero_init = true;
-    t.edit.temperature = fs::style::kNeutralTemperature;
+    t.edit.temperature = fs::style::kRecommendedTemperature;
     auto neutral_clip = fs::style::transfer_style(fx.model, fx.stats, fx.clip, fx.clip, t);
     REQUIRE(neutral_clip.ok());
     auto neutral = fs::style::adapt_to_style(fx.model, fx.stats, neutral_clip->motion, o);

@@ -1,9 +1,12 @@
-// flowstyle-cli embed [--model M.fsm] FILE.bvh... --out codes.npy [--threads N] [--json]
+// flowstyle-cli embed [--model M.fsm] FILE.bvh... --out codes.npy [--remove-root-motion] [--threads N] [--json]
 // The style code of every clip (core/style/style_code.h): float32 (files, kStyleCodeDim),
 // one row per file in argument order (a folder argument stands for its *.bvh files,
-// sorted, at its place). --model defaults to the shipped model. Any file that fails
-// (unreadable, an unmappable rig, too short to encode) stops the command with an error
-// naming it, and nothing is written. --json prints the model and the file of every row.
+// sorted, at its place). --model defaults to the shipped model. --remove-root-motion
+// writes the codes of the library these files make, as the GUI's map uses them: what the
+// clips' forward speed and turning explain taken out over them (core/style/style_space.h;
+// at least style::kMinRootMotionClips files). Any file that fails (unreadable, an
+// unmappable rig, too short to encode) stops the command with an error naming it, and
+// nothing is written. --json prints the model and the file of every row.
 #include "app/cli/command.h"
 #include "app/cli/default_model.h"
 
@@ -12,6 +15,7 @@
 #include "core/features/dataset.h"
 #include "core/flow/model_file.h"
 #include "core/style/style_code.h"
+#include "core/style/style_space.h"
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +32,7 @@ struct Options {
     std::string model_path, out_path;
     int threads = 2;
     bool json = false;
+    bool remove_root_motion = false;
 };
 
 int run_embed(const Options& o) {
@@ -61,9 +66,13 @@ int run_embed(const Options& o) {
     ThreadPool pool(o.threads);
     loaded->model.set_thread_pool(&pool);
 
+    if (o.remove_root_motion && files.size() < static_cast<size_t>(style::kMinRootMotionClips))
+        return usage_error("embed: --remove-root-motion needs at least " + std::to_string(style::kMinRootMotionClips) + " files, got " +
+                           std::to_string(files.size()));
     std::vector<float> codes;
     codes.reserve(files.size() * style::kStyleCodeDim);
     std::vector<int> frames;
+    std::vector<style::RootMotion> roots;
     for (const auto& f : files) {
         auto clip = load_canonical(f);
         if (!clip) return fail(clip.error().str());
@@ -71,6 +80,12 @@ int run_embed(const Options& o) {
         if (!code) return fail(in_file(code.error(), f).str());
         codes.insert(codes.end(), code->begin(), code->end());
         frames.push_back(clip->num_frames);
+        roots.push_back(style::root_motion(*clip));
+    }
+    if (o.remove_root_motion) {
+        auto space = style::remove_root_motion(codes, roots);
+        if (!space) return fail(space.error().str());
+        codes = std::move(space).value();
     }
     const int64_t rows = static_cast<int64_t>(files.size());
     if (Status st = write_npy(out_path, {rows, style::kStyleCodeDim}, codes.data()); !st) return fail(st.error().str());
@@ -83,9 +98,12 @@ int run_embed(const Options& o) {
         j["out"] = out_path;
         j["rows"] = rows;
         j["dim"] = style::kStyleCodeDim;
+        j["root_motion_removed"] = o.remove_root_motion;
         j["seconds"] = seconds;
         nlohmann::json list = nlohmann::json::array();
-        for (size_t i = 0; i < files.size(); ++i) list.push_back({{"row", i}, {"file", files[i]}, {"frames", frames[i]}});
+        for (size_t i = 0; i < files.size(); ++i)
+            list.push_back({{"row", i}, {"file", files[i]}, {"frames", frames[i]},
+                            {"forward_mps", roots[i].forward_mps}, {"turning_radps", roots[i].turning_radps}});
         j["files"] = list;
         std::cout << j.dump(2) << "\n";
     } else {
@@ -99,8 +117,10 @@ void declare_embed(CLI::App& app, Options& o) {
     app.add_option("FILE.bvh", o.inputs, "clips (a folder stands for its *.bvh files, sorted)")->required();
     add_out(app, o.out_path, "codes.npy: float32 (files, code dim)");
     app.add_option("--model", o.model_path, "M.fsm (default: the shipped model)");
+    app.add_flag("--remove-root-motion", o.remove_root_motion,
+                 "take out what the clips' forward speed and turning explain, over these files (the GUI map's codes; >= 4 files)");
     add_threads(app, o.threads);
-    add_json(app, o.json, "the model and the file of every row as JSON");
+    add_json(app, o.json, "the model and the file of every row and its root motion as JSON");
 }
 
 const Register reg(command<Options>("embed", "style codes of clips (mean and spread of their latents), one float32 row per file", declare_embed, run_embed));

@@ -200,8 +200,10 @@ int run_eval(const Options& o) {
                        {"style_loo_accuracy", *loo_style}, {"content_loo_accuracy", *loo_content},
                        {"features", "per-clip mean, std, mean |frame-to-frame change| of the 63 facing-frame coordinates"}};
         j["style_space"] = {{"clips", space->clips}, {"styles", space->styles},
-                            {"code", "style code (embed): mean and std of the neutral-context latents"},
+                            {"code", "style code (embed): mean and std of the neutral-context latents, root motion taken out "
+                                     "over these clips (the map's, core/style/style_space.h)"},
                             {"silhouette", space->silhouette}, {"chi", space->chi},
+                            {"raw_silhouette", space->raw_silhouette}, {"raw_chi", space->raw_chi},
                             {"statistics_silhouette", space->statistics_silhouette},
                             {"statistics_chi", space->statistics_chi}};
         j["max_pairs_per_group"] = max_pairs;
@@ -233,10 +235,10 @@ int run_eval(const Options& o) {
                     loaded->model.config().name.c_str(), nll_sum / static_cast<double>(nll_frames), nll_frames);
         std::printf("judges: %zu real held-out clips, leave-one-out accuracy style %.3f, content %.3f (%s)\n", clips.size(),
                     *loo_style, *loo_content, judges_s.c_str());
-        std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f; "
+        std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f (root motion left in: %.3f, %.2f); "
                     "posture statistics silhouette %.3f CHI %.2f\n",
-                    space->clips, space->styles, space->silhouette, space->chi, space->statistics_silhouette,
-                    space->statistics_chi);
+                    space->clips, space->styles, space->silhouette, space->chi, space->raw_silhouette, space->raw_chi,
+                    space->statistics_silhouette, space->statistics_chi);
         std::printf("%-7s %-18s %5s %6s %6s %6s %6s %8s %8s %8s\n", "group", "method", "pairs", "SRA", "cont", "SC", "CC",
                     "slide/C", "jitter/C", "NLL");
         for (const auto& s : summary)

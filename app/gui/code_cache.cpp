@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -48,10 +49,13 @@ CodeCache::CodeCache(std::string folder, uint64_t model_key) {
     try {
         const nlohmann::json j = nlohmann::json::parse(*text);
         for (const auto& [clip, e] : j.at("clips").items()) {
+            if (!e.contains("root")) continue;   // written before the map took root motion out
             CachedCode c;
             c.stamp.hash = std::stoull(e.at("hash").get<std::string>(), nullptr, 16);
             c.stamp.mtime_ns = e.at("mtime_ns").get<int64_t>();
             c.code = e.at("code").get<std::vector<float>>();
+            const auto root = e.at("root").get<std::array<double, 2>>();
+            c.root = {root[0], root[1]};
             c.rig = e.at("rig").get<std::string>();
             c.frames = e.at("frames").get<int>();
             entries_[clip] = std::move(c);
@@ -76,7 +80,8 @@ Status CodeCache::save() const {
     for (const auto& [clip, c] : entries_) {
         char hash[24];
         std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(c.stamp.hash));
-        clips[clip] = {{"hash", hash}, {"mtime_ns", c.stamp.mtime_ns}, {"code", c.code}, {"rig", c.rig}, {"frames", c.frames}};
+        clips[clip] = {{"hash", hash}, {"mtime_ns", c.stamp.mtime_ns}, {"code", c.code},
+                       {"root", nlohmann::json::array({c.root.forward_mps, c.root.turning_radps})}, {"rig", c.rig}, {"frames", c.frames}};
     }
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(path_).parent_path(), ec);

@@ -4,13 +4,16 @@
 // (~/.cache when XDG_CACHE_HOME is unset or not absolute): the model key is a 64-bit
 // FNV-1a hash of the model file's bytes (flow::fnv1a64, core/flow/model_file.h), so a retrained model never reuses old codes. Per
 // clip it stores the clip file's FNV-1a hash and modification time (ns) next to the code
-// (core/style/style_code.h, 126 floats), the rig name and frame count the Library shows.
-// An entry is used only when both hash and mtime match the file now. Written with
+// (core/style/style_code.h, 126 floats), the clip's root motion (core/style/style_space.h:
+// forward speed and turning rate, which the map takes out), the rig name and frame count the
+// Library shows. An entry is used only when both hash and mtime match the file now; an entry
+// of an older cache without the root motion is not used (that clip is embedded again). Written with
 // write_file_atomic (core/common/atomic_file.h); a missing, unreadable or malformed cache
 // is treated as empty (it is only a cache) and the reason kept in load_error().
 #pragma once
 
 #include "core/common/error.h"
+#include "core/style/style_space.h"
 
 #include <cstdint>
 #include <map>
@@ -34,6 +37,7 @@ Result<FileStamp> stamp_file(const std::string& path);
 struct CachedCode {
     FileStamp stamp;
     std::vector<float> code;
+    style::RootMotion root;
     std::string rig;
     int frames = 0;
 };

@@ -27,6 +27,7 @@ struct Library::Done {
     std::string rig, error;
     int frames = 0;
     std::vector<float> code;
+    style::RootMotion root;
     bool from_cache = false;
 };
 
@@ -41,7 +42,8 @@ struct Library::Shared {
     struct Task { int index; std::string path; };
     std::deque<Task> tasks;
     std::vector<Done> done;
-    std::optional<std::vector<float>> fit_codes;   // a fit request (points x dim)
+    struct Fit { std::vector<float> codes; std::vector<style::RootMotion> roots; };   // points x dim, points
+    std::optional<Fit> fit;                    // a fit request
     std::optional<LibraryMap> fitted;
     std::string model_error, cache_path;
 };
@@ -163,6 +165,7 @@ bool Library::poll() {
         e.error = std::move(d.error);
         e.frames = d.frames;
         e.code = std::move(d.code);
+        e.root = d.root;
         e.from_cache = d.from_cache;
         --pending_work_;
         changed = true;
@@ -177,17 +180,18 @@ bool Library::poll() {
     }
     if (!fit_in_flight_ && pending_work_ == 0 && map_stale_) {
         // Refit over every embedded clip, on the worker.
-        std::vector<float> codes;
+        Shared::Fit fit;
         pending_entries_.clear();
         for (size_t i = 0; i < entries_.size(); ++i)
             if (entries_[i].state == LibraryEntry::State::Embedded) {
                 pending_entries_.push_back(static_cast<int>(i));
-                codes.insert(codes.end(), entries_[i].code.begin(), entries_[i].code.end());
+                fit.codes.insert(fit.codes.end(), entries_[i].code.begin(), entries_[i].code.end());
+                fit.roots.push_back(entries_[i].root);
             }
         map_stale_ = false;
         fit_in_flight_ = true;
         std::lock_guard<std::mutex> lock(shared_->mutex);
-        shared_->fit_codes = std::move(codes);
+        shared_->fit = std::move(fit);
         shared_->wake.notify_all();
     }
     return changed;
@@ -200,7 +204,7 @@ void Library::worker() {
     std::unique_lock<std::mutex> lock(shared_->mutex);
     for (;;) {
         shared_->wake.wait(lock, [&] {
-            return shared_->stop || shared_->model_changed || (model && !shared_->tasks.empty()) || shared_->fit_codes.has_value() ||
+            return shared_->stop || shared_->model_changed || (model && !shared_->tasks.empty()) || shared_->fit.has_value() ||
                    (!model && !shared_->tasks.empty() && !shared_->model_error.empty());
         });
         if (shared_->stop) return;
@@ -243,6 +247,7 @@ void Library::worker() {
                 d.rig = hit->rig;
                 d.frames = hit->frames;
                 d.code = std::move(hit->code);
+                d.root = hit->root;
                 d.from_cache = true;
             } else if (auto clip = load_clip(task.path); !clip) {
                 d.error = clip.error().str();
@@ -256,7 +261,8 @@ void Library::worker() {
                 } else {
                     d.state = LibraryEntry::State::Embedded;
                     d.code = std::move(code).value();
-                    cache->put(task.path, CachedCode{*stamp, d.code, d.rig, d.frames});
+                    d.root = style::root_motion(*clip->motion);
+                    cache->put(task.path, CachedCode{*stamp, d.code, d.root, d.rig, d.frames});
                     cache_dirty = true;
                 }
             }
@@ -264,16 +270,24 @@ void Library::worker() {
             shared_->done.push_back(std::move(d));
             continue;
         }
-        if (shared_->fit_codes) {
-            std::vector<float> codes = std::move(*shared_->fit_codes);
-            shared_->fit_codes.reset();
+        if (shared_->fit) {
+            Shared::Fit fit = std::move(*shared_->fit);
+            shared_->fit.reset();
             lock.unlock();
             LibraryMap m;
-            const int d = style::kStyleCodeDim, n = static_cast<int>(codes.size()) / d;
+            const int d = style::kStyleCodeDim, n = static_cast<int>(fit.roots.size());
+            std::vector<float> codes = std::move(fit.codes);
+            if (n >= style::kMinRootMotionClips) {
+                auto space = style::remove_root_motion(codes, fit.roots);
+                if (space)
+                    codes = std::move(space).value();
+                else
+                    m.error = space.error().str();
+            }
             m.codes = codes;
             if (n < 2) {
                 m.error = "the map needs at least two embedded clips";
-            } else {
+            } else if (m.error.empty()) {
                 auto t = analysis::tsne(codes.data(), n, d);
                 if (!t)
                     m.error = "t-SNE: " + t.error().str();

@@ -6,9 +6,11 @@
 // writes) on the library's own worker thread, with its own copy of the model (a FlowModel
 // is not thread-safe and the Synthesizer uses the other). Codes come from the on-disk
 // cache (code_cache.h) when the file is unchanged, so a second start embeds nothing. When
-// the queue runs dry the worker fits the map: t-SNE of the codes into the plane
-// (core/analysis/tsne.h, normalised by style_map.h) and their PCA (core/analysis/pca.h,
-// the latent sliders), and saves the cache. The UI thread calls poll() once per frame and
+// the queue runs dry the worker fits the map over the library's style space (the codes
+// with what the clips' root motion explains taken out, core/style/style_space.h, once there
+// are style::kMinRootMotionClips of them): t-SNE into the plane (core/analysis/tsne.h,
+// normalised by style_map.h) and PCA (core/analysis/pca.h, the latent sliders), and saves
+// the cache. The UI thread calls poll() once per frame and
 // never waits; entries() and map() are its snapshot.
 //
 // Paths are kept absolute and lexically normal, so the same file added twice is one entry.
@@ -17,6 +19,7 @@
 #include "app/gui/clip_labels.h"
 #include "core/analysis/pca.h"
 #include "core/common/error.h"
+#include "core/style/style_space.h"
 
 #include <condition_variable>
 #include <deque>
@@ -39,6 +42,7 @@ struct LibraryEntry {
     int frames = 0;              // at the file's rate
     std::string error;           // why it failed (the reader's file:line:col message)
     std::vector<float> code;     // kStyleCodeDim, once embedded
+    style::RootMotion root;      // the clip's, once embedded
     bool from_cache = false;
 };
 
@@ -46,8 +50,9 @@ struct LibraryEntry {
 struct LibraryMap {
     std::vector<int> entries;    // entry index of each point
     std::vector<float> xy;       // points x 2, [0, 1] over the map's extent (style_map.h)
-    std::vector<float> codes;    // points x kStyleCodeDim
-    analysis::Pca pca;           // of the codes; k = 0 when fewer than 3 points
+    std::vector<float> codes;    // points x kStyleCodeDim: the style space's (root motion out), or the
+                                 // codes as they are below style::kMinRootMotionClips points
+    analysis::Pca pca;           // of those codes; k = 0 when fewer than 3 points
     std::string error;           // why there is no map (too few clips, t-SNE failed)
     int version = 0;             // bumps each time the map is refitted
 };

@@ -44,8 +44,9 @@ def main():
     t, sp = d["transfer"], d["style_space"]
     print(f"Held-out NLL {d['held_out_nll_per_dim']:.3f} nats/dim over {d['held_out_nll_frames']:,} frames "
           f"of {len(d['held_out_clips'])} clips; style space ({sp['clips']} clips, {sp['styles']} styles): "
-          f"silhouette {sp['silhouette']:.3f}, CHI {sp['chi']:.2f} "
-          f"(raw posture statistics: {sp['statistics_silhouette']:.3f}, {sp['statistics_chi']:.2f}).")
+          f"silhouette {sp['silhouette']:.3f}, CHI {sp['chi']:.2f}"
+          + (f" (codes as they are: {sp['raw_silhouette']:.3f}, {sp['raw_chi']:.2f})" if "raw_silhouette" in sp else "")
+          + f" (raw posture statistics: {sp['statistics_silhouette']:.3f}, {sp['statistics_chi']:.2f}).")
     steps = t["adapt"]["steps"] if "adapt" in t else t.get("adapt_steps", 0)   # the older reports' flat keys
     print(f"Transfer: adapt_steps {steps}, temperature {t['temperature']}, strength {t['strength']}, "
           f"style_start {t['style_start']}, foot_lock {t['foot_lock']}, seed {t['seed']}; "

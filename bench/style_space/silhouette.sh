@@ -47,6 +47,7 @@ print(f"{len(sel)} held-out locomotion clips", file=sys.stderr)
 PY
 mapfile -t files <"$out/files.txt"
 "$cli" embed --model "$model" "${files[@]}" --out "$out/codes.npy" >&2
+"$cli" embed --model "$model" "${files[@]}" --out "$out/space.npy" --remove-root-motion --json >"$out/space.json"
 /usr/bin/python3 - "$feats" "$out" "$model" "$unseen" <<'PY'
 import json, sys
 import numpy as np
@@ -63,11 +64,20 @@ def stats(i, metres):
     x = poses[starts[i]:starts[i + 1]]
     if metres: x = x * std + mean
     return np.r_[x.mean(0), x.std(0)]
+# The clips' root motion as embed reports it; the posture baselines get the same removal
+# as the codes (core/style/style_space.h), so each code is compared with its like.
+roots = np.array([[f["forward_mps"], f["turning_radps"]] for f in json.load(open(f"{out}/space.json"))["files"]])
+def without_root_motion(c):
+    x = roots - roots.mean(0); keep = x.std(0) > 1e-9; x = x[:, keep] / x.std(0)[keep]
+    return c - x @ np.linalg.lstsq(x, c - c.mean(0), rcond=None)[0]
 codes = {
     "style code (flowstyle-cli embed)": np.load(f"{out}/codes.npy").astype(np.float64),
     "posture mean+std, metres": np.array([stats(index[c["path"]], True) for c in sel]),
     "posture mean+std, standardized": np.array([stats(index[c["path"]], False) for c in sel]),
 }
+codes["style space (embed --remove-root-motion, the map's)"] = np.load(f"{out}/space.npy").astype(np.float64)
+codes["posture mean+std, metres, root motion removed"] = without_root_motion(codes["posture mean+std, metres"])
+codes["posture mean+std, standardized, root motion removed"] = without_root_motion(codes["posture mean+std, standardized"])
 for name, c in codes.items():
     per = {}
     for ct in sorted(set(contents)):

@@ -2,6 +2,7 @@
 
 #include "core/analysis/cluster_scores.h"
 #include "core/style/style_code.h"
+#include "core/style/style_space.h"
 
 #include <map>
 #include <string>
@@ -22,18 +23,24 @@ Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const S
                           " over " + std::to_string(n) + " clips");
     std::vector<float> codes, statistics;
     const size_t sd = clips[0].statistics.size();
+    std::vector<style::RootMotion> roots;
     for (const EvalClip& c : clips) {
         auto code = style::embed_clip(model, stats, c.motion);
         if (!code) return file_error(c.path, code.error().message);
         codes.insert(codes.end(), code->begin(), code->end());
+        roots.push_back(style::root_motion(c.motion));
         if (c.statistics.size() != sd || sd == 0) return file_error(c.path, "style space scores: malformed clip statistics");
         statistics.insert(statistics.end(), c.statistics.begin(), c.statistics.end());
     }
     StyleSpaceScores s;
     s.clips = n;
     s.styles = k;
-    s.silhouette = analysis::silhouette(codes.data(), n, style::kStyleCodeDim, labels);
-    s.chi = analysis::calinski_harabasz(codes.data(), n, style::kStyleCodeDim, labels);
+    auto space = style::remove_root_motion(codes, roots);
+    if (!space) return space.error();
+    s.silhouette = analysis::silhouette(space->data(), n, style::kStyleCodeDim, labels);
+    s.chi = analysis::calinski_harabasz(space->data(), n, style::kStyleCodeDim, labels);
+    s.raw_silhouette = analysis::silhouette(codes.data(), n, style::kStyleCodeDim, labels);
+    s.raw_chi = analysis::calinski_harabasz(codes.data(), n, style::kStyleCodeDim, labels);
     s.statistics_silhouette = analysis::silhouette(statistics.data(), n, static_cast<int>(sd), labels);
     s.statistics_chi = analysis::calinski_harabasz(statistics.data(), n, static_cast<int>(sd), labels);
     return s;

@@ -28,6 +28,10 @@
 // Adding the mean |z_t - z_{t-1}|, lag autocovariances, quantiles, the covariance or
 // log p did not help (same table).
 //
+// Over a library of clips, what the clips' root motion explains is taken out of these codes
+// before the map and sliders use them (core/style/style_space.h: 0.120 -> 0.204 on the
+// same clips).
+//
 // Cost: one flow evaluation of tau + 1 frames per frame of the clip (about 1 ms per frame
 // for the compact model on one core).
 #pragma once

@@ -108,8 +108,9 @@ for g in ('same', 'across', 'all'):
 assert groups[('all', 'content')]['sliding_ratio'] == 1.0
 sp = j['style_space']
 assert sp['clips'] == 6 and sp['styles'] == 3, sp
-for k in ('silhouette', 'statistics_silhouette'): assert -1 <= sp[k] <= 1, (k, sp)
-for k in ('chi', 'statistics_chi'): assert sp[k] > 0, (k, sp)
+for k in ('silhouette', 'raw_silhouette', 'statistics_silhouette'): assert -1 <= sp[k] <= 1, (k, sp)
+for k in ('chi', 'raw_chi', 'statistics_chi'): assert sp[k] > 0, (k, sp)
+assert sp['silhouette'] != sp['raw_silhouette'], 'root motion was not taken out of the style space'
 assert len(j['pairs']) == 2 and set(j['pairs'][0]['methods']) == {'flow', 'content', 'style', 'match_mean_spread', 'match_mean'}
 print('eval ok:', j['seconds'], 's')
 " || fail "eval JSON"

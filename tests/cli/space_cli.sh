@@ -42,6 +42,32 @@ assert (a[-2:][::-1] == b).all(), 'rows are not in argument order'
 assert (a[-1] != a[-2]).any(), 'two different clips gave the same code'
 " || fail "row order"
 
+# 1b. --remove-root-motion: the map's codes. The same clips' codes minus, per column, the
+# least-squares fit on the clips' centred forward speed and turning rate (each scaled to
+# unit spread), reproduced here with numpy from the root motion the JSON reports; column
+# means kept. Fewer than 4 files: exit 2, nothing written.
+"$BIN" embed --model "$MODEL" "${CLIPS[@]}" --out "$T/space.npy" --remove-root-motion --json >"$T/space.json" 2>"$T/space.err" \
+  || { cat "$T/space.err"; fail "embed --remove-root-motion"; }
+py "
+import json, numpy as np
+a = np.load('$T/codes.npy').astype(np.float64); s = np.load('$T/space.npy').astype(np.float64)
+j = json.load(open('$T/space.json'))
+assert j['root_motion_removed'] is True, j
+x = np.array([[f['forward_mps'], f['turning_radps']] for f in j['files']])
+assert (x[:, 0] > 0).any() and (np.abs(x[:, 1]) > 0.1).any(), x   # walks, runs and turns among the clips
+x = x - x.mean(0); x = x[:, x.std(0) > 1e-9] / x.std(0)[x.std(0) > 1e-9]
+y = a - a.mean(0)
+beta = np.linalg.lstsq(x, y, rcond=None)[0]
+want = a - x @ beta
+assert np.abs(s - want).max() < 1e-4 * max(1.0, np.abs(a).max()), np.abs(s - want).max()
+assert np.abs(s.mean(0) - a.mean(0)).max() < 1e-4, 'column means moved'
+assert np.abs(s - a).max() > 1e-3, 'nothing was taken out'
+print('embed --remove-root-motion ok')
+" || fail "embed --remove-root-motion output"
+"$BIN" embed --model "$MODEL" "${CLIPS[@]:0:3}" --out "$T/few.npy" --remove-root-motion 2>"$T/few.err"; [ $? -eq 2 ] || fail "3 files with --remove-root-motion: want exit 2"
+grep -q "at least 4 files, got 3" "$T/few.err" || fail "the refusal does not say how many files it needs"
+[ ! -e "$T/few.npy" ] || fail "a refused embed wrote its output"
+
 # 2. tsne: (N, 2) float32, identical for the same seed and any thread count.
 "$BIN" tsne "$T/codes.npy" --out "$T/xy.npy" --json >"$T/tsne.json" 2>"$T/tsne.err" || { cat "$T/tsne.err"; fail "tsne"; }
 "$BIN" tsne "$T/codes.npy" --out "$T/xy1.npy" --threads 1 >/dev/null 2>&1 || fail "tsne --threads 1"

@@ -2,6 +2,7 @@
 
 #include "core/analysis/cluster_scores.h"
 #include "core/style/style_code.h"
+#include "core/style/style_space.h"
 #include "style/style_util.h"
 
 #include <catch2/catch.hpp>
@@ -35,16 +36,24 @@ TEST_CASE("score_style_space: silhouette and CHI of the style codes and of the s
     REQUIRE(s.ok());
     CHECK(s->clips == 6);
     CHECK(s->styles == 3);
-    // the same numbers as scoring embed_clip's codes directly, labels in first-seen order
+    // the same numbers as scoring embed_clip's codes directly (raw_*) and with root motion
+    // taken out over the six (the map's), labels in first-seen order
     std::vector<float> codes;
+    std::vector<fs::style::RootMotion> roots;
     for (const auto& c : clips) {
         auto code = fs::style::embed_clip(fx.model, fx.stats, c.motion);
         REQUIRE(code.ok());
         codes.insert(codes.end(), code->begin(), code->end());
+        roots.push_back(fs::style::root_motion(c.motion));
     }
     const std::vector<int> labels = {0, 0, 1, 1, 2, 2};
-    CHECK(s->silhouette == fs::analysis::silhouette(codes.data(), 6, fs::style::kStyleCodeDim, labels));
-    CHECK(s->chi == fs::analysis::calinski_harabasz(codes.data(), 6, fs::style::kStyleCodeDim, labels));
+    CHECK(s->raw_silhouette == fs::analysis::silhouette(codes.data(), 6, fs::style::kStyleCodeDim, labels));
+    CHECK(s->raw_chi == fs::analysis::calinski_harabasz(codes.data(), 6, fs::style::kStyleCodeDim, labels));
+    auto space = fs::style::remove_root_motion(codes, roots);
+    REQUIRE(space.ok());
+    CHECK(s->silhouette == fs::analysis::silhouette(space->data(), 6, fs::style::kStyleCodeDim, labels));
+    CHECK(s->chi == fs::analysis::calinski_harabasz(space->data(), 6, fs::style::kStyleCodeDim, labels));
+    CHECK(s->silhouette != s->raw_silhouette);
     CHECK(s->silhouette >= -1);
     CHECK(s->silhouette <= 1);
     CHECK(s->chi > 0);
@@ -58,13 +67,18 @@ TEST_CASE("score_style_space: silhouette and CHI of the style codes and of the s
     CHECK(t->silhouette != s->silhouette);
 }
 
-TEST_CASE("score_style_space refuses one style, one clip per style and unlabeled clips", "[eval][space][errors]") {
+TEST_CASE("score_style_space refuses one style, one clip per style, too few clips and unlabeled clips", "[eval][space][errors]") {
     const style_test::Fixture fx = style_test::make_fixture();
     auto clips = clips_for(fx);
     std::vector<fs::eval::EvalClip> one_style(clips.begin(), clips.begin() + 2);
     CHECK_FALSE(fs::eval::score_style_space(fx.model, fx.stats, one_style).ok());
     std::vector<fs::eval::EvalClip> singletons = {clips[0], clips[2], clips[4]};
     CHECK_FALSE(fs::eval::score_style_space(fx.model, fx.stats, singletons).ok());
+    // two styles in three clips would score, but three are too few to take root motion out
+    std::vector<fs::eval::EvalClip> three = {clips[0], clips[1], clips[2]};
+    auto few = fs::eval::score_style_space(fx.model, fx.stats, three);
+    REQUIRE_FALSE(few.ok());
+    CHECK(few.error().message.find("at least 4") != std::string::npos);
     clips[3].label = fs::ClipLabel{};
     auto r = fs::eval::score_style_space(fx.model, fx.stats, clips);
     REQUIRE_FALSE(r.ok());

@@ -1,0 +1,69 @@
+// The library's style space; what and why in style_space.h.
+#include "core/style/style_space.h"
+
+#include "core/features/pose_features.h"
+#include "core/style/style_code.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <string>
+
+namespace fs::style {
+
+RootMotion root_motion(const CanonicalMotion& clip) {
+    RootMotion r;
+    const PoseFeatures f = compute_features(clip);
+    if (f.num_frames < 2) return r;
+    // control_0 repeats control_1 (no predecessor): frames 1.. only.
+    for (int t = 1; t < f.num_frames; ++t) {
+        r.forward_mps += f.controls[static_cast<size_t>(t) * kControlDim + 0];
+        r.turning_radps += f.controls[static_cast<size_t>(t) * kControlDim + 2];
+    }
+    r.forward_mps /= f.num_frames - 1;
+    r.turning_radps /= f.num_frames - 1;
+    return r;
+}
+
+Result<std::vector<float>> remove_root_motion(const std::vector<float>& codes, const std::vector<RootMotion>& roots) {
+    const int n = static_cast<int>(roots.size()), d = kStyleCodeDim;
+    if (n < kMinRootMotionClips)
+        return make_error("style space: " + std::to_string(n) + " clips, at least " + std::to_string(kMinRootMotionClips) +
+                          " are needed to take out what their root motion explains");
+    if (codes.size() != static_cast<size_t>(n) * d)
+        return make_error("style space: " + std::to_string(codes.size()) + " code values for " + std::to_string(n) + " clips of " +
+                          std::to_string(d));
+    for (float v : codes)
+        if (!std::isfinite(v)) return make_error("style space: a code holds a non-finite value");
+    for (const RootMotion& r : roots)
+        if (!std::isfinite(r.forward_mps) || !std::isfinite(r.turning_radps))
+            return make_error("style space: a clip's root motion is not finite");
+
+    // Regressors: centred, unit spread; a column without spread carries nothing.
+    Eigen::MatrixXd x(n, 2);
+    for (int i = 0; i < n; ++i) x.row(i) << roots[static_cast<size_t>(i)].forward_mps, roots[static_cast<size_t>(i)].turning_radps;
+    x.rowwise() -= x.colwise().mean();
+    Eigen::MatrixXd kept(n, 0);
+    for (int k = 0; k < 2; ++k) {
+        const double sd = std::sqrt(x.col(k).squaredNorm() / n);
+        if (!(sd > 1e-9)) continue;
+        kept.conservativeResize(Eigen::NoChange, kept.cols() + 1);
+        kept.col(kept.cols() - 1) = x.col(k) / sd;
+    }
+    std::vector<float> out = codes;
+    if (kept.cols() == 0) return out;
+
+    Eigen::MatrixXd y(n, d);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < d; ++j) y(i, j) = codes[static_cast<size_t>(i) * d + j];
+    y.rowwise() -= y.colwise().mean();
+    // The two scaled columns may still be (nearly) collinear: the orthogonal decomposition
+    // gives the minimum-norm fit then.
+    const Eigen::MatrixXd beta = kept.completeOrthogonalDecomposition().solve(y);
+    const Eigen::MatrixXd fit = kept * beta;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < d; ++j) out[static_cast<size_t>(i) * d + j] = static_cast<float>(codes[static_cast<size_t>(i) * d + j] - fit(i, j));
+    return out;
+}
+
+}  // namespace fs::style

@@ -1,0 +1,45 @@
+// A library's style space: its clips' style codes (core/style/style_code.h) with what
+// their root motion explains taken out. The map (t-SNE), the latent sliders (PCA) and the
+// eval's silhouette work on these; one clip's own code stays style_code's.
+//
+// Why. A code is the mean and spread of the clip's neutral-context latents, and what the
+// root does (walk forward, run, turn) moves those more than the style does: on the 83
+// held-out Bandai locomotion clips the shipped model's codes separate styles with a
+// silhouette of 0.12 over all four content types, but 0.30-0.52 within each. Across the
+// library the part of every code dimension that is linear in the clip's mean forward
+// speed and mean turning rate is mostly content. Removing it lifts the silhouette to 0.20
+// with the within-type figures unchanged (bench/results/style_space.md). The sideways
+// speed is left in: it lowered the run clips' own figure (0.46 -> 0.33).
+//
+// The fit, per code dimension d over the library's n clips: least squares of c_d on the
+// centred regressors (forward - mean, turning - mean), each column scaled to unit spread
+// (a column without spread is dropped), then c_d minus that fit. Unsupervised: only the
+// clips' own controls, never a label. The library mean of every dimension is kept, so the
+// spreads (dimensions 63..125) stay positive on average (the sliders divide by them).
+#pragma once
+
+#include "core/common/error.h"
+#include "core/rig/canonical_motion.h"
+
+#include <vector>
+
+namespace fs::style {
+
+// Fewer clips than this: too few to fit the two slopes and see what is left.
+constexpr int kMinRootMotionClips = 4;
+
+// What a clip's root does, from the controls the flow is conditioned on
+// (core/features/pose_features.h): their mean over the clip's frames.
+struct RootMotion {
+    double forward_mps = 0;     // forward speed, m/s, in the facing frame
+    double turning_radps = 0;   // yaw rate, rad/s, > 0 turning left
+};
+
+// All zeros for a clip with fewer than 2 complete frames (no velocity).
+RootMotion root_motion(const CanonicalMotion& clip);
+
+// codes: roots.size() rows of kStyleCodeDim floats, row-major. Fails when fewer than
+// kMinRootMotionClips rows, the sizes disagree, or a value is not finite.
+Result<std::vector<float>> remove_root_motion(const std::vector<float>& codes, const std::vector<RootMotion>& roots);
+
+}  // namespace fs::style

@@ -29,6 +29,18 @@ bool frame_of(const Eigen::Vector3d& across, const Eigen::Vector3d& up, Eigen::M
     return true;
 }
 
+// The same frame built the other way round: up kept as it is, across made orthogonal to it.
+bool frame_of_up(const Eigen::Vector3d& up, const Eigen::Vector3d& across, Eigen::Matrix3d& f) {
+    if (up.norm() < 1e-9) return false;
+    const Eigen::Vector3d y = up.normalized();
+    const Eigen::Vector3d a = across - across.dot(y) * y;
+    if (a.norm() < 1e-9 * std::max(1.0, across.norm())) return false;
+    f.col(0) = a.normalized();
+    f.col(1) = y;
+    f.col(2) = f.col(0).cross(y);
+    return true;
+}
+
 double median(std::vector<double> v) {
     if (v.empty()) return 0;
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
@@ -71,6 +83,12 @@ namespace {
 
 // The source's orientation of the pelvis and thorax in frame p (rotation taking the
 // canonical rest body onto it), the last good one when the source's is degenerate.
+// The thorax keeps the neck's direction and takes only its twist from the across line: on a
+// rig that puts its shoulders on the chest (CMU) that line runs between the upper arms,
+// which the clavicles move, so letting it tilt the thorax moved the neck and head by 1.2 cm
+// (a Bandai walk written on the CMU-21 rig and read back scored 1.61 nats/dim against its
+// own -3.18; with the neck kept, -2.77). The pelvis keeps the hips' across line: kept the
+// other way it scored CMU's clips no better (bench/results/pose-noise.md, stop 23).
 struct GroupFrames {
     Eigen::Matrix3d pelvis_rest, thorax_rest;
     bool pelvis_ok = false, thorax_ok = false;
@@ -79,7 +97,7 @@ struct GroupFrames {
     explicit GroupFrames(const BodyProportions& body) {
         const auto off = [&](int j) -> const Eigen::Vector3d& { return body.offsets[static_cast<size_t>(j)]; };
         pelvis_ok = frame_of(off(kUpperLegL) - off(kUpperLegR), off(kSpine), pelvis_rest);
-        thorax_ok = frame_of(off(kShoulderL) - off(kShoulderR), off(kNeck), thorax_rest);
+        thorax_ok = frame_of_up(off(kNeck), off(kShoulderL) - off(kShoulderR), thorax_rest);
     }
     Eigen::Matrix3d pelvis(const Eigen::Vector3d* p) {
         Eigen::Matrix3d src;
@@ -92,7 +110,7 @@ struct GroupFrames {
         if ((p[kShoulderL] - p[kChest]).norm() < 0.01 || (p[kShoulderR] - p[kChest]).norm() < 0.01)
             across = p[kUpperArmL] - p[kUpperArmR];
         Eigen::Matrix3d src;
-        if (thorax_ok && frame_of(across, p[kNeck] - p[kChest], src)) thorax_prev = src * thorax_rest.transpose();
+        if (thorax_ok && frame_of_up(p[kNeck] - p[kChest], across, src)) thorax_prev = src * thorax_rest.transpose();
         return thorax_prev;
     }
 };

@@ -30,7 +30,7 @@ using fs::Clip;
 using Eigen::Vector3d;
 
 std::string rig_fixture(const std::string& name) { return std::string(FLOWSTYLE_TEST_DATA) + "/rigs/" + name; }
-std::string bandai_clip(const std::string& name) { return std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/" + name; }
+std::string sample_clip(const std::string& name) { return std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/" + name; }   // the bundled clips
 std::string cmu21_dir() { return std::string(FLOWSTYLE_SHARED_DIR) + "/data/foreign/cmu21-60fps"; }
 
 Clip load(const std::string& path) {
@@ -192,8 +192,8 @@ TEST_CASE("rig export: round trips reproduce the content on every fixture rig", 
 }
 
 TEST_CASE("rig export: round trips on the Bandai clips keep joint_Root", "[style][rig_export]") {
-    for (const char* f : {"dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_001.bvh"}) round_trip(bandai_clip(f), f);
-    const Clip content = load(bandai_clip("dataset-2_walk_normal_001.bvh"));
+    for (const char* f : {"dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_001.bvh"}) round_trip(sample_clip(f), f);
+    const Clip content = load(sample_clip("dataset-2_walk_normal_001.bvh"));
     const int root = content.skeleton.find("joint_Root");
     REQUIRE(root >= 0);
     auto out = fs::style::export_on_rig(canonical(content), content);
@@ -278,7 +278,7 @@ TEST_CASE("rig export: the height comes back in C's proportions through leg_scal
 }
 
 TEST_CASE("rig export: a root translation with the generated height and C's trajectory", "[style][rig_export]") {
-    const Clip content = load(bandai_clip("dataset-2_walk_normal_001.bvh"));
+    const Clip content = load(sample_clip("dataset-2_walk_normal_001.bvh"));
     CanonicalMotion gen = canonical(content);
     for (int f = 0; f < gen.num_frames; ++f)
         for (int j = 0; j < fs::kCanonicalJoints; ++j) {
@@ -338,7 +338,7 @@ TEST_CASE("rig export: bad inputs are errors naming C's file", "[style][rig_expo
 }
 
 TEST_CASE("rig export: the transfer export plants the feet on C's bones", "[style][rig_export]") {
-    const Clip content = load(bandai_clip("dataset-2_walk_normal_001.bvh"));
+    const Clip content = load(sample_clip("dataset-2_walk_normal_001.bvh"));
     const CanonicalMotion gen = canonical(content);
     auto locked = fs::style::export_transfer_on_rig(gen, content);
     REQUIRE(locked.ok());
@@ -362,7 +362,7 @@ TEST_CASE("rig export: the transfer export plants the feet on C's bones", "[styl
 TEST_CASE("rig export: the transfer export keeps the feet above C's floor on C's own body", "[style][rig_export]") {
     auto loaded = fs::flow::load_model(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm");
     REQUIRE(loaded.ok());
-    const CanonicalMotion style = canonical(load(bandai_clip("dataset-2_walk_elderly_001.bvh")));
+    const CanonicalMotion style = canonical(load(sample_clip("dataset-2_walk_elderly_001.bvh")));
     std::vector<std::string> rigs = {rig_fixture("cmu31_120fps.bvh"), rig_fixture("mixamo_fingers.bvh"),
                                      rig_fixture("hik_4spine_inches_24fps.bvh"), rig_fixture("kinect_one_spine.bvh")};
     if (std::filesystem::is_directory(cmu21_dir())) rigs.push_back(cmu21_dir() + "/walk.bvh");
@@ -403,8 +403,8 @@ TEST_CASE("rig export: reproduction of real transfers on every rig, shipped mode
     const std::string model_path = std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm";
     auto loaded = fs::flow::load_model(model_path);
     REQUIRE(loaded.ok());
-    const CanonicalMotion style = canonical(load(bandai_clip("dataset-2_walk_elderly_001.bvh")));
-    std::vector<std::string> files = {bandai_clip("dataset-2_walk_normal_001.bvh"), rig_fixture("cmu31_120fps.bvh"),
+    const CanonicalMotion style = canonical(load(sample_clip("dataset-2_walk_elderly_001.bvh")));
+    std::vector<std::string> files = {sample_clip("dataset-2_walk_normal_001.bvh"), rig_fixture("cmu31_120fps.bvh"),
                                       rig_fixture("mixamo_fingers.bvh"), rig_fixture("hik_4spine_inches_24fps.bvh"),
                                       rig_fixture("blender_zup_metres_60fps.bvh"), rig_fixture("kinect_one_spine.bvh")};
     if (std::filesystem::is_directory(cmu21_dir()))
@@ -425,6 +425,56 @@ TEST_CASE("rig export: reproduction of real transfers on every rig, shipped mode
     }
 }
 
+// A Bandai walk written on the rig of the clip at `path` and read back through to_canonical.
+// C is made long enough for the whole walk by repeating its last frame (only its rig and
+// frame rate matter: every mapped joint is overwritten). The walk goes to the export as a
+// transfer onto C does: on the model's body, carrying C's mapping, units and proportion
+// parameters (features_to_motion).
+CanonicalMotion walk_through_rig(const CanonicalMotion& walk, const std::string& path) {
+    Clip content = load(path);
+    const double fps_c = fs::nominal_fps(content.motion.fps());
+    const int want = static_cast<int>(std::floor((walk.num_frames - 1) * fps_c / 30.0)) + 1;
+    fs::Motion& m = content.motion;
+    while (m.num_frames < want) {
+        const std::vector<double> last(m.frame(m.num_frames - 1), m.frame(m.num_frames - 1) + m.num_channels);
+        m.values.insert(m.values.end(), last.begin(), last.end());
+        ++m.num_frames;
+    }
+    CanonicalMotion gen = walk;
+    const CanonicalMotion ccan = canonical(content);
+    gen.mapping = ccan.mapping;
+    gen.units = ccan.units;
+    gen.proportions_applied = ccan.proportions_applied;
+    gen.leg_scale = ccan.leg_scale;
+    gen.floor_offset = ccan.floor_offset;
+    gen.foot_pitch = ccan.foot_pitch;
+    auto out = fs::style::export_on_rig(gen, content);
+    REQUIRE(out.ok());
+    return canonical(reread(*out));
+}
+
+// Mean over frames of joint j's distance from where it was, both taken relative to the hips
+// (metres): the rig trip's change to the pose, not to the path.
+double mean_pose_change(const CanonicalMotion& back, const CanonicalMotion& walk, int j) {
+    const int n = std::min(back.num_frames, walk.num_frames);
+    double sum = 0;
+    for (int f = 0; f < n; ++f) sum += ((back.at(f, j) - back.at(f, fs::kHips)) - (walk.at(f, j) - walk.at(f, fs::kHips))).norm();
+    return sum / std::max(n, 1);
+}
+
+TEST_CASE("rig export: a walk written on a rig with its shoulders on the chest (CMU-21) reads back with its neck and head",
+          "[style][rig_export]") {
+    // That rig's across line runs between the upper arms, which the clavicles move: read as
+    // the thorax's whole orientation it moved the neck and head by 12.6 mm and the arms by
+    // 11 mm (stop 23); the thorax now keeps the neck's direction and takes only its twist.
+    const CanonicalMotion walk = canonical(load(sample_clip("dataset-2_walk_normal_001.bvh")));
+    const CanonicalMotion back = walk_through_rig(walk, sample_clip("cmu21_walk.bvh"));
+    REQUIRE(back.mapping.rig == "cmu21");
+    for (int j : {fs::kSpine, fs::kChest, fs::kNeck, fs::kHead}) CHECK(mean_pose_change(back, walk, j) < 0.0005);
+    for (int j : {fs::kShoulderL, fs::kUpperArmR, fs::kHandL, fs::kHandR}) CHECK(mean_pose_change(back, walk, j) < 0.004);
+    for (int j : {fs::kFootL, fs::kToesR}) CHECK(mean_pose_change(back, walk, j) < 0.0005);
+}
+
 // Issue 9's question "is the rig path or the motion out of distribution?" (hidden:
 // `test_style "[measure]"`): a Bandai walk, written on each foreign rig by export_on_rig and
 // read back through to_canonical, scored by the shipped model against the same walk scored
@@ -433,7 +483,7 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
     const std::string model_path = std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm";
     auto loaded = fs::flow::load_model(model_path);
     REQUIRE(loaded.ok());
-    const CanonicalMotion walk = canonical(load(bandai_clip("dataset-2_walk_normal_001.bvh")));
+    const CanonicalMotion walk = canonical(load(sample_clip("dataset-2_walk_normal_001.bvh")));
     std::vector<std::string> rigs = {rig_fixture("cmu31_120fps.bvh"), rig_fixture("mixamo_fingers.bvh"),
                                      rig_fixture("hik_4spine_inches_24fps.bvh"), rig_fixture("blender_zup_metres_60fps.bvh"),
                                      rig_fixture("kinect_one_spine.bvh")};
@@ -450,51 +500,41 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
         std::printf("Bandai walk with %.2f mm position noise: NLL %.3f nats/dim\n", mm, *nll);
     }
     for (const auto& path : rigs) {
-        Clip content = load(path);
-        // C long enough for the whole walk: its last frame repeated (only its rig and
-        // frame rate matter here; every mapped joint is overwritten).
-        const double fps_c = fs::nominal_fps(content.motion.fps());
-        const int want = static_cast<int>(std::floor((walk.num_frames - 1) * fps_c / 30.0)) + 1;
-        fs::Motion& m = content.motion;
-        while (m.num_frames < want) {
-            const std::vector<double> last(m.frame(m.num_frames - 1), m.frame(m.num_frames - 1) + m.num_channels);
-            m.values.insert(m.values.end(), last.begin(), last.end());
-            ++m.num_frames;
-        }
-        // The walk as a transfer onto C hands it to the export: on the model's body,
-        // carrying C's mapping, units and proportion parameters (features_to_motion).
-        CanonicalMotion gen = walk;
-        const CanonicalMotion ccan = canonical(content);
-        gen.mapping = ccan.mapping;
-        gen.units = ccan.units;
-        gen.proportions_applied = ccan.proportions_applied;
-        gen.leg_scale = ccan.leg_scale;
-        gen.floor_offset = ccan.floor_offset;
-        gen.foot_pitch = ccan.foot_pitch;
-        auto out = fs::style::export_on_rig(gen, content);
-        REQUIRE(out.ok());
-        const CanonicalMotion back = canonical(reread(*out));
+        const CanonicalMotion back = walk_through_rig(walk, path);
         auto own = fs::style::motion_nll_per_dim(loaded->model, loaded->stats, walk);
         auto there = fs::style::motion_nll_per_dim(loaded->model, loaded->stats, back);
-        REQUIRE((own.ok() && there.ok()));
-        std::printf("Bandai walk on %-28s NLL %.3f nats/dim (itself %.3f), %d frames at 30 fps, leg scale %.3f, floor %+.3f m, foot pitch %.1f deg\n",
-                    std::filesystem::path(path).filename().string().c_str(), *there, *own, back.num_frames, back.leg_scale,
+        // The export keeps C's ground path (section 2), so the walk comes back on C's path and
+        // with C's controls. Moved back onto the walk's own path, frame by frame, only the
+        // rig trip is left.
+        CanonicalMotion back_on_path = back;
+        const int n = std::min(back.num_frames, walk.num_frames);
+        for (int f = 0; f < n; ++f) {
+            Eigen::Vector3d d = walk.at(f, fs::kHips) - back.at(f, fs::kHips);
+            d.y() = 0;
+            for (int j = 0; j < fs::kCanonicalJoints; ++j) back_on_path.positions[static_cast<size_t>(f) * fs::kCanonicalJoints + j] += d;
+        }
+        auto trip = fs::style::motion_nll_per_dim(loaded->model, loaded->stats, back_on_path);
+        REQUIRE((own.ok() && there.ok() && trip.ok()));
+        std::printf("Bandai walk on %-28s NLL %.3f nats/dim on C's path, %.3f on its own (itself %.3f), %d frames at 30 fps, leg scale %.3f, floor %+.3f m, foot pitch %.1f deg\n",
+                    std::filesystem::path(path).filename().string().c_str(), *there, *trip, *own, back.num_frames, back.leg_scale,
                     back.floor_offset, back.foot_pitch * 180.0 / M_PI);
         CHECK(std::isfinite(*there));
-        // Where the motion changed on the way: mean distance per joint (root-relative, cm).
-        const int n = std::min(back.num_frames, walk.num_frames);
+        // Where the motion changed on the way: mean distance per joint (root-relative, mm:
+        // the model notices a quarter of a millimetre, above).
         std::string per_joint;
         for (int j = 0; j < fs::kCanonicalJoints; ++j) {
-            double sum = 0;
-            for (int f = 0; f < n; ++f)
-                sum += ((back.at(f, j) - back.at(f, fs::kHips)) - (walk.at(f, j) - walk.at(f, fs::kHips))).norm();
             char buf[64];
-            std::snprintf(buf, sizeof buf, " %s %.1f", fs::kCanonicalJointNames[static_cast<size_t>(j)], 100 * sum / n);
+            std::snprintf(buf, sizeof buf, " %s %.2f", fs::kCanonicalJointNames[static_cast<size_t>(j)], 1000 * mean_pose_change(back, walk, j));
             per_joint += buf;
         }
-        double dy = 0;
-        for (int f = 0; f < n; ++f) dy += back.at(f, fs::kHips).y() - walk.at(f, fs::kHips).y();
-        std::printf("    hips height %+.1f cm; root-relative cm:%s\n", 100 * dy / n, per_joint.c_str());
+        double dy = 0, ground = 0;
+        for (int f = 0; f < n; ++f) {
+            const Eigen::Vector3d d = back.at(f, fs::kHips) - walk.at(f, fs::kHips);
+            dy += d.y();
+            ground += std::hypot(d.x(), d.z());
+        }
+        std::printf("    hips height %+.2f mm, ground path %.1f cm from the walk's; root-relative mm:%s\n", 1000 * dy / n, 100 * ground / n,
+                    per_joint.c_str());
     }
 }
 // A transfer onto a foreign rig is on the model's body; the export must take it back onto
@@ -503,7 +543,7 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
 TEST_CASE("rig export: a transfer onto a foreign rig comes back on C's body", "[style][rig_export]") {
     auto loaded = fs::flow::load_model(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm");
     REQUIRE(loaded.ok());
-    const CanonicalMotion style = canonical(load(bandai_clip("dataset-2_walk_elderly_001.bvh")));
+    const CanonicalMotion style = canonical(load(sample_clip("dataset-2_walk_elderly_001.bvh")));
     for (const char* rig : {"cmu31_120fps.bvh", "mixamo_fingers.bvh", "hik_4spine_inches_24fps.bvh"}) {
         INFO(rig);
         const Clip content = load(rig_fixture(rig));

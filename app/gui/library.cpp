@@ -277,13 +277,10 @@ void Library::worker() {
             LibraryMap m;
             const int d = style::kStyleCodeDim, n = static_cast<int>(fit.roots.size());
             std::vector<float> codes = std::move(fit.codes);
-            if (n >= style::kMinRootMotionClips) {
-                auto space = style::remove_root_motion(codes, fit.roots);
-                if (space)
-                    codes = std::move(space).value();
-                else
-                    m.error = space.error().str();
-            }
+            if (auto space = style::library_style_space(codes, fit.roots))
+                codes = std::move(space).value();
+            else
+                m.error = space.error().str();
             m.codes = codes;
             if (n < 2) {
                 m.error = "the map needs at least two embedded clips";

@@ -35,7 +35,7 @@ Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const S
     StyleSpaceScores s;
     s.clips = n;
     s.styles = k;
-    auto space = style::remove_root_motion(codes, roots);
+    auto space = style::library_style_space(codes, roots);
     if (!space) return space.error();
     s.silhouette = analysis::silhouette(space->data(), n, style::kStyleCodeDim, labels);
     s.chi = analysis::calinski_harabasz(space->data(), n, style::kStyleCodeDim, labels);

@@ -2,7 +2,7 @@
 // reported by `flowstyle-cli eval` as section 2 asks): the style code of every clip
 // (core/style/style_code.h, 126 numbers from the neutral-context latents), with what the
 // clips' root motion explains taken out over the scored clips as the GUI's map does
-// (core/style/style_space.h), scored by its style label with the silhouette and the
+// (core/style/style_space.h, library_style_space), scored by its style label with the silhouette and the
 // Calinski-Harabasz index (core/analysis/cluster_scores.h, scikit-learn's definitions);
 // beside them the same scores of the codes as they are, and of the clips' posture
 // statistics (EvalClip::statistics: the judges' features), the model-free reference the
@@ -24,8 +24,9 @@ struct StyleSpaceScores {
 };
 
 // Every clip must be labeled; fails when fewer than 2 styles are present, when every clip
-// has its own style (the scores need 2 <= styles <= clips - 1), when there are fewer than
-// style::kMinRootMotionClips clips, or a clip cannot be embedded (the error names its file).
+// has its own style (the scores need 2 <= styles <= clips - 1) or a clip cannot be embedded
+// (the error names its file). Below style::kMinRootMotionClips clips both code scores are
+// of the codes as they are (core/style/style_space.h, library_style_space).
 Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const Standardization& stats,
                                            const std::vector<EvalClip>& clips);
 

@@ -66,4 +66,9 @@ Result<std::vector<float>> remove_root_motion(const std::vector<float>& codes, c
     return out;
 }
 
+Result<std::vector<float>> library_style_space(const std::vector<float>& codes, const std::vector<RootMotion>& roots) {
+    if (roots.size() < static_cast<size_t>(kMinRootMotionClips) && codes.size() == roots.size() * kStyleCodeDim) return codes;
+    return remove_root_motion(codes, roots);
+}
+
 }  // namespace fs::style

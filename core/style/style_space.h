@@ -42,4 +42,10 @@ RootMotion root_motion(const CanonicalMotion& clip);
 // kMinRootMotionClips rows, the sizes disagree, or a value is not finite.
 Result<std::vector<float>> remove_root_motion(const std::vector<float>& codes, const std::vector<RootMotion>& roots);
 
+// The library's style space as the map, the sliders and the eval's silhouette use it:
+// remove_root_motion, or the codes as they are for a library of fewer than
+// kMinRootMotionClips clips (a map of two or three clips still shows them). Fails as
+// remove_root_motion does otherwise.
+Result<std::vector<float>> library_style_space(const std::vector<float>& codes, const std::vector<RootMotion>& roots);
+
 }  // namespace fs::style

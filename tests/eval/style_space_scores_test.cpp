@@ -67,18 +67,20 @@ TEST_CASE("score_style_space: silhouette and CHI of the style codes and of the s
     CHECK(t->silhouette != s->silhouette);
 }
 
-TEST_CASE("score_style_space refuses one style, one clip per style, too few clips and unlabeled clips", "[eval][space][errors]") {
+TEST_CASE("score_style_space refuses one style, one clip per style and unlabeled clips", "[eval][space][errors]") {
     const style_test::Fixture fx = style_test::make_fixture();
     auto clips = clips_for(fx);
     std::vector<fs::eval::EvalClip> one_style(clips.begin(), clips.begin() + 2);
     CHECK_FALSE(fs::eval::score_style_space(fx.model, fx.stats, one_style).ok());
     std::vector<fs::eval::EvalClip> singletons = {clips[0], clips[2], clips[4]};
     CHECK_FALSE(fs::eval::score_style_space(fx.model, fx.stats, singletons).ok());
-    // two styles in three clips would score, but three are too few to take root motion out
+    // two styles in three clips score, on the codes as they are (too few to take root
+    // motion out)
     std::vector<fs::eval::EvalClip> three = {clips[0], clips[1], clips[2]};
     auto few = fs::eval::score_style_space(fx.model, fx.stats, three);
-    REQUIRE_FALSE(few.ok());
-    CHECK(few.error().message.find("at least 4") != std::string::npos);
+    REQUIRE(few.ok());
+    CHECK(few->silhouette == few->raw_silhouette);
+    CHECK(few->chi == few->raw_chi);
     clips[3].label = fs::ClipLabel{};
     auto r = fs::eval::score_style_space(fx.model, fx.stats, clips);
     REQUIRE_FALSE(r.ok());

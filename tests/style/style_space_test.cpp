@@ -119,6 +119,22 @@ TEST_CASE("remove_root_motion takes out exactly the part linear in forward speed
     CHECK(*kept == codes_of(rows));
 }
 
+TEST_CASE("library_style_space: the codes as they are below 4 clips, remove_root_motion from 4", "[style][style_space]") {
+    const std::vector<RootMotion> roots = {{1, 0}, {2, 0.5}, {1.5, 1}, {2.5, -0.5}};
+    std::vector<float> codes(4 * D);
+    for (size_t k = 0; k < codes.size(); ++k) codes[k] = static_cast<float>(std::sin(0.37 * static_cast<double>(k)));
+    const std::vector<float> three(codes.begin(), codes.begin() + 3 * D);
+    auto small = fs::style::library_style_space(three, {roots.begin(), roots.begin() + 3});
+    REQUIRE(small.ok());
+    CHECK(*small == three);
+    auto four = fs::style::library_style_space(codes, roots);
+    auto removed = fs::style::remove_root_motion(codes, roots);
+    REQUIRE((four.ok() && removed.ok()));
+    CHECK(*four == *removed);
+    CHECK(*four != codes);
+    CHECK_FALSE(fs::style::library_style_space(std::vector<float>(3 * D - 1), {roots.begin(), roots.begin() + 3}).ok());
+}
+
 TEST_CASE("remove_root_motion refuses too few clips, mismatched sizes and non-finite values", "[style][style_space][errors]") {
     const std::vector<RootMotion> four = {{1, 0}, {2, 0}, {1, 1}, {2, 1}};
     const std::vector<float> codes(4 * D, 0.5f);

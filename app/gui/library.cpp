@@ -277,10 +277,12 @@ void Library::worker() {
             LibraryMap m;
             const int d = style::kStyleCodeDim, n = static_cast<int>(fit.roots.size());
             std::vector<float> codes = std::move(fit.codes);
-            if (auto space = style::library_style_space(codes, fit.roots))
+            if (auto space = style::library_style_space(codes, fit.roots)) {
                 codes = std::move(space).value();
-            else
+                m.root_motion_removed = n >= style::kMinRootMotionClips;
+            } else {
                 m.error = space.error().str();
+            }
             m.codes = codes;
             if (n < 2) {
                 m.error = "the map needs at least two embedded clips";

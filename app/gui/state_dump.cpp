@@ -138,9 +138,11 @@ std::string state_json(const AppState& app, int window_width, int window_height,
     for (const LibraryEntry& e : app.library.entries())
         lib.push_back({{"path", e.path}, {"style", e.labels.style}, {"content", e.labels.content}, {"rig", e.rig},
                        {"state", e.state == LibraryEntry::State::Embedded ? "embedded" : e.state == LibraryEntry::State::Failed ? "failed" : "waiting"},
-                       {"error", e.error}, {"from_cache", e.from_cache}});
+                       {"error", e.error}, {"from_cache", e.from_cache},
+                       {"root", {{"forward_mps", e.root.forward_mps}, {"turning_radps", e.root.turning_radps}}}});
     const LibraryMap& m = app.library.map();
     j["library"] = {{"clips", lib}, {"map_points", m.entries.size()}, {"map_error", m.error}, {"pca_k", m.pca.k},
+                    {"map_root_motion_removed", m.root_motion_removed},
                     {"cache", app.library.cache_path()}};
     // Error messages quote file bytes, which need not be UTF-8.
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

@@ -64,6 +64,10 @@ assert r["adapt_steps"] == 20 and ch["adapt_steps"] == 20, (r, ch)
 assert s["history"]["can_undo"] and s["history"]["can_redo"] is False, s["history"]
 lib = s["library"]
 assert lib["map_points"] >= 11 and lib["pca_k"] >= 3, lib
+assert lib["map_root_motion_removed"] is True, lib                         # the map is the style space's
+runs = [e["root"]["forward_mps"] for e in lib["clips"] if "_run_" in e["path"]]
+walks = [e["root"]["forward_mps"] for e in lib["clips"] if "_walk_" in e["path"]]
+assert runs and walks and min(runs) > max(walks), (runs, walks)
 assert any(e["path"].endswith("dataset-2_run_youthful_038.bvh") and e["state"] == "embedded" for e in lib["clips"])
 assert i["frames"] == c["frames"] and i["joints"] == c["joints"] and i["channels"] == c["channels"], (i, c)
 assert s["slots"]["content"]["unit"] == c["unit"], (s["slots"]["content"]["unit"], c["unit"])   # core's unit names, as the CLI
@@ -80,11 +84,14 @@ printf 'load %s\nwait\nquit\n' "$RUN" > "$TMP/again.txt"
 "$BIN_DIR/flowstyle" --script "$TMP/again.txt" --size 1024x640 --dump-state "$TMP/state2.json" > "$TMP/stdout2.txt" 2>"$TMP/stderr2.txt" \
   || { echo "second start exited with $?"; cat "$TMP/stderr2.txt"; exit 1; }
 grep -q "code from the cache" "$TMP/stdout2.txt" || { echo "second start embedded again"; cat "$TMP/stdout2.txt"; exit 1; }
-"$PY" - "$TMP/state2.json" <<'PYEOF'
+"$PY" - "$TMP/state2.json" "$TMP/state.json" <<'PYEOF'
 import json, sys
 lib = json.load(open(sys.argv[1]))["library"]
 embedded = [e for e in lib["clips"] if e["state"] == "embedded"]
 assert embedded and all(e["from_cache"] for e in embedded), lib
+first = {e["path"]: e["root"] for e in json.load(open(sys.argv[2]))["library"]["clips"]}
+assert all(e["root"] == first[e["path"]] for e in embedded), "the cache lost the clips' root motion"
+assert lib["map_root_motion_removed"] is True, lib
 print("cache ok:", len(embedded), "codes from", lib["cache"])
 PYEOF
 

@@ -83,10 +83,10 @@ LowRank make_low_rank(flow::Parameter& w, int rank, Rng& rng) {
     return l;
 }
 
-}  // namespace
-
-Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standardization& stats,
-                                       const CanonicalMotion& style, const AdaptOptions& options) {
+// adapt_to_style's fine-tuning on one clip, without the neutral reference; its progress
+// runs over [from, from + span] of options.progress.
+Result<flow::FlowModel> fine_tune(const flow::FlowModel& base, const Standardization& stats, const CanonicalMotion& style,
+                                  const AdaptOptions& options, float from, float span) {
     if (options.steps < 0) return make_error("style adaptation: steps must be >= 0");
     if (options.rank < 0) return make_error("style adaptation: the rank must be >= 0");
     if (!(std::isfinite(options.neutral_reference) && options.neutral_reference >= 0.0f && options.neutral_reference <= 2.0f))
@@ -162,31 +162,39 @@ Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standa
             model->parameters_changed();
             ++good;
         }
-        if (options.progress) options.progress->store(static_cast<float>(step + 1) / static_cast<float>(options.steps), std::memory_order_relaxed);
+        if (options.progress)
+            options.progress->store(from + span * static_cast<float>(step + 1) / static_cast<float>(options.steps), std::memory_order_relaxed);
     }
     model->zero_grad();
     if (good == 0) return make_error("style adaptation: every step's loss or gradient was non-finite");
-    if (options.neutral_reference > 0.0f) {
-        TransferOptions t;
-        t.zero_init = true;
-        t.edit.temperature = kRecommendedTemperature;
-        auto neutral_clip = transfer_style(base, stats, style, style, t);
-        if (!neutral_clip) return neutral_clip.error();
-        AdaptOptions n = options;
-        n.neutral_reference = 0.0f;
-        n.progress = nullptr;
-        auto neutral = adapt_to_style(base, stats, neutral_clip->motion, n);
-        if (!neutral) return neutral.error();
-        const auto bp = base.parameters();
-        const auto np = neutral->parameters(), mp = model->parameters();
-        const float beta = options.neutral_reference;
-        for (size_t k = 0; k < mp.size(); ++k) {
-            if (!mp[k]->trainable) continue;
-            std::vector<float>& v = mp[k]->value;
-            for (size_t i = 0; i < v.size(); ++i) v[i] -= beta * (np[k]->value[i] - bp[k]->value[i]);
-        }
-        model->parameters_changed();
+    return model;
+}
+
+}  // namespace
+
+Result<flow::FlowModel> adapt_to_style(const flow::FlowModel& base, const Standardization& stats,
+                                       const CanonicalMotion& style, const AdaptOptions& options) {
+    // With a neutral reference there are two fine-tunings of the same length: each is half
+    // of the progress.
+    const bool neutral_too = options.neutral_reference > 0.0f;
+    auto model = fine_tune(base, stats, style, options, 0.0f, neutral_too ? 0.5f : 1.0f);
+    if (!model || !neutral_too || !options.active()) return model;
+    TransferOptions t;
+    t.zero_init = true;
+    t.edit.temperature = kRecommendedTemperature;
+    auto neutral_clip = transfer_style(base, stats, style, style, t);
+    if (!neutral_clip) return neutral_clip.error();
+    auto neutral = fine_tune(base, stats, neutral_clip->motion, options, 0.5f, 0.5f);
+    if (!neutral) return neutral.error();
+    const auto bp = base.parameters();
+    const auto np = neutral->parameters(), mp = model->parameters();
+    const float beta = options.neutral_reference;
+    for (size_t k = 0; k < mp.size(); ++k) {
+        if (!mp[k]->trainable) continue;
+        std::vector<float>& v = mp[k]->value;
+        for (size_t i = 0; i < v.size(); ++i) v[i] -= beta * (np[k]->value[i] - bp[k]->value[i]);
     }
+    model->parameters_changed();
     return model;
 }
 

@@ -230,8 +230,13 @@ TEST_CASE("style adaptation against a neutral reference subtracts the adaptation
     auto neutral = fs::style::adapt_to_style(fx.model, fx.stats, neutral_clip->motion, o);
     REQUIRE(neutral.ok());
     o.neutral_reference = 0.5f;
+    // The two fine-tunings share the progress (half each); it ends at 1.
+    std::atomic<float> progress{0.0f};
+    o.progress = &progress;
     auto task = fs::style::adapt_to_style(fx.model, fx.stats, fx.clip, o);
     REQUIRE(task.ok());
+    CHECK(progress.load() == 1.0f);
+    o.progress = nullptr;
     const auto base = fx.model.parameters(), s_p = plain->parameters(), n_p = neutral->parameters(), t_p = task->parameters();
     double moved = 0;
     for (size_t k = 0; k < base.size(); ++k) {

@@ -9,7 +9,7 @@
 // library the part of every code dimension that is linear in the clip's mean forward
 // speed and mean turning rate is mostly content. Removing it lifts the silhouette to 0.20
 // with the within-type figures unchanged (bench/results/style_space.md). The sideways
-// speed is left in: it lowered the run clips' own figure (0.46 -> 0.33).
+// speed is not taken out: doing so too lowered the run clips' own figure (0.46 -> 0.38).
 //
 // The fit, per code dimension d over the library's n clips: least squares of c_d on the
 // centred regressors (forward - mean, turning - mean), each column scaled to unit spread

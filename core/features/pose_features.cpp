@@ -161,14 +161,8 @@ CanonicalMotion features_to_motion(const PoseFeatures& features, const Canonical
     m.num_frames = features.num_frames;
     m.fps = kCanonicalFps;
     m.positions = features_to_world(features);
-    m.mapping = like.mapping;
-    m.units = like.units;
-    m.source_fps = like.source_fps;
     // The poses are on the model's body as like's are: export undoes like's normalisation.
-    m.leg_scale = like.leg_scale;
-    m.floor_offset = like.floor_offset;
-    m.foot_pitch = like.foot_pitch;
-    m.proportions_applied = like.proportions_applied;
+    carry_rig_of(m, like);
     return m;
 }
 

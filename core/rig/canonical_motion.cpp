@@ -103,6 +103,16 @@ Result<CanonicalMotion> to_canonical(const Clip& clip, const MappingOverride* ov
     return out;
 }
 
+void carry_rig_of(CanonicalMotion& m, const CanonicalMotion& like) {
+    m.mapping = like.mapping;
+    m.units = like.units;
+    m.source_fps = like.source_fps;
+    m.leg_scale = like.leg_scale;
+    m.floor_offset = like.floor_offset;
+    m.foot_pitch = like.foot_pitch;
+    m.proportions_applied = like.proportions_applied;
+}
+
 CanonicalMotion mirror_left_right(const CanonicalMotion& m) {
     // The _L and _R joints sit at the same offsets in kCanonicalJoint (5..8 / 9..12 arms,
     // 13..16 / 17..20 legs).

@@ -64,6 +64,12 @@ Result<CanonicalMotion> to_source_body(const Clip& clip, const MappingOverride* 
 std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& skeleton, const Motion& motion, const JointMapping& mapping,
                                                     const UnitsAxes& units);
 
+// Copies like's rig conventions onto m: mapping, units, source frame rate and proportion
+// parameters (leg_scale, floor_offset, foot_pitch, proportions_applied), so an export of m
+// (core/style/rig_export.h) restores like's rig and body. m's positions, frame count and
+// fps stay its own.
+void carry_rig_of(CanonicalMotion& m, const CanonicalMotion& like);
+
 // The motion mirrored left to right: every world position's X negated and each _L joint
 // swapped with its _R twin (the canonical bones are symmetric, so the result is a motion of
 // the same body). A right turn becomes a left turn. Everything else is copied.

@@ -89,13 +89,7 @@ CanonicalMotion resample_positions(const CanonicalMotion& motion, int frames, do
     CanonicalMotion out;
     out.num_frames = std::max(frames, 0);
     out.fps = fps;
-    out.mapping = motion.mapping;
-    out.units = motion.units;
-    out.source_fps = motion.source_fps;
-    out.leg_scale = motion.leg_scale;
-    out.floor_offset = motion.floor_offset;
-    out.foot_pitch = motion.foot_pitch;
-    out.proportions_applied = motion.proportions_applied;
+    carry_rig_of(out, motion);
     out.positions.assign(static_cast<size_t>(out.num_frames) * kCanonicalJoints, Vector3d::Zero());
     if (motion.num_frames <= 0 || !(fps > 0) || !(motion.fps > 0)) return out;
     const double ratio = nominal_fps(motion.fps) / nominal_fps(fps);   // generated frames per output frame

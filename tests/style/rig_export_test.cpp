@@ -428,8 +428,8 @@ TEST_CASE("rig export: reproduction of real transfers on every rig, shipped mode
 // A Bandai walk written on the rig of the clip at `path` and read back through to_canonical.
 // C is made long enough for the whole walk by repeating its last frame (only its rig and
 // frame rate matter: every mapped joint is overwritten). The walk goes to the export as a
-// transfer onto C does: on the model's body, carrying C's mapping, units and proportion
-// parameters (features_to_motion).
+// transfer onto C does: on the model's body, carrying C's rig conventions (carry_rig_of, as
+// features_to_motion does).
 CanonicalMotion walk_through_rig(const CanonicalMotion& walk, const std::string& path) {
     Clip content = load(path);
     const double fps_c = fs::nominal_fps(content.motion.fps());
@@ -441,13 +441,7 @@ CanonicalMotion walk_through_rig(const CanonicalMotion& walk, const std::string&
         ++m.num_frames;
     }
     CanonicalMotion gen = walk;
-    const CanonicalMotion ccan = canonical(content);
-    gen.mapping = ccan.mapping;
-    gen.units = ccan.units;
-    gen.proportions_applied = ccan.proportions_applied;
-    gen.leg_scale = ccan.leg_scale;
-    gen.floor_offset = ccan.floor_offset;
-    gen.foot_pitch = ccan.foot_pitch;
+    fs::carry_rig_of(gen, canonical(content));
     auto out = fs::style::export_on_rig(gen, content);
     REQUIRE(out.ok());
     return canonical(reread(*out));

@@ -11,7 +11,9 @@
 //   judges trained on the real held-out locomotion clips, by default again for every pair
 //   without the pair's own S and C (--judges all: once, on all of them);
 //   every figure for the flow transfer (the transfer options as in `transfer`) and for the
-//   baselines content / style / match_mean_spread / match_mean on the same pairs;
+//   baselines content / style / match_mean_spread / match_mean on the same pairs, and the
+//   posture analogy on C and on the flow's output (match_analogy / flow_analogy), its prior
+//   fit on every clip of the training split (core/style/posture_prior.h);
 //   the style space: silhouette and CHI by style label of the held-out locomotion clips'
 //   style codes, beside those of their posture statistics (core/eval/style_space_scores.h).
 // --max-pairs N keeps at most N pairs of each group, drawn with --seed (which also seeds
@@ -24,9 +26,11 @@
 
 #include "core/common/rng.h"
 #include "core/common/thread_pool.h"
+#include "core/eval/frame_judge.h"
 #include "core/eval/judge.h"
 #include "core/eval/style_space_scores.h"
 #include "core/eval/transfer_eval.h"
+#include "core/features/clip_statistics.h"
 #include "core/features/dataset.h"
 #include "core/flow/model_file.h"
 #include "core/motion/bvh.h"
@@ -56,6 +60,8 @@ nlohmann::json summary_json(const eval::MethodSummary& s) {
             {"failed", s.failed},
             {"sra", s.sra},
             {"content_accuracy", s.content_accuracy},
+            {"sra_frames", s.sra_frames},
+            {"content_accuracy_frames", s.content_accuracy_frames},
             {"sc", s.sc},
             {"cc", s.cc},
             {"sliding", s.sliding},
@@ -132,6 +138,32 @@ int run_eval(const Options& o) {
     }
     if (nll_frames == 0) return fail("eval: no held-out clip of the data could be evaluated");
 
+    // The analogy methods' posture prior: the model's own (what transfer uses), or for a
+    // model without one every clip of the data's training split, whatever its content,
+    // unlabeled, cut as the held-out ones are.
+    const bool model_prior = !loaded->posture_prior.empty();
+    std::vector<std::vector<float>> prior_stats;
+    std::vector<style::RootMotion> prior_roots;
+    for (const auto& path : *files) {
+        if (model_prior || is_test_clip(path, test_fraction)) continue;
+        auto clip = read_bvh(path);
+        if (!clip) continue;
+        auto motion = to_canonical(*clip);
+        if (!motion) continue;
+        if (max_frames > 0 && motion->num_frames > max_frames) {
+            motion->num_frames = max_frames;
+            motion->positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
+        }
+        auto st = clip_statistics(compute_features(*motion));
+        if (!st) continue;
+        prior_stats.push_back(std::move(st).value());
+        prior_roots.push_back(style::root_motion(*motion));
+    }
+    auto prior = model_prior ? Result<style::PosturePrior>(loaded->posture_prior) : style::fit_posture_prior(prior_stats, prior_roots);
+    if (!prior) return fail("eval: the training split's " + prior.error().message);
+    const char* prior_from = model_prior ? "the model's (its training split, every content, no labels)"
+                                         : "the data's training split, every content, no labels";
+
     std::vector<int> judge_clips(clips.size());
     for (size_t i = 0; i < clips.size(); ++i) judge_clips[i] = static_cast<int>(i);
     std::vector<eval::EvalPair> same, across;
@@ -168,11 +200,19 @@ int run_eval(const Options& o) {
     eopt.transfer = topt;
     eopt.adapt = o.adapt.resolved();
     eopt.foot_lock = foot_lock;
+    eopt.posture_prior = &*prior;
     eopt.leave_pair_out = judges_s == "leave-pair-out";
     auto loo_style = eval::leave_one_out_accuracy(rows, styles, eopt.judge);
     if (!loo_style) return fail("eval: style judge: " + loo_style.error().message);
     auto loo_content = eval::leave_one_out_accuracy(rows, contents, eopt.judge);
     if (!loo_content) return fail("eval: content judge: " + loo_content.error().message);
+
+    std::vector<std::vector<float>> judge_poses;
+    for (const auto& c : clips) judge_poses.push_back(c.poses);
+    auto floo_style = eval::frame_judge_loo_accuracy(judge_poses, styles);
+    if (!floo_style) return fail("eval: frame style judge: " + floo_style.error().message);
+    auto floo_content = eval::frame_judge_loo_accuracy(judge_poses, contents);
+    if (!floo_content) return fail("eval: frame content judge: " + floo_content.error().message);
 
     auto space = eval::score_style_space(loaded->model, loaded->stats, clips);
     if (!space) return fail("eval: style space: " + space.error().str());
@@ -196,9 +236,13 @@ int run_eval(const Options& o) {
         j["transfer"] = {{"strength", strength}, {"latents", latents_s}, {"temperature", temperature},
                          {"zero_init", zero_init}, {"style_start", style_start}, {"foot_lock", foot_lock}, {"seed", seed},
                          {"adapt", o.adapt.to_json()}};
+        j["posture_prior"] = {{"clips", prior->clips}, {"from", prior_from}};
         j["judges"] = {{"training", judges_s}, {"clips", clips.size()}, {"styles", style_set},
                        {"style_loo_accuracy", *loo_style}, {"content_loo_accuracy", *loo_content},
-                       {"features", "per-clip mean, std, mean |frame-to-frame change| of the 63 facing-frame coordinates"}};
+                       {"features", "per-clip mean, std, mean |frame-to-frame change| of the 63 facing-frame coordinates"},
+                       {"frames", {{"style_loo_accuracy", *floo_style}, {"content_loo_accuracy", *floo_content},
+                                   {"features", "a vote of the clip's frames, each labelled as its nearest real frame (standardized "
+                                                "facing-frame coordinates, every 2nd frame of the judge clips)"}}}};
         j["style_space"] = {{"clips", space->clips}, {"styles", space->styles},
                             {"code", "style code (embed): mean and std of the neutral-context latents, root motion taken out "
                                      "over these clips (the map's, core/style/style_space.h)"},
@@ -219,6 +263,7 @@ int run_eval(const Options& o) {
                 const auto& o = r.methods[static_cast<size_t>(m)];
                 p["methods"][eval::kMethodNames[static_cast<size_t>(m)]] = {
                     {"style_judged", o.style_judged}, {"content_judged", o.content_judged}, {"sc", o.sc}, {"cc", o.cc},
+                    {"style_judged_frames", o.style_judged_frames}, {"content_judged_frames", o.content_judged_frames},
                     {"sliding", o.sliding}, {"jitter", o.jitter}, {"nll_per_dim", o.nll}};
                 if (o.failed) {
                     p["methods"][eval::kMethodNames[static_cast<size_t>(m)]]["failed"] = true;
@@ -235,15 +280,18 @@ int run_eval(const Options& o) {
                     loaded->model.config().name.c_str(), nll_sum / static_cast<double>(nll_frames), nll_frames);
         std::printf("judges: %zu real held-out clips, leave-one-out accuracy style %.3f, content %.3f (%s)\n", clips.size(),
                     *loo_style, *loo_content, judges_s.c_str());
+        std::printf("frame-vote judges (nearest real frames): leave-one-out accuracy style %.3f, content %.3f\n", *floo_style, *floo_content);
+        std::printf("posture prior of the analogy methods: %lld clips, %s\n", static_cast<long long>(prior->clips), prior_from);
         std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f (root motion left in: %.3f, %.2f); "
                     "posture statistics silhouette %.3f CHI %.2f\n",
                     space->clips, space->styles, space->silhouette, space->chi, space->raw_silhouette, space->raw_chi,
                     space->statistics_silhouette, space->statistics_chi);
-        std::printf("%-7s %-18s %5s %6s %6s %6s %6s %8s %8s %8s\n", "group", "method", "pairs", "SRA", "cont", "SC", "CC",
-                    "slide/C", "jitter/C", "NLL");
+        std::printf("%-7s %-18s %5s %6s %6s %7s %7s %6s %6s %8s %8s %8s\n", "group", "method", "pairs", "SRA", "cont", "SRA-fr",
+                    "cont-fr", "SC", "CC", "slide/C", "jitter/C", "NLL");
         for (const auto& s : summary)
-            std::printf("%-7s %-18s %5d %6.3f %6.3f %6.3f %6.3f %8.3f %8.3f %8.4f\n", s.group.c_str(), s.method.c_str(), s.pairs,
-                        s.sra, s.content_accuracy, s.sc, s.cc, s.sliding_ratio, s.jitter_ratio, s.nll);
+            std::printf("%-7s %-18s %5d %6.3f %6.3f %7.3f %7.3f %6.3f %6.3f %8.3f %8.3f %8.4f\n", s.group.c_str(), s.method.c_str(),
+                        s.pairs, s.sra, s.content_accuracy, s.sra_frames, s.content_accuracy_frames, s.sc, s.cc, s.sliding_ratio,
+                        s.jitter_ratio, s.nll);
         for (const auto& s : summary)
             if (s.failed > 0 && s.group == "all") std::printf("%s: %d of %d outputs failed (counted as misses)\n", s.method.c_str(), s.failed, s.pairs);
         std::printf("(%.1f s)\n", secs);

@@ -14,6 +14,7 @@
 #include "app/cli/command.h"
 #include "app/cli/mpi_communicator.h"
 #include "core/common/thread_pool.h"
+#include "core/style/posture_prior.h"
 #include "core/train/data_source.h"
 #include "core/train/trainer.h"
 
@@ -108,6 +109,13 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
             std::fprintf(stderr, "  skipped %s\n", data->skipped[i].c_str());
     }
     opt.note = train::training_note("flowstyle-cli", config_name, o.context, data_paths);
+    // The posture prior of the training split, stored with the weights (the transfer's
+    // posture analogy reads it). A library too small for it trains without one.
+    if (auto prior = style::fit_posture_prior(*data)) {
+        opt.posture_prior = std::move(prior).value();
+    } else if (!quiet) {
+        std::fprintf(stderr, "note: no posture prior stored (%s)\n", prior.error().message.c_str());
+    }
 
     // Model and trainer.
     ThreadPool pool(threads);

@@ -3,6 +3,7 @@
 //                        [--seed N] [--temperature T] [--style-start W] [--zero-init] [--random-style]
 //                        [--canonical [--keep-30fps]] [--threads N] [--precision fp32|bf16] [--json]
 //                        [--adapt-steps N] [--adapt-batch B] [--adapt-lr R] [--adapt-tensors all|biases] [--adapt-mirror]
+//                        [--analogy auto|on|off]
 // Style transfer (core/style/style_transfer.h): the style clip's latents drive the
 // content clip's synthesis; the result is written on the content clip's own rig, feet
 // planted (core/style/rig_export.h), or with --canonical as a 21-joint BVH in the
@@ -15,6 +16,9 @@
 // By default each style clip first fine-tunes a copy of the model (core/style/
 // style_adaptation.h; blends and --strength then act in weight space, combine_adaptations);
 // --adapt-steps 0 turns that off.
+// Then the posture analogy (core/style/posture_prior.h) gives the synthesis the style clips'
+// posture statistics against the model's posture prior, at --strength: --analogy auto (the
+// default) applies it when the model file has a prior, on requires one, off skips it.
 // --precision bf16 synthesizes with bf16 weights (core/flow/synthesis_options.h; wen2021
 // models on AVX512_BF16 CPUs, refused elsewhere); the model file is not changed.
 #include "app/cli/command.h"
@@ -26,6 +30,7 @@
 #include "core/motion/bvh.h"
 #include "core/rig/canonical_motion.h"
 #include "core/style/canonical_export.h"
+#include "core/style/posture_prior.h"
 #include "core/style/rig_export.h"
 #include "core/style/style_transfer.h"
 
@@ -44,6 +49,7 @@ namespace {
 
 struct Options {
     std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence", precision = "fp32";
+    std::string analogy = "auto";
     std::vector<std::string> style_args;
     // Defaults: the model adapted to the style clip (kRecommendedAdaptSteps), C's own start
     // and temperature kRecommendedTemperature (0.7) measured best for style and content recognition on held-out
@@ -166,6 +172,17 @@ int run_transfer(const Options& o) {
     if (adapted) opt.content_model = &loaded->model;   // C's own latents under its own style
     auto result = style::synthesize_content(synthesis_model, loaded->stats, enc, *content, opt);
     if (!result) return fail(in_file(result.error(), content_path).str());
+    // The posture analogy, measured best with the adapted synthesis (bench/results/posture-analogy.md).
+    const bool analogy = !random_style && (o.analogy == "on" || (o.analogy == "auto" && !loaded->posture_prior.empty()));
+    if (analogy) {
+        auto prior = style::posture_prior_of(*loaded, model_path);
+        if (!prior) return fail(prior.error().str());
+        std::vector<const CanonicalMotion*> styles;
+        for (const auto& c : style_clips) styles.push_back(&c);
+        auto moved = style::posture_analogy(result->motion, styles, style_weights, *prior, static_cast<float>(strength));
+        if (!moved) return fail(in_file(moved.error(), content_path).str());
+        result->motion = std::move(moved).value();
+    }
     const style::ExportOptions eopt = style::export_options_for(*content, !keep30);
     Clip out_clip;
     if (canonical) {
@@ -200,6 +217,7 @@ int run_transfer(const Options& o) {
         j["style_log_p_per_dim"] = -enc.nll_per_dim;
         j["cycled"] = result->cycled;
         j["zero_init"] = zero_init;
+        j["posture_analogy"] = analogy;
         j["style_start"] = opt.style_start;
         j["temperature"] = temperature;
         j["content_frames"] = content->num_frames;
@@ -253,6 +271,10 @@ void declare_transfer(CLI::App& app, Options& o) {
     app.add_flag("--zero-init", o.zero_init, "start from zero poses, not C's first frames");
     app.add_option("--style-start", o.style_start, "W: start from W x S's first poses + (1 - W) x C's (or zero's)")
         ->check(number_in(0, 1))->capture_default_str();
+    app.add_option("--analogy", o.analogy,
+                   "the posture analogy at --strength (the style clips' posture against the model's prior): auto = when the "
+                   "model has a prior, on, off")
+        ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
     app.add_flag("--canonical", o.canonical, "write the 21-joint canonical skeleton, not the content's rig");
     app.add_flag("--keep-30fps", o.keep30, "with --canonical: keep the model's 30 fps");
     add_adapt_options(app, o.adapt);

@@ -1,6 +1,7 @@
 #include "app/gui/synthesis.h"
 
 #include "core/style/canonical_export.h"
+#include "core/style/posture_prior.h"
 #include "core/style/rig_export.h"
 
 #include <algorithm>
@@ -202,6 +203,22 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
     if (!r) return r.error().cancelled() ? r.error() : file_error(request.content_name, r.error().message);
     SynthOutput out;
     out.result = std::move(r).value();
+    // The posture analogy on the whole result (the partial frames shown while synthesizing
+    // are the flow's alone).
+    out.posture_analogy = request.posture_analogy && !model.posture_prior.empty();
+    if (out.posture_analogy) {
+        std::vector<std::shared_ptr<const CanonicalMotion>> keep;
+        std::vector<const CanonicalMotion*> styles;
+        for (const StyleSource& src : request.styles) {
+            auto motion = motion_of(src);
+            if (!motion) return motion.error();
+            keep.push_back(*motion);
+            styles.push_back(keep.back().get());
+        }
+        auto moved = style::posture_analogy(out.result.motion, styles, weights, model.posture_prior, request.strength);
+        if (!moved) return file_error(request.content_name, moved.error().message);
+        out.result.motion = std::move(moved).value();
+    }
     out.content = request.content;
     out.content_clip = request.content_clip;
     out.style_latent_frames = blended->frames;

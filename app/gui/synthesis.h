@@ -57,6 +57,9 @@ struct SynthRequest {
     // Adaptation to each style clip (steps 0: off). Adapted models are cached per clip and
     // these options; blends and strength combine them in weight space (combine_adaptations).
     style::AdaptOptions adapt;
+    // The posture analogy (core/style/posture_prior.h) at `strength` after synthesis, when
+    // the model carries a posture prior (as flowstyle-cli transfer's --analogy auto).
+    bool posture_analogy = true;
     std::chrono::steady_clock::time_point edit_time = std::chrono::steady_clock::now();   // the edit that asked (stats)
 };
 
@@ -73,6 +76,7 @@ struct SynthOutput {
     float strength = 1.0f;
     float style_start = 1.0f;
     int adapt_steps = 0;                               // the adaptation's steps (0: none)
+    bool posture_analogy = false;                      // applied (asked for, and the model has a prior)
     double adapt_seconds = 0;                          // of which fine-tuning (0 when every clip was cached)
     int styles_blended = 1;                            // clips in the style blend
     double seconds = 0;                                // encode + synthesize, wall clock

@@ -17,6 +17,8 @@ NAMES = {
     "style": "baseline: the style clip itself",
     "match_mean": "baseline: mean matching",
     "match_mean_spread": "baseline: mean + spread matching",
+    "match_analogy": "posture analogy on C (neutral renditions)",
+    "flow_analogy": "flow, then the posture analogy",
 }
 
 
@@ -26,11 +28,15 @@ def summary_rows(d):
 
 def print_rows(tag, d):
     r = summary_rows(d)
-    for m in ("flow", "match_mean", "match_mean_spread"):
+    for m in ("flow", "match_mean", "match_mean_spread", "match_analogy", "flow_analogy"):
+        if (m, "same") not in r:   # reports from before the analogy
+            continue
         a, b = r[(m, "same")], r[(m, "across")]
         print(f"| {tag} | {m} | {a['sra']:.2f} | {b['sra']:.2f} | {a['content_accuracy']:.2f} | {b['content_accuracy']:.2f} "
               f"| {a['sliding_ratio']:.2f} / {b['sliding_ratio']:.2f} | {a['jitter_ratio']:.2f} / {b['jitter_ratio']:.2f} "
-              f"| {r[(m, 'all')]['nll_per_dim']:.2f} |")
+              f"| {r[(m, 'all')]['nll_per_dim']:.2f} |"
+              + (f" frames: {a['sra_frames']:.2f} / {b['sra_frames']:.2f} / {a['content_accuracy_frames']:.2f} / {b['content_accuracy_frames']:.2f}"
+                 if "sra_frames" in a else ""))
 
 
 def main():
@@ -56,6 +62,8 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     rows = summary_rows(d)
     for m in NAMES:
+        if (m, "same") not in rows:
+            continue
         for g in ("same", "across"):
             s = rows[(m, g)]
             name = NAMES[m] or label

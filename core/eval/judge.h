@@ -1,5 +1,5 @@
 // A judge: a classifier of clips by label (style or content) from their posture statistics
-// (core/eval/clip_statistics.h), multinomial logistic regression on standardized
+// (core/features/clip_statistics.h), multinomial logistic regression on standardized
 // statistics (core/analysis/logistic_regression.h). Trained only on real clips: it judges
 // outputs, so it must never see outputs nor the flow's latents.
 #pragma once

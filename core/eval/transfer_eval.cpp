@@ -1,9 +1,10 @@
 #include "core/eval/transfer_eval.h"
 
-#include "core/eval/clip_statistics.h"
+#include "core/eval/frame_judge.h"
 #include "core/eval/jitter.h"
 #include "core/eval/judge.h"
 #include "core/eval/posture_matching.h"
+#include "core/features/clip_statistics.h"
 #include "core/style/foot_lock.h"
 
 #include <map>
@@ -13,15 +14,18 @@ namespace {
 
 struct Figures {
     std::vector<float> statistics;
+    std::vector<float> poses;
     double sliding = 0, jitter = 0, nll = 0;
 };
 
 Result<Figures> figures_of(const flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& m,
                            const ContactThresholds& contact) {
     Figures f;
-    auto s = clip_statistics(compute_features(m));
+    PoseFeatures pf = compute_features(m);
+    auto s = clip_statistics(pf);
     if (!s) return s.error();
     f.statistics = std::move(s).value();
+    f.poses = std::move(pf.poses);
     auto sl = toe_sliding(m, contact);
     if (!sl) return sl.error();
     f.sliding = sl->sliding;
@@ -34,8 +38,22 @@ Result<Figures> figures_of(const flow::FlowModel& model, const Standardization& 
     return f;
 }
 
-OutputFigures judged(const Figures& f, const Judge& style_judge, const Judge& content_judge, const EvalClip& c, const EvalClip& s) {
+// The frame-vote judges of a pair: one frame judge over the judge clips, their labels, and
+// the clips left out for this pair.
+struct FrameJudges {
+    const FrameJudge* judge = nullptr;
+    const std::vector<std::string>* styles = nullptr;
+    const std::vector<std::string>* contents = nullptr;
+    std::vector<int> excluded;
+};
+
+OutputFigures judged(const Figures& f, const Judge& style_judge, const Judge& content_judge, const FrameJudges& fj,
+                     const EvalClip& c, const EvalClip& s) {
     OutputFigures o;
+    o.style_judged_frames = fj.judge->predict(f.poses, *fj.styles, fj.excluded);
+    o.content_judged_frames = fj.judge->predict(f.poses, *fj.contents, fj.excluded);
+    o.style_ok_frames = o.style_judged_frames == s.label.style;
+    o.content_ok_frames = o.content_judged_frames == c.label.content;
     o.style_judged = style_judge.predict(f.statistics);
     o.content_judged = content_judge.predict(f.statistics);
     o.style_ok = o.style_judged == s.label.style;
@@ -48,21 +66,34 @@ OutputFigures judged(const Figures& f, const Judge& style_judge, const Judge& co
     return o;
 }
 
-// The flow's transfer for one pair, its feet locked if asked, measured.
-Result<Figures> flow_figures(const flow::FlowModel& model, const flow::FlowModel& synthesis_model, const Standardization& stats,
-                             const style::StyleEncoding& enc, const EvalClip& c, const EvalOptions& opt) {
+// The flow's transfer for one pair (its feet not yet locked).
+Result<CanonicalMotion> flow_output(const flow::FlowModel& model, const flow::FlowModel& synthesis_model, const Standardization& stats,
+                                    const style::StyleEncoding& enc, const EvalClip& c, const EvalOptions& opt) {
     style::TransferOptions topt = opt.transfer;
     if (&synthesis_model != &model) topt.content_model = &model;   // C's own latents under its own style
     auto out = style::synthesize_content(synthesis_model, stats, enc, c.motion, topt);
     if (!out) return out.error();
+    return std::move(out->motion);
+}
+
+// An output's feet locked on C's floor when the options ask, measured.
+Result<Figures> locked_figures(const flow::FlowModel& model, const Standardization& stats, CanonicalMotion m, const EvalClip& c,
+                               const EvalOptions& opt) {
     if (opt.foot_lock) {
         auto floor = style::foot_floor(c.motion);
         if (!floor) return floor.error();
-        auto locked = style::lock_feet(out->motion, *floor);
+        auto locked = style::lock_feet(m, *floor);
         if (!locked) return make_error("foot lock: " + locked.error().message);
-        out->motion = std::move(locked->motion);
+        m = std::move(locked->motion);
     }
-    return figures_of(model, stats, out->motion, opt.contact);
+    return figures_of(model, stats, m, opt.contact);
+}
+
+OutputFigures failed_output(const EvalClip& c, const EvalClip& s, const Error& e) {
+    OutputFigures o;
+    o.failed = true;
+    o.failure = c.path + " with style " + s.path + ": " + e.message;
+    return o;
 }
 
 }  // namespace
@@ -76,6 +107,7 @@ Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardizatio
     c.label = parse_label(path);
     c.motion = std::move(motion);
     c.statistics = std::move(f->statistics);
+    c.poses = std::move(f->poses);
     c.sliding = f->sliding;
     c.jitter = f->jitter;
     c.nll = f->nll;
@@ -85,6 +117,7 @@ Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardizatio
 Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, const Standardization& stats,
                                                const std::vector<EvalClip>& clips, const std::vector<int>& judge_clips,
                                                const std::vector<EvalPair>& pairs, const EvalOptions& opt) {
+    if (!opt.posture_prior) return make_error("evaluate_pairs: no posture prior for the analogy methods");
     const int nc = static_cast<int>(clips.size());
     for (int j : judge_clips)
         if (j < 0 || j >= nc) return make_error("evaluate_pairs: judge clip index " + std::to_string(j) + " out of range");
@@ -113,6 +146,16 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         if (!fixed) return fixed.error();
     }
 
+    std::vector<std::vector<float>> judge_poses;
+    std::vector<std::string> judge_styles, judge_contents;
+    for (int j : judge_clips) {
+        judge_poses.push_back(clips[static_cast<size_t>(j)].poses);
+        judge_styles.push_back(clips[static_cast<size_t>(j)].label.style);
+        judge_contents.push_back(clips[static_cast<size_t>(j)].label.content);
+    }
+    auto frame_judge = build_frame_judge(judge_poses);
+    if (!frame_judge) return frame_judge.error();
+
     // Per style clip, once: the model its transfers run on (adapted to it, or the given
     // one) and its encoding under that model.
     std::map<int, flow::FlowModel> adapted;
@@ -127,6 +170,10 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         if (!judges) return judges.error();
         const Judge& sj = judges->first;
         const Judge& cj = judges->second;
+        FrameJudges fj{&*frame_judge, &judge_styles, &judge_contents, {}};
+        if (opt.leave_pair_out)
+            for (size_t k = 0; k < judge_clips.size(); ++k)
+                if (judge_clips[k] == p.content || judge_clips[k] == p.style) fj.excluded.push_back(static_cast<int>(k));
 
         const flow::FlowModel* synthesis_model = &model;
         if (opt.adapt.active()) {
@@ -151,22 +198,37 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         PairResult r;
         r.pair = p;
         r.same_content = c.label.content == s.label.content;
-        auto flow_f = flow_figures(model, *synthesis_model, stats, enc_it->second, c, opt);
-        if (!flow_f && flow_f.error().cancelled()) return flow_f.error();
-        if (flow_f) {
-            r.methods[kFlow] = judged(*flow_f, sj, cj, c, s);
+        auto flow_m = flow_output(model, *synthesis_model, stats, enc_it->second, c, opt);
+        if (!flow_m && flow_m.error().cancelled()) return flow_m.error();
+        if (flow_m) {
+            auto f = locked_figures(model, stats, *flow_m, c, opt);
+            r.methods[kFlow] = f ? judged(*f, sj, cj, fj, c, s) : failed_output(c, s, f.error());
+            auto a = style::posture_analogy(*flow_m, s.motion, *opt.posture_prior);
+            if (a) {
+                auto fa = locked_figures(model, stats, std::move(a).value(), c, opt);
+                r.methods[kFlowAnalogy] = fa ? judged(*fa, sj, cj, fj, c, s) : failed_output(c, s, fa.error());
+            } else {
+                r.methods[kFlowAnalogy] = failed_output(c, s, a.error());
+            }
         } else {
-            r.methods[kFlow].failed = true;
-            r.methods[kFlow].failure = c.path + " with style " + s.path + ": " + flow_f.error().message;
+            r.methods[kFlow] = failed_output(c, s, flow_m.error());
+            r.methods[kFlowAnalogy] = failed_output(c, s, flow_m.error());
         }
-        r.methods[kContent] = judged({c.statistics, c.sliding, c.jitter, c.nll}, sj, cj, c, s);
-        r.methods[kStyle] = judged({s.statistics, s.sliding, s.jitter, s.nll}, sj, cj, c, s);
+        r.methods[kContent] = judged({c.statistics, c.poses, c.sliding, c.jitter, c.nll}, sj, cj, fj, c, s);
+        r.methods[kStyle] = judged({s.statistics, s.poses, s.sliding, s.jitter, s.nll}, sj, cj, fj, c, s);
         for (auto [method, mode] : {std::pair{kMatchMeanSpread, PostureMatch::mean_and_spread}, std::pair{kMatchMean, PostureMatch::mean_only}}) {
             auto m = match_posture_statistics(c.motion, s.motion, mode);
             if (!m) return in_file(m.error(), c.path);
             auto f = figures_of(model, stats, *m, opt.contact);
             if (!f) return in_file(f.error(), c.path);
-            r.methods[method] = judged(*f, sj, cj, c, s);
+            r.methods[method] = judged(*f, sj, cj, fj, c, s);
+        }
+        {
+            auto m = style::posture_analogy(c.motion, s.motion, *opt.posture_prior);
+            if (!m) return in_file(m.error(), c.path);
+            auto f = locked_figures(model, stats, std::move(m).value(), c, opt);
+            if (!f) return in_file(f.error(), c.path);
+            r.methods[kMatchAnalogy] = judged(*f, sj, cj, fj, c, s);
         }
         out.push_back(std::move(r));
         if (opt.progress) opt.progress(static_cast<int>(pi + 1), static_cast<int>(pairs.size()));
@@ -189,6 +251,8 @@ std::vector<MethodSummary> summarize(const std::vector<PairResult>& results, con
                 ++s.pairs;
                 s.sra += o.style_ok;
                 s.content_accuracy += o.content_ok;
+                s.sra_frames += o.style_ok_frames;
+                s.content_accuracy_frames += o.content_ok_frames;
                 s.sc += o.sc;
                 s.cc += o.cc;
                 if (o.failed) {
@@ -202,7 +266,7 @@ std::vector<MethodSummary> summarize(const std::vector<PairResult>& results, con
                 s.nll += o.nll;
             }
             if (s.pairs > 0) {
-                for (double* v : {&s.sra, &s.content_accuracy, &s.sc, &s.cc}) *v /= s.pairs;
+                for (double* v : {&s.sra, &s.content_accuracy, &s.sra_frames, &s.content_accuracy_frames, &s.sc, &s.cc}) *v /= s.pairs;
             }
             if (s.pairs > s.failed) {
                 for (double* v : {&s.sliding, &s.content_sliding, &s.jitter, &s.content_jitter, &s.nll}) *v /= s.pairs - s.failed;

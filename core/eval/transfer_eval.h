@@ -8,11 +8,18 @@
 //   content           C unchanged;
 //   style             S itself (what a judge says of the real style clip);
 //   match_mean_spread posture statistics matching (core/eval/posture_matching.h);
-//   match_mean        the same, mean only.
+//   match_mean        the same, mean only;
+//   match_analogy     C moved by the posture analogy (core/style/posture_prior.h) with
+//                     EvalOptions::posture_prior, its feet then locked as the flow's are;
+//   flow_analogy      the flow's output (before its feet are locked) moved likewise, then
+//                     its feet locked as the flow's are.
 // Per output, against the pair:
 //   style_ok / content_ok  the style judge names S's style / the content judge names C's
 //                          content (judges: core/eval/judge.h, trained on the real judge
 //                          clips, by default without the pair's own S and C);
+//   *_frames               the same by the frame-vote judges (core/eval/frame_judge.h: the
+//                          nearest real frames, the same clips left out), which read poses,
+//                          not statistics;
 //   sc / cc                the judges' probabilities of S's style / C's content: the soft
 //                          versions of the two, our reading of Wen et al. 2021's Table 2
 //                          "style consistency" and "content consistency" (the paper's
@@ -27,6 +34,7 @@
 #include "core/features/dataset.h"
 #include "core/flow/model_file.h"
 #include "core/rig/canonical_motion.h"
+#include "core/style/posture_prior.h"
 #include "core/style/style_adaptation.h"
 #include "core/style/style_transfer.h"
 
@@ -37,8 +45,9 @@
 
 namespace fs::eval {
 
-enum Method : int { kFlow, kContent, kStyle, kMatchMeanSpread, kMatchMean, kMethods };
-constexpr std::array<const char*, kMethods> kMethodNames = {"flow", "content", "style", "match_mean_spread", "match_mean"};
+enum Method : int { kFlow, kContent, kStyle, kMatchMeanSpread, kMatchMean, kMatchAnalogy, kFlowAnalogy, kMethods };
+constexpr std::array<const char*, kMethods> kMethodNames = {"flow",       "content",       "style",       "match_mean_spread",
+                                                            "match_mean", "match_analogy", "flow_analogy"};
 
 // A real clip with what the figures need of it, computed once (prepare_clip).
 struct EvalClip {
@@ -46,6 +55,7 @@ struct EvalClip {
     ClipLabel label;
     CanonicalMotion motion;
     std::vector<float> statistics;   // clip_statistics of its facing-frame coordinates
+    std::vector<float> poses;        // its facing-frame coordinates, frames x 63 (the frame judge's)
     double sliding = 0, jitter = 0, nll = 0;
 };
 
@@ -63,9 +73,11 @@ struct OutputFigures {
     bool failed = false;
     std::string failure;
     bool style_ok = false, content_ok = false;
+    bool style_ok_frames = false, content_ok_frames = false;   // by the frame-vote judges
     double sc = 0, cc = 0;
     double sliding = 0, jitter = 0, nll = 0;
     std::string style_judged, content_judged;
+    std::string style_judged_frames, content_judged_frames;
 };
 
 struct PairResult {
@@ -84,6 +96,9 @@ struct EvalOptions {
     // The flow's output with its feet planted (style::lock_feet on C's floor), as the
     // export on the content's rig writes it; false measures the raw synthesis.
     bool foot_lock = false;
+    // The library prior of the analogy methods (fit on clips that are not the pairs': the
+    // CLI fits it on the data's training split). Required.
+    const style::PosturePrior* posture_prior = nullptr;
     bool leave_pair_out = true;   // judges trained without the pair's S and C
     ContactThresholds contact;
     analysis::LogisticRegressionOptions judge;
@@ -91,7 +106,7 @@ struct EvalOptions {
 };
 
 // `judge_clips`: indices of the clips the judges learn from (real clips only). Fails when
-// an index is out of range or a judge cannot be trained (fewer than 2 labels left). A
+// the options have no posture prior, an index is out of range or a judge cannot be trained (fewer than 2 labels left). A
 // transfer that fails is a failed output (OutputFigures::failed, naming the pair's files),
 // not an error: a model that diverges on some pairs is measured, not refused. Cancellation
 // (EvalOptions::transfer.cancel) is an error.
@@ -108,6 +123,7 @@ struct MethodSummary {
     int pairs = 0;
     int failed = 0;   // outputs that failed (counted in pairs, as misses)
     double sra = 0, content_accuracy = 0, sc = 0, cc = 0;
+    double sra_frames = 0, content_accuracy_frames = 0;   // by the frame-vote judges
     double sliding = 0, content_sliding = 0, sliding_ratio = 0;
     double jitter = 0, content_jitter = 0, jitter_ratio = 0;
     double nll = 0;

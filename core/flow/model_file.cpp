@@ -132,6 +132,8 @@ std::string encode_model_file(const ModelFileContents& c) {
     w.u64(c.meta.seed);
     w.f64(c.meta.train_seconds);
     w.str(c.meta.note);
+    w.f32vec(c.posture_prior.weights);
+    w.i64(c.posture_prior.clips);
     w.u32(static_cast<uint32_t>(c.tensors.size()));
     for (const auto& t : c.tensors) {
         w.str(t.name);
@@ -204,6 +206,10 @@ Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::s
     c.meta.seed = r.u64("seed");
     c.meta.train_seconds = r.f64("training seconds");
     c.meta.note = r.str("note");
+    if (version >= 3) {
+        c.posture_prior.weights = r.f32vec("posture prior", kPosturePriorValues);
+        c.posture_prior.clips = r.i64("posture prior clips");
+    }
     uint32_t count = r.u32("tensor count");
     if (r.ok() && count > 1000000) r.fail("tensor count " + std::to_string(count) + " is implausible");
     std::unordered_set<std::string> seen;
@@ -233,8 +239,9 @@ Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::s
     return c;
 }
 
-ModelFileContents contents_of(FlowModel& model, const Standardization& stats, const TrainingMeta& meta) {
+ModelFileContents contents_of(FlowModel& model, const Standardization& stats, const TrainingMeta& meta, const PosturePrior& prior) {
     ModelFileContents c;
+    c.posture_prior = prior;
     c.config = model.config().to_json();
     c.stats = stats;
     c.skeleton = SkeletonDesc::canonical();
@@ -258,6 +265,14 @@ Result<LoadedModel> model_from_contents(const ModelFileContents& c, const std::s
     for (size_t k = 0; k < c.skeleton.offsets.size(); ++k)
         if (!std::isfinite(c.skeleton.offsets[k]) || std::abs(c.skeleton.offsets[k]) > 10.0)
             return file_error(path, "the model's body: offset of joint '" + c.skeleton.names[k / 3] + "' is not a finite length under 10 m");
+    const PosturePrior& prior = c.posture_prior;
+    if (!prior.empty() && prior.weights.size() != kPosturePriorValues)
+        return file_error(path, "the model's posture prior has " + std::to_string(prior.weights.size()) + " values, expected " +
+                                    std::to_string(kPosturePriorValues) + " or none");
+    for (float v : prior.weights)
+        if (!std::isfinite(v)) return file_error(path, "the model's posture prior holds a non-finite value");
+    if (!prior.empty() && prior.clips < 1)
+        return file_error(path, "the model's posture prior was fit on " + std::to_string(prior.clips) + " clips");
     auto model = FlowModel::create(*config, 0);
     if (!model) return file_error(path, "cannot build the model the file describes: " + model.error().str());
     std::unordered_set<std::string> filled;
@@ -280,15 +295,16 @@ Result<LoadedModel> model_from_contents(const ModelFileContents& c, const std::s
     for (Parameter* p : model->parameters())
         if (!filled.count(p->name)) return file_error(path, "tensor '" + p->name + "' is missing from the model file");
     model->parameters_changed();
-    return LoadedModel{std::move(*model), c.stats, c.meta, c.skeleton};
+    return LoadedModel{std::move(*model), c.stats, c.meta, c.skeleton, c.posture_prior};
 }
 
-Status save_model(const std::string& path, FlowModel& model, const Standardization& stats, const TrainingMeta& meta) {
+Status save_model(const std::string& path, FlowModel& model, const Standardization& stats, const TrainingMeta& meta,
+                  const PosturePrior& prior) {
     if (auto st = stats.validate(path); !st) return st.error();
     for (Parameter* p : model.parameters())
         for (float v : p->value)
             if (!std::isfinite(v)) return file_error(path, "refusing to save: parameter '" + p->name + "' is not finite");
-    return write_file_atomic(path, encode_model_file(contents_of(model, stats, meta)));
+    return write_file_atomic(path, encode_model_file(contents_of(model, stats, meta, prior)));
 }
 
 Result<LoadedModel> load_model(const std::string& path) {

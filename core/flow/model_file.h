@@ -12,6 +12,9 @@
 //            Version 1 files do not have it: they were all trained on the Bandai body.
 //   meta     i64 steps, f64 epochs, f64 heldout_nll_per_dim (NaN = not measured),
 //            i64 heldout_frames, u64 seed, f64 train_seconds, str note
+//   prior    (version >= 3) the posture prior of the training library
+//            (core/style/posture_prior.h): f32vec weights (0 values: none, or
+//            kPosturePriorValues), i64 clips it was fit on. Older files have none.
 //   u32      tensors; per tensor: str name, u8 trainable, u32 ndim, i64 dims[ndim],
 //            u64 count, f32 values[count]                  (FlowModel::parameters() order)
 //   u64      FNV-1a 64 of every byte before it
@@ -40,8 +43,17 @@
 namespace fs::flow {
 
 constexpr char kModelFileMagic[8] = {'F', 'S', 'M', 'O', 'D', 'E', 'L', '\0'};
-constexpr uint32_t kModelFileVersion = 2;
-constexpr uint32_t kOldestModelFileVersion = 1;   // still read: gets the Bandai body
+constexpr uint32_t kModelFileVersion = 3;
+constexpr uint32_t kOldestModelFileVersion = 1;   // still read: gets the Bandai body (1) and no posture prior (1, 2)
+// style::kPosturePriorTerms x style::kPosturePriorStats (5 x 126; fs_flow does not see core/style).
+constexpr size_t kPosturePriorValues = 5 * 126;
+
+// The posture prior of a training library (what it is: core/style/posture_prior.h).
+struct PosturePrior {
+    std::vector<float> weights;   // empty (none) or kPosturePriorValues: terms x statistics, row-major (metres)
+    int64_t clips = 0;            // the library it was fit on
+    bool empty() const { return weights.empty(); }
+};
 
 struct TrainingMeta {
     int64_t steps = 0;                 // optimiser steps taken
@@ -76,6 +88,7 @@ struct ModelFileContents {
     Standardization stats;   // of the features the model was trained on
     SkeletonDesc skeleton;
     TrainingMeta meta;
+    PosturePrior posture_prior;
     std::vector<NamedTensor> tensors;
 };
 
@@ -84,13 +97,15 @@ std::string encode_model_file(const ModelFileContents& contents);
 Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::string& path);
 
 // Snapshot of a model's parameters (values, shapes, names, buffers included).
-ModelFileContents contents_of(FlowModel& model, const Standardization& stats, const TrainingMeta& meta);
+ModelFileContents contents_of(FlowModel& model, const Standardization& stats, const TrainingMeta& meta,
+                              const PosturePrior& prior = {});
 
 struct LoadedModel {
     FlowModel model;
     Standardization stats;   // of the features the model was trained on
     TrainingMeta meta;
     SkeletonDesc skeleton;             // what the model was trained on (pass its body to to_canonical)
+    PosturePrior posture_prior;        // empty when the file has none
 };
 
 // Builds the model the configuration describes and copies every tensor into it; each
@@ -101,7 +116,7 @@ Result<LoadedModel> model_from_contents(const ModelFileContents& contents, const
 
 // Written atomically (fs::write_file_atomic).
 Status save_model(const std::string& path, FlowModel& model, const Standardization& stats,
-                  const TrainingMeta& meta);
+                  const TrainingMeta& meta, const PosturePrior& prior = {});
 Result<LoadedModel> load_model(const std::string& path);   // errors name `path`
 
 // Little-endian byte writer / bounds-checked reader, shared with core/train/checkpoint.

@@ -11,18 +11,22 @@
 
 namespace fs::style {
 
-RootMotion root_motion(const CanonicalMotion& clip) {
+RootMotion root_motion(const float* controls, int frames) {
     RootMotion r;
-    const PoseFeatures f = compute_features(clip);
-    if (f.num_frames < 2) return r;
+    if (frames < 2) return r;
     // control_0 repeats control_1 (no predecessor): frames 1.. only.
-    for (int t = 1; t < f.num_frames; ++t) {
-        r.forward_mps += f.controls[static_cast<size_t>(t) * kControlDim + 0];
-        r.turning_radps += f.controls[static_cast<size_t>(t) * kControlDim + 2];
+    for (int t = 1; t < frames; ++t) {
+        r.forward_mps += controls[static_cast<size_t>(t) * kControlDim + 0];
+        r.turning_radps += controls[static_cast<size_t>(t) * kControlDim + 2];
     }
-    r.forward_mps /= f.num_frames - 1;
-    r.turning_radps /= f.num_frames - 1;
+    r.forward_mps /= frames - 1;
+    r.turning_radps /= frames - 1;
     return r;
+}
+
+RootMotion root_motion(const CanonicalMotion& clip) {
+    const PoseFeatures f = compute_features(clip);
+    return root_motion(f.controls.data(), f.num_frames);
 }
 
 Result<std::vector<float>> remove_root_motion(const std::vector<float>& codes, const std::vector<RootMotion>& roots) {

@@ -37,6 +37,8 @@ struct RootMotion {
 
 // All zeros for a clip with fewer than 2 complete frames (no velocity).
 RootMotion root_motion(const CanonicalMotion& clip);
+// The same from a clip's controls (PoseFeatures::controls, unstandardized, frames x 3).
+RootMotion root_motion(const float* controls, int frames);
 
 // codes: roots.size() rows of kStyleCodeDim floats, row-major. Fails when fewer than
 // kMinRootMotionClips rows, the sizes disagree, or a value is not finite.

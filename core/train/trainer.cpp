@@ -318,7 +318,9 @@ Status Trainer::save_checkpoint(const std::string& path) {
     return fs::train::save_checkpoint(path, impl_->model, impl_->stats, meta(), impl_->state, impl_->adam);
 }
 
-Status Trainer::save_model(const std::string& path) { return flow::save_model(path, impl_->model, impl_->stats, meta()); }
+Status Trainer::save_model(const std::string& path) {
+    return flow::save_model(path, impl_->model, impl_->stats, meta(), impl_->opt.posture_prior);
+}
 
 Result<TrainReport> Trainer::run() {
     Impl& t = *impl_;

@@ -93,6 +93,9 @@ struct TrainOptions {
     // (bench/results/pose-noise.md). 0 = off.
     double pose_noise_m = 0;
     std::string note;              // stored in the model file's metadata (training_note())
+    // Stored in the model file with the weights (core/style/posture_prior.h: the CLI fits
+    // it on the training split); empty: none.
+    flow::PosturePrior posture_prior;
 };
 
 struct TrainReport {

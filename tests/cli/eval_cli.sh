@@ -98,10 +98,10 @@ want = sum(c['nll_per_dim'] * c['frames'] for c in hc) / sum(c['frames'] for c i
 assert abs(j['held_out_nll_per_dim'] - want) < 1e-9 and -6 < want < 2, (j['held_out_nll_per_dim'], want)
 groups = {(s['group'], s['method']): s for s in j['summary']}
 for g in ('same', 'across', 'all'):
-    for m in ('flow', 'content', 'style', 'match_mean_spread', 'match_mean'):
+    for m in ('flow', 'content', 'style', 'match_mean_spread', 'match_mean', 'match_analogy', 'flow_analogy'):
         s = groups[(g, m)]
         assert s['pairs'] == (2 if g == 'all' else 1), s
-        for k in ('sra', 'content_accuracy', 'sc', 'cc'):
+        for k in ('sra', 'content_accuracy', 'sra_frames', 'content_accuracy_frames', 'sc', 'cc'):
             assert 0 <= s[k] <= 1, (k, s)
         for k in ('sliding', 'jitter', 'nll_per_dim'):
             assert math.isfinite(s[k]), (k, s)
@@ -111,7 +111,11 @@ assert sp['clips'] == 6 and sp['styles'] == 3, sp
 for k in ('silhouette', 'raw_silhouette', 'statistics_silhouette'): assert -1 <= sp[k] <= 1, (k, sp)
 for k in ('chi', 'raw_chi', 'statistics_chi'): assert sp[k] > 0, (k, sp)
 assert sp['silhouette'] != sp['raw_silhouette'], 'root motion was not taken out of the style space'
-assert len(j['pairs']) == 2 and set(j['pairs'][0]['methods']) == {'flow', 'content', 'style', 'match_mean_spread', 'match_mean'}
+assert len(j['pairs']) == 2 and set(j['pairs'][0]['methods']) == {'flow', 'content', 'style', 'match_mean_spread', 'match_mean', 'match_analogy', 'flow_analogy'}
+# The shipped model carries a posture prior: eval's analogy methods use it.
+assert j['posture_prior']['clips'] > 1000 and 'model' in j['posture_prior']['from'], j['posture_prior']
+fj = j['judges']['frames']
+assert 0 <= fj['style_loo_accuracy'] <= 1 and 0 <= fj['content_loo_accuracy'] <= 1, fj
 print('eval ok:', j['seconds'], 's')
 " || fail "eval JSON"
 "$BIN" eval --data "$T/data" --max-pairs 1 --max-frames 60 --threads 1 --judges all --latents statistics >"$T/eval.txt" 2>/dev/null \

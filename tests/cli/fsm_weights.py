@@ -29,15 +29,22 @@ def tensors(path):
 
     if take(8) != b'FSMODEL\0':
         sys.exit('fsm_weights: %s: not a model file' % path)
-    u32()                          # version
+    version = u32()
     take(u32())                    # configuration JSON
     for _ in range(4):
         take(4 * u32())            # feature statistics
-    for _ in range(u32()):         # skeleton joints: name, parent
+    joints = u32()
+    for _ in range(joints):        # skeleton joints: name, parent
         take(u32())
         take(4)
+    if version >= 2:               # body: rig name, a rest offset (3 f64) per joint
+        take(u32())
+        take(3 * 8 * joints)
     take(6 * 8)                    # meta: steps, epochs, nll, frames, seed, seconds
     take(u32())                    # note
+    if version >= 3:               # posture prior: f32vec, i64 clips
+        take(4 * u32())
+        take(8)
     out = []
     for _ in range(u32()):
         name = take(u32())
@@ -45,6 +52,10 @@ def tensors(path):
         dims = take(8 * u32())
         count = struct.unpack('<Q', take(8))[0]
         out.append((name, trainable + dims, take(4 * count)))
+    if len(b) - pos != 8:          # only the checksum may follow
+        sys.exit('fsm_weights: %s: %d bytes after the tensors' % (path, len(b) - pos - 8))
+    if not out:
+        sys.exit('fsm_weights: %s: no tensors' % path)
     return out
 
 

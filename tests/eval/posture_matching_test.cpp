@@ -1,6 +1,6 @@
 #include "core/eval/posture_matching.h"
 
-#include "core/eval/clip_statistics.h"
+#include "core/features/clip_statistics.h"
 #include "core/features/pose_features.h"
 #include "style/style_util.h"
 
@@ -9,14 +9,14 @@
 TEST_CASE("posture matching moves the content's statistics to the style's", "[eval][matching]") {
     const fs::CanonicalMotion c = style_test::load_canonical("dataset-2_walk_normal_001.bvh");
     const fs::CanonicalMotion s = style_test::load_canonical("dataset-2_walk_elderly_001.bvh");
-    auto sc = fs::eval::clip_statistics(fs::compute_features(c));
-    auto ss = fs::eval::clip_statistics(fs::compute_features(s));
+    auto sc = fs::clip_statistics(fs::compute_features(c));
+    auto ss = fs::clip_statistics(fs::compute_features(s));
     REQUIRE((sc.ok() && ss.ok()));
     for (auto mode : {fs::eval::PostureMatch::mean_and_spread, fs::eval::PostureMatch::mean_only}) {
         auto m = fs::eval::match_posture_statistics(c, s, mode);
         REQUIRE(m.ok());
         REQUIRE(m->num_frames == c.num_frames);
-        auto so = fs::eval::clip_statistics(fs::compute_features(*m));   // back through the world: the features round trip
+        auto so = fs::clip_statistics(fs::compute_features(*m));   // back through the world: the features round trip
         REQUIRE(so.ok());
         for (int d = 0; d < fs::kPoseDim; ++d) {
             CHECK((*so)[d] == Approx((*ss)[d]).margin(3e-3));   // metres

@@ -40,8 +40,11 @@ TEST_CASE("evaluate_pairs scores the flow and the baselines on the same pairs", 
     std::vector<int> judge_clips = {0, 1, 2, 3, 4, 5};
     // (walk normal, walk elderly): same content; (walk normal, run exhausted): across.
     const std::vector<fs::eval::EvalPair> pairs = {{0, 1}, {0, 5}};
+    const fs::style::PosturePrior prior = style_test::bundled_posture_prior();
     fs::eval::EvalOptions opt;
     opt.leave_pair_out = false;
+    CHECK_FALSE(fs::eval::evaluate_pairs(fx.model, fx.stats, clips, judge_clips, pairs, opt).ok());   // no prior
+    opt.posture_prior = &prior;
     int calls = 0;
     opt.progress = [&](int done, int total) { calls = done; CHECK(total == 2); };
     auto r = fs::eval::evaluate_pairs(fx.model, fx.stats, clips, judge_clips, pairs, opt);
@@ -59,6 +62,7 @@ TEST_CASE("evaluate_pairs scores the flow and the baselines on the same pairs", 
         CHECK(style.style_ok);
         CHECK(content.sliding == clips[static_cast<size_t>(p.pair.content)].sliding);
         for (const auto& m : p.methods) {
+            CHECK_FALSE(m.failed);
             CHECK(std::isfinite(m.nll));
             CHECK(m.sc >= 0);
             CHECK(m.sc <= 1);
@@ -92,7 +96,9 @@ TEST_CASE("a transfer that fails is a failed output, a cancel is an error", "[ev
     const auto clips = clips_for(fx);
     const std::vector<int> judge_clips = {0, 1, 2, 3, 4, 5};
     const std::vector<fs::eval::EvalPair> pairs = {{0, 1}, {0, 5}};
+    const fs::style::PosturePrior prior = style_test::bundled_posture_prior();
     fs::eval::EvalOptions opt;
+    opt.posture_prior = &prior;
     opt.leave_pair_out = false;
     // A latent offset of the wrong width makes every flow synthesis fail.
     opt.transfer.edit.offset.assign(5, 0.0f);
@@ -100,6 +106,8 @@ TEST_CASE("a transfer that fails is a failed output, a cancel is an error", "[ev
     REQUIRE(r.ok());
     for (const auto& p : *r) {
         const auto& flow = p.methods[fs::eval::kFlow];
+        CHECK(p.methods[fs::eval::kFlowAnalogy].failed);   // built on the flow's output
+        CHECK_FALSE(p.methods[fs::eval::kMatchAnalogy].failed);
         CHECK(flow.failed);
         CHECK_FALSE(flow.style_ok);
         CHECK_FALSE(flow.content_ok);
@@ -108,7 +116,7 @@ TEST_CASE("a transfer that fails is a failed output, a cancel is an error", "[ev
         CHECK_FALSE(p.methods[fs::eval::kContent].failed);
     }
     for (const auto& s : fs::eval::summarize(*r, clips)) {
-        if (s.method == "flow") {
+        if (s.method == "flow" || s.method == "flow_analogy") {
             CHECK(s.failed == s.pairs);
             CHECK(s.sra == 0.0);
             CHECK(s.sliding == 0.0);   // no output to measure

@@ -370,11 +370,12 @@ TEST_CASE("a version 1 model file (no stored body) still loads, with the Bandai 
     std::string bytes = model_bytes(m);
     auto c = decode_model_file(bytes, "m.fsm");
     REQUIRE(c.ok());
-    // The version 1 layout is version 2's without the body: the rig string and 63 doubles
-    // right after the joint list.
+    // The version 1 layout is version 3's without the body (the rig string and 63 doubles
+    // right after the joint list) and without the posture prior (an empty f32vec and an i64
+    // after the meta's note).
     ByteWriter head;
     head.raw(kModelFileMagic, sizeof kModelFileMagic);
-    head.u32(2);
+    head.u32(kModelFileVersion);
     head.str(c->config.dump());
     head.f32vec(c->stats.pose_mean);
     head.f32vec(c->stats.pose_std);
@@ -384,7 +385,10 @@ TEST_CASE("a version 1 model file (no stored body) still loads, with the Bandai 
     for (size_t j = 0; j < 21; ++j) head.str(c->skeleton.names[j]), head.i32(c->skeleton.parents[j]);
     const size_t body_at = head.bytes.size(), body_size = 4 + c->skeleton.rig.size() + 63 * 8;
     REQUIRE(bytes.compare(0, body_at, head.bytes) == 0);
-    std::string v1 = bytes.substr(0, body_at) + bytes.substr(body_at + body_size);
+    REQUIRE(c->posture_prior.empty());
+    const size_t prior_at = body_at + body_size + 6 * 8 + 4 + c->meta.note.size(), prior_size = 4 + 8;
+    std::string v1 = bytes.substr(0, body_at) + bytes.substr(body_at + body_size, prior_at - body_at - body_size) +
+                     bytes.substr(prior_at + prior_size);
     const uint32_t one = 1;
     std::memcpy(&v1[8], &one, 4);
     reseal(v1);
@@ -396,4 +400,52 @@ TEST_CASE("a version 1 model file (no stored body) still loads, with the Bandai 
     CHECK(loaded->skeleton.rig == "bandai");
     CHECK(loaded->skeleton.offsets == SkeletonDesc::canonical().offsets);
     CHECK(loaded->meta.steps == 1234);
+}
+
+TEST_CASE("a model file keeps its posture prior, a version 2 file has none, a bad prior is refused", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(23);
+    auto c = decode_model_file(model_bytes(m), "m.fsm");
+    REQUIRE(c.ok());
+    CHECK(c->posture_prior.empty());
+    ModelFileContents with = *c;
+    with.posture_prior.weights.resize(kPosturePriorValues);
+    for (size_t k = 0; k < with.posture_prior.weights.size(); ++k) with.posture_prior.weights[k] = 0.001f * static_cast<float>(k);
+    with.posture_prior.clips = 1312;
+    const std::string path = dir.file("prior.fsm");
+    REQUIRE(fs::write_file_atomic(path, encode_model_file(with)).ok());
+    auto loaded = load_model(path);
+    REQUIRE(loaded.ok());
+    CHECK(loaded->posture_prior.weights == with.posture_prior.weights);
+    CHECK(loaded->posture_prior.clips == 1312);
+
+    // Version 2: the same bytes without the prior block, read as having none.
+    const std::string v3 = encode_model_file(*c);
+    // The prior block of an empty prior (u32 0, i64 0) follows the meta's note.
+    const std::string& note = c->meta.note;
+    REQUIRE_FALSE(note.empty());
+    const size_t note_at = v3.find(note);
+    REQUIRE(note_at != std::string::npos);
+    const size_t prior_at = note_at + note.size();
+    REQUIRE(v3.compare(prior_at, 12, std::string(12, '\0')) == 0);
+    std::string v2 = v3.substr(0, prior_at) + v3.substr(prior_at + 12);
+    const uint32_t two = 2;
+    std::memcpy(&v2[8], &two, 4);
+    reseal(v2);
+    const std::string p2 = dir.file("v2.fsm");
+    REQUIRE(fs::write_file_atomic(p2, v2).ok());
+    auto old = load_model(p2);
+    INFO((old ? std::string("ok") : old.error().str()));
+    REQUIRE(old.ok());
+    CHECK(old->posture_prior.empty());
+
+    ModelFileContents short_prior = with;
+    short_prior.posture_prior.weights.pop_back();
+    CHECK(load_error(encode_model_file(short_prior), dir, "short_prior.fsm").find("posture prior") != std::string::npos);
+    ModelFileContents nan_prior = with;
+    nan_prior.posture_prior.weights[7] = std::numeric_limits<float>::quiet_NaN();
+    CHECK(load_error(encode_model_file(nan_prior), dir, "nan_prior.fsm").find("posture prior") != std::string::npos);
+    ModelFileContents no_clips = with;
+    no_clips.posture_prior.clips = 0;
+    CHECK(load_error(encode_model_file(no_clips), dir, "no_clips.fsm").find("posture prior") != std::string::npos);
 }

@@ -61,6 +61,7 @@ r = s["result"]
 assert r["synthesized"] and not r["busy"] and r["error"] == "" and r["finite"], r
 assert r["styles_blended"] >= 2 and r["strength"] == 1.0, r
 assert r["adapt_steps"] == 20 and ch["adapt_steps"] == 20, (r, ch)
+assert r["posture_analogy"] is True, r                                     # the shipped model has a posture prior
 assert s["history"]["can_undo"] and s["history"]["can_redo"] is False, s["history"]
 lib = s["library"]
 assert lib["map_points"] >= 11 and lib["pca_k"] >= 3, lib

@@ -9,6 +9,8 @@
 #include "core/flow/model_file.h"
 #include "core/motion/bvh.h"
 #include "core/rig/canonical_motion.h"
+#include "core/features/clip_statistics.h"
+#include "core/style/posture_prior.h"
 #include "core/style/style_transfer.h"
 
 #include <catch2/catch.hpp>
@@ -64,6 +66,27 @@ inline fs::Standardization stats_of(const fs::PoseFeatures& f) {
     fill(f.poses, fs::kPoseDim, s.pose_mean, s.pose_std);
     fill(f.controls, fs::kControlDim, s.control_mean, s.control_std);
     return s;
+}
+
+// The posture prior (core/style/posture_prior.h) of the ten bundled Bandai clips.
+inline fs::style::PosturePrior bundled_posture_prior() {
+    const char* const files[] = {"dataset-2_run_elderly_021.bvh",          "dataset-2_run_normal_003.bvh",
+                                 "dataset-2_run_youthful_038.bvh",         "dataset-2_walk-turn-left_feminine_024.bvh",
+                                 "dataset-2_walk-turn-right_masculine_019.bvh", "dataset-2_walk_active_018.bvh",
+                                 "dataset-2_walk_elderly_001.bvh",         "dataset-2_walk_exhausted_001.bvh",
+                                 "dataset-2_walk_normal_001.bvh",          "dataset-2_wave-both-hands_exhausted_011.bvh"};
+    std::vector<std::vector<float>> stats;
+    std::vector<fs::style::RootMotion> roots;
+    for (const char* f : files) {
+        const fs::CanonicalMotion m = load_canonical(f);
+        auto s = fs::clip_statistics(fs::compute_features(m));
+        REQUIRE(s.ok());
+        stats.push_back(std::move(s).value());
+        roots.push_back(fs::style::root_motion(m));
+    }
+    auto p = fs::style::fit_posture_prior(stats, roots);
+    REQUIRE(p.ok());
+    return std::move(p).value();
 }
 
 struct Fixture {

@@ -1,5 +1,6 @@
 // Per-clip posture statistics: the description of a clip the style and content judges
-// read (core/eval/judge.h) and the posture-matching baseline moves.
+// read (core/eval/judge.h), the posture-matching baselines (core/eval/posture_matching.h)
+// and the posture analogy (core/style/posture_prior.h) move.
 //
 // Input: the clip's facing-frame joint coordinates, i.e. PoseFeatures::poses
 // (core/features/pose_features.h, unstandardized, metres), frames x 63.
@@ -15,7 +16,7 @@
 
 #include <vector>
 
-namespace fs::eval {
+namespace fs {
 
 constexpr int kClipStatDims = 3 * kPoseDim;
 
@@ -23,4 +24,11 @@ constexpr int kClipStatDims = 3 * kPoseDim;
 Result<std::vector<float>> clip_statistics(const float* poses, int frames);
 Result<std::vector<float>> clip_statistics(const PoseFeatures& features);
 
-}  // namespace fs::eval
+// Moves a clip's facing-frame coordinates to target per-dimension means mu*_d and spreads
+// sigma*_d (target: kClipStatDims values of which [0, 63) and [63, 126) are read):
+//   x' = mu*_d + sigma*_d * (x - mu_d) / max(sigma_d, 1e-6 m)
+// or, with keep_spread, x' = x - mu_d + mu*_d. The change per frame (the third block)
+// follows the spread. Fails as clip_statistics does, or on a target of another size.
+Status move_posture_statistics(PoseFeatures& features, const std::vector<float>& target, bool keep_spread = false);
+
+}  // namespace fs

@@ -1,9 +1,10 @@
-#include "core/eval/clip_statistics.h"
+#include "core/features/clip_statistics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
-namespace fs::eval {
+namespace fs {
 
 Result<std::vector<float>> clip_statistics(const float* poses, int frames) {
     if (frames < 2) return make_error("clip statistics need at least 2 frames, got " + std::to_string(frames));
@@ -33,4 +34,23 @@ Result<std::vector<float>> clip_statistics(const PoseFeatures& f) {
     return clip_statistics(f.poses.data(), f.num_frames);
 }
 
-}  // namespace fs::eval
+Status move_posture_statistics(PoseFeatures& f, const std::vector<float>& target, bool keep_spread) {
+    if (target.size() != static_cast<size_t>(kClipStatDims))
+        return make_error("posture statistics: a target of " + std::to_string(target.size()) + " values, not " + std::to_string(kClipStatDims));
+    auto own = clip_statistics(f);
+    if (!own) return own.error();
+    for (int t = 0; t < f.num_frames; ++t)
+        for (int d = 0; d < kPoseDim; ++d) {
+            float& x = f.poses[static_cast<size_t>(t) * kPoseDim + d];
+            const float mu = (*own)[d], mu_t = target[static_cast<size_t>(d)];
+            if (keep_spread) {
+                x = x - mu + mu_t;
+            } else {
+                const float sd = std::max((*own)[kPoseDim + d], 1e-6f), sd_t = target[static_cast<size_t>(kPoseDim + d)];
+                x = mu_t + sd_t * (x - mu) / sd;
+            }
+        }
+    return ok_status();
+}
+
+}  // namespace fs

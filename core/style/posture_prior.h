@@ -1,0 +1,79 @@
+// The posture prior: a library's expected posture statistics given a clip's root motion,
+// and the posture analogy that uses it to give a motion the style clip S's style without
+// S's content.
+//
+// The prior, per statistic k (the mean and the spread of each facing-frame coordinate:
+// clip_statistics [0, 126), core/features/clip_statistics.h), over the library's n clips:
+// least squares of s_k on the regressors
+//   r = [1, forward, turning, forward^2, |turning|]    (RootMotion: m/s, rad/s)
+// Unsupervised: the clips' own poses and controls, never a label. What the root does
+// (stand, walk, run, turn) sets most of a clip's posture statistics; the prior is that
+// part, so a clip's statistics minus the prior's are mostly its style.
+//
+// The analogy, for a motion X on the content clip C's root path (C itself, or the flow's
+// transfer onto C, whose root is C's) and the style clip S, per coordinate d:
+//   mu*_d    = E_mu(X)_d + (mu(S)_d - E_mu(S)_d)
+//   sigma*_d = max(E_sigma(X)_d, 1 mm) * sigma(S)_d / max(E_sigma(S)_d, 1 mm)
+// (E_.(Y) = the prior at Y's root motion; a blend of styles S_i with weights w_i summing
+// to 1 takes sum_i w_i (mu(S_i) - E_mu(S_i)) and prod_i (sigma(S_i) / E_sigma(S_i))^w_i),
+// then with strength a in [0, 2]
+//   mu'_d = mu(X)_d + a (mu*_d - mu(X)_d),  sigma'_d = sigma(X)_d (sigma*_d / sigma(X)_d)^a
+// and X's coordinates moved to (mu', sigma') (move_posture_statistics). Strength 0 gives X.
+// Why: statistics matching to S itself (mu(S), sigma(S)) carries S's style and S's content
+// with it: a run's spread turns a walk into a run (bench/results/style-adaptation.md).
+// S - E(S) keeps S's stoop or swagger and cancels the run.
+#pragma once
+
+#include "core/common/error.h"
+#include "core/common/feature_layout.h"
+#include "core/features/dataset.h"
+#include "core/flow/model_file.h"
+#include "core/rig/canonical_motion.h"
+#include "core/style/style_space.h"
+
+#include <vector>
+
+namespace fs::style {
+
+constexpr int kPosturePriorTerms = 5;                 // the regressors r above
+constexpr int kPosturePriorStats = 2 * kPoseDim;      // mean and spread of the 63 coordinates
+// Fewer clips than this: too few to fit five terms and trust them.
+constexpr int kMinPosturePriorClips = 2 * kPosturePriorTerms;
+
+static_assert(static_cast<size_t>(kPosturePriorTerms * kPosturePriorStats) == flow::kPosturePriorValues,
+              "the model file stores the posture prior at this size");
+
+// weights: kPosturePriorTerms x kPosturePriorStats, row-major (metres); clips: the library
+// it was fit on. One type with the model file's.
+using PosturePrior = flow::PosturePrior;
+
+// statistics: one clip_statistics vector (kClipStatDims) per clip; roots: one per clip.
+// Fails when fewer than kMinPosturePriorClips clips, the sizes disagree, or a value is not
+// finite.
+Result<PosturePrior> fit_posture_prior(const std::vector<std::vector<float>>& statistics, const std::vector<RootMotion>& roots);
+
+// The prior's statistics at a root motion: kPosturePriorStats values (means, then spreads;
+// a spread may come out below zero far outside the library: callers floor it).
+std::vector<float> expected_statistics(const PosturePrior& prior, const RootMotion& root);
+
+// The prior of a dataset's training split (Dataset::split 0, every clip of >= 2 frames,
+// whatever its label): what `flowstyle-cli train` and `flowstyle-cli prior` store in a
+// model file. Fails as fit_posture_prior does.
+Result<PosturePrior> fit_posture_prior(const Dataset& data);
+
+// The prior a model file carries (flow::LoadedModel::posture_prior), or an error naming
+// the file when it has none (a model of format version < 3, or saved without one: attach
+// one with `flowstyle-cli prior`).
+Result<PosturePrior> posture_prior_of(const flow::LoadedModel& model, const std::string& path);
+
+// The analogy above. Output: X's frames, world positions (metres, Y up, 30 fps), X's
+// mapping, units and root trajectory. Fails when the prior is malformed, the strength is
+// outside [0, 2], a clip has < 2 frames or non-finite features, or the weights are not
+// one per style, >= 0, with a positive sum.
+Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const std::vector<const CanonicalMotion*>& styles,
+                                        const std::vector<float>& weights, const PosturePrior& prior, float strength = 1.0f);
+// One style clip.
+Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const CanonicalMotion& style, const PosturePrior& prior,
+                                        float strength = 1.0f);
+
+}  // namespace fs::style

@@ -111,6 +111,13 @@ int run_eval(const Options& o) {
     auto files = find_bvh_files(data_paths);
     if (!files) return fail(files.error().str());
 
+    // --max-frames: a clip's first N frames.
+    auto cut = [max_frames](CanonicalMotion& m) {
+        if (max_frames > 0 && m.num_frames > max_frames) {
+            m.num_frames = max_frames;
+            m.positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
+        }
+    };
     // Every held-out clip: NLL; the labeled locomotion ones: judges and pairs.
     std::vector<eval::EvalClip> clips;
     std::vector<std::string> skipped;
@@ -123,10 +130,7 @@ int run_eval(const Options& o) {
         if (!clip) { skipped.push_back(clip.error().str()); continue; }
         auto motion = to_canonical(*clip);
         if (!motion) { skipped.push_back(path + ": " + motion.error().str()); continue; }
-        if (max_frames > 0 && motion->num_frames > max_frames) {
-            motion->num_frames = max_frames;
-            motion->positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
-        }
+        cut(*motion);
         if (motion->num_frames <= tau + 2) { skipped.push_back(path + ": too short for the model's context"); continue; }
         auto c = eval::prepare_clip(loaded->model, loaded->stats, path, std::move(motion).value());
         if (!c) { skipped.push_back(c.error().str()); continue; }
@@ -150,10 +154,7 @@ int run_eval(const Options& o) {
         if (!clip) continue;
         auto motion = to_canonical(*clip);
         if (!motion) continue;
-        if (max_frames > 0 && motion->num_frames > max_frames) {
-            motion->num_frames = max_frames;
-            motion->positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
-        }
+        cut(*motion);
         auto st = clip_statistics(compute_features(*motion));
         if (!st) continue;
         prior_stats.push_back(std::move(st).value());

@@ -132,6 +132,7 @@ void AppState::synthesize() {
     r.content_clip = c->source;
     r.content_name = c->path;
     r.zero_init = zero_init;
+    r.posture_analogy = posture_analogy;
     r.temperature = choices.temperature;
     r.strength = choices.strength;
     r.style_start = choices.style_start;

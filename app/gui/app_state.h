@@ -59,6 +59,7 @@ struct AppState {
     std::array<char, 1024> model_edit{};
     std::array<char, 1024> export_edit{};
     bool zero_init = false;
+    bool posture_analogy = true;     // the posture analogy after synthesis (SynthRequest::posture_analogy)
     bool auto_synthesize = true;     // resynthesize when a clip, the model or an option changes
     bool synth_dirty = false;        // inputs changed since the last request
     std::string synth_caption;       // the last request's style beyond the Style clip (style_caption.h), or ""

@@ -223,6 +223,18 @@ void synthesis_section(AppState& app) {
         if (ImGui::Checkbox("Zero initialise", &app.zero_init)) app.synth_dirty = true;
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Start synthesis from the mean pose instead of the content's first frames (the model's context)");
         ImGui::SameLine();
+        {
+            const flow::LoadedModel* m = sy.model();
+            const bool has_prior = m && !m->posture_prior.empty();
+            ImGui::BeginDisabled(!has_prior);
+            if (ImGui::Checkbox("Posture analogy", &app.posture_analogy)) app.synth_dirty = true;
+            ImGui::EndDisabled();
+            if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+                ImGui::SetTooltip(has_prior ? "Give the result the style clip's posture against the model's posture prior "
+                                              "(keeps the content's gait across walks and runs)"
+                                            : "This model has no posture prior (flowstyle-cli prior adds one)");
+        }
+        ImGui::SameLine();
         ImGui::Checkbox("Auto", &app.auto_synthesize);
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Synthesize again whenever a clip, the model or an option changes");
         ImGui::BeginDisabled(!app.can_synthesize());
@@ -252,6 +264,7 @@ void synthesis_section(AppState& app) {
                 row("Frames", "%d @ 30 fps%s%s", o->result.motion.num_frames, o->zero_init ? ", zero initialised" : "",
                     o->result.cycled ? ", style cycled" : "");
                 if (o->temperature != 1.0f) row("Temperature", "%.2f", static_cast<double>(o->temperature));
+                row("Posture", "%s", o->posture_analogy ? "the style's, against the model's prior" : "the flow's own");
                 row("Style log p", "%.4f nats/dim over %d frames", -o->style_nll_per_dim, o->style_latent_frames);
                 row("Time", "%.0f ms", o->seconds * 1000.0);
                 ImGui::EndTable();

@@ -35,7 +35,7 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
                                  {"slider", K::Slider, Spec::TwoNum},   {"strength", K::Strength, Spec::Num},
                                  {"temperature", K::Temperature, Spec::Num}, {"start", K::Start, Spec::Num},
                                  {"adapt", K::Adapt, Spec::Num},
-                                 {"seed", K::Seed, Spec::Num},
+                                 {"seed", K::Seed, Spec::Num},          {"analogy", K::Analogy, Spec::Num},
                                  {"blend", K::Blend, Spec::PathNum},    {"undo", K::Undo, Spec::None},
                                  {"redo", K::Redo, Spec::None},         {"wait", K::Wait, Spec::None},
                                  {"frame", K::Frame, Spec::Num},        {"play", K::Play, Spec::Num},

@@ -6,6 +6,7 @@
 //   strength A         temperature T        start W       seed N        blend PATH W
 //                      (start W: TransferOptions::style_start, W in 0..1)
 //   adapt N            adaptation steps per style clip (Choices::adapt_steps; 0 = off)
+//   analogy 0|1        the Posture analogy checkbox (AppState::posture_analogy)
 //   undo               redo
 //   wait               until every load, the library and synthesis are done
 //   frame N            the playhead to frame N (pauses playback)
@@ -25,7 +26,7 @@
 namespace fs::gui {
 
 struct ScriptCommand {
-    enum class Kind { Load, Style, Content, Map, Slider, Strength, Temperature, Start, Adapt, Seed, Blend, Undo, Redo, Wait, Frame, Play, Export, Screenshot, Quit };
+    enum class Kind { Load, Style, Content, Map, Slider, Strength, Temperature, Start, Adapt, Seed, Analogy, Blend, Undo, Redo, Wait, Frame, Play, Export, Screenshot, Quit };
     Kind kind = Kind::Quit;
     int line = 0;           // 1-based line in the file
     std::string text;       // the line as written (trimmed), for the printed report

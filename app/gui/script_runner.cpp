@@ -197,6 +197,10 @@ void ScriptRunner::run(AppState& app, const ScriptCommand& c) {
         app.commit();
         return ok(c, "");
     }
+    case K::Analogy:   // the Posture analogy checkbox (not an edit of the choices: no undo, as Zero initialise)
+        app.posture_analogy = c.a != 0;
+        app.synth_dirty = true;
+        return ok(c, "");
     case K::Blend: {
         std::error_code ec;
         if (!std::filesystem::is_regular_file(c.path, ec)) return fail(app, c, c.path + ": no such file");

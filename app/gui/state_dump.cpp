@@ -76,6 +76,7 @@ std::string state_json(const AppState& app, int window_width, int window_height,
     result["error"] = sy.error();
     result["completed"] = sy.completed();
     result["zero_init_option"] = app.zero_init;
+    result["posture_analogy_option"] = app.posture_analogy;
     if (const SynthOutput* o = sy.output()) {
         result["name"] = o->description;
         result["frames"] = o->result.motion.num_frames;

@@ -203,7 +203,7 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         if (flow_m) {
             auto f = locked_figures(model, stats, *flow_m, c, opt);
             r.methods[kFlow] = f ? judged(*f, sj, cj, fj, c, s) : failed_output(c, s, f.error());
-            auto a = style::posture_analogy(*flow_m, s.motion, *opt.posture_prior);
+            auto a = style::posture_analogy(*flow_m, s.motion, *opt.posture_prior, opt.transfer.strength);   // as transfer does
             if (a) {
                 auto fa = locked_figures(model, stats, std::move(a).value(), c, opt);
                 r.methods[kFlowAnalogy] = fa ? judged(*fa, sj, cj, fj, c, s) : failed_output(c, s, fa.error());

@@ -11,8 +11,9 @@
 //   match_mean        the same, mean only;
 //   match_analogy     C moved by the posture analogy (core/style/posture_prior.h) with
 //                     EvalOptions::posture_prior, its feet then locked as the flow's are;
-//   flow_analogy      the flow's output (before its feet are locked) moved likewise, then
-//                     its feet locked as the flow's are.
+//   flow_analogy      the flow's output (before its feet are locked) moved likewise at
+//                     the transfer's strength, then its feet locked as the flow's are:
+//                     what flowstyle-cli transfer writes.
 // Per output, against the pair:
 //   style_ok / content_ok  the style judge names S's style / the content judge names C's
 //                          content (judges: core/eval/judge.h, trained on the real judge

@@ -47,7 +47,11 @@ void write_seed(const char* dir) {
     if (!model) return;
     fs::Standardization stats{std::vector<float>(63, 0.0f), std::vector<float>(63, 1.0f), std::vector<float>(3, 0.0f),
                                  std::vector<float>(3, 1.0f)};
-    const std::string bytes = fs::flow::encode_model_file(fs::flow::contents_of(*model, stats, {}));
+    // With a posture prior, so mutations reach its block too.
+    fs::flow::PosturePrior prior;
+    prior.weights.assign(fs::flow::kPosturePriorValues, 0.01f);
+    prior.clips = 12;
+    const std::string bytes = fs::flow::encode_model_file(fs::flow::contents_of(*model, stats, {}, prior));
     std::ofstream(std::string(dir) + "/tiny-compact.fsm", std::ios::binary) << bytes;
 }
 

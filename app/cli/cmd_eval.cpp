@@ -33,7 +33,6 @@
 #include "core/features/clip_statistics.h"
 #include "core/features/dataset.h"
 #include "core/flow/model_file.h"
-#include "core/motion/bvh.h"
 #include "core/rig/canonical_motion.h"
 
 #include <nlohmann/json.hpp>
@@ -111,12 +110,14 @@ int run_eval(const Options& o) {
     auto files = find_bvh_files(data_paths);
     if (!files) return fail(files.error().str());
 
-    // --max-frames: a clip's first N frames.
-    auto cut = [max_frames](CanonicalMotion& m) {
-        if (max_frames > 0 && m.num_frames > max_frames) {
-            m.num_frames = max_frames;
-            m.positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
+    // A file as canonical motion, cut to its first --max-frames frames.
+    auto load_cut = [max_frames](const std::string& path) {
+        auto m = load_canonical(path);
+        if (m && max_frames > 0 && m->num_frames > max_frames) {
+            m->num_frames = max_frames;
+            m->positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
         }
+        return m;
     };
     // Every held-out clip: NLL; the labeled locomotion ones: judges and pairs.
     std::vector<eval::EvalClip> clips;
@@ -126,11 +127,8 @@ int run_eval(const Options& o) {
     nlohmann::json held_out = nlohmann::json::array();   // per clip: path, latent frames, NLL
     for (const auto& path : *files) {
         if (!is_test_clip(path, test_fraction)) continue;
-        auto clip = read_bvh(path);
-        if (!clip) { skipped.push_back(clip.error().str()); continue; }
-        auto motion = to_canonical(*clip);
-        if (!motion) { skipped.push_back(path + ": " + motion.error().str()); continue; }
-        cut(*motion);
+        auto motion = load_cut(path);
+        if (!motion) { skipped.push_back(motion.error().str()); continue; }
         if (motion->num_frames <= tau + 2) { skipped.push_back(path + ": too short for the model's context"); continue; }
         auto c = eval::prepare_clip(loaded->model, loaded->stats, path, std::move(motion).value());
         if (!c) { skipped.push_back(c.error().str()); continue; }
@@ -149,16 +147,15 @@ int run_eval(const Options& o) {
     std::vector<std::vector<float>> prior_stats;
     std::vector<style::RootMotion> prior_roots;
     for (const auto& path : *files) {
-        if (model_prior || is_test_clip(path, test_fraction)) continue;
-        auto clip = read_bvh(path);
-        if (!clip) continue;
-        auto motion = to_canonical(*clip);
+        if (model_prior) break;
+        if (is_test_clip(path, test_fraction)) continue;
+        auto motion = load_cut(path);
         if (!motion) continue;
-        cut(*motion);
-        auto st = clip_statistics(compute_features(*motion));
+        const PoseFeatures f = compute_features(*motion);
+        auto st = clip_statistics(f);
         if (!st) continue;
         prior_stats.push_back(std::move(st).value());
-        prior_roots.push_back(style::root_motion(*motion));
+        prior_roots.push_back(style::root_motion(f.controls.data(), f.num_frames));
     }
     auto prior = model_prior ? Result<style::PosturePrior>(loaded->posture_prior) : style::fit_posture_prior(prior_stats, prior_roots);
     if (!prior) return fail("eval: the training split's " + prior.error().message);
@@ -210,10 +207,9 @@ int run_eval(const Options& o) {
 
     std::vector<std::vector<float>> judge_poses;
     for (const auto& c : clips) judge_poses.push_back(c.poses);
-    auto floo_style = eval::frame_judge_loo_accuracy(judge_poses, styles);
-    if (!floo_style) return fail("eval: frame style judge: " + floo_style.error().message);
-    auto floo_content = eval::frame_judge_loo_accuracy(judge_poses, contents);
-    if (!floo_content) return fail("eval: frame content judge: " + floo_content.error().message);
+    auto floo = eval::frame_judge_loo_accuracy(judge_poses, {styles, contents});
+    if (!floo) return fail("eval: frame judges: " + floo.error().message);
+    const double floo_style = (*floo)[0], floo_content = (*floo)[1];
 
     auto space = eval::score_style_space(loaded->model, loaded->stats, clips);
     if (!space) return fail("eval: style space: " + space.error().str());
@@ -241,7 +237,7 @@ int run_eval(const Options& o) {
         j["judges"] = {{"training", judges_s}, {"clips", clips.size()}, {"styles", style_set},
                        {"style_loo_accuracy", *loo_style}, {"content_loo_accuracy", *loo_content},
                        {"features", "per-clip mean, std, mean |frame-to-frame change| of the 63 facing-frame coordinates"},
-                       {"frames", {{"style_loo_accuracy", *floo_style}, {"content_loo_accuracy", *floo_content},
+                       {"frames", {{"style_loo_accuracy", floo_style}, {"content_loo_accuracy", floo_content},
                                    {"features", "a vote of the clip's frames, each labelled as its nearest real frame (standardized "
                                                 "facing-frame coordinates, every 2nd frame of the judge clips)"}}}};
         j["style_space"] = {{"clips", space->clips}, {"styles", space->styles},
@@ -281,7 +277,7 @@ int run_eval(const Options& o) {
                     loaded->model.config().name.c_str(), nll_sum / static_cast<double>(nll_frames), nll_frames);
         std::printf("judges: %zu real held-out clips, leave-one-out accuracy style %.3f, content %.3f (%s)\n", clips.size(),
                     *loo_style, *loo_content, judges_s.c_str());
-        std::printf("frame-vote judges (nearest real frames): leave-one-out accuracy style %.3f, content %.3f\n", *floo_style, *floo_content);
+        std::printf("frame-vote judges (nearest real frames): leave-one-out accuracy style %.3f, content %.3f\n", floo_style, floo_content);
         std::printf("posture prior of the analogy methods: %lld clips, %s\n", static_cast<long long>(prior->clips), prior_from);
         std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f (root motion left in: %.3f, %.2f); "
                     "posture statistics silhouette %.3f CHI %.2f\n",

@@ -110,11 +110,13 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
     }
     opt.note = train::training_note("flowstyle-cli", config_name, o.context, data_paths);
     // The posture prior of the training split, stored with the weights (the transfer's
-    // posture analogy reads it). A library too small for it trains without one.
-    if (auto prior = style::fit_posture_prior(*data)) {
-        opt.posture_prior = std::move(prior).value();
-    } else if (!quiet) {
-        std::fprintf(stderr, "note: no posture prior stored (%s)\n", prior.error().message.c_str());
+    // posture analogy reads it; only rank 0 writes the model). A library too small for it
+    // trains without one.
+    if (!comm || comm->rank() == 0) {
+        if (auto prior = style::fit_posture_prior(*data))
+            opt.posture_prior = std::move(prior).value();
+        else if (!quiet)
+            std::fprintf(stderr, "note: no posture prior stored (%s)\n", prior.error().message.c_str());
     }
 
     // Model and trainer.

@@ -155,11 +155,13 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
     const flow::FlowModel& synthesis_model = adapted ? *adapted : combined ? *combined : model.model;
     std::vector<style::StyleEncoding> encs;
     std::vector<float> weights;
+    std::vector<std::shared_ptr<const CanonicalMotion>> style_motions;   // resolved once (a map neighbour is read from its file)
     for (const StyleSource& src : request.styles) {
         if (control.cancel.load(std::memory_order_relaxed)) return cancelled_error();
         if (request.adapt.active()) {   // under this request's model: not cached
             auto motion = motion_of(src);
             if (!motion) return motion.error();
+            style_motions.push_back(*motion);
             auto enc = style::encode_style(synthesis_model, model.stats, **motion);
             if (!enc) return file_error(src.path, enc.error().message);
             encs.push_back(std::move(enc).value());
@@ -207,14 +209,13 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
     // are the flow's alone).
     out.posture_analogy = request.posture_analogy && !model.posture_prior.empty();
     if (out.posture_analogy) {
-        std::vector<std::shared_ptr<const CanonicalMotion>> keep;
-        std::vector<const CanonicalMotion*> styles;
-        for (const StyleSource& src : request.styles) {
-            auto motion = motion_of(src);
+        for (size_t i = style_motions.size(); i < request.styles.size(); ++i) {
+            auto motion = motion_of(request.styles[i]);
             if (!motion) return motion.error();
-            keep.push_back(*motion);
-            styles.push_back(keep.back().get());
+            style_motions.push_back(*motion);
         }
+        std::vector<const CanonicalMotion*> styles;
+        for (const auto& m : style_motions) styles.push_back(m.get());
         auto moved = style::posture_analogy(out.result.motion, styles, weights, model.posture_prior, request.strength);
         if (!moved) return file_error(request.content_name, moved.error().message);
         out.result.motion = std::move(moved).value();

@@ -16,12 +16,10 @@ Result<FrameJudge> build_frame_judge(const std::vector<std::vector<float>>& pose
     for (size_t c = 0; c < poses.size(); ++c) {
         const int n = static_cast<int>(poses[c].size() / kPoseDim);
         if (n < 1) return make_error("frame judge: real clip " + std::to_string(c) + " has no complete frame");
+        for (float v : poses[c])   // every frame, kept or not: such a clip is not real motion
+            if (!std::isfinite(v)) return make_error("frame judge: real clip " + std::to_string(c) + " holds a non-finite value");
         for (int t = 0; t < n; t += kFrameJudgeStride) {
-            for (int d = 0; d < kPoseDim; ++d) {
-                const float v = poses[c][static_cast<size_t>(t) * kPoseDim + d];
-                if (!std::isfinite(v)) return make_error("frame judge: real clip " + std::to_string(c) + " holds a non-finite value");
-                j.frames.push_back(v);
-            }
+            for (int d = 0; d < kPoseDim; ++d) j.frames.push_back(poses[c][static_cast<size_t>(t) * kPoseDim + d]);
             j.clip_of.push_back(static_cast<int>(c));
         }
     }
@@ -44,20 +42,17 @@ Result<FrameJudge> build_frame_judge(const std::vector<std::vector<float>>& pose
     return j;
 }
 
-std::string FrameJudge::predict(const std::vector<float>& poses, const std::vector<std::string>& labels,
-                                const std::vector<int>& excluded) const {
-    if (labels.size() != static_cast<size_t>(clips)) return "";
+std::vector<int> FrameJudge::nearest_clips(const std::vector<float>& poses, const std::vector<int>& excluded) const {
     std::vector<char> skip(static_cast<size_t>(clips), 0);
     for (int e : excluded)
         if (e >= 0 && e < clips) skip[static_cast<size_t>(e)] = 1;
-    std::map<std::string, int> votes;
     const int n = static_cast<int>(poses.size() / kPoseDim);
+    std::vector<int> out(static_cast<size_t>(n), -1);
     float x[kPoseDim];
     for (int t = 0; t < n; ++t) {
         for (int d = 0; d < kPoseDim; ++d)
             x[d] = (poses[static_cast<size_t>(t) * kPoseDim + d] - mean[static_cast<size_t>(d)]) * scale[static_cast<size_t>(d)];
         float best = std::numeric_limits<float>::infinity();
-        int best_clip = -1;
         for (size_t i = 0; i < clip_of.size(); ++i) {
             if (skip[static_cast<size_t>(clip_of[i])]) continue;
             const float* f = &frames[i * kPoseDim];
@@ -65,11 +60,18 @@ std::string FrameJudge::predict(const std::vector<float>& poses, const std::vect
             for (int d = 0; d < kPoseDim; ++d) dist += (x[d] - f[d]) * (x[d] - f[d]);
             if (dist < best) {
                 best = dist;
-                best_clip = clip_of[i];
+                out[static_cast<size_t>(t)] = clip_of[i];
             }
         }
-        if (best_clip >= 0) ++votes[labels[static_cast<size_t>(best_clip)]];
     }
+    return out;
+}
+
+std::string FrameJudge::vote(const std::vector<int>& nearest, const std::vector<std::string>& labels) const {
+    if (labels.size() != static_cast<size_t>(clips)) return "";
+    std::map<std::string, int> votes;
+    for (int c : nearest)
+        if (c >= 0) ++votes[labels[static_cast<size_t>(c)]];
     std::string out;
     int most = 0;
     for (const auto& [label, count] : votes)   // std::map: alphabetical, so ties go to the first
@@ -80,13 +82,25 @@ std::string FrameJudge::predict(const std::vector<float>& poses, const std::vect
     return out;
 }
 
-Result<double> frame_judge_loo_accuracy(const std::vector<std::vector<float>>& poses, const std::vector<std::string>& labels) {
-    if (labels.size() != poses.size()) return make_error("frame judge: " + std::to_string(labels.size()) + " labels for " + std::to_string(poses.size()) + " clips");
+std::string FrameJudge::predict(const std::vector<float>& poses, const std::vector<std::string>& labels,
+                                const std::vector<int>& excluded) const {
+    return vote(nearest_clips(poses, excluded), labels);
+}
+
+Result<std::vector<double>> frame_judge_loo_accuracy(const std::vector<std::vector<float>>& poses,
+                                                     const std::vector<std::vector<std::string>>& label_sets) {
+    for (const auto& labels : label_sets)
+        if (labels.size() != poses.size())
+            return make_error("frame judge: " + std::to_string(labels.size()) + " labels for " + std::to_string(poses.size()) + " clips");
     auto j = build_frame_judge(poses);
     if (!j) return j.error();
-    int right = 0;
-    for (size_t c = 0; c < poses.size(); ++c) right += j->predict(poses[c], labels, {static_cast<int>(c)}) == labels[c];
-    return static_cast<double>(right) / static_cast<double>(poses.size());
+    std::vector<double> right(label_sets.size(), 0.0);
+    for (size_t c = 0; c < poses.size(); ++c) {
+        const std::vector<int> nearest = j->nearest_clips(poses[c], {static_cast<int>(c)});
+        for (size_t k = 0; k < label_sets.size(); ++k) right[k] += j->vote(nearest, label_sets[k]) == label_sets[k][c];
+    }
+    for (double& r : right) r /= static_cast<double>(poses.size());
+    return right;
 }
 
 }  // namespace fs::eval

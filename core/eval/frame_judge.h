@@ -25,9 +25,14 @@ struct FrameJudge {
     std::vector<float> mean, scale;   // 63 each: the standardization
     int clips = 0;
 
-    // Every frame of `poses` (frames x 63, metres) votes with its nearest kept frame of the
-    // clips not excluded; labels: one per clip. Returns "" when every clip is excluded, the
-    // poses are empty or the labels are not one per clip.
+    // Per frame of `poses` (frames x 63, metres): the clip of its nearest kept frame among
+    // the clips not excluded, -1 when every clip is excluded. The search is the cost: one
+    // search serves every label set (vote).
+    std::vector<int> nearest_clips(const std::vector<float>& poses, const std::vector<int>& excluded = {}) const;
+    // The label (labels: one per clip) with most votes among those frames; "" when no frame
+    // voted or the labels are not one per clip.
+    std::string vote(const std::vector<int>& nearest, const std::vector<std::string>& labels) const;
+    // vote(nearest_clips(poses, excluded), labels).
     std::string predict(const std::vector<float>& poses, const std::vector<std::string>& labels,
                         const std::vector<int>& excluded = {}) const;
 };
@@ -36,8 +41,10 @@ struct FrameJudge {
 // complete frame, or a non-finite value.
 Result<FrameJudge> build_frame_judge(const std::vector<std::vector<float>>& poses);
 
-// Each real clip judged with itself left out: how well nearest frames separate the labels
-// at all. Fails as build_frame_judge does, or when the labels are not one per clip.
-Result<double> frame_judge_loo_accuracy(const std::vector<std::vector<float>>& poses, const std::vector<std::string>& labels);
+// Each real clip judged with itself left out: how well nearest frames separate each label
+// set (one accuracy per set, the same search for all) at all. Fails as build_frame_judge
+// does, or when a label set is not one per clip.
+Result<std::vector<double>> frame_judge_loo_accuracy(const std::vector<std::vector<float>>& poses,
+                                                     const std::vector<std::vector<std::string>>& label_sets);
 
 }  // namespace fs::eval

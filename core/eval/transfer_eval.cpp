@@ -50,8 +50,9 @@ struct FrameJudges {
 OutputFigures judged(const Figures& f, const Judge& style_judge, const Judge& content_judge, const FrameJudges& fj,
                      const EvalClip& c, const EvalClip& s) {
     OutputFigures o;
-    o.style_judged_frames = fj.judge->predict(f.poses, *fj.styles, fj.excluded);
-    o.content_judged_frames = fj.judge->predict(f.poses, *fj.contents, fj.excluded);
+    const std::vector<int> nearest = fj.judge->nearest_clips(f.poses, fj.excluded);
+    o.style_judged_frames = fj.judge->vote(nearest, *fj.styles);
+    o.content_judged_frames = fj.judge->vote(nearest, *fj.contents);
     o.style_ok_frames = o.style_judged_frames == s.label.style;
     o.content_ok_frames = o.content_judged_frames == c.label.content;
     o.style_judged = style_judge.predict(f.statistics);

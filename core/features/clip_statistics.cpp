@@ -34,19 +34,21 @@ Result<std::vector<float>> clip_statistics(const PoseFeatures& f) {
     return clip_statistics(f.poses.data(), f.num_frames);
 }
 
-Status move_posture_statistics(PoseFeatures& f, const std::vector<float>& target, bool keep_spread) {
-    if (target.size() != static_cast<size_t>(kClipStatDims))
-        return make_error("posture statistics: a target of " + std::to_string(target.size()) + " values, not " + std::to_string(kClipStatDims));
-    auto own = clip_statistics(f);
-    if (!own) return own.error();
+Status move_posture_statistics(PoseFeatures& f, const std::vector<float>& own, const std::vector<float>& target, bool keep_spread) {
+    if (target.size() != static_cast<size_t>(kClipStatDims) || own.size() != static_cast<size_t>(kClipStatDims))
+        return make_error("posture statistics: statistics of " + std::to_string(own.size()) + " and " + std::to_string(target.size()) +
+                          " values, not " + std::to_string(kClipStatDims));
+    if (f.poses.size() != static_cast<size_t>(f.num_frames) * kPoseDim)
+        return make_error("posture statistics: the features hold " + std::to_string(f.poses.size()) + " pose values for " +
+                          std::to_string(f.num_frames) + " frames");
     for (int t = 0; t < f.num_frames; ++t)
         for (int d = 0; d < kPoseDim; ++d) {
             float& x = f.poses[static_cast<size_t>(t) * kPoseDim + d];
-            const float mu = (*own)[d], mu_t = target[static_cast<size_t>(d)];
+            const float mu = own[static_cast<size_t>(d)], mu_t = target[static_cast<size_t>(d)];
             if (keep_spread) {
                 x = x - mu + mu_t;
             } else {
-                const float sd = std::max((*own)[kPoseDim + d], 1e-6f), sd_t = target[static_cast<size_t>(kPoseDim + d)];
+                const float sd = std::max(own[static_cast<size_t>(kPoseDim + d)], 1e-6f), sd_t = target[static_cast<size_t>(kPoseDim + d)];
                 x = mu_t + sd_t * (x - mu) / sd;
             }
         }

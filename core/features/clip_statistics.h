@@ -24,11 +24,13 @@ constexpr int kClipStatDims = 3 * kPoseDim;
 Result<std::vector<float>> clip_statistics(const float* poses, int frames);
 Result<std::vector<float>> clip_statistics(const PoseFeatures& features);
 
-// Moves a clip's facing-frame coordinates to target per-dimension means mu*_d and spreads
-// sigma*_d (target: kClipStatDims values of which [0, 63) and [63, 126) are read):
+// Moves a clip's facing-frame coordinates from their own statistics `own` (the caller's
+// clip_statistics of these features) to target per-dimension means mu*_d and spreads
+// sigma*_d (both kClipStatDims values of which [0, 63) and [63, 126) are read):
 //   x' = mu*_d + sigma*_d * (x - mu_d) / max(sigma_d, 1e-6 m)
 // or, with keep_spread, x' = x - mu_d + mu*_d. The change per frame (the third block)
-// follows the spread. Fails as clip_statistics does, or on a target of another size.
-Status move_posture_statistics(PoseFeatures& features, const std::vector<float>& target, bool keep_spread = false);
+// follows the spread. Fails on statistics of another size or features of another length.
+Status move_posture_statistics(PoseFeatures& features, const std::vector<float>& own, const std::vector<float>& target,
+                               bool keep_spread = false);
 
 }  // namespace fs

@@ -108,15 +108,16 @@ Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const std
     PoseFeatures f = compute_features(motion);
     auto x = clip_statistics(f);
     if (!x) return make_error("posture analogy, the motion: " + x.error().message);
-    const std::vector<float> ex = expected_statistics(prior, root_motion(motion));
+    const std::vector<float> ex = expected_statistics(prior, root_motion(f.controls.data(), f.num_frames));
     // The styles' difference from the prior: sum of w (mu - E_mu), sum of w log(sigma / E_sigma).
     std::vector<double> dmu(kPoseDim, 0.0), dlog(kPoseDim, 0.0);
     for (size_t i = 0; i < styles.size(); ++i) {
         const double w = weights[i] / total;
         if (w == 0.0) continue;
-        auto s = clip_statistics(compute_features(*styles[i]));
+        const PoseFeatures fs_i = compute_features(*styles[i]);
+        auto s = clip_statistics(fs_i);
         if (!s) return make_error("posture analogy, the style clip: " + s.error().message);
-        const std::vector<float> es = expected_statistics(prior, root_motion(*styles[i]));
+        const std::vector<float> es = expected_statistics(prior, root_motion(fs_i.controls.data(), fs_i.num_frames));
         for (int d = 0; d < kPoseDim; ++d) {
             const size_t m = static_cast<size_t>(d), v = static_cast<size_t>(kPoseDim + d);
             dmu[m] += w * ((*s)[m] - es[m]);
@@ -132,7 +133,7 @@ Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const std
         const double own = std::log(std::max((*x)[v], 1e-6f));
         target[v] = static_cast<float>(std::exp(own + strength * (log_sd - own)));
     }
-    if (Status st = move_posture_statistics(f, target); !st) return make_error("posture analogy: " + st.error().message);
+    if (Status st = move_posture_statistics(f, *x, target); !st) return make_error("posture analogy: " + st.error().message);
     return features_to_motion(f, motion);
 }
 

@@ -34,3 +34,38 @@ TEST_CASE("clip statistics refuse short or non-finite clips", "[features][stats]
     f.poses.assign(10, 0.0f);
     CHECK_FALSE(fs::clip_statistics(f).ok());
 }
+
+TEST_CASE("moving posture statistics: exact on a clip's own numbers, refuses statistics of another size", "[features][stats]") {
+    fs::PoseFeatures f;
+    f.num_frames = 4;
+    f.poses.resize(4 * fs::kPoseDim);
+    for (int t = 0; t < 4; ++t)
+        for (int d = 0; d < fs::kPoseDim; ++d) f.poses[static_cast<size_t>(t) * fs::kPoseDim + d] = static_cast<float>(d + t);
+    auto own = fs::clip_statistics(f);
+    REQUIRE(own.ok());
+    std::vector<float> target = *own;
+    for (int d = 0; d < fs::kPoseDim; ++d) {
+        target[static_cast<size_t>(d)] += 1.0f;                                // mean up by 1
+        target[static_cast<size_t>(fs::kPoseDim + d)] *= 2.0f;                 // spread doubled
+    }
+    fs::PoseFeatures g = f;
+    REQUIRE(fs::move_posture_statistics(g, *own, target).ok());
+    auto moved = fs::clip_statistics(g);
+    REQUIRE(moved.ok());
+    for (int d = 0; d < fs::kPoseDim; ++d) {
+        CHECK((*moved)[static_cast<size_t>(d)] == Approx(target[static_cast<size_t>(d)]));
+        CHECK((*moved)[static_cast<size_t>(fs::kPoseDim + d)] == Approx(target[static_cast<size_t>(fs::kPoseDim + d)]));
+    }
+    fs::PoseFeatures h = f;
+    REQUIRE(fs::move_posture_statistics(h, *own, target, true).ok());   // keep_spread: the mean alone
+    auto kept = fs::clip_statistics(h);
+    REQUIRE(kept.ok());
+    CHECK((*kept)[0] == Approx(target[0]));
+    CHECK((*kept)[fs::kPoseDim] == Approx((*own)[fs::kPoseDim]));
+    std::vector<float> short_target(10, 0.0f);
+    CHECK_FALSE(fs::move_posture_statistics(g, *own, short_target).ok());
+    CHECK_FALSE(fs::move_posture_statistics(g, short_target, target).ok());
+    fs::PoseFeatures torn = f;
+    torn.poses.pop_back();
+    CHECK_FALSE(fs::move_posture_statistics(torn, *own, target).ok());
+}

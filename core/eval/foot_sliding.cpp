@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs::eval {
@@ -18,9 +19,7 @@ Result<FootSliding> toe_sliding(const CanonicalMotion& m, const ContactThreshold
         for (int j : {kToesL, kToesR}) heights.push_back(m.at(t, j).y());
     for (double h : heights)
         if (!std::isfinite(h)) return make_error("toe sliding: a toe position is not finite");
-    const size_t k = heights.size() / 20;   // 5th percentile
-    std::nth_element(heights.begin(), heights.begin() + static_cast<ptrdiff_t>(k), heights.end());
-    const double floor = heights[k];
+    const double floor = toe_floor(std::move(heights));
     FootSliding out;
     double sum = 0;
     for (int t = 1; t < n; ++t)

@@ -3,12 +3,16 @@
 
 #include "core/features/clip_statistics.h"
 #include "core/features/pose_features.h"
+#include "core/rig/canonical_skeleton.h"
+#include "core/rig/foot_contact.h"
 
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fs::style {
 namespace {
@@ -19,6 +23,16 @@ Eigen::Matrix<double, 1, kPosturePriorTerms> regressors(const RootMotion& r) {
     Eigen::Matrix<double, 1, kPosturePriorTerms> x;
     x << 1.0, r.forward_mps, r.turning_radps, r.forward_mps * r.forward_mps, std::abs(r.turning_radps);
     return x;
+}
+
+// The floor (core/rig/foot_contact.h's toe_floor) of a pair of joints in facing-frame
+// poses (frames x kPoseDim), whose y is world height.
+double joint_floor(const std::vector<float>& poses, int frames, int left, int right) {
+    std::vector<double> heights;
+    heights.reserve(2 * static_cast<size_t>(frames));
+    for (int t = 0; t < frames; ++t)
+        for (int j : {left, right}) heights.push_back(poses[static_cast<size_t>(t) * kPoseDim + 3 * j + 1]);
+    return toe_floor(std::move(heights));
 }
 
 }  // namespace
@@ -133,7 +147,24 @@ Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const std
         const double own = std::log(std::max((*x)[v], 1e-6f));
         target[v] = static_cast<float>(std::exp(own + strength * (log_sd - own)));
     }
+    // The feet's heights keep X's floor: mean and spread of a toe's height above the floor
+    // moved like any coordinate would push the stance below or above the ground (S's toes
+    // drag or lift above the prior in their swing, not in their stance: 4 cm off the ground on
+    // a run in an active walk's style). So the toes and the ankles only scale about their
+    // floor (both sides' 5th percentile, core/rig/foot_contact.h) by the spread's ratio.
+    const std::vector<float> before = f.poses;
     if (Status st = move_posture_statistics(f, *x, target); !st) return make_error("posture analogy: " + st.error().message);
+    for (auto [left, right] : {std::pair{kToesL, kToesR}, std::pair{kFootL, kFootR}}) {
+        const double floor = joint_floor(before, f.num_frames, left, right);
+        for (int j : {left, right}) {
+            const size_t d = static_cast<size_t>(3 * j + 1);
+            const double ratio = target[kPoseDim + d] / std::max((*x)[kPoseDim + d], 1e-6f);
+            for (int t = 0; t < f.num_frames; ++t) {
+                const size_t k = static_cast<size_t>(t) * kPoseDim + d;
+                f.poses[k] = static_cast<float>(floor + ratio * (before[k] - floor));
+            }
+        }
+    }
     return features_to_motion(f, motion);
 }
 

@@ -18,7 +18,10 @@
 // to 1 takes sum_i w_i (mu(S_i) - E_mu(S_i)) and prod_i (sigma(S_i) / E_sigma(S_i))^w_i),
 // then with strength a in [0, 2]
 //   mu'_d = mu(X)_d + a (mu*_d - mu(X)_d),  sigma'_d = sigma(X)_d (sigma*_d / sigma(X)_d)^a
-// and X's coordinates moved to (mu', sigma') (move_posture_statistics). Strength 0 gives X.
+// and X's coordinates moved to (mu', sigma') (move_posture_statistics), except the heights
+// of the toes and ankles: those scale by sigma'/sigma about X's floor of that joint pair
+// (both sides' 5th percentile, core/rig/foot_contact.h), so the stance stays on X's ground
+// (the mean S's swing gives would lift it off or sink it). Strength 0 gives X.
 // Why: statistics matching to S itself (mu(S), sigma(S)) carries S's style and S's content
 // with it: a run's spread turns a walk into a run (bench/results/style-adaptation.md).
 // S - E(S) keeps S's stoop or swagger and cancels the run.

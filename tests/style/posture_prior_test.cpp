@@ -2,6 +2,7 @@
 
 #include "core/features/clip_statistics.h"
 #include "core/features/pose_features.h"
+#include "core/rig/foot_contact.h"
 #include "style/style_util.h"
 
 #include <catch2/catch.hpp>
@@ -23,6 +24,14 @@ double max_position_error(const fs::CanonicalMotion& a, const fs::CanonicalMotio
     double err = 0;
     for (size_t i = 0; i < a.positions.size(); ++i) err = std::max(err, (a.positions[i] - b.positions[i]).norm());
     return err;
+}
+
+// Two joints' floor (core/rig/foot_contact.h), metres.
+double floor_of(const fs::CanonicalMotion& m, int left, int right) {
+    std::vector<double> h;
+    for (int t = 0; t < m.num_frames; ++t)
+        for (int j : {left, right}) h.push_back(m.at(t, j).y());
+    return fs::toe_floor(h);
 }
 
 }  // namespace
@@ -107,18 +116,30 @@ TEST_CASE("posture analogy: the output's statistics are the prior's at C plus S'
     const std::vector<float> so = statistics_of(*out), ss = statistics_of(s);
     const std::vector<float> ec = fs::style::expected_statistics(prior, fs::style::root_motion(c));
     const std::vector<float> es = fs::style::expected_statistics(prior, fs::style::root_motion(s));
+    // Every coordinate but the feet's heights: the analogy's mean and spread.
+    auto foot_height = [](int d) {
+        return d % 3 == 1 && (d / 3 == fs::kToesL || d / 3 == fs::kToesR || d / 3 == fs::kFootL || d / 3 == fs::kFootR);
+    };
     for (int d = 0; d < fs::kPoseDim; ++d) {
         const size_t m = static_cast<size_t>(d), v = static_cast<size_t>(fs::kPoseDim + d);
-        CHECK(so[m] == Approx(ec[m] + ss[m] - es[m]).margin(3e-3));
+        if (!foot_height(d)) CHECK(so[m] == Approx(ec[m] + ss[m] - es[m]).margin(3e-3));
         CHECK(so[v] == Approx(std::max(ec[v], 1e-3f) * ss[v] / std::max(es[v], 1e-3f)).margin(3e-3));
     }
+    // The feet's heights only scale about C's floor: the toes stay on it, though the mean
+    // the analogy asks for would put them 1 cm or more off it.
+    CHECK(floor_of(*out, fs::kToesL, fs::kToesR) == Approx(floor_of(c, fs::kToesL, fs::kToesR)).margin(2e-3));
+    CHECK(floor_of(*out, fs::kFootL, fs::kFootR) == Approx(floor_of(c, fs::kFootL, fs::kFootR)).margin(2e-3));
+    const size_t toe = 3 * fs::kToesL + 1;
+    CHECK(std::abs(ec[toe] + ss[toe] - es[toe] - so[toe]) > 0.01);
     // The root path stays C's: the hips end where C's do.
     CHECK((out->at(out->num_frames - 1, fs::kHips) - c.at(c.num_frames - 1, fs::kHips)).norm() < 0.1);
     // Half the strength lands in between: the mean moves half way.
     auto half = fs::style::posture_analogy(c, s, prior, 0.5f);
     REQUIRE(half.ok());
     const std::vector<float> sh = statistics_of(*half), sc = statistics_of(c);
-    for (int d = 0; d < fs::kPoseDim; ++d) CHECK(sh[static_cast<size_t>(d)] == Approx(0.5f * (sc[static_cast<size_t>(d)] + so[static_cast<size_t>(d)])).margin(3e-3));
+    for (int d = 0; d < fs::kPoseDim; ++d)
+        if (!foot_height(d)) CHECK(sh[static_cast<size_t>(d)] == Approx(0.5f * (sc[static_cast<size_t>(d)] + so[static_cast<size_t>(d)])).margin(3e-3));
+    CHECK(floor_of(*half, fs::kToesL, fs::kToesR) == Approx(floor_of(c, fs::kToesL, fs::kToesR)).margin(2e-3));
 }
 
 TEST_CASE("posture analogy refuses a malformed prior, a strength out of range and one-frame clips", "[style][prior]") {

@@ -12,8 +12,9 @@
 //   without the pair's own S and C (--judges all: once, on all of them);
 //   every figure for the flow transfer (the transfer options as in `transfer`) and for the
 //   baselines content / style / match_mean_spread / match_mean on the same pairs, and the
-//   posture analogy on C and on the flow's output (match_analogy / flow_analogy), its prior
-//   fit on every clip of the training split (core/style/posture_prior.h);
+//   posture analogy on C and on the flow's output (match_analogy / flow_analogy) with the
+//   model's posture prior, or one fit on every clip of the data's training split
+//   (core/style/posture_prior.h);
 //   the style space: silhouette and CHI by style label of the held-out locomotion clips'
 //   style codes, beside those of their posture statistics (core/eval/style_space_scores.h).
 // --max-pairs N keeps at most N pairs of each group, drawn with --seed (which also seeds
@@ -30,7 +31,6 @@
 #include "core/eval/judge.h"
 #include "core/eval/style_space_scores.h"
 #include "core/eval/transfer_eval.h"
-#include "core/features/clip_statistics.h"
 #include "core/features/dataset.h"
 #include "core/flow/model_file.h"
 #include "core/rig/canonical_motion.h"
@@ -110,15 +110,6 @@ int run_eval(const Options& o) {
     auto files = find_bvh_files(data_paths);
     if (!files) return fail(files.error().str());
 
-    // A file as canonical motion, cut to its first --max-frames frames.
-    auto load_cut = [max_frames](const std::string& path) {
-        auto m = load_canonical(path);
-        if (m && max_frames > 0 && m->num_frames > max_frames) {
-            m->num_frames = max_frames;
-            m->positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
-        }
-        return m;
-    };
     // Every held-out clip: NLL; the labeled locomotion ones: judges and pairs.
     std::vector<eval::EvalClip> clips;
     std::vector<std::string> skipped;
@@ -127,8 +118,12 @@ int run_eval(const Options& o) {
     nlohmann::json held_out = nlohmann::json::array();   // per clip: path, latent frames, NLL
     for (const auto& path : *files) {
         if (!is_test_clip(path, test_fraction)) continue;
-        auto motion = load_cut(path);
+        auto motion = load_canonical(path);
         if (!motion) { skipped.push_back(motion.error().str()); continue; }
+        if (max_frames > 0 && motion->num_frames > max_frames) {   // its first --max-frames frames
+            motion->num_frames = max_frames;
+            motion->positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
+        }
         if (motion->num_frames <= tau + 2) { skipped.push_back(path + ": too short for the model's context"); continue; }
         auto c = eval::prepare_clip(loaded->model, loaded->stats, path, std::move(motion).value());
         if (!c) { skipped.push_back(c.error().str()); continue; }
@@ -141,23 +136,18 @@ int run_eval(const Options& o) {
     if (nll_frames == 0) return fail("eval: no held-out clip of the data could be evaluated");
 
     // The analogy methods' posture prior: the model's own (what transfer uses), or for a
-    // model without one every clip of the data's training split, whatever its content,
-    // unlabeled, cut as the held-out ones are.
+    // model without one the prior `flowstyle-cli prior` would attach: every clip of the
+    // data's training split, whatever its content, unlabeled.
     const bool model_prior = !loaded->posture_prior.empty();
-    std::vector<std::vector<float>> prior_stats;
-    std::vector<style::RootMotion> prior_roots;
-    for (const auto& path : *files) {
-        if (model_prior) break;
-        if (is_test_clip(path, test_fraction)) continue;
-        auto motion = load_cut(path);
-        if (!motion) continue;
-        const PoseFeatures f = compute_features(*motion);
-        auto st = clip_statistics(f);
-        if (!st) continue;
-        prior_stats.push_back(std::move(st).value());
-        prior_roots.push_back(style::root_motion(f.controls.data(), f.num_frames));
+    Result<style::PosturePrior> prior = loaded->posture_prior;
+    if (!model_prior) {
+        DatasetOptions dopt;
+        dopt.test_fraction = test_fraction;
+        dopt.threads = threads;
+        auto data = build_dataset(data_paths, dopt);
+        if (!data) return fail(data.error().str());
+        prior = style::fit_posture_prior(*data);
     }
-    auto prior = model_prior ? Result<style::PosturePrior>(loaded->posture_prior) : style::fit_posture_prior(prior_stats, prior_roots);
     if (!prior) return fail("eval: the training split's " + prior.error().message);
     const char* prior_from = model_prior ? "the model's (its training split, every content, no labels)"
                                          : "the data's training split, every content, no labels";

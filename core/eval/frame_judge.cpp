@@ -82,11 +82,6 @@ std::string FrameJudge::vote(const std::vector<int>& nearest, const std::vector<
     return out;
 }
 
-std::string FrameJudge::predict(const std::vector<float>& poses, const std::vector<std::string>& labels,
-                                const std::vector<int>& excluded) const {
-    return vote(nearest_clips(poses, excluded), labels);
-}
-
 Result<std::vector<double>> frame_judge_loo_accuracy(const std::vector<std::vector<float>>& poses,
                                                      const std::vector<std::vector<std::string>>& label_sets) {
     for (const auto& labels : label_sets)

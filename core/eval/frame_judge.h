@@ -32,9 +32,6 @@ struct FrameJudge {
     // The label (labels: one per clip) with most votes among those frames; "" when no frame
     // voted or the labels are not one per clip.
     std::string vote(const std::vector<int>& nearest, const std::vector<std::string>& labels) const;
-    // vote(nearest_clips(poses, excluded), labels).
-    std::string predict(const std::vector<float>& poses, const std::vector<std::string>& labels,
-                        const std::vector<int>& excluded = {}) const;
 };
 
 // poses: one PoseFeatures::poses array per real clip. Fails with no clip, a clip of no

@@ -147,24 +147,21 @@ Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const std
         const double own = std::log(std::max((*x)[v], 1e-6f));
         target[v] = static_cast<float>(std::exp(own + strength * (log_sd - own)));
     }
-    // The feet's heights keep X's floor: mean and spread of a toe's height above the floor
-    // moved like any coordinate would push the stance below or above the ground (S's toes
-    // drag or lift above the prior in their swing, not in their stance: 4 cm off the ground on
-    // a run in an active walk's style). So the toes and the ankles only scale about their
-    // floor (both sides' 5th percentile, core/rig/foot_contact.h) by the spread's ratio.
-    const std::vector<float> before = f.poses;
-    if (Status st = move_posture_statistics(f, *x, target); !st) return make_error("posture analogy: " + st.error().message);
+    // The feet's heights keep X's floor. S's toes drag or lift above the prior in their
+    // swing, not in their stance, so S's mean would push X's stance into or off the ground
+    // (4 cm off it on a run in an active walk's style, where the foot lock then finds no
+    // contact). The toes and ankles only scale about their floor (both sides' 5th percentile,
+    // core/rig/foot_contact.h) by the spread's ratio r: y' = floor + r (y - floor), which is
+    // the move below with the mean floor + r (mu - floor).
     for (auto [left, right] : {std::pair{kToesL, kToesR}, std::pair{kFootL, kFootR}}) {
-        const double floor = joint_floor(before, f.num_frames, left, right);
+        const double floor = joint_floor(f.poses, f.num_frames, left, right);
         for (int j : {left, right}) {
-            const size_t d = static_cast<size_t>(3 * j + 1);
-            const double ratio = target[kPoseDim + d] / std::max((*x)[kPoseDim + d], 1e-6f);
-            for (int t = 0; t < f.num_frames; ++t) {
-                const size_t k = static_cast<size_t>(t) * kPoseDim + d;
-                f.poses[k] = static_cast<float>(floor + ratio * (before[k] - floor));
-            }
+            const size_t m = static_cast<size_t>(3 * j + 1), v = static_cast<size_t>(kPoseDim) + m;
+            const double ratio = target[v] / std::max((*x)[v], 1e-6f);
+            target[m] = static_cast<float>(floor + ratio * ((*x)[m] - floor));
         }
     }
+    if (Status st = move_posture_statistics(f, *x, target); !st) return make_error("posture analogy: " + st.error().message);
     return features_to_motion(f, motion);
 }
 

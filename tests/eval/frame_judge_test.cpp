@@ -26,23 +26,23 @@ TEST_CASE("frame judge: frames take their nearest real frame's clip, the clip th
     REQUIRE(j.ok());
     CHECK(j->clips == 4);
     CHECK(j->clip_of.size() == 4 * 8 / fs::eval::kFrameJudgeStride);
-    CHECK(j->predict(clip_at(0.96f, 6), style) == "b");
-    CHECK(j->predict(clip_at(0.02f, 6), style) == "a");
+    CHECK(j->vote(j->nearest_clips(clip_at(0.96f, 6)), style) == "b");
+    CHECK(j->vote(j->nearest_clips(clip_at(0.02f, 6)), style) == "a");
     // Six frames near 0.9 and four near 0.1: the majority wins.
     std::vector<float> mixed = clip_at(0.9f, 6), low = clip_at(0.1f, 4);
     mixed.insert(mixed.end(), low.begin(), low.end());
-    CHECK(j->predict(mixed, style) == "b");
+    CHECK(j->vote(j->nearest_clips(mixed), style) == "b");
     // One search serves both label sets; leaving clips out moves the votes.
     const std::vector<int> nearest = j->nearest_clips(clip_at(1.06f, 5));
     for (int c : nearest) CHECK(c == 3);
     CHECK(j->vote(nearest, style) == "b");
     CHECK(j->vote(nearest, content) == "y");
-    CHECK(j->predict(clip_at(1.06f, 5), content, {3}) == "x");   // clip 2 is nearest then
+    CHECK(j->vote(j->nearest_clips(clip_at(1.06f, 5), {3}), content) == "x");   // clip 2 is nearest then
     // Nothing to vote with: every clip left out, no frames, labels not one per clip.
     for (int c : j->nearest_clips(clip_at(0.0f, 3), {0, 1, 2, 3})) CHECK(c == -1);
-    CHECK(j->predict(clip_at(0.0f, 3), style, {0, 1, 2, 3}).empty());
-    CHECK(j->predict({}, style).empty());
-    CHECK(j->predict(clip_at(0.0f, 3), {"a", "b"}).empty());
+    CHECK(j->vote(j->nearest_clips(clip_at(0.0f, 3), {0, 1, 2, 3}), style).empty());
+    CHECK(j->vote(j->nearest_clips({}), style).empty());
+    CHECK(j->vote(j->nearest_clips(clip_at(0.0f, 3)), {"a", "b"}).empty());
 }
 
 TEST_CASE("frame judge: leave-one-out accuracy per label set", "[eval][frame_judge]") {

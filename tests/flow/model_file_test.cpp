@@ -77,6 +77,22 @@ void reseal(std::string& bytes) {   // recompute the trailing checksum after an 
     std::memcpy(&bytes[bytes.size() - 8], &h, 8);
 }
 
+void set_version(std::string& bytes, uint32_t version) {   // the header's version field, resealed
+    std::memcpy(&bytes[8], &version, 4);
+    reseal(bytes);
+}
+fs::Result<LoadedModel> load_bytes(const std::string& bytes, const TempDir& dir, const std::string& name) {
+    const std::string path = dir.file(name);
+    REQUIRE(fs::write_file_atomic(path, bytes).ok());
+    return load_model(path);
+}
+// Where a version 3 file's posture prior block begins: right after the meta's note.
+size_t prior_block_at(const std::string& bytes, const ModelFileContents& c) {
+    REQUIRE_FALSE(c.meta.note.empty());
+    const size_t note_at = bytes.find(c.meta.note);
+    REQUIRE(note_at != std::string::npos);
+    return note_at + c.meta.note.size();
+}
 std::string load_error(const std::string& bytes, const TempDir& dir, const std::string& name) {
     const std::string path = dir.file(name);
     REQUIRE(fs::write_file_atomic(path, bytes).ok());
@@ -229,8 +245,7 @@ TEST_CASE("wrong magic and wrong version are named", "[model_file]") {
 
     std::string version = bytes;
     const uint32_t v2 = kModelFileVersion + 1;
-    std::memcpy(&version[8], &v2, 4);
-    reseal(version);
+    set_version(version, v2);
     const std::string msg = load_error(version, dir, "version.fsm");
     CHECK(msg.find("version " + std::to_string(v2) + " is not supported") != std::string::npos);
 }
@@ -386,15 +401,11 @@ TEST_CASE("a version 1 model file (no stored body) still loads, with the Bandai 
     const size_t body_at = head.bytes.size(), body_size = 4 + c->skeleton.rig.size() + 63 * 8;
     REQUIRE(bytes.compare(0, body_at, head.bytes) == 0);
     REQUIRE(c->posture_prior.empty());
-    const size_t prior_at = body_at + body_size + 6 * 8 + 4 + c->meta.note.size(), prior_size = 4 + 8;
+    const size_t prior_at = prior_block_at(bytes, *c), prior_size = 4 + 8;
     std::string v1 = bytes.substr(0, body_at) + bytes.substr(body_at + body_size, prior_at - body_at - body_size) +
                      bytes.substr(prior_at + prior_size);
-    const uint32_t one = 1;
-    std::memcpy(&v1[8], &one, 4);
-    reseal(v1);
-    const std::string path = dir.file("v1.fsm");
-    REQUIRE(fs::write_file_atomic(path, v1).ok());
-    auto loaded = load_model(path);
+    set_version(v1, 1);
+    auto loaded = load_bytes(v1, dir, "v1.fsm");
     INFO((loaded ? std::string("ok") : loaded.error().str()));
     REQUIRE(loaded.ok());
     CHECK(loaded->skeleton.rig == "bandai");
@@ -412,9 +423,7 @@ TEST_CASE("a model file keeps its posture prior, a version 2 file has none, a ba
     with.posture_prior.weights.resize(kPosturePriorValues);
     for (size_t k = 0; k < with.posture_prior.weights.size(); ++k) with.posture_prior.weights[k] = 0.001f * static_cast<float>(k);
     with.posture_prior.clips = 1312;
-    const std::string path = dir.file("prior.fsm");
-    REQUIRE(fs::write_file_atomic(path, encode_model_file(with)).ok());
-    auto loaded = load_model(path);
+    auto loaded = load_bytes(encode_model_file(with), dir, "prior.fsm");
     REQUIRE(loaded.ok());
     CHECK(loaded->posture_prior.weights == with.posture_prior.weights);
     CHECK(loaded->posture_prior.clips == 1312);
@@ -422,19 +431,11 @@ TEST_CASE("a model file keeps its posture prior, a version 2 file has none, a ba
     // Version 2: the same bytes without the prior block, read as having none.
     const std::string v3 = encode_model_file(*c);
     // The prior block of an empty prior (u32 0, i64 0) follows the meta's note.
-    const std::string& note = c->meta.note;
-    REQUIRE_FALSE(note.empty());
-    const size_t note_at = v3.find(note);
-    REQUIRE(note_at != std::string::npos);
-    const size_t prior_at = note_at + note.size();
+    const size_t prior_at = prior_block_at(v3, *c);
     REQUIRE(v3.compare(prior_at, 12, std::string(12, '\0')) == 0);
     std::string v2 = v3.substr(0, prior_at) + v3.substr(prior_at + 12);
-    const uint32_t two = 2;
-    std::memcpy(&v2[8], &two, 4);
-    reseal(v2);
-    const std::string p2 = dir.file("v2.fsm");
-    REQUIRE(fs::write_file_atomic(p2, v2).ok());
-    auto old = load_model(p2);
+    set_version(v2, 2);
+    auto old = load_bytes(v2, dir, "v2.fsm");
     INFO((old ? std::string("ok") : old.error().str()));
     REQUIRE(old.ok());
     CHECK(old->posture_prior.empty());

@@ -1,11 +1,14 @@
-// flowstyle-cli convert IN.bvh --out OUT.bvh [--fps 30]
-// Read a BVH file, optionally resample it to another frame rate (positions lerp, rotations
-// slerp in each joint's own channel order, duration kept), write it atomically. The
+// flowstyle-cli convert IN.bvh --out OUT.bvh [--rig RIG.bvh] [--fps 30]
+// Read a BVH file, optionally put its motion on another rig (core/style/retarget.h: RIG's
+// hierarchy, names, units, axes, bone lengths and frame rate, IN's motion and path),
+// optionally resample it to another frame rate (positions lerp, rotations slerp in each
+// joint's own channel order, duration kept), write it atomically. Without --rig the
 // hierarchy, names, channel orders and units stay as they were.
 #include "app/cli/command.h"
 
 #include "core/motion/bvh.h"
 #include "core/motion/resample.h"
+#include "core/style/retarget.h"
 
 #include <cstdio>
 
@@ -13,14 +16,21 @@ namespace fs::cli {
 namespace {
 
 struct Options {
-    std::string in, out;
-    double fps = 0;   // 0: keep the file's rate
+    std::string in, out, rig;   // rig: empty = keep IN's
+    double fps = 0;             // 0: keep the file's rate (RIG's with --rig)
 };
 
 int run_convert(const Options& o) {
     auto clip = read_bvh(o.in);
     if (!clip) return fail(clip.error().str());
     for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
+    if (!o.rig.empty()) {
+        auto rig = read_bvh(o.rig);
+        if (!rig) return fail(rig.error().str());
+        auto moved = style::retarget(*clip, *rig);
+        if (!moved) return fail(moved.error().str());
+        clip = std::move(moved);
+    }
     Motion motion = o.fps > 0 ? resample(clip->skeleton, clip->motion, o.fps) : clip->motion;
     Status s = write_bvh(o.out, clip->skeleton, motion);
     if (!s) return fail(s.error().str());
@@ -32,6 +42,8 @@ int run_convert(const Options& o) {
 void declare_convert(CLI::App& app, Options& o) {
     app.add_option("IN.bvh", o.in, "the BVH file to read")->required();
     add_out(app, o.out, "OUT.bvh, written atomically");
+    app.add_option("--rig", o.rig, "RIG.bvh: write the motion on this file's rig (its joints, units, bone lengths, frame rate)")
+        ->check(CLI::ExistingFile);
     app.add_option("--fps", o.fps, "resample to this frame rate (default: keep the file's)")
         ->check(number_in(0, 10000, true));
 }

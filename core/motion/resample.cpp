@@ -78,6 +78,11 @@ Eigen::Vector3d euler_degrees_near(const Eigen::Quaterniond& q, const int order[
     return best;
 }
 
+int resampled_frames(int frames, double from_fps, double to_fps) {
+    const double want = std::round(static_cast<double>(frames) * nominal_fps(to_fps) / nominal_fps(from_fps));
+    return static_cast<int>(std::clamp(want, 1.0, 2e9));
+}
+
 Motion resample(const Skeleton& skeleton, const Motion& motion, double target_fps) {
     Motion out;
     out.num_channels = motion.num_channels;
@@ -87,8 +92,7 @@ Motion resample(const Skeleton& skeleton, const Motion& motion, double target_fp
     }
     out.frame_time = 1.0 / target_fps;
     const double ratio = nominal_fps(target_fps) / nominal_fps(motion.fps());   // output frames per source frame
-    const double want = std::round(static_cast<double>(motion.num_frames) * ratio);
-    out.num_frames = static_cast<int>(std::clamp(want, 1.0, 2e9));
+    out.num_frames = resampled_frames(motion.num_frames, motion.fps(), target_fps);
     out.values.assign(static_cast<size_t>(out.num_frames) * static_cast<size_t>(out.num_channels), 0.0);
     const int last = motion.num_frames - 1;
 

@@ -13,6 +13,11 @@ namespace fs {
 // bad rate returns the input unchanged.
 Motion resample(const Skeleton& skeleton, const Motion& motion, double target_fps);
 
+// The frame count of `frames` frames at from_fps resampled to to_fps (rates > 0): the
+// duration in frames, frames x nominal ratio, rounded; at least 1. So 30 -> 120 -> 30 fps
+// returns the same count.
+int resampled_frames(int frames, double from_fps, double to_fps);
+
 // Files print frame times rounded ("0.016667"): a rate within 1e-4 (relative) of a whole
 // number is that number (59.9988 -> 60); other rates are returned as they are.
 double nominal_fps(double fps);

@@ -105,7 +105,7 @@ CanonicalMotion resample_positions(const CanonicalMotion& motion, int frames, do
     return out;
 }
 
-Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content) {
+Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content, RootPath root) {
     const Skeleton& sk = content.skeleton;
     const Motion& cm = content.motion;
     const int nj = static_cast<int>(sk.joints.size());
@@ -156,6 +156,12 @@ Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content
     CanonicalMotion g = resample_positions(generated, cm.num_frames, cm.fps());
     if (g.proportions_applied) denormalise_proportions(g, on_own_body(sk, cm, generated), BodyProportions{});
     const Matrix3d At = units.to_internal.transpose();   // internal -> file axes (directions)
+    // The joint whose position channels move the hips: the hips, else their nearest
+    // ancestor with position channels; none (-1): the hips stay where C has them.
+    int mover = hips;
+    while (mover >= 0 && std::none_of(sk.joints[static_cast<size_t>(mover)].channels.begin(),
+                                      sk.joints[static_cast<size_t>(mover)].channels.end(), is_position))
+        mover = sk.joints[static_cast<size_t>(mover)].parent;
 
     Clip out;
     out.skeleton = sk;
@@ -172,17 +178,22 @@ Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content
         double* row = m.frame(f);
         forward_kinematics(sk, crow, c_pose);
         const auto gen = [&](int c) { return g.at(f, c); };
+        // Where the hips go: C's trajectory (or the motion's own), the generated height (back in C's proportions).
+        const Vector3d c_hips = c_pose.positions[static_cast<size_t>(hips)];
+        Vector3d h = root == RootPath::kMotion ? Vector3d(gen(kHips) / g.leg_scale) : units.to_metres_y_up(c_hips);
+        h.y() = gen(kHips).y() / g.leg_scale;
+        const Vector3d hips_move = units.from_metres_y_up(h) - c_hips;
         for (int j = 0; j < nj; ++j) {
             const Joint& jt = sk.joints[static_cast<size_t>(j)];
             const int p = jt.parent;
             const Quaterniond Wp = p < 0 ? Quaterniond::Identity() : W[static_cast<size_t>(p)];
             const Vector3d Pp = p < 0 ? Vector3d::Zero() : P[static_cast<size_t>(p)];
             Vector3d t = local_translation(jt, crow);
-            if (j == hips) {
-                // C's trajectory, the generated height (back in C's proportions).
-                Vector3d h = units.to_metres_y_up(c_pose.positions[static_cast<size_t>(j)]);
-                h.y() = gen(kHips).y() / g.leg_scale;
-                const Vector3d local = Wp.conjugate() * (units.from_metres_y_up(h) - Pp);
+            if (j == mover) {
+                // Shift the joint whose channels carry the hips (the hips, or the rig's
+                // root above them: UE4's root, 3ds Max's Bip01) by the hips' move. The
+                // joints in between are unmapped and keep C's rotations.
+                const Vector3d local = t + Wp.conjugate() * hips_move;
                 for (size_t c = 0; c < jt.channels.size(); ++c)
                     if (is_position(jt.channels[c])) {
                         const int axis = channel_axis(jt.channels[c]);

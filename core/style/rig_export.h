@@ -16,7 +16,8 @@
 //     between (CMU's LHipJoint, Mixamo's Spine1) keep their own motion.
 //   - Mapped joints with no mapped descendant (head, hands, a foot without toes), mapped
 //     joints with fewer than three rotation axes, and every unmapped joint (fingers, props,
-//     Bandai's joint_Root) keep C's own channel values frame for frame. Stand-in canonical
+//     Bandai's joint_Root) keep C's own channel values frame for frame, but for the
+//     position channels that move the hips (below). Stand-in canonical
 //     joints (JointMapping::synthesized) are not on C's rig and drive nothing.
 //   - Body: a generated motion on the model's body (proportions_applied, as every motion
 //     from a foreign C is) first goes back onto C's own body, frame for frame at C's frame
@@ -24,9 +25,13 @@
 //     floor_offset off, the feet turned back by foot_pitch, limb bones at C's lengths, and
 //     C's own pelvis and thorax turned by the generated groups' rotations. Everything
 //     below works on that motion.
-//   - The hips' position channels: C's own trajectory (horizontal position in C's frame)
-//     with the height of the motion on C's body (divided by leg_scale when that motion
-//     still has one: a motion not normalised but scaled). Directions are scale-free.
+//   - The hips go to C's own trajectory (horizontal position in C's frame) at the height
+//     of the motion on C's body (divided by leg_scale when that motion still has one: a
+//     motion not normalised but scaled); with RootPath::kMotion (a retarget,
+//     core/style/retarget.h) to the motion's own path on C's body. The position channels
+//     that move them are the hips' own, or, on rigs whose hips only rotate (UE4's pelvis
+//     under root, 3ds Max's Bip01 Pelvis under Bip01), those of their nearest ancestor.
+//     Directions are scale-free.
 // Angles are the Euler solution nearest C's own values at that frame (no flips).
 //
 // Fidelity: a fresh read + FK puts each mapped joint's bone along the generated bone
@@ -44,11 +49,15 @@
 
 namespace fs::style {
 
+// Where the exported hips travel: C's own trajectory (a transfer keeps C's path and
+// control), or the exported motion's (a retarget: the motion walks where it walked).
+enum class RootPath { kContent, kMotion };
+
 // `generated`: num_frames x 21 positions, metres, Y up, at generated.fps, carrying C's
 // mapping and units (StyleResult::motion does); `content`: C as read from its file.
 // Fails (messages name C's file via content.source) on an empty or inconsistent C, a
 // mapping that does not belong to C's skeleton, or non-finite / incomplete positions.
-Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content);
+Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content, RootPath root = RootPath::kContent);
 
 // The transfer's export: with lock_feet, the generated motion is first put on C's bones
 // (export_on_rig, then rig_positions: C's bone lengths, C's rate), so that the feet are

@@ -82,6 +82,28 @@ if "$BIN" convert "$RIGS/mixamo_fingers.bvh" --out "$TMP/x.bvh" --fps abc > /dev
 if "$BIN" convert "$RIGS/mixamo_fingers.bvh" --out "$TMP/x.bvh" --fps 0 > /dev/null 2>&1; then fail "convert --fps 0 accepted"; fi
 [ -e "$TMP/x.bvh" ] && fail "a refused convert wrote its output"
 if "$BIN" convert "$TMP/bad.bvh" --out "$TMP/y.bvh" > /dev/null 2>&1; then fail "convert of a malformed file succeeded"; fi
+
+# convert --rig: a Bandai walk (273 frames at 30 fps) on Mixamo's and UE4's rigs, read back
+# as those rigs, scored by the shipped model like the walk itself (issue 9: the rig is not
+# what the model sees).
+WALK="$SRC/assets/clips/dataset-2_walk_normal_001.bvh"
+nll_of() { "$BIN" info "$1" --json | sed -n 's/^ *"nll_per_dim": \([-0-9.e+]*\),\?$/\1/p' | head -1; }
+"$BIN" convert "$WALK" --rig "$RIGS/mixamo_fingers.bvh" --out "$TMP/walk_mixamo.bvh" > /dev/null || fail "convert --rig exited $?"
+info "$TMP/walk_mixamo.bvh"
+expect_json "$TMP/info.json" rig '"mixamo"'
+expect_json "$TMP/info.json" joints 55
+expect_json "$TMP/info.json" frames 273
+"$BIN" convert "$WALK" --rig "$RIGS/ue4_mannequin_cm.bvh" --fps 60 --out "$TMP/walk_ue4.bvh" > /dev/null || fail "convert --rig --fps exited $?"
+info "$TMP/walk_ue4.bvh"
+expect_json "$TMP/info.json" frames 546
+expect_json "$TMP/info.json" fps 60.0
+grep -q '"Hips": "pelvis"' "$TMP/info.json" || fail "ue4 retarget: not on UE4's rig"
+a=$(nll_of "$WALK"); b=$(nll_of "$TMP/walk_mixamo.bvh"); c=$(nll_of "$TMP/walk_ue4.bvh")
+awk -v a="$a" -v b="$b" -v c="$c" 'BEGIN { d1 = b - a; d2 = c - a; if (d1 < 0) d1 = -d1; if (d2 < 0) d2 = -d2; exit !(a != "" && d1 < 0.05 && d2 < 0.05) }' ||
+  fail "retargeted walks scored unlike the walk: $a (itself), $b (Mixamo), $c (UE4)"
+if "$BIN" convert "$WALK" --rig "$TMP/bad.bvh" --out "$TMP/r.bvh" > /dev/null 2> "$TMP/err"; then fail "convert --rig of a malformed rig succeeded"; fi
+grep -q "bad.bvh:4:" "$TMP/err" || fail "convert --rig: the error does not name the rig file: $(cat "$TMP/err")"
+[ -e "$TMP/r.bvh" ] && fail "a refused convert --rig wrote its output"
 ls "$TMP" | grep -q '\.tmp\.' && fail "temporary files left behind"
 
 # Real data, when present.

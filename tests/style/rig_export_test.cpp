@@ -127,17 +127,25 @@ void check_same_rig(const Clip& out, const Clip& content) {
     CHECK(out.motion.frame_time_text == content.motion.frame_time_text);
 }
 
-// Every channel of the joints the mapping does not use is C's own, frame for frame.
+// Every channel of the joints the mapping does not use is C's own, frame for frame, but
+// the position channels of a root that carries hips without their own (UE4, 3ds Max).
 void check_unmapped_kept(const Clip& out, const Clip& content, const CanonicalMotion& generated) {
     std::vector<bool> mapped(content.skeleton.joints.size(), false);
     for (int s : generated.mapping.source)
         if (s >= 0) mapped[static_cast<size_t>(s)] = true;
+    const auto positions = [&](int j) {
+        const auto& ch = content.skeleton.joints[static_cast<size_t>(j)].channels;
+        return std::any_of(ch.begin(), ch.end(), fs::is_position);
+    };
+    int mover = generated.mapping.source[fs::kHips];
+    while (mover >= 0 && !positions(mover)) mover = content.skeleton.joints[static_cast<size_t>(mover)].parent;
     int kept = 0;
     for (size_t j = 0; j < content.skeleton.joints.size(); ++j) {
         const fs::Joint& jt = content.skeleton.joints[j];
         if (mapped[j]) continue;
         for (int f = 0; f < content.motion.num_frames; ++f)
             for (size_t c = 0; c < jt.channels.size(); ++c) {
+                if (static_cast<int>(j) == mover && fs::is_position(jt.channels[c])) continue;
                 const size_t col = static_cast<size_t>(jt.first_channel) + c;
                 if (out.motion.frame(f)[col] != content.motion.frame(f)[col]) {
                     FAIL_CHECK(jt.name << " channel " << c << " frame " << f << " changed");
@@ -296,6 +304,21 @@ TEST_CASE("rig export: a root translation with the generated height and C's traj
         REQUIRE(std::abs(d.x()) < 1e-6);
         REQUIRE(std::abs(d.z()) < 1e-6);
         REQUIRE(std::abs(d.y() + 0.1) < 1e-6);
+    }
+}
+
+TEST_CASE("rig export: the hips move on rigs whose hips only rotate, by their root's channels", "[style][rig_export]") {
+    // UE4's pelvis and 3ds Max's Bip01 Pelvis have no position channels: their root above
+    // carries the translation. A generated motion 10 cm lower must come back 10 cm lower.
+    for (const char* f : {"ue4_mannequin_cm.bvh", "max_biped_spaces_inches.bvh"}) {
+        const Clip content = load(rig_fixture(f));
+        CanonicalMotion gen = canonical(content);
+        for (Vector3d& p : gen.positions) p.y() -= 0.1;
+        auto out = fs::style::export_on_rig(gen, content);
+        REQUIRE(out.ok());
+        const Reproduction r = measure(reread(*out), gen);
+        INFO(f << ": max " << r.max_mm_on_generated_frames << " mm");
+        CHECK(r.max_mm_on_generated_frames < 1.0);
     }
 }
 

@@ -1,0 +1,35 @@
+#include "core/style/retarget.h"
+
+#include "core/motion/resample.h"
+#include "core/rig/canonical_motion.h"
+#include "core/style/rig_export.h"
+
+#include <algorithm>
+
+namespace fs::style {
+
+Result<Clip> retarget(const Clip& source, const Clip& target) {
+    const Motion& tm = target.motion;
+    if (tm.num_frames <= 0 || tm.num_channels != target.skeleton.num_channels ||
+        tm.values.size() != static_cast<size_t>(tm.num_frames) * tm.num_channels || !(tm.frame_time > 0))
+        return file_error(target.source, "the target rig's clip has no frames to take its pose and frame time from");
+    auto motion = to_canonical(source);
+    if (!motion) return motion.error();
+    auto rig = to_canonical(target);   // the target's mapping, units and body parameters
+    if (!rig) return rig.error();
+    carry_rig_of(*motion, *rig);
+
+    // The target's first frame, held for the source's duration at the target's rate.
+    Clip held = target;
+    Motion& hm = held.motion;
+    hm.num_frames = resampled_frames(motion->num_frames, motion->fps, tm.fps());
+    hm.values.resize(static_cast<size_t>(hm.num_frames) * hm.num_channels);
+    for (int f = 1; f < hm.num_frames; ++f) std::copy(tm.frame(0), tm.frame(0) + tm.num_channels, hm.frame(f));
+    auto out = export_on_rig(*motion, held, RootPath::kMotion);
+    if (!out) return out.error();
+    out->source = source.source;
+    out->warnings.clear();
+    return out;
+}
+
+}  // namespace fs::style

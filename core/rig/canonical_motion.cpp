@@ -6,6 +6,7 @@
 #include "core/motion/resample.h"
 
 #include <cmath>
+#include <tuple>
 
 namespace fs {
 
@@ -15,7 +16,14 @@ namespace {
 // fraction); a missing one is placed between its nearest present neighbours by these.
 constexpr int kChain[] = {kHips, kSpine, kChest, kNeck, kHead};
 constexpr double kChainT[] = {0.0, 0.33, 0.52, 0.86, 1.0};
-constexpr double kShoulderT = 0.72;        // Shoulder along Chest -> UpperArm (Bandai)
+// A missing Shoulder sits where the Bandai clavicle would put it: behind-inwards of its
+// upper arm by the clavicle's mean direction in the thorax frame (x across to the
+// character's left, y along Chest -> Neck, z forward; the mean over 5,234 frames of 60
+// dataset-2 clips, mirrored for the right side), at the canonical clavicle's length
+// scaled by the source's legs. On the line Chest -> UpperArm instead (0.72 of the way,
+// Bandai's ratio) the read-back thorax tilted and the rebuilt upper arms rose by 4 cm.
+const Eigen::Vector3d kClavicleDirL(0.963, -0.031, -0.268);
+constexpr double kShoulderT = 0.72;        // the fallback: Shoulder along Chest -> UpperArm
 constexpr double kToeLengthPerLeg = 0.147; // toe joint ahead of the ankle / (hip-to-ankle length)
 constexpr double kToeDropPerLeg = 0.06;    // and below it
 
@@ -29,6 +37,7 @@ std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& sk, const Mo
     // Toes missing: an offset in the foot's own frame, set up at frame 0 (ahead along the
     // facing direction, a little down), then carried by the foot's rotation.
     Eigen::Vector3d toe_local[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    const BodyProportions canonical;
     WorldPose pose;
     for (int f = 0; f < mo.num_frames; ++f) {
         forward_kinematics(sk, mo.frame(f), pose);
@@ -44,8 +53,20 @@ std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& sk, const Mo
             const double t = (kChainT[i] - kChainT[lo]) / (kChainT[hi] - kChainT[lo]);
             row[kChain[i]] = row[kChain[lo]] + t * (row[kChain[hi]] - row[kChain[lo]]);
         }
-        for (auto [sh, ua] : {std::pair{kShoulderL, kUpperArmL}, std::pair{kShoulderR, kUpperArmR}})
-            if (src(sh) < 0) row[sh] = row[kChest] + kShoulderT * (row[ua] - row[kChest]);
+        if (src(kShoulderL) < 0 || src(kShoulderR) < 0) {
+            const Eigen::Vector3d up = row[kNeck] - row[kChest], across = row[kUpperArmL] - row[kUpperArmR];
+            const Eigen::Vector3d y = up.normalized(), x = (across - across.dot(y) * y).normalized();
+            const double leg = 0.5 * ((row[kUpperLegL] - row[kLowerLegL]).norm() + (row[kLowerLegL] - row[kFootL]).norm() +
+                                      (row[kUpperLegR] - row[kLowerLegR]).norm() + (row[kLowerLegR] - row[kFootR]).norm());
+            const bool frame_ok = up.norm() > 1e-9 && (across - across.dot(y) * y).norm() > 1e-9;
+            const double clavicle = canonical.bone_length(kUpperArmL) * leg / canonical.leg_length();
+            for (auto [sh, ua, side] : {std::tuple{kShoulderL, kUpperArmL, 1.0}, std::tuple{kShoulderR, kUpperArmR, -1.0}}) {
+                if (src(sh) >= 0) continue;
+                const Eigen::Vector3d d = side * kClavicleDirL.x() * x + kClavicleDirL.y() * y + kClavicleDirL.z() * x.cross(y);
+                row[sh] = frame_ok ? Eigen::Vector3d(row[ua] - clavicle * d.normalized())
+                                   : Eigen::Vector3d(row[kChest] + kShoulderT * (row[ua] - row[kChest]));
+            }
+        }
 
         const int toes[2] = {kToesL, kToesR}, feet[2] = {kFootL, kFootR}, uppers[2] = {kUpperLegL, kUpperLegR},
                   lowers[2] = {kLowerLegL, kLowerLegR};

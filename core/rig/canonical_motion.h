@@ -44,8 +44,10 @@ struct CanonicalMotion {
 // Fails if the mapping is missing joints the model cannot do without (names them), or the
 // clip has no frames. Optional joints the rig lacks (JointMapping::synthesized) get
 // stand-ins: Spine/Chest/Neck interpolated along Hips -> Head at the Bandai rig's bone
-// proportions, Shoulder_* between Chest and UpperArm_*, Toes_* ahead of and below the
-// foot (set at frame 0 from the hip line, then carried by the foot's rotation).
+// proportions, Shoulder_* behind and inwards of UpperArm_* along the Bandai clavicle's
+// mean direction in the thorax frame (Chest -> Neck up, across the upper arms), Toes_*
+// ahead of and below the foot (set at frame 0 from the hip line, then carried by the
+// foot's rotation).
 // Positions are those of the source joints, metres, after the up-axis rotation (a clip
 // not at 30 fps is resampled, core/motion/resample.h, before FK), then brought to `body`
 // (null: the canonical Bandai body, BodyProportions{}) by normalise_proportions; a clip

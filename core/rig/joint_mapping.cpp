@@ -442,7 +442,9 @@ Result<JointMapping> map_joints(const Skeleton& sk, const MappingOverride* overr
         if (!used[i] && !sk.joints[i].is_end_site) m.unmapped.push_back(sk.joints[i].name);
     for (const auto& s : m.synthesized) {
         const int c = canonical_joint_index(s);
-        m.notes.push_back(s + ": no source joint; " + (c == kToesL || c == kToesR ? "placed ahead of the foot" : "interpolated along its chain"));
+        m.notes.push_back(s + ": no source joint; " + (c == kToesL || c == kToesR           ? "placed ahead of the foot"
+                                                    : c == kShoulderL || c == kShoulderR ? "placed along a Bandai clavicle from the upper arm"
+                                                                                         : "interpolated along its chain"));
     }
     if (m.rig.empty()) m.rig = m.usable() ? "custom" : "unknown";
     return m;

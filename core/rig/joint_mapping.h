@@ -26,8 +26,9 @@ struct JointMapping {
     std::array<int, kCanonicalJoints> source{};     // source joint index per canonical joint, -1 if missing
     std::vector<std::string> missing;               // canonical names with no source joint
     std::vector<std::string> unmapped;              // source joint names not used (End Sites excluded)
-    // Missing joints to_canonical places from their neighbours instead (Spine, Chest, Neck,
-    // Shoulder_*, Toes_*: interpolated along the chain, toes ahead of the foot).
+    // Missing joints to_canonical places from their neighbours instead (Spine, Chest, Neck:
+    // interpolated along the chain; Shoulder_*: a clavicle in from the upper arm; Toes_*:
+    // ahead of the foot).
     std::vector<std::string> synthesized;
     // Missing joints the model cannot do without (Hips, Head, arms, legs); to_canonical
     // refuses a clip while this is not empty.

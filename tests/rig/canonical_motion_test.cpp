@@ -53,3 +53,29 @@ TEST_CASE("mirror_left_right swaps the sides, negates X and keeps the body", "[r
     CHECK(turn > 0.5);
     CHECK(heading_change(r) == Approx(-turn).margin(1e-9));
 }
+
+TEST_CASE("stand-in shoulders sit where a Bandai walk's clavicles put them", "[rig][stand-in]") {
+    // The walk read with its own shoulders, and again as a rig without them (Kinect's).
+    const Clip clip = rigtest::load(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/dataset-2_walk_normal_001.bvh");
+    auto full = to_source_body(clip);
+    REQUIRE(full.ok());
+    JointMapping without = full->mapping;
+    without.source[kShoulderL] = without.source[kShoulderR] = -1;
+    const auto p = source_joint_positions(clip.skeleton, clip.motion, without, full->units);
+    double mean_mm = 0, line_mm = 0;
+    int n = 0;
+    for (int f = 0; f < full->num_frames; ++f)
+        for (auto [sh, ua] : {std::pair{kShoulderL, kUpperArmL}, std::pair{kShoulderR, kUpperArmR}}) {
+            const Eigen::Vector3d stand_in = p[static_cast<size_t>(f) * kCanonicalJoints + sh];
+            const Eigen::Vector3d chest = full->at(f, kChest);
+            mean_mm += 1000 * (stand_in - full->at(f, sh)).norm();
+            line_mm += 1000 * (chest + 0.72 * (full->at(f, ua) - chest) - full->at(f, sh)).norm();   // on the line Chest -> UpperArm
+            ++n;
+        }
+    mean_mm /= n;
+    line_mm /= n;
+    std::printf("stand-in shoulders on a Bandai walk: %.1f mm from its own on average (on the line Chest -> UpperArm: %.1f mm)\n",
+                mean_mm, line_mm);
+    CHECK(mean_mm < 10);
+    CHECK(mean_mm < 0.5 * line_mm);
+}

@@ -1,13 +1,15 @@
 // flowstyle-cli transfer --style S.bvh[:W] [--style S2.bvh:W2 ...] --content C.bvh --out OUT.bvh
 //                        [--model M.fsm] [--strength A] [--latents sequence|statistics|sampled]
 //                        [--seed N] [--temperature T] [--style-start W] [--zero-init] [--random-style]
-//                        [--canonical [--keep-30fps]] [--threads N] [--precision fp32|bf16] [--json]
+//                        [--canonical [--keep-30fps] | --rig RIG.bvh] [--threads N] [--precision fp32|bf16] [--json]
 //                        [--adapt-steps N] [--adapt-batch B] [--adapt-lr R] [--adapt-tensors all|biases] [--adapt-mirror]
 //                        [--analogy auto|on|off]
 // Style transfer (core/style/style_transfer.h): the style clip's latents drive the
 // content clip's synthesis; the result is written on the content clip's own rig, feet
 // planted (core/style/rig_export.h), or with --canonical as a 21-joint BVH in the
-// content's units, up axis and frame rate (core/style/canonical_export.h). Atomic writes.
+// content's units, up axis and frame rate (core/style/canonical_export.h), or with --rig
+// on another character's rig (the export on C's rig, then core/style/retarget.h: RIG's
+// joints, units, bone lengths and frame rate). Atomic writes.
 // --model defaults to the shipped model (app/cli/default_model.h). Several --style clips
 // with weights blend (style::blend_styles; weights normalised to sum 1). --strength is
 // alpha (0 = C's own latents, 1 = the style's); --latents picks the style latents (S's
@@ -30,6 +32,7 @@
 #include "core/motion/bvh.h"
 #include "core/rig/canonical_motion.h"
 #include "core/style/canonical_export.h"
+#include "core/style/retarget.h"
 #include "core/style/posture_prior.h"
 #include "core/style/rig_export.h"
 #include "core/style/style_transfer.h"
@@ -49,6 +52,7 @@ namespace {
 
 struct Options {
     std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence", precision = "fp32";
+    std::string rig_path;   // --rig: write on this file's rig instead of C's
     std::string analogy = "auto";
     std::vector<std::string> style_args;
     // Defaults: the model adapted to the style clip (kRecommendedAdaptSteps), C's own start
@@ -111,6 +115,13 @@ int run_transfer(const Options& o) {
     Clip content_clip;
     auto content = load_canonical(content_path, &content_clip);
     if (!content) return fail(content.error().str());
+    Clip rig_clip;   // --rig: read and mapped before any synthesis, so a bad rig fails at once
+    std::optional<CanonicalMotion> rig;
+    if (!o.rig_path.empty()) {
+        auto r = load_canonical(o.rig_path, &rig_clip);
+        if (!r) return fail(r.error().str());
+        rig = std::move(r).value();
+    }
     const int tau = loaded->model.context();
 
     // With adaptation the style clips' latents and the synthesis come from a copy of the
@@ -193,7 +204,14 @@ int run_transfer(const Options& o) {
         auto clip = style::export_transfer_on_rig(result->motion, content_clip);
         if (!clip) return fail(in_file(clip.error(), content_path).str());
         out_clip = std::move(clip->clip);
+        if (rig) {
+            auto moved = style::retarget(out_clip, rig_clip);
+            if (!moved) return fail(moved.error().str());
+            out_clip = std::move(moved).value();
+        }
     }
+    const UnitsAxes& out_units = rig ? rig->units : eopt.units;
+    const std::string out_rig = canonical ? "canonical" : rig ? rig->mapping.rig : content->mapping.rig;
     const Clip* clip = &out_clip;
     if (Status st = write_bvh(out_path, clip->skeleton, clip->motion); !st) return fail(in_file(st.error(), out_path).str());
     const auto t2 = std::chrono::steady_clock::now();
@@ -224,10 +242,11 @@ int run_transfer(const Options& o) {
         j["synthesized_frames"] = result->motion.num_frames;
         j["out_frames"] = clip->motion.num_frames;
         j["out_fps"] = clip->motion.fps();
-        j["out_rig"] = canonical ? "canonical" : content->mapping.rig;
+        j["out_rig"] = out_rig;
+        j["out_rig_file"] = rig ? o.rig_path : canonical ? std::string() : content_path;
         j["out_joints"] = clip->skeleton.num_joints_without_end_sites();
-        j["up_axis"] = up_axis_name(eopt.units);
-        j["unit"] = eopt.units.unit;
+        j["up_axis"] = up_axis_name(out_units);
+        j["unit"] = out_units.unit;
         j["adapt"] = o.adapt.to_json();
         j["adapt"]["steps"] = adapt.steps;
         j["adapt_seconds"] = adapt_s;
@@ -248,8 +267,8 @@ int run_transfer(const Options& o) {
         std::printf("synthesis  %.3f s (%.0f frames/s)\n", result->seconds,
                     result->seconds > 0 ? (result->motion.num_frames - tau) / result->seconds : 0.0);
         std::printf("wrote      %s: %s, %d frames at %.4g fps, %s up, %s (total %.2f s)\n", out_path.c_str(),
-                    canonical ? "canonical skeleton" : "the content's rig", clip->motion.num_frames, clip->motion.fps(),
-                    up_axis_name(eopt.units).c_str(), eopt.units.unit.c_str(), total_s);
+                    canonical ? "canonical skeleton" : rig ? ("the rig of " + o.rig_path).c_str() : "the content's rig",
+                    clip->motion.num_frames, clip->motion.fps(), up_axis_name(out_units).c_str(), out_units.unit.c_str(), total_s);
     }
     return 0;
 }
@@ -277,6 +296,8 @@ void declare_transfer(CLI::App& app, Options& o) {
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
     app.add_flag("--canonical", o.canonical, "write the 21-joint canonical skeleton, not the content's rig");
     app.add_flag("--keep-30fps", o.keep30, "with --canonical: keep the model's 30 fps");
+    app.add_option("--rig", o.rig_path, "RIG.bvh: write on this file's rig (your character) instead of the content's")
+        ->check(CLI::ExistingFile)->excludes("--canonical");
     add_adapt_options(app, o.adapt);
     add_threads(app, o.threads);
     app.add_option("--precision", o.precision, "synthesis weights: fp32, or bf16 (wen2021 models, AVX512_BF16 CPUs)")

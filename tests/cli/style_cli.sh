@@ -67,6 +67,20 @@ cmp -s "$T/out.bvh" "$T/a/much/longer/folder/name/that/moves/every/allocation/af
   || fail "the same transfer gave different motion with a different output path (buffer alignment)"
 "$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/k.bvh" --canonical --keep-30fps --json >"$T/k.json" || fail "--keep-30fps"
 
+# --rig: the same transfer written on another character (Mixamo's 55 joints), C's frame count.
+RIG="$SRC/tests/data/rigs/mixamo_fingers.bvh"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --rig "$RIG" --out "$T/m.bvh" --json >"$T/m.json" \
+  || fail "--rig"
+"$BIN" info "$T/m.bvh" --json >"$T/m_info.json" || fail "info cannot read the --rig output"
+py "
+import json
+t = json.load(open('$T/m.json')); i = json.load(open('$T/m_info.json')); c = json.load(open('$T/info_c.json'))
+assert t['out_rig'] == 'mixamo' and i['rig'] == 'mixamo', (t['out_rig'], i['rig'])
+assert i['joints'] == 55 and i['frames'] == c['frames'], (i['joints'], i['frames'], c['frames'])
+" || fail "--rig output"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --rig "$RIG" --canonical --out "$T/e5.bvh" 2>/dev/null
+[ $? -eq 2 ] || fail "--rig with --canonical should be a usage error (2)"
+
 # 3. Errors name the file; nothing is written.
 "$BIN" transfer --model "$T/nope.fsm" --style "$STYLE" --content "$CONTENT" --out "$T/e1.bvh" 2>"$T/e1.err" && fail "missing model accepted"
 grep -q "nope.fsm" "$T/e1.err" || fail "missing model error does not name the file: $(cat "$T/e1.err")"
@@ -76,5 +90,7 @@ grep -q "bad.bvh" "$T/e2.err" || fail "bad style error does not name the file: $
 "$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/no/such/dir/x.bvh" 2>"$T/e3.err" && fail "unwritable output accepted"
 grep -q "x.bvh" "$T/e3.err" || fail "output error does not name the file: $(cat "$T/e3.err")"
 "$BIN" transfer --model "$MODEL" --content "$CONTENT" --out "$T/e4.bvh" 2>/dev/null; [ $? -eq 2 ] || fail "missing --style should be a usage error (2)"
-[ ! -e "$T/e1.bvh" ] && [ ! -e "$T/e2.bvh" ] && [ ! -e "$T/e4.bvh" ] || fail "a failed transfer left an output file"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --rig "$T/bad.bvh" --out "$T/e6.bvh" 2>"$T/e6.err" && fail "bad rig accepted"
+grep -q "bad.bvh" "$T/e6.err" || fail "bad rig error does not name the file: $(cat "$T/e6.err")"
+[ ! -e "$T/e1.bvh" ] && [ ! -e "$T/e2.bvh" ] && [ ! -e "$T/e4.bvh" ] && [ ! -e "$T/e5.bvh" ] && [ ! -e "$T/e6.bvh" ] || fail "a failed transfer left an output file"
 echo "style_cli: ok"

@@ -200,15 +200,14 @@ int run_transfer(const Options& o) {
         auto clip = style::export_canonical(result->motion, *content, eopt);
         if (!clip) return fail(in_file(clip.error(), out_path).str());
         out_clip = std::move(clip).value();
+    } else if (rig) {
+        auto clip = style::export_transfer_onto(result->motion, content_clip, rig_clip);
+        if (!clip) return fail(clip.error().str());
+        out_clip = std::move(clip).value();
     } else {
         auto clip = style::export_transfer_on_rig(result->motion, content_clip);
         if (!clip) return fail(in_file(clip.error(), content_path).str());
         out_clip = std::move(clip->clip);
-        if (rig) {
-            auto moved = style::retarget(out_clip, rig_clip);
-            if (!moved) return fail(moved.error().str());
-            out_clip = std::move(moved).value();
-        }
     }
     const UnitsAxes& out_units = rig ? rig->units : eopt.units;
     const std::string out_rig = canonical ? "canonical" : rig ? rig->mapping.rig : content->mapping.rig;

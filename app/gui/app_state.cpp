@@ -147,11 +147,15 @@ void AppState::synthesize() {
 }
 
 Status AppState::export_result(const std::string& path) {
-    Status st = synth.export_bvh(path, export_canonical, export_restore_fps);
+    const std::string rig = export_canonical ? std::string() : std::string(export_rig_edit.data());
+    Status st = synth.export_bvh(path, export_canonical, export_restore_fps, rig);
     export_ok = st.ok();
     std::error_code ec;
     const std::filesystem::path where = std::filesystem::absolute(path, ec);
-    export_status = st ? "Wrote " + (ec ? path : where.string()) + (export_canonical ? " (canonical skeleton)" : " (on the content's rig)")
+    export_status = st ? "Wrote " + (ec ? path : where.string()) +
+                             (export_canonical ? " (canonical skeleton)"
+                              : rig.empty()    ? " (on the content's rig)"
+                                               : " (on the rig of " + std::filesystem::path(rig).filename().string() + ")")
                        : st.error().str();
     return st;
 }

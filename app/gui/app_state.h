@@ -64,6 +64,7 @@ struct AppState {
     bool synth_dirty = false;        // inputs changed since the last request
     std::string synth_caption;       // the last request's style beyond the Style clip (style_caption.h), or ""
     bool export_canonical = false;   // export on the 21-joint canonical skeleton instead of the content's rig
+    std::array<char, 1024> export_rig_edit{};   // a BVH of the user's character to export onto; empty: the content's rig
     bool export_restore_fps = true;  // canonical export: at the content clip's frame rate
     std::string export_status;       // last export: "wrote ..." or the error
     bool export_ok = false;

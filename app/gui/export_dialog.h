@@ -12,12 +12,15 @@ namespace fs::gui {
 struct AppState;
 
 struct ExportDialog {
-    FileDialog dialog;
+    FileDialog dialog;       // where to write
+    FileDialog rig_dialog;   // which character's BVH to write onto
 };
 
 // Opens the dialog when there is a result to export; otherwise sets the export status
 // to why not.
 void open_export_dialog(AppState& app);
+// Picks the BVH of the character to export onto (AppState::export_rig_edit).
+void open_export_rig_dialog(AppState& app);
 // Every frame, after the panels.
 void draw_export_dialog(AppState& app);
 

@@ -59,7 +59,7 @@ void declare(CLI::App& app, Options& o) {
         ->check(cli::integer_in(1, 100000000));
     app.add_option("--script", o.script_path,
                    "run the commands in FILE (load, style, content, map X Y, slider K V, strength A, temperature T, "
-                   "start W, seed N, blend PATH W, undo, redo, wait, frame N, play N, export PATH, screenshot PATH.png, quit), "
+                   "start W, seed N, blend PATH W, undo, redo, wait, frame N, play N, rig PATH, export PATH, screenshot PATH.png, quit), "
                    "one line each; exits 1 on the first failure")->type_name("FILE")
         ->excludes(shot);
     app.add_flag("--stats", o.stats, "print frame and synthesis timings as one JSON line at exit");

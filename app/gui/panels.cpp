@@ -277,7 +277,17 @@ void synthesis_section(AppState& app) {
             if (ImGui::Button("Export BVH...", ImVec2(-1, 0)) || exp_enter) open_export_dialog(app);
             if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ctrl+E");
             ImGui::Checkbox("Canonical 21-joint skeleton", &app.export_canonical);
-            if (app.export_canonical) ImGui::Checkbox("Export at the content's frame rate", &app.export_restore_fps);
+            if (app.export_canonical) {
+                ImGui::Checkbox("Export at the content's frame rate", &app.export_restore_fps);
+            } else {
+                // Empty: the content's own rig. A BVH of the user's character: retargeted onto it.
+                ImGui::SetNextItemWidth(-112.0f);
+                ImGui::InputTextWithHint("##exportrig", "onto the content's rig, or your character's BVH", app.export_rig_edit.data(),
+                                         app.export_rig_edit.size());
+                ImGui::SameLine();
+                if (ImGui::Button("Rig...", ImVec2(-1, 0))) open_export_rig_dialog(app);
+                if (ImGui::IsItemHovered()) ImGui::SetTooltip("Export onto the skeleton of another BVH file (your character)");
+            }
             if (!app.export_status.empty()) {
                 ImGui::PushStyleColor(ImGuiCol_Text, app.export_ok ? kOkColor : kErrorColor);
                 ImGui::TextWrapped("%s", app.export_status.c_str());

@@ -39,7 +39,7 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
                                  {"blend", K::Blend, Spec::PathNum},    {"undo", K::Undo, Spec::None},
                                  {"redo", K::Redo, Spec::None},         {"wait", K::Wait, Spec::None},
                                  {"frame", K::Frame, Spec::Num},        {"play", K::Play, Spec::Num},
-                                 {"export", K::Export, Spec::Path},
+                                 {"rig", K::Rig, Spec::Path},           {"export", K::Export, Spec::Path},
                                  {"screenshot", K::Screenshot, Spec::Path}, {"quit", K::Quit, Spec::None}};
     std::vector<ScriptCommand> out;
     std::istringstream in(text);

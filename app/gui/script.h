@@ -11,6 +11,7 @@
 //   wait               until every load, the library and synthesis are done
 //   frame N            the playhead to frame N (pauses playback)
 //   play N             play the timeline for N drawn frames (what --stats times)
+//   rig PATH           the character to export onto (AppState::export_rig_edit; "rig -": C's own)
 //   export PATH        screenshot PATH.png        quit
 // Blank lines and lines starting with '#' are skipped. A PATH is the rest of the line
 // (spaces allowed; blend's weight is the last word). Parsing checks the whole file first:
@@ -26,11 +27,11 @@
 namespace fs::gui {
 
 struct ScriptCommand {
-    enum class Kind { Load, Style, Content, Map, Slider, Strength, Temperature, Start, Adapt, Seed, Analogy, Blend, Undo, Redo, Wait, Frame, Play, Export, Screenshot, Quit };
+    enum class Kind { Load, Style, Content, Map, Slider, Strength, Temperature, Start, Adapt, Seed, Analogy, Blend, Undo, Redo, Wait, Frame, Play, Rig, Export, Screenshot, Quit };
     Kind kind = Kind::Quit;
     int line = 0;           // 1-based line in the file
     std::string text;       // the line as written (trimmed), for the printed report
-    std::string path;       // load, style, content, blend, export, screenshot
+    std::string path;       // load, style, content, blend, rig, export, screenshot
     double a = 0, b = 0;    // map X Y; slider VALUE (a) and K (b); strength; temperature; start; seed; blend W; frame N; play N
 };
 

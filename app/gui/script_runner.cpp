@@ -248,9 +248,12 @@ void ScriptRunner::run(AppState& app, const ScriptCommand& c) {
         if (++frames_waited_ < static_cast<int>(c.a)) return;
         return ok(c, std::to_string(frames_waited_) + " frames played");
     }
+    case K::Rig:
+        std::snprintf(app.export_rig_edit.data(), app.export_rig_edit.size(), "%s", c.path == "-" ? "" : c.path.c_str());
+        return ok(c, c.path == "-" ? "exports go on the content's rig" : "exports go on this file's rig");
     case K::Export: {
         if (Status st = app.export_result(c.path); !st) return fail(app, c, st.error().str());
-        return ok(c, "on the " + std::string(app.export_canonical ? "canonical skeleton" : "content's rig"));
+        return ok(c, app.export_status);
     }
     case K::Screenshot:
         capture_ = c.path;

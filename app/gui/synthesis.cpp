@@ -2,6 +2,8 @@
 
 #include "core/style/canonical_export.h"
 #include "core/style/posture_prior.h"
+#include "core/motion/bvh.h"
+#include "core/style/retarget.h"
 #include "core/style/rig_export.h"
 
 #include <algorithm>
@@ -323,11 +325,17 @@ Synthesizer::Event Synthesizer::poll() {
     return Event::None;
 }
 
-Status Synthesizer::export_bvh(const std::string& path, bool canonical, bool restore_fps) const {
+Status Synthesizer::export_bvh(const std::string& path, bool canonical, bool restore_fps, const std::string& rig_path) const {
     if (!output_) return file_error(path, "nothing to export: no synthesized result yet");
     if (!canonical) {
         if (!output_->content_clip) return file_error(path, "the content clip's rig is not known: export on the canonical skeleton");
-        return style::write_rig_bvh(path, output_->result.motion, *output_->content_clip);
+        if (rig_path.empty()) return style::write_rig_bvh(path, output_->result.motion, *output_->content_clip);
+        auto rig = read_bvh(rig_path);
+        if (!rig) return rig.error();
+        auto clip = style::export_transfer_onto(output_->result.motion, *output_->content_clip, *rig);
+        if (!clip) return clip.error();
+        if (Status st = write_bvh(path, clip->skeleton, clip->motion); !st) return in_file(st.error(), path);
+        return ok_status();
     }
     return style::write_canonical_bvh(path, output_->result.motion, *output_->content,
                                       style::export_options_for(*output_->content, restore_fps));

@@ -125,9 +125,11 @@ public:
     int completed() const { return completed_; }   // transfers finished so far
 
     // Writes the shown result as BVH (atomic): on the content clip's own rig
-    // (core/style/rig_export.h, feet planted), or with `canonical` on the 21-joint
-    // canonical skeleton in the content's units and axes (at its frame rate with restore_fps).
-    Status export_bvh(const std::string& path, bool canonical, bool restore_fps) const;
+    // (core/style/rig_export.h, feet planted), or, when rig_path names a BVH file (the
+    // user's character), retargeted onto that file's rig (core/style/retarget.h), or with
+    // `canonical` on the 21-joint canonical skeleton in the content's units and axes (at
+    // its frame rate with restore_fps).
+    Status export_bvh(const std::string& path, bool canonical, bool restore_fps, const std::string& rig_path = {}) const;
 
 private:
     std::shared_ptr<flow::LoadedModel> model_;

@@ -1,8 +1,6 @@
 #include "core/style/retarget.h"
 
 #include "core/motion/resample.h"
-#include "core/rig/canonical_motion.h"
-#include "core/style/rig_export.h"
 
 #include <algorithm>
 
@@ -30,6 +28,13 @@ Result<Clip> retarget(const Clip& source, const Clip& target) {
     out->source = source.source;
     out->warnings.clear();
     return out;
+}
+
+Result<Clip> export_transfer_onto(const CanonicalMotion& generated, const Clip& content, const Clip& rig,
+                                  const RigExportOptions& options) {
+    auto on_content = export_transfer_on_rig(generated, content, options);
+    if (!on_content) return on_content.error();
+    return retarget(on_content->clip, rig);
 }
 
 }  // namespace fs::style

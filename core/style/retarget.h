@@ -18,6 +18,8 @@
 
 #include "core/common/error.h"
 #include "core/motion/motion.h"
+#include "core/rig/canonical_motion.h"
+#include "core/style/rig_export.h"
 
 namespace fs::style {
 
@@ -25,5 +27,10 @@ namespace fs::style {
 // first frame and frame time are used). Fails, naming the file, when either rig lacks
 // joints the canonical skeleton needs or either clip has no frames.
 Result<Clip> retarget(const Clip& source, const Clip& target);
+
+// A transfer written on another character: export_transfer_on_rig (C's rig, feet planted
+// on C's floor), then retarget onto `rig`. Errors name C's file or the rig's.
+Result<Clip> export_transfer_onto(const CanonicalMotion& generated, const Clip& content, const Clip& rig,
+                                  const RigExportOptions& options = {});
 
 }  // namespace fs::style

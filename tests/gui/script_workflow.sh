@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # GUI end to end, scripted (flowstyle --script): the style workflow through the same code
 # paths as the mouse. Loads a clip into the library, transfers, scrubs the style map,
-# moves a latent slider, changes the strength and undoes it, exports, takes a screenshot.
+# moves a latent slider, changes the strength and undoes it, exports (on the content's
+# rig, and with `rig` onto a UE4 character), takes a screenshot.
 # Checks: one "ok" line per command; the undo restored the strength; the exported BVH
 # reloads on the content's rig (joints, channels, frames, Frame Time); the screenshot is
 # not blank, shows three skeletons, each in its viewport's middle (the camera follows the
@@ -33,6 +34,8 @@ blend $OTHER 0.3
 wait
 frame 30
 export $TMP/result.bvh
+rig $SRC_DIR/tests/data/rigs/ue4_mannequin_cm.bvh
+export $TMP/result_ue4.bvh
 screenshot $TMP/shot.png
 quit
 SCRIPT
@@ -40,7 +43,7 @@ SCRIPT
 "$BIN_DIR/flowstyle" --script "$TMP/script.txt" --size 1600x900 --stats --dump-state "$TMP/state.json" \
   > "$TMP/stdout.txt" 2> "$TMP/stderr.txt" || { echo "flowstyle exited with $?"; cat "$TMP/stdout.txt" "$TMP/stderr.txt"; exit 1; }
 cat "$TMP/stdout.txt"
-[ "$(grep -c ': ok' "$TMP/stdout.txt")" -eq 19 ] || { echo "expected 19 ok lines"; cat "$TMP/stderr.txt"; exit 1; }
+[ "$(grep -c ': ok' "$TMP/stdout.txt")" -eq 21 ] || { echo "expected 21 ok lines"; cat "$TMP/stderr.txt"; exit 1; }
 grep -q "^$TMP/script.txt:7: map 0.5 0.5: ok: blends " "$TMP/stdout.txt" || { echo "map line does not name its blend"; exit 1; }
 tail -1 "$TMP/stdout.txt" > "$TMP/stats.json"
 
@@ -49,10 +52,16 @@ tail -1 "$TMP/stdout.txt" > "$TMP/stats.json"
 
 "$BIN_DIR/flowstyle-cli" info "$TMP/result.bvh" --json > "$TMP/info.json"
 "$BIN_DIR/flowstyle-cli" info "$CONTENT" --json > "$TMP/info_c.json"
-"$PY" - "$TMP/state.json" "$TMP/info.json" "$TMP/info_c.json" "$TMP/stats.json" <<'PYEOF'
+"$BIN_DIR/flowstyle-cli" info "$TMP/result_ue4.bvh" --json > "$TMP/info_ue4.json"
+"$BIN_DIR/flowstyle-cli" info "$SRC_DIR/tests/data/rigs/ue4_mannequin_cm.bvh" --json > "$TMP/info_rig.json"
+"$PY" - "$TMP/state.json" "$TMP/info.json" "$TMP/info_c.json" "$TMP/stats.json" "$TMP/info_ue4.json" "$TMP/info_rig.json" <<'PYEOF'
 import json, sys
 s = json.load(open(sys.argv[1])); i = json.load(open(sys.argv[2])); c = json.load(open(sys.argv[3]))
 st = json.load(open(sys.argv[4]))
+u, rig = json.load(open(sys.argv[5])), json.load(open(sys.argv[6]))   # the export onto the UE4 character (script: rig)
+assert [j["name"] for j in u["joint_list"]] == [j["name"] for j in rig["joint_list"]], "not on the UE4 rig"
+assert u["frames"] == c["frames"] and u["unit"] == rig["unit"], (u["frames"], c["frames"], u["unit"])
+assert "on the rig of ue4_mannequin_cm.bvh" in s["result"]["export"]["status"], s["result"]["export"]
 ch = s["choices"]
 assert ch["map_active"] and abs(ch["map_x"] - 0.5) < 1e-6, ch
 assert abs(ch["sliders"][0] - 1.5) < 1e-6 and ch["strength"] == 1.0, ch      # strength 0.4 undone

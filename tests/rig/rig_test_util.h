@@ -1,7 +1,9 @@
-// Shared helpers of the rig tests: fixture paths, loading, mapping lookups.
+// Shared helpers of the rig tests (and the style tests' rig exports): fixture and sample
+// clip paths, loading, canonical motion, mapping lookups.
 #pragma once
 
 #include "core/motion/bvh.h"
+#include "core/rig/canonical_motion.h"
 #include "core/rig/joint_mapping.h"
 
 #include <catch2/catch.hpp>
@@ -12,6 +14,7 @@
 namespace rigtest {
 
 inline std::string fixture(const std::string& name) { return std::string(FLOWSTYLE_TEST_DATA) + "/rigs/" + name; }
+inline std::string sample_clip(const std::string& name) { return std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/" + name; }   // the bundled clips
 inline std::string shared_data() { return std::string(FLOWSTYLE_SHARED_DIR) + "/data"; }
 inline bool have_shared_data() { return std::filesystem::is_directory(shared_data() + "/bandai"); }
 
@@ -20,6 +23,20 @@ inline fs::Clip load(const std::string& path) {
     INFO(path << ": " << (clip ? std::string("ok") : clip.error().str()));
     REQUIRE(clip.ok());
     return std::move(clip).value();
+}
+
+inline fs::CanonicalMotion canonical(const fs::Clip& clip) {
+    auto c = fs::to_canonical(clip);
+    INFO(clip.source << ": " << (c ? std::string("ok") : c.error().str()));
+    REQUIRE(c.ok());
+    return std::move(c).value();
+}
+
+// Written and read back, as a user's tool would see the file.
+inline fs::Clip reread(const fs::Clip& clip) {
+    auto c = fs::parse_bvh(fs::format_bvh(clip.skeleton, clip.motion), "written.bvh");
+    REQUIRE(c.ok());
+    return std::move(c).value();
 }
 
 // Source joint name mapped to a canonical joint, "" when missing.

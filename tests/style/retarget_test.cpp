@@ -7,6 +7,8 @@
 #include "core/rig/canonical_skeleton.h"
 #include "core/style/retarget.h"
 
+#include "rig/rig_test_util.h"   // fixture and sample paths, loading, canonical motion, re-reading
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -18,29 +20,8 @@ namespace {
 
 using fs::CanonicalMotion;
 using fs::Clip;
-
-std::string rig_fixture(const std::string& name) { return std::string(FLOWSTYLE_TEST_DATA) + "/rigs/" + name; }
-std::string sample_clip(const std::string& name) { return std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/" + name; }
-
-Clip load(const std::string& path) {
-    auto clip = fs::read_bvh(path);
-    INFO(path << ": " << (clip ? std::string("ok") : clip.error().str()));
-    REQUIRE(clip.ok());
-    return std::move(clip).value();
-}
-
-CanonicalMotion canonical(const Clip& clip) {
-    auto c = fs::to_canonical(clip);
-    INFO(clip.source << ": " << (c ? std::string("ok") : c.error().str()));
-    REQUIRE(c.ok());
-    return std::move(c).value();
-}
-
-Clip reread(const Clip& c) {
-    auto r = fs::parse_bvh(fs::format_bvh(c.skeleton, c.motion), "retargeted.bvh");
-    REQUIRE(r.ok());
-    return std::move(r).value();
-}
+using rigtest::canonical;
+using rigtest::load;
 
 // Largest distance (mm) of any canonical joint of b from a's, frame for frame (the same
 // count: the duration survives the trip at another rate). The last frame is left out: at
@@ -56,15 +37,15 @@ double max_mm(const CanonicalMotion& a, const CanonicalMotion& b) {
 }  // namespace
 
 TEST_CASE("retarget: a Bandai walk on every complete rig reads back as itself, frame for frame", "[style][retarget]") {
-    const Clip walk = load(sample_clip("dataset-2_walk_normal_001.bvh"));
+    const Clip walk = load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh"));
     const CanonicalMotion want = canonical(walk);
     // The rigs that have every canonical joint (no stand-ins) and the CMU-21 one. The 24 fps
     // rig resamples the 30 fps motion twice (there and back), so it keeps less.
     const struct { std::string path; double mm; } rigs[] = {
-        {rig_fixture("cmu31_120fps.bvh"), 1.0},         {rig_fixture("mixamo_fingers.bvh"), 1.0},
-        {rig_fixture("blender_zup_metres_60fps.bvh"), 1.0}, {rig_fixture("ue4_mannequin_cm.bvh"), 1.0},
-        {rig_fixture("max_biped_spaces_inches.bvh"), 1.0}, {rig_fixture("rokoko_4spine_60fps.bvh"), 1.0},
-        {sample_clip("cmu21_walk.bvh"), 6.0},             {rig_fixture("hik_4spine_inches_24fps.bvh"), 25.0}};
+        {rigtest::fixture("cmu31_120fps.bvh"), 1.0},         {rigtest::fixture("mixamo_fingers.bvh"), 1.0},
+        {rigtest::fixture("blender_zup_metres_60fps.bvh"), 1.0}, {rigtest::fixture("ue4_mannequin_cm.bvh"), 1.0},
+        {rigtest::fixture("max_biped_spaces_inches.bvh"), 1.0}, {rigtest::fixture("rokoko_4spine_60fps.bvh"), 1.0},
+        {rigtest::sample_clip("cmu21_walk.bvh"), 6.0},             {rigtest::fixture("hik_4spine_inches_24fps.bvh"), 25.0}};
     for (const auto& rig : rigs) {
         const Clip target = load(rig.path);
         auto out = fs::style::retarget(walk, target);
@@ -81,7 +62,7 @@ TEST_CASE("retarget: a Bandai walk on every complete rig reads back as itself, f
         CHECK(out->motion.num_frames == fs::resampled_frames(walk.motion.num_frames, walk.motion.fps(), target.motion.fps()));
         // Read back by a fresh parse, at 30 fps on the canonical body: the source again
         // (path included), to within what the rig's bones and rate allow.
-        const CanonicalMotion back = canonical(reread(*out));
+        const CanonicalMotion back = canonical(rigtest::reread(*out));
         const double mm = max_mm(want, back);
         std::printf("retarget onto %-28s %5d frames: read back within %.2f mm of the source\n",
                     rig.path.substr(rig.path.find_last_of('/') + 1).c_str(), out->motion.num_frames, mm);
@@ -90,16 +71,16 @@ TEST_CASE("retarget: a Bandai walk on every complete rig reads back as itself, f
 }
 
 TEST_CASE("retarget: onto its own rig a clip comes back unchanged", "[style][retarget]") {
-    const Clip walk = load(sample_clip("dataset-2_walk_elderly_001.bvh"));
-    const Clip other = load(sample_clip("dataset-2_run_normal_003.bvh"));
+    const Clip walk = load(rigtest::sample_clip("dataset-2_walk_elderly_001.bvh"));
+    const Clip other = load(rigtest::sample_clip("dataset-2_run_normal_003.bvh"));
     auto out = fs::style::retarget(walk, other);
     REQUIRE(out.ok());
     CHECK(max_mm(canonical(walk), canonical(*out)) < 0.01);
 }
 
 TEST_CASE("retarget: bad inputs are errors naming the file", "[style][retarget]") {
-    const Clip walk = load(sample_clip("dataset-2_walk_normal_001.bvh"));
-    Clip empty = load(rig_fixture("mixamo_fingers.bvh"));
+    const Clip walk = load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh"));
+    Clip empty = load(rigtest::fixture("mixamo_fingers.bvh"));
     empty.motion.num_frames = 0;
     empty.motion.values.clear();
     auto a = fs::style::retarget(walk, empty);

@@ -12,6 +12,8 @@
 #include "core/style/rig_export.h"
 #include "core/style/style_transfer.h"
 
+#include "rig/rig_test_util.h"   // fixture and sample paths, loading, canonical motion, re-reading
+
 #include <catch2/catch.hpp>
 
 #include <Eigen/Geometry>
@@ -25,27 +27,14 @@
 
 namespace {
 
+using rigtest::canonical;
+using rigtest::load;
+using rigtest::reread;
 using fs::CanonicalMotion;
 using fs::Clip;
 using Eigen::Vector3d;
 
-std::string rig_fixture(const std::string& name) { return std::string(FLOWSTYLE_TEST_DATA) + "/rigs/" + name; }
-std::string sample_clip(const std::string& name) { return std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/" + name; }   // the bundled clips
 std::string cmu21_dir() { return std::string(FLOWSTYLE_SHARED_DIR) + "/data/foreign/cmu21-60fps"; }
-
-Clip load(const std::string& path) {
-    auto clip = fs::read_bvh(path);
-    INFO(path << ": " << (clip ? std::string("ok") : clip.error().str()));
-    REQUIRE(clip.ok());
-    return std::move(clip).value();
-}
-
-CanonicalMotion canonical(const Clip& clip) {
-    auto c = fs::to_canonical(clip);
-    INFO(clip.source << ": " << (c ? std::string("ok") : c.error().str()));
-    REQUIRE(c.ok());
-    return std::move(c).value();
-}
 
 // A transfer of `style` onto C by the loaded model, as the CLI runs it.
 fs::style::StyleResult transfer_onto(const fs::flow::LoadedModel& m, const CanonicalMotion& style, const CanonicalMotion& c) {
@@ -53,13 +42,6 @@ fs::style::StyleResult transfer_onto(const fs::flow::LoadedModel& m, const Canon
     INFO(c.mapping.rig << ": " << (r ? std::string("ok") : r.error().str()));
     REQUIRE(r.ok());
     return std::move(r).value();
-}
-
-// Written and read back, as a user's tool would see it.
-Clip reread(const Clip& exported) {
-    auto c = fs::parse_bvh(fs::format_bvh(exported.skeleton, exported.motion), "exported.bvh");
-    REQUIRE(c.ok());
-    return std::move(c).value();
 }
 
 struct Reproduction {
@@ -196,12 +178,12 @@ TEST_CASE("rig export: round trips reproduce the content on every fixture rig", 
     for (const char* f : {"cmu31_120fps.bvh", "mixamo_fingers.bvh", "hik_4spine_inches_24fps.bvh", "blender_zup_metres_60fps.bvh",
                           "kinect_one_spine.bvh", "ue4_mannequin_cm.bvh", "max_biped_spaces_inches.bvh",
                           "rokoko_4spine_60fps.bvh"})
-        round_trip(rig_fixture(f), f);
+        round_trip(rigtest::fixture(f), f);
 }
 
 TEST_CASE("rig export: round trips on the Bandai clips keep joint_Root", "[style][rig_export]") {
-    for (const char* f : {"dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_001.bvh"}) round_trip(sample_clip(f), f);
-    const Clip content = load(sample_clip("dataset-2_walk_normal_001.bvh"));
+    for (const char* f : {"dataset-2_walk_elderly_001.bvh", "dataset-2_walk_normal_001.bvh"}) round_trip(rigtest::sample_clip(f), f);
+    const Clip content = load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh"));
     const int root = content.skeleton.find("joint_Root");
     REQUIRE(root >= 0);
     auto out = fs::style::export_on_rig(canonical(content), content);
@@ -228,7 +210,7 @@ TEST_CASE("rig export: round trips on the shared CMU-21 clips", "[style][rig_exp
 
 TEST_CASE("rig export: the Frame Time text and frame count are C's at 24, 60 and 120 fps", "[style][rig_export]") {
     for (const char* f : {"cmu31_120fps.bvh", "hik_4spine_inches_24fps.bvh", "blender_zup_metres_60fps.bvh"}) {
-        const Clip content = load(rig_fixture(f));
+        const Clip content = load(rigtest::fixture(f));
         const CanonicalMotion gen = canonical(content);
         auto out = fs::style::export_on_rig(gen, content);
         REQUIRE(out.ok());
@@ -243,7 +225,7 @@ TEST_CASE("rig export: the Frame Time text and frame count are C's at 24, 60 and
 TEST_CASE("rig export: bone lengths that differ from C's keep the generated directions", "[style][rig_export]") {
     // The generated motion on a rig with 20% longer bones about the hips: every bone's
     // direction must come back, the positions cannot.
-    const Clip content = load(rig_fixture("mixamo_fingers.bvh"));
+    const Clip content = load(rigtest::fixture("mixamo_fingers.bvh"));
     CanonicalMotion gen = canonical(content);
     for (int f = 0; f < gen.num_frames; ++f) {
         const Vector3d hips = gen.at(f, fs::kHips);
@@ -263,7 +245,7 @@ TEST_CASE("rig export: bone lengths that differ from C's keep the generated dire
 }
 
 TEST_CASE("rig export: the height comes back in C's proportions through leg_scale and floor_offset", "[style][rig_export]") {
-    const Clip content = load(rig_fixture("cmu31_120fps.bvh"));
+    const Clip content = load(rigtest::fixture("cmu31_120fps.bvh"));
     const CanonicalMotion gen = canonical(content);
     REQUIRE(gen.proportions_applied);
     REQUIRE(gen.floor_offset != 0.0);
@@ -286,7 +268,7 @@ TEST_CASE("rig export: the height comes back in C's proportions through leg_scal
 }
 
 TEST_CASE("rig export: a root translation with the generated height and C's trajectory", "[style][rig_export]") {
-    const Clip content = load(sample_clip("dataset-2_walk_normal_001.bvh"));
+    const Clip content = load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh"));
     CanonicalMotion gen = canonical(content);
     for (int f = 0; f < gen.num_frames; ++f)
         for (int j = 0; j < fs::kCanonicalJoints; ++j) {
@@ -311,7 +293,7 @@ TEST_CASE("rig export: the hips move on rigs whose hips only rotate, by their ro
     // UE4's pelvis and 3ds Max's Bip01 Pelvis have no position channels: their root above
     // carries the translation. A generated motion 10 cm lower must come back 10 cm lower.
     for (const char* f : {"ue4_mannequin_cm.bvh", "max_biped_spaces_inches.bvh"}) {
-        const Clip content = load(rig_fixture(f));
+        const Clip content = load(rigtest::fixture(f));
         CanonicalMotion gen = canonical(content);
         for (Vector3d& p : gen.positions) p.y() -= 0.1;
         auto out = fs::style::export_on_rig(gen, content);
@@ -323,7 +305,7 @@ TEST_CASE("rig export: the hips move on rigs whose hips only rotate, by their ro
 }
 
 TEST_CASE("rig export: bad inputs are errors naming C's file", "[style][rig_export]") {
-    const Clip content = load(rig_fixture("cmu31_120fps.bvh"));
+    const Clip content = load(rigtest::fixture("cmu31_120fps.bvh"));
     const CanonicalMotion gen = canonical(content);
     const auto fails = [&](const CanonicalMotion& g, const Clip& c, const char* needle) {
         auto out = fs::style::export_on_rig(g, c);
@@ -349,7 +331,7 @@ TEST_CASE("rig export: bad inputs are errors naming C's file", "[style][rig_expo
     g.leg_scale = 0;
     fails(g, content, "leg scale");
     // A motion mapped on another rig (Mixamo's indices do not fit CMU-31's End Sites/joints).
-    const Clip kinect = load(rig_fixture("kinect_one_spine.bvh"));
+    const Clip kinect = load(rigtest::fixture("kinect_one_spine.bvh"));
     fails(gen, kinect, "another rig");
 
     // The writer writes nothing on error.
@@ -361,7 +343,7 @@ TEST_CASE("rig export: bad inputs are errors naming C's file", "[style][rig_expo
 }
 
 TEST_CASE("rig export: the transfer export plants the feet on C's bones", "[style][rig_export]") {
-    const Clip content = load(sample_clip("dataset-2_walk_normal_001.bvh"));
+    const Clip content = load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh"));
     const CanonicalMotion gen = canonical(content);
     auto locked = fs::style::export_transfer_on_rig(gen, content);
     REQUIRE(locked.ok());
@@ -385,9 +367,9 @@ TEST_CASE("rig export: the transfer export plants the feet on C's bones", "[styl
 TEST_CASE("rig export: the transfer export keeps the feet above C's floor on C's own body", "[style][rig_export]") {
     auto loaded = fs::flow::load_model(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm");
     REQUIRE(loaded.ok());
-    const CanonicalMotion style = canonical(load(sample_clip("dataset-2_walk_elderly_001.bvh")));
-    std::vector<std::string> rigs = {rig_fixture("cmu31_120fps.bvh"), rig_fixture("mixamo_fingers.bvh"),
-                                     rig_fixture("hik_4spine_inches_24fps.bvh"), rig_fixture("kinect_one_spine.bvh")};
+    const CanonicalMotion style = canonical(load(rigtest::sample_clip("dataset-2_walk_elderly_001.bvh")));
+    std::vector<std::string> rigs = {rigtest::fixture("cmu31_120fps.bvh"), rigtest::fixture("mixamo_fingers.bvh"),
+                                     rigtest::fixture("hik_4spine_inches_24fps.bvh"), rigtest::fixture("kinect_one_spine.bvh")};
     if (std::filesystem::is_directory(cmu21_dir())) rigs.push_back(cmu21_dir() + "/walk.bvh");
     for (const auto& path : rigs) {
         INFO(path);
@@ -426,10 +408,10 @@ TEST_CASE("rig export: reproduction of real transfers on every rig, shipped mode
     const std::string model_path = std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm";
     auto loaded = fs::flow::load_model(model_path);
     REQUIRE(loaded.ok());
-    const CanonicalMotion style = canonical(load(sample_clip("dataset-2_walk_elderly_001.bvh")));
-    std::vector<std::string> files = {sample_clip("dataset-2_walk_normal_001.bvh"), rig_fixture("cmu31_120fps.bvh"),
-                                      rig_fixture("mixamo_fingers.bvh"), rig_fixture("hik_4spine_inches_24fps.bvh"),
-                                      rig_fixture("blender_zup_metres_60fps.bvh"), rig_fixture("kinect_one_spine.bvh")};
+    const CanonicalMotion style = canonical(load(rigtest::sample_clip("dataset-2_walk_elderly_001.bvh")));
+    std::vector<std::string> files = {rigtest::sample_clip("dataset-2_walk_normal_001.bvh"), rigtest::fixture("cmu31_120fps.bvh"),
+                                      rigtest::fixture("mixamo_fingers.bvh"), rigtest::fixture("hik_4spine_inches_24fps.bvh"),
+                                      rigtest::fixture("blender_zup_metres_60fps.bvh"), rigtest::fixture("kinect_one_spine.bvh")};
     if (std::filesystem::is_directory(cmu21_dir()))
         for (const auto& e : std::filesystem::directory_iterator(cmu21_dir()))
             if (e.path().extension() == ".bvh") files.push_back(e.path().string());
@@ -484,8 +466,8 @@ TEST_CASE("rig export: a walk written on a rig with its shoulders on the chest (
     // That rig's across line runs between the upper arms, which the clavicles move: read as
     // the thorax's whole orientation it moved the neck and head by 12.6 mm and the arms by
     // 11 mm (stop 23); the thorax now keeps the neck's direction and takes only its twist.
-    const CanonicalMotion walk = canonical(load(sample_clip("dataset-2_walk_normal_001.bvh")));
-    const CanonicalMotion back = walk_through_rig(walk, sample_clip("cmu21_walk.bvh"));
+    const CanonicalMotion walk = canonical(load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh")));
+    const CanonicalMotion back = walk_through_rig(walk, rigtest::sample_clip("cmu21_walk.bvh"));
     REQUIRE(back.mapping.rig == "cmu21");
     for (int j : {fs::kSpine, fs::kChest, fs::kNeck, fs::kHead}) CHECK(mean_pose_change(back, walk, j) < 0.0005);
     for (int j : {fs::kShoulderL, fs::kUpperArmR, fs::kHandL, fs::kHandR}) CHECK(mean_pose_change(back, walk, j) < 0.004);
@@ -500,10 +482,10 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
     const std::string model_path = std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm";
     auto loaded = fs::flow::load_model(model_path);
     REQUIRE(loaded.ok());
-    const CanonicalMotion walk = canonical(load(sample_clip("dataset-2_walk_normal_001.bvh")));
-    std::vector<std::string> rigs = {rig_fixture("cmu31_120fps.bvh"), rig_fixture("mixamo_fingers.bvh"),
-                                     rig_fixture("hik_4spine_inches_24fps.bvh"), rig_fixture("blender_zup_metres_60fps.bvh"),
-                                     rig_fixture("kinect_one_spine.bvh")};
+    const CanonicalMotion walk = canonical(load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh")));
+    std::vector<std::string> rigs = {rigtest::fixture("cmu31_120fps.bvh"), rigtest::fixture("mixamo_fingers.bvh"),
+                                     rigtest::fixture("hik_4spine_inches_24fps.bvh"), rigtest::fixture("blender_zup_metres_60fps.bvh"),
+                                     rigtest::fixture("kinect_one_spine.bvh")};
     if (std::filesystem::is_directory(cmu21_dir())) rigs.push_back(cmu21_dir() + "/walk.bvh");
     // How much millimetres cost: the same walk with Gaussian noise of sigma mm on every
     // joint's position, scored directly.
@@ -560,10 +542,10 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
 TEST_CASE("rig export: a transfer onto a foreign rig comes back on C's body", "[style][rig_export]") {
     auto loaded = fs::flow::load_model(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm");
     REQUIRE(loaded.ok());
-    const CanonicalMotion style = canonical(load(sample_clip("dataset-2_walk_elderly_001.bvh")));
+    const CanonicalMotion style = canonical(load(rigtest::sample_clip("dataset-2_walk_elderly_001.bvh")));
     for (const char* rig : {"cmu31_120fps.bvh", "mixamo_fingers.bvh", "hik_4spine_inches_24fps.bvh"}) {
         INFO(rig);
-        const Clip content = load(rig_fixture(rig));
+        const Clip content = load(rigtest::fixture(rig));
         const CanonicalMotion ccan = canonical(content);
         REQUIRE(ccan.proportions_applied);
         const fs::style::StyleResult r = transfer_onto(*loaded, style, ccan);

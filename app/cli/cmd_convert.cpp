@@ -24,6 +24,8 @@ int run_convert(const Options& o) {
     auto clip = read_bvh(o.in);
     if (!clip) return fail(clip.error().str());
     for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
+    const int in_frames = clip->motion.num_frames;
+    const double in_fps = clip->motion.fps();
     if (!o.rig.empty()) {
         auto rig = read_bvh(o.rig);
         if (!rig) return fail(rig.error().str());
@@ -34,8 +36,8 @@ int run_convert(const Options& o) {
     Motion motion = o.fps > 0 ? resample(clip->skeleton, clip->motion, o.fps) : clip->motion;
     Status s = write_bvh(o.out, clip->skeleton, motion);
     if (!s) return fail(s.error().str());
-    std::printf("wrote %s: %d frames at %g fps (from %d at %g fps)\n", o.out.c_str(), motion.num_frames, nominal_fps(motion.fps()),
-                clip->motion.num_frames, nominal_fps(clip->motion.fps()));
+    std::printf("wrote %s: %d frames at %g fps%s (from %d at %g fps)\n", o.out.c_str(), motion.num_frames, nominal_fps(motion.fps()),
+                o.rig.empty() ? "" : (" on the rig of " + o.rig).c_str(), in_frames, nominal_fps(in_fps));
     return 0;
 }
 

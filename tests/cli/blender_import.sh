@@ -4,8 +4,8 @@
 # count and its exact "Frame Time:" text; `--canonical` still writes the 21-joint skeleton.
 # Then Blender (Debian's package, headless) imports every output with its own BVH importer:
 # the bone names, frame count and frame rate are ours, and one joint's world position at
-# one frame matches our FK. Without Blender (not installable here) that part is skipped
-# with a notice. Usage: blender_import.sh BIN_DIR SHARED_DIR SOURCE_DIR
+# one frame matches our FK; so does a walk retargeted onto the UE4 rig (convert --rig).
+# Without Blender (not installable here) that part is skipped with a notice. Usage: blender_import.sh BIN_DIR SHARED_DIR SOURCE_DIR
 source "$(dirname "$0")/cli_test.bash" "$@"
 
 MODEL="$SRC/assets/models/flowstyle.fsm"
@@ -30,34 +30,19 @@ print(json.dumps({"names": names, "frames": frames, "frame_time": ft}))
 EOF
 }
 
-i=0
-for C in "${CONTENTS[@]}"; do
-  i=$((i + 1))
-  name=$(basename "$C" .bvh)
-  OUT="$T/$i-$name.bvh"
-  # A short adaptation: the export path is the default's, at a tenth of its fine-tuning.
-  "$BIN" transfer --adapt-steps 30 --model "$MODEL" --style "$STYLE" --content "$C" --out "$OUT" --json >"$T/$i.json" 2>"$T/$i.err" \
-    || { cat "$T/$i.err"; fail "transfer onto $name exited $?"; }
-  header "$C" >"$T/$i.c.json" && header "$OUT" >"$T/$i.o.json" || fail "cannot read the headers of $name"
-  "$BIN" info "$OUT" --json >"$T/$i.info.json" 2>"$T/$i.info.err" || { cat "$T/$i.info.err"; fail "info cannot reload the output on $name"; }
-  /usr/bin/python3 - "$T/$i.c.json" "$T/$i.o.json" "$T/$i.info.json" "$T/$i.json" <<'EOF' || fail "output on $name is not the content's rig"
-import json, sys
-c, o, info, t = (json.load(open(p)) for p in sys.argv[1:5])
-assert o["names"] == c["names"], (o["names"][:5], c["names"][:5])
-assert o["frames"] == c["frames"], (o["frames"], c["frames"])
-assert o["frame_time"] == c["frame_time"], (o["frame_time"], c["frame_time"])
-assert info["frames"] == c["frames"], info["frames"]
-assert t["out_frames"] == c["frames"] and t["out_rig"] != "canonical", t
-EOF
-  echo "blender_import: $name: $(wc -l <"$OUT") lines, rig and timing kept"
-
+# Blender imports OUT (headers of the reference in CJSON: its joint names, frame count and
+# Frame Time): bone names, frame count and rate are ours, one joint's world position at
+# the middle frame matches our FK. Usage: in_blender OUT CJSON TAG (TAG names temporaries).
+in_blender() {
+  local OUT=$1 CJSON=$2 i=$3 name
+  name=$(basename "$OUT" .bvh)
   if [ -n "$BLENDER" ]; then
     "$BIN" fk "$OUT" --out "$T/$i.fk.npy" >/dev/null || fail "fk on the output of $name"
-    frames=$(/usr/bin/python3 -c "import json; print(json.load(open('$T/$i.c.json'))['frames'])")
+    frames=$(/usr/bin/python3 -c "import json; print(json.load(open('$CJSON'))['frames'])")
     F=$((frames / 2))
     timeout 600 "$BLENDER" -b --factory-startup --python "$SRC/tests/cli/blender_bvh_import.py" -- "$OUT" "$T/$i.blender.json" "$F" \
       >"$T/$i.blender.log" 2>&1 || { tail -20 "$T/$i.blender.log"; fail "blender could not import the output on $name"; }
-    /usr/bin/python3 - "$T/$i.c.json" "$T/$i.blender.json" "$T/$i.fk.npy" "$F" <<'EOF' || { tail -20 "$T/$i.blender.log"; fail "blender's import of $name differs from ours"; }
+    /usr/bin/python3 - "$CJSON" "$T/$i.blender.json" "$T/$i.fk.npy" "$F" <<'EOF' || { tail -20 "$T/$i.blender.log"; fail "blender's import of $name differs from ours"; }
 import json, sys
 import numpy as np
 c, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
@@ -81,7 +66,39 @@ print("blender_import: blender:", len(b["bones"]), "bones,", b["frames"], "frame
       "at frame", F, "within", "%.2g" % err, "file units of ours")
 EOF
   fi
+}
+
+i=0
+for C in "${CONTENTS[@]}"; do
+  i=$((i + 1))
+  name=$(basename "$C" .bvh)
+  OUT="$T/$i-$name.bvh"
+  # A short adaptation: the export path is the default's, at a tenth of its fine-tuning.
+  "$BIN" transfer --adapt-steps 30 --model "$MODEL" --style "$STYLE" --content "$C" --out "$OUT" --json >"$T/$i.json" 2>"$T/$i.err" \
+    || { cat "$T/$i.err"; fail "transfer onto $name exited $?"; }
+  header "$C" >"$T/$i.c.json" && header "$OUT" >"$T/$i.o.json" || fail "cannot read the headers of $name"
+  "$BIN" info "$OUT" --json >"$T/$i.info.json" 2>"$T/$i.info.err" || { cat "$T/$i.info.err"; fail "info cannot reload the output on $name"; }
+  /usr/bin/python3 - "$T/$i.c.json" "$T/$i.o.json" "$T/$i.info.json" "$T/$i.json" <<'EOF' || fail "output on $name is not the content's rig"
+import json, sys
+c, o, info, t = (json.load(open(p)) for p in sys.argv[1:5])
+assert o["names"] == c["names"], (o["names"][:5], c["names"][:5])
+assert o["frames"] == c["frames"], (o["frames"], c["frames"])
+assert o["frame_time"] == c["frame_time"], (o["frame_time"], c["frame_time"])
+assert info["frames"] == c["frames"], info["frames"]
+assert t["out_frames"] == c["frames"] and t["out_rig"] != "canonical", t
+EOF
+  echo "blender_import: $name: $(wc -l <"$OUT") lines, rig and timing kept"
+
+  in_blender "$OUT" "$T/$i.c.json" "$i"
 done
+
+# convert --rig: a Bandai walk retargeted onto the UE4 character imports with UE4's bones.
+"$BIN" convert "$SRC/assets/clips/dataset-2_walk_normal_001.bvh" --rig "$RIGS/ue4_mannequin_cm.bvh" --out "$T/walk_ue4.bvh" >/dev/null \
+  || fail "convert --rig onto UE4"
+header "$RIGS/ue4_mannequin_cm.bvh" >"$T/ue4.rig.json" && header "$T/walk_ue4.bvh" >"$T/ue4.c.json" || fail "headers of the retarget"
+/usr/bin/python3 -c "import json, sys; a, b = (json.load(open(p)) for p in sys.argv[1:3]); assert a['names'] == b['names']" \
+  "$T/ue4.rig.json" "$T/ue4.c.json" || fail "the retarget is not on UE4's rig"
+in_blender "$T/walk_ue4.bvh" "$T/ue4.c.json" retarget
 
 # --canonical keeps the 21-joint canonical skeleton; --keep-30fps needs it.
 "$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$RIGS/mixamo_fingers.bvh" --out "$T/canon.bvh" --canonical \

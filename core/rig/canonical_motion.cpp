@@ -54,18 +54,13 @@ std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& sk, const Mo
             row[kChain[i]] = row[kChain[lo]] + t * (row[kChain[hi]] - row[kChain[lo]]);
         }
         if (src(kShoulderL) < 0 || src(kShoulderR) < 0) {
-            // The thorax frame: y along Chest -> Neck, x across the upper arms (made orthogonal).
-            const Eigen::Vector3d up = row[kNeck] - row[kChest], across = row[kUpperArmL] - row[kUpperArmR];
-            const Eigen::Vector3d y = up.norm() > 1e-9 ? Eigen::Vector3d(up.normalized()) : Eigen::Vector3d::UnitY();
-            const Eigen::Vector3d a = across - across.dot(y) * y;
-            const bool frame_ok = up.norm() > 1e-9 && a.norm() > 1e-9;
-            const Eigen::Vector3d x = frame_ok ? Eigen::Vector3d(a.normalized()) : Eigen::Vector3d::UnitX();
-            const double leg = 0.5 * ((row[kUpperLegL] - row[kLowerLegL]).norm() + (row[kLowerLegL] - row[kFootL]).norm() +
-                                      (row[kUpperLegR] - row[kLowerLegR]).norm() + (row[kLowerLegR] - row[kFootR]).norm());
-            const double clavicle = canonical.bone_length(kUpperArmL) * leg / canonical.leg_length();
+            // The thorax frame as the proportion rebuild takes it: Chest -> Neck up, across the upper arms.
+            Eigen::Matrix3d thorax;
+            const bool frame_ok = frame_of_up(row[kNeck] - row[kChest], row[kUpperArmL] - row[kUpperArmR], thorax);
+            const double clavicle = canonical.bone_length(kUpperArmL) * leg_length(row) / canonical.leg_length();
             for (auto [sh, ua, side] : {std::tuple{kShoulderL, kUpperArmL, 1.0}, std::tuple{kShoulderR, kUpperArmR, -1.0}}) {
                 if (src(sh) >= 0) continue;
-                const Eigen::Vector3d d = side * kClavicleDirL.x() * x + kClavicleDirL.y() * y + kClavicleDirL.z() * x.cross(y);
+                const Eigen::Vector3d d = thorax * Eigen::Vector3d(side * kClavicleDirL.x(), kClavicleDirL.y(), kClavicleDirL.z());
                 row[sh] = frame_ok ? Eigen::Vector3d(row[ua] - clavicle * d.normalized())
                                    : Eigen::Vector3d(row[kChest] + kShoulderT * (row[ua] - row[kChest]));
             }

@@ -29,18 +29,6 @@ bool frame_of(const Eigen::Vector3d& across, const Eigen::Vector3d& up, Eigen::M
     return true;
 }
 
-// The same frame built the other way round: up kept as it is, across made orthogonal to it.
-bool frame_of_up(const Eigen::Vector3d& up, const Eigen::Vector3d& across, Eigen::Matrix3d& f) {
-    if (up.norm() < 1e-9) return false;
-    const Eigen::Vector3d y = up.normalized();
-    const Eigen::Vector3d a = across - across.dot(y) * y;
-    if (a.norm() < 1e-9 * std::max(1.0, across.norm())) return false;
-    f.col(0) = a.normalized();
-    f.col(1) = y;
-    f.col(2) = f.col(0).cross(y);
-    return true;
-}
-
 double median(std::vector<double> v) {
     if (v.empty()) return 0;
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
@@ -70,13 +58,36 @@ Eigen::Vector3d towards_shin(const Eigen::Vector3d& d, const Eigen::Vector3d& sh
 
 }  // namespace
 
+bool frame_of_up(const Eigen::Vector3d& up, const Eigen::Vector3d& across, Eigen::Matrix3d& f) {
+    if (up.norm() < 1e-9) return false;
+    const Eigen::Vector3d y = up.normalized();
+    const Eigen::Vector3d a = across - across.dot(y) * y;
+    if (a.norm() < 1e-9 * std::max(1.0, across.norm())) return false;
+    f.col(0) = a.normalized();
+    f.col(1) = y;
+    f.col(2) = f.col(0).cross(y);
+    return true;
+}
+
+double leg_length(const std::array<double, kCanonicalJoints>& len) {
+    return 0.5 * (len[kLowerLegL] + len[kFootL] + len[kLowerLegR] + len[kFootR]);
+}
+
+double leg_length(const Eigen::Vector3d* p) {
+    std::array<double, kCanonicalJoints> len{};
+    for (int j = 1; j < kCanonicalJoints; ++j) len[static_cast<size_t>(j)] = (p[j] - p[kCanonicalParents[static_cast<size_t>(j)]]).norm();
+    return leg_length(len);
+}
+
 BodyProportions::BodyProportions() {
     for (int j = 0; j < kCanonicalJoints; ++j)
         offsets[static_cast<size_t>(j)] = Eigen::Vector3d(kCanonicalOffsets[j][0], kCanonicalOffsets[j][1], kCanonicalOffsets[j][2]);
 }
 
 double BodyProportions::leg_length() const {
-    return 0.5 * (bone_length(kLowerLegL) + bone_length(kFootL) + bone_length(kLowerLegR) + bone_length(kFootR));
+    std::array<double, kCanonicalJoints> len{};
+    for (int j = 0; j < kCanonicalJoints; ++j) len[static_cast<size_t>(j)] = bone_length(j);
+    return fs::leg_length(len);
 }
 
 namespace {
@@ -195,7 +206,7 @@ ProportionReport normalise_proportions(CanonicalMotion& motion, const BodyPropor
     }
     if (same_body) return rep;
 
-    const double src_leg = 0.5 * (src_len[kLowerLegL] + src_len[kFootL] + src_len[kLowerLegR] + src_len[kFootR]);
+    const double src_leg = leg_length(src_len);
     const double s = src_leg > 1e-6 ? body.leg_length() / src_leg : 1.0;
     rep.applied = true;
     rep.leg_scale = s;

@@ -47,6 +47,16 @@ struct BodyProportions {
     double leg_length() const;                              // thigh + shin, mean of both sides, metres
 };
 
+// The thorax's frame (and any "up first" frame): columns [across', up, across' x up] with
+// up normalised and across made orthogonal to it; false when up is zero or along across.
+bool frame_of_up(const Eigen::Vector3d& up, const Eigen::Vector3d& across, Eigen::Matrix3d& f);
+
+// Thigh + shin, mean of both sides (metres), from per-joint bone lengths (index j: the bone
+// ending at joint j). The one definition of the leg that leg_scale divides.
+double leg_length(const std::array<double, kCanonicalJoints>& bone_lengths);
+// The same for one frame's 21 canonical joints.
+double leg_length(const Eigen::Vector3d* joints);
+
 // A bone counts as the canonical one within this (metres, or the same fraction of its length).
 constexpr double kSameBodyTolerance = 0.002;
 

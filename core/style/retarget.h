@@ -29,7 +29,8 @@ namespace fs::style {
 Result<Clip> retarget(const Clip& source, const Clip& target);
 
 // A transfer written on another character: export_transfer_on_rig (C's rig, feet planted
-// on C's floor), then retarget onto `rig`. Errors name C's file or the rig's.
+// on C's floor), then the joints that file holds (rig_positions: C's rate, the model's
+// body) onto `rig` as retarget puts them. Errors name C's file or the rig's.
 Result<Clip> export_transfer_onto(const CanonicalMotion& generated, const Clip& content, const Clip& rig,
                                   const RigExportOptions& options = {});
 

@@ -178,10 +178,15 @@ Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content
         double* row = m.frame(f);
         forward_kinematics(sk, crow, c_pose);
         const auto gen = [&](int c) { return g.at(f, c); };
-        // Where the hips go: C's trajectory (or the motion's own), the generated height (back in C's proportions).
+        // Where the hips go (metres, Y up, C's proportions): the motion's own hips, or C's
+        // trajectory at the motion's height.
         const Vector3d c_hips = c_pose.positions[static_cast<size_t>(hips)];
-        Vector3d h = root == RootPath::kMotion ? Vector3d(gen(kHips) / g.leg_scale) : units.to_metres_y_up(c_hips);
-        h.y() = gen(kHips).y() / g.leg_scale;
+        const Vector3d g_hips = gen(kHips) / g.leg_scale;
+        Vector3d h = g_hips;
+        if (root == RootPath::kContent) {
+            h = units.to_metres_y_up(c_hips);
+            h.y() = g_hips.y();
+        }
         const Vector3d hips_move = units.from_metres_y_up(h) - c_hips;
         for (int j = 0; j < nj; ++j) {
             const Joint& jt = sk.joints[static_cast<size_t>(j)];

@@ -6,6 +6,7 @@
 #include "core/rig/canonical_motion.h"
 #include "core/rig/canonical_skeleton.h"
 #include "core/style/retarget.h"
+#include "core/style/rig_export.h"
 
 #include "rig/rig_test_util.h"   // fixture and sample paths, loading, canonical motion, re-reading
 
@@ -76,6 +77,33 @@ TEST_CASE("retarget: onto its own rig a clip comes back unchanged", "[style][ret
     auto out = fs::style::retarget(walk, other);
     REQUIRE(out.ok());
     CHECK(max_mm(canonical(walk), canonical(*out)) < 0.01);
+}
+
+TEST_CASE("retarget: a transfer onto another character keeps the joints its export on C's rig holds", "[style][retarget]") {
+    // C at 120 and 24 fps, the character (Mixamo) resampled to C's rate, so the two files
+    // can be compared frame for frame: the joints of the export onto the character are
+    // those of the export onto C's rig (feet planted), not a second resampling of them
+    // (through 30 fps that moved them by 6 mm on average, 23 mm at most).
+    for (const char* c_name : {"cmu31_120fps.bvh", "hik_4spine_inches_24fps.bvh"}) {
+        const Clip content = load(rigtest::fixture(c_name));
+        Clip character = load(rigtest::fixture("mixamo_fingers.bvh"));
+        character.motion = fs::resample(character.skeleton, character.motion, content.motion.fps());
+        const CanonicalMotion gen = canonical(content);
+        auto on_c = fs::style::export_transfer_on_rig(gen, content);
+        auto onto = fs::style::export_transfer_onto(gen, content, character);
+        REQUIRE(on_c.ok());
+        INFO(c_name << ": " << (onto ? std::string("ok") : onto.error().str()));
+        REQUIRE(onto.ok());
+        CHECK(onto->skeleton.joints.size() == character.skeleton.joints.size());
+        auto want = fs::style::rig_positions(on_c->clip, gen);
+        auto got = fs::style::rig_positions(rigtest::reread(*onto), canonical(character));
+        REQUIRE(want.ok());
+        REQUIRE(got.ok());
+        CHECK(got->num_frames == content.motion.num_frames);
+        const double mm = max_mm(*want, *got);
+        std::printf("transfer from %-28s onto Mixamo at its rate: %.3f mm from the export on C's rig\n", c_name, mm);
+        CHECK(mm < 0.5);
+    }
 }
 
 TEST_CASE("retarget: bad inputs are errors naming the file", "[style][retarget]") {

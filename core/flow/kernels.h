@@ -10,6 +10,7 @@
 // them first or accumulates over several uses; a null gradient pointer skips that term.
 #pragma once
 
+#include "core/flow/attention16_kernels.h"
 #include "core/flow/gemm.h"
 #include "core/flow/isa.h"
 #include "core/flow/packed_linear.h"
@@ -123,40 +124,61 @@ void linear_backward(T* dx, Index lddx, T* dW, T* db, const T* dy, Index lddy, c
                      Index N, Index in, Index out, bool set_dx = false, Precision p = Precision::fp32) {
     if (dx) linear_dx(dx, lddx, dy, lddy, W, N, in, out, set_dx, p);
     if (dW) linear_dw(dW, dy, lddy, x, ldx, N, in, out, p);
-    if (db) RowVecMap<T>(db, out) += cmat(dy, N, out, lddy).colwise().sum();
+    // row by row: a column-wise sum of a row-major matrix walks each column with a stride
+    if (db) {
+        RowVecMap<T> B(db, out);
+        for (Index i = 0; i < N; ++i) B += CRowVecMap<T>(dy + i * lddy, out);
+    }
 }
 
 // ---------------------------------------------------------------------------------------
 // LayerNorm over the last dim (population variance, eps 1e-5), affine. Saves mean and
 // 1/std per row for the backward pass.
-template <class T>
-void layernorm_forward(T* y, Index ldy, T* mean, T* rstd, const T* x, Index ldx, const T* w, const T* b, Index N, Index C) {
-    // Eigen's vectorised row reductions rather than scalar loops.
-    const CArrMap<T> W(w, C), B(b, C);
+// Both directions take rows of CC channels (Eigen::Dynamic: C), so that d_model 64 runs on
+// fixed-size arrays; Eigen's vectorised row reductions rather than scalar loops.
+template <class T, int CC>
+void layernorm_forward_rows(T* y, Index ldy, T* mean, T* rstd, const T* x, Index ldx, const T* w, const T* b, Index N,
+                            Index C) {
+    using CMap = Eigen::Map<const Eigen::Array<T, CC, 1>>;
+    const CMap W(w, C), B(b, C);
     for (Index i = 0; i < N; ++i) {
-        const CArrMap<T> X(x + i * ldx, C);
+        const CMap X(x + i * ldx, C);
         const T m = X.sum() / T(C);
         const T v = (X - m).square().sum() / T(C);
         const T r = T(1) / std::sqrt(v + T(1e-5));
-        ArrMap<T>(y + i * ldy, C) = ((X - m) * r) * W + B;
+        Eigen::Map<Eigen::Array<T, CC, 1>>(y + i * ldy, C) = ((X - m) * r) * W + B;
         mean[i] = m;
         rstd[i] = r;
     }
 }
 template <class T>
+void layernorm_forward(T* y, Index ldy, T* mean, T* rstd, const T* x, Index ldx, const T* w, const T* b, Index N, Index C) {
+    if (C == 64) layernorm_forward_rows<T, 64>(y, ldy, mean, rstd, x, ldx, w, b, N, C);
+    else layernorm_forward_rows<T, Eigen::Dynamic>(y, ldy, mean, rstd, x, ldx, w, b, N, C);
+}
+template <class T, int CC>
+void layernorm_backward_rows(T* dx, Index lddx, T* dw, T* db, const T* dy, Index lddy, const T* x, Index ldx,
+                             const T* mean, const T* rstd, const T* w, Index N, Index C) {
+    using A = Eigen::Array<T, CC, 1>;
+    using CMap = Eigen::Map<const A>;
+    using Map = Eigen::Map<A>;
+    const CMap W(w, C);
+    for (Index i = 0; i < N; ++i) {
+        const CMap X(x + i * ldx, C), G(dy + i * lddy, C);
+        const T m = mean[i], r = rstd[i];
+        const A nrm = (X - m) * r;
+        const A dn = G * W;
+        const T s1 = dn.sum() / T(C), s2 = (dn * nrm).sum() / T(C);
+        Map(dx + i * lddx, C) += (dn - s1 - nrm * s2) * r;
+        if (dw) Map(dw, C) += G * nrm;
+        if (db) Map(db, C) += G;
+    }
+}
+template <class T>
 void layernorm_backward(T* dx, Index lddx, T* dw, T* db, const T* dy, Index lddy, const T* x, Index ldx,
                         const T* mean, const T* rstd, const T* w, Index N, Index C) {
-    const CArrMap<T> W(w, C);
-    for (Index i = 0; i < N; ++i) {
-        const CArrMap<T> X(x + i * ldx, C), G(dy + i * lddy, C);
-        const T m = mean[i], r = rstd[i];
-        const auto nrm = (X - m) * r;
-        const auto dn = G * W;
-        const T s1 = dn.sum() / T(C), s2 = (dn * nrm).sum() / T(C);
-        ArrMap<T>(dx + i * lddx, C) += (dn - s1 - nrm * s2) * r;
-        if (dw) ArrMap<T>(dw, C) += G * nrm;
-        if (db) ArrMap<T>(db, C) += G;
-    }
+    if (C == 64) layernorm_backward_rows<T, 64>(dx, lddx, dw, db, dy, lddy, x, ldx, mean, rstd, w, N, C);
+    else layernorm_backward_rows<T, Eigen::Dynamic>(dx, lddx, dw, db, dy, lddy, x, ldx, mean, rstd, w, N, C);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -167,14 +189,23 @@ void gelu_forward(T* y, const T* x, Index n) {
     CArrMap<T> X(x, n);
     ArrMap<T>(y, n) = T(0.5) * X * (T(1) + (k0 * (X + k1 * X * X * X)).tanh());
 }
+// tanh is evaluated once per element into a block on the stack: as an Eigen expression used
+// twice in g it would be computed three times.
 template <class T>
 void gelu_backward(T* dx, const T* dy, const T* x, Index n, bool set_dx = false) {
     const T k0 = T(0.7978845608028654), k1 = T(0.044715);
-    CArrMap<T> X(x, n);
-    const auto t = (k0 * (X + k1 * X * X * X)).tanh();
-    const auto g = CArrMap<T>(dy, n) * (T(0.5) * (T(1) + t) + T(0.5) * X * (T(1) - t * t) * k0 * (T(1) + T(3) * k1 * X * X));
-    if (set_dx) ArrMap<T>(dx, n) = g;
-    else ArrMap<T>(dx, n) += g;
+    constexpr Index kBlock = 512;
+    alignas(64) T tb[kBlock];
+    for (Index i0 = 0; i0 < n; i0 += kBlock) {
+        const Index m = std::min(kBlock, n - i0);
+        CArrMap<T> X(x + i0, m);
+        ArrMap<T> t(tb, m);
+        t = (k0 * (X + k1 * X * X * X)).tanh();
+        const auto g =
+            CArrMap<T>(dy + i0, m) * (T(0.5) * (T(1) + t) + T(0.5) * X * (T(1) - t * t) * k0 * (T(1) + T(3) * k1 * X * X));
+        if (set_dx) ArrMap<T>(dx + i0, m) = g;
+        else ArrMap<T>(dx + i0, m) += g;
+    }
 }
 
 // ReLU. Backward uses the output (y > 0 iff x > 0).
@@ -355,10 +386,21 @@ void attention16_backward(const AttentionGrads<T>& g, const T* dout, Index ldo, 
         }
 }
 
+// float attention16 runs on AVX-512 (attention16_kernels.h) where kernel_isa() chose it.
+inline bool attention16_avx512() {
+    static const bool ok = kernel_isa() == Isa::Avx512 && detail::attention16_avx512_built();
+    return ok;
+}
+inline detail::Attention16Args attention16_args(const AttentionInputs<float>& a) {
+    return {a.q, a.ldq, a.k, a.v, a.ldkv, a.S, a.Tq, a.Tk, a.H, a.scale};
+}
+
 template <class T>
 void attention_forward(T* o, Index ldo, T* P, const AttentionInputs<T>& a) {
     const auto [q, ldq, kk, v, ldkv, S, Tq, Tk, H, dh, scale] = a;
     if (dh == 16 && Tk <= 16) {
+        if constexpr (std::is_same_v<T, float>)
+            if (attention16_avx512()) return detail::attention16_forward_avx512(o, ldo, P, attention16_args(a));
         attention16_forward(o, ldo, P, a);
         return;
     }
@@ -383,6 +425,9 @@ void attention_backward(const AttentionGrads<T>& g, const T* dout, Index ldo, co
     const auto [q, ldq, kk, v, ldkv, S, Tq, Tk, H, dh, scale] = a;
     const auto [dq, lddq, dk, dv, lddkv] = g;
     if (dh == 16 && Tk <= 16) {
+        if constexpr (std::is_same_v<T, float>)
+            if (attention16_avx512())
+                return detail::attention16_backward_avx512(dq, lddq, dk, dv, lddkv, dout, ldo, P, attention16_args(a), set);
         attention16_backward(g, dout, ldo, P, a, set);
         return;
     }

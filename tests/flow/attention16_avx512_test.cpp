@@ -1,0 +1,101 @@
+// attention16 on AVX-512 against the template in double (kernels.h, itself gradient-checked
+// in gradcheck_test.cpp): every key count a register takes, query-only and full attention,
+// the compact conditioner's interleaved Q|K|V strides, and both backward modes (add, set).
+#include "core/flow/attention16_kernels.h"
+#include "core/flow/isa.h"
+#include "core/flow/kernels.h"
+#include "flow/flow_test_util.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace kernels = fs::flow::kernels;
+namespace detail = fs::flow::detail;
+
+namespace {
+
+std::vector<double> widen(const std::vector<float>& f) { return {f.begin(), f.end()}; }
+
+double max_diff(const std::vector<float>& a, const std::vector<double>& b) {
+    double m = 0;
+    for (size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(double(a[i]) - b[i]));
+    return m;
+}
+
+}  // namespace
+
+TEST_CASE("attention16 on AVX-512 equals the template in double", "[flow][kernels]") {
+    if (!detail::attention16_avx512_built() || !fs::flow::avx512_available()) {
+        WARN("AVX-512 attention16 not built or not supported here: skipped");
+        return;
+    }
+    std::mt19937_64 g(11);
+    const int S = 3, H = 4, d = 16 * H, ld = 3 * d;   // one Q|K|V buffer per token, as compact's
+    for (int Tk : {1, 2, 5, 11, 16})
+        for (int Tq : {1, Tk}) {
+            INFO("Tq " << Tq << " Tk " << Tk);
+            const float scale = 0.25f;
+            std::vector<float> qkv = fs::flow::test::randn<float>(g, size_t(S * Tk * ld), 1.5);
+            std::vector<float> qf = fs::flow::test::randn<float>(g, size_t(S * Tq * d), 1.5);
+            std::vector<float> dout = fs::flow::test::randn<float>(g, size_t(S * Tq * d), 1.0);
+            const std::vector<double> qkvd = widen(qkv), qd = widen(qf), doutd = widen(dout);
+            const kernels::AttentionInputs<float> af{qf.data(), d, qkv.data() + d, qkv.data() + 2 * d, ld, S, Tq, Tk, H, 16,
+                                                     scale};
+            const kernels::AttentionInputs<double> ad{qd.data(), d, qkvd.data() + d, qkvd.data() + 2 * d, ld, S, Tq, Tk,
+                                                      H, 16, double(scale)};
+            std::vector<float> o(size_t(S * Tq * d)), P(size_t(S * H * Tq * Tk));
+            std::vector<double> od(o.size()), Pd(P.size());
+            detail::attention16_forward_avx512(o.data(), d, P.data(), kernels::attention16_args(af));
+            kernels::attention16_forward(od.data(), d, Pd.data(), ad);
+            CHECK(max_diff(o, od) < 2e-6 * 8);
+            CHECK(max_diff(P, Pd) < 2e-6);
+            for (bool set : {true, false}) {
+                INFO("set " << set);
+                // start from 1 so that "add" and "set" differ
+                std::vector<float> dq(qf.size(), 1.0f), dkv(qkv.size(), 1.0f);
+                std::vector<double> dqd(dq.size(), 1.0), dkvd(dkv.size(), 1.0);
+                detail::attention16_backward_avx512(dq.data(), d, dkv.data() + d, dkv.data() + 2 * d, ld, dout.data(), d,
+                                                    P.data(), kernels::attention16_args(af), set);
+                kernels::attention16_backward(kernels::AttentionGrads<double>{dqd.data(), d, dkvd.data() + d,
+                                                                              dkvd.data() + 2 * d, ld},
+                                              doutd.data(), d, Pd.data(), ad, set);
+                CHECK(max_diff(dq, dqd) < 1e-5);
+                CHECK(max_diff(dkv, dkvd) < 1e-5);
+                // the Q columns of the Q|K|V buffer are not touched
+                for (int r = 0; r < S * Tk; ++r)
+                    for (int c = 0; c < d; ++c) CHECK(dkv[size_t(r * ld + c)] == 1.0f);
+            }
+        }
+}
+
+TEST_CASE("attention16's probabilities sum to one and ignore keys past Tk", "[flow][kernels]") {
+    if (!detail::attention16_avx512_built() || !fs::flow::avx512_available()) {
+        WARN("AVX-512 attention16 not built or not supported here: skipped");
+        return;
+    }
+    // Large scores (up to 80 after scaling) test the exponential's range; NaN keys past Tk
+    // must not leak into the probabilities.
+    std::mt19937_64 g(3);
+    const int Tk = 7, d = 16, ld = 16;
+    std::vector<float> k(16 * ld, std::nanf("")), v(16 * ld, std::nanf(""));
+    const std::vector<float> kr = fs::flow::test::randn<float>(g, size_t(Tk * ld), 1.0),
+                             vr = fs::flow::test::randn<float>(g, size_t(Tk * ld), 1.0),
+                             q = fs::flow::test::randn<float>(g, size_t(Tk * d), 20.0);
+    std::copy(kr.begin(), kr.end(), k.begin());
+    std::copy(vr.begin(), vr.end(), v.begin());
+    std::vector<float> o(size_t(Tk * d)), P(size_t(Tk * Tk));
+    detail::attention16_forward_avx512(o.data(), d, P.data(), {q.data(), d, k.data(), v.data(), ld, 1, Tk, Tk, 1, 1.0f});
+    for (int i = 0; i < Tk; ++i) {
+        double sum = 0;
+        for (int j = 0; j < Tk; ++j) {
+            CHECK(P[size_t(i * Tk + j)] >= 0.0f);
+            sum += P[size_t(i * Tk + j)];
+        }
+        CHECK(std::abs(sum - 1.0) < 1e-6);
+        for (int c = 0; c < d; ++c) CHECK(std::isfinite(o[size_t(i * d + c)]));
+    }
+}

@@ -25,7 +25,7 @@ struct Local {
     Buf keys;                       // (tau + 1) x 3d: layer-0 Q|K|V of all tokens (row 0 = query)
     Buf o, hm, ln2, f1, g1, hout, lnl, mean, rstd, P;
     Buf lnf, mus, tmp;
-    void size(int tau, int d, int F) {
+    void size(int tau, int d, int F, int H) {
         const size_t tok = size_t(tau) + 1;
         ctxin.resize(size_t(tau) * kCtxIn);
         lnc.resize(size_t(tau) * d);
@@ -33,7 +33,7 @@ struct Local {
         e0.resize(size_t(d));
         ln0.resize(size_t(d));
         keys.resize(tok * 3 * d);
-        P.resize(tok * size_t(key_pad(int(tok))));
+        P.resize(tok * std::max(size_t(key_pad(int(tok))), size_t(H) * tok));   // attend_rows' two layouts
         for (Buf* b : {&o, &hm, &ln2, &hout, &lnl}) b->resize(tok * d);
         f1.resize(tok * F);
         g1.resize(tok * F);
@@ -46,14 +46,20 @@ struct Local {
 };
 
 // Attention of nq query rows (ld apart) over the `tokens` keys and values of all heads:
-// o = softmax(scale q_h K_h^T) V_h. The probabilities go to P with rows key_pad(tokens)
-// apart from an aligned base, so Eigen's vectorised softmax treats every row the same way
-// and a row's bits do not depend on how the rows were split over threads.
+// o = softmax(scale q_h K_h^T) V_h. Each row's bits do not depend on how the rows were
+// split over threads: heads of 16 channels over at most 16 keys take AVX-512's attention16
+// where it runs (every query row on its own register; P: H x nq x tokens), the others
+// Eigen's products with P's rows key_pad(tokens) apart from an aligned base, so its
+// vectorised softmax treats every row the same way.
 void attend_rows(float* o, int64_t ldo, float* P, const float* q, const float* k, const float* v, int64_t ld, int nq,
                  int tokens, int H, int dh, float scale) {
+    if (dh == 16 && tokens <= 16 && kernels::attention16_avx512()) {
+        // (the template attention16_forward transposes each head's keys through memory, which at
+        // 1 to 6 query rows costs more than it saves; AVX-512's transposes in registers)
+        detail::attention16_forward_avx512(o, ldo, P, {q, ld, k, v, ld, 1, nq, tokens, H, scale});
+        return;
+    }
     const int pad = key_pad(tokens);
-    // (kernels::attention16_forward transposes each head's keys first, which at 1 to 6 query
-    // rows costs more than it saves: measured slower here.)
     for (int h = 0; h < H; ++h) {
         auto Q = kernels::cmat(q + h * dh, nq, dh, ld);
         auto K = kernels::cmat(k + h * dh, tokens, dh, ld);
@@ -248,7 +254,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
 
     int P = pool ? std::min(pool->size(), 4) : 1;
     std::vector<Local> locals(size_t(std::max(P, 1)));
-    for (auto& w : locals) w.size(tau, d, F);
+    for (auto& w : locals) w.size(tau, d, F, H_);
     run_spinning_team(pool, P, [&](int team, int tid, SpinBarrier& bar) { frame_loop(team, tid, bar, locals[size_t(tid)]); });
 }
 

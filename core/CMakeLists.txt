@@ -37,15 +37,15 @@ target_link_libraries(flowstyle_core INTERFACE fs_eval fs_analysis fs_style fs_t
 # ranks (core/train/data_parallel.h): no fused multiply-add contraction there.
 set_source_files_properties(train/data_parallel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
-# The flow's row kernel and attention16 are compiled a second time for AVX-512 and picked at
-# run time (core/flow/isa.h). Only these files get the flags: they include no Eigen and no std::
+# The flow's row kernel, attention16 and GELU are compiled a second time for AVX-512 and
+# picked at run time (core/flow/isa.h). Only these files get the flags: they include no Eigen and no std::
 # templates, so no inline code compiled with AVX-512 is shared with another object.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mavx512f -mfma" FLOWSTYLE_CXX_HAS_AVX512F)
 if(FLOWSTYLE_CXX_HAS_AVX512F)
   set_source_files_properties(flow/packed_linear_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
   # (its transpose's shuffles: GCC 12's false positive, as for the blocked GEMM below)
-  set_source_files_properties(flow/attention16_avx512.cpp PROPERTIES COMPILE_OPTIONS
+  set_source_files_properties(flow/attention16_avx512.cpp flow/gelu_avx512.cpp PROPERTIES COMPILE_OPTIONS
     "-mavx512f;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")
 endif()
 # The bf16 matrix-vector kernel (core/flow/bf16_kernels.h), under the same rule: only this

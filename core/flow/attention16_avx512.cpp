@@ -1,6 +1,7 @@
 // attention16 on AVX-512F (attention16_kernels.h). core/CMakeLists.txt compiles this file
 // alone with -mavx512f -mfma where the compiler takes them; kernels.h calls it only where
-// kernel_isa() is AVX-512. Nothing but raw intrinsics and this file's own functions.
+// kernel_isa() is AVX-512. Nothing but raw intrinsics, avx512_math.h and this file's own
+// functions.
 //
 // Per sequence and head, the Tk key rows (16 channels each) are loaded into 16 registers
 // and transposed there (lanes = keys), so a query's scores are 16 broadcast multiply-adds
@@ -9,6 +10,8 @@
 #include "core/flow/attention16_kernels.h"
 
 #if defined(__AVX512F__) && defined(__FMA__)
+#include "core/flow/avx512_math.h"
+
 #include <immintrin.h>
 
 namespace fs::flow::detail {
@@ -46,24 +49,6 @@ inline void load_transposed(__m512 t[16], const float* a, int64_t ld, int64_t Tk
     transpose16(t);
 }
 
-// e^x for x <= 0 (scores less their maximum), Cephes' expf: x = n ln2 + r, |r| <= ln2 / 2,
-// a degree-6 polynomial in r, times 2^n. Relative error about 1e-7, as Eigen's.
-inline __m512 exp_nonpositive(__m512 x) {
-    x = _mm512_max_ps(x, _mm512_set1_ps(-87.3f));
-    const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f)),
-                                          _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-    __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693359375f), x);
-    r = _mm512_fnmadd_ps(n, _mm512_set1_ps(-2.12194440e-4f), r);
-    __m512 p = _mm512_set1_ps(1.9875691500e-4f);
-    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.3981999507e-3f));
-    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(8.3334519073e-3f));
-    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(4.1665795894e-2f));
-    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.6666665459e-1f));
-    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(5.0000001201e-1f));
-    const __m512 y = _mm512_add_ps(_mm512_fmadd_ps(_mm512_mul_ps(p, r), r, r), _mm512_set1_ps(1.0f));
-    return _mm512_scalef_ps(y, n);
-}
-
 }  // namespace
 
 void attention16_forward_avx512(float* o, int64_t ldo, float* P, const Attention16Args& a) {
@@ -85,7 +70,7 @@ void attention16_forward_avx512(float* o, int64_t ldo, float* P, const Attention
                 for (int c = 0; c < 16; ++c) sc = _mm512_fmadd_ps(_mm512_set1_ps(qi[c]), kt[c], sc);
                 sc = _mm512_mul_ps(scale, sc);
                 const float m = _mm512_mask_reduce_max_ps(keys, sc);
-                const __m512 e = _mm512_maskz_mov_ps(keys, exp_nonpositive(_mm512_sub_ps(sc, _mm512_set1_ps(m))));
+                const __m512 e = _mm512_maskz_mov_ps(keys, avx512::exp(_mm512_sub_ps(sc, _mm512_set1_ps(m))));
                 const __m512 pr = _mm512_div_ps(e, _mm512_set1_ps(_mm512_reduce_add_ps(e)));
                 _mm512_store_ps(p, pr);
                 _mm512_mask_storeu_ps(Ph + i * Tk, keys, pr);

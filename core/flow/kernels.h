@@ -11,6 +11,7 @@
 #pragma once
 
 #include "core/flow/attention16_kernels.h"
+#include "core/flow/gelu_kernels.h"
 #include "core/flow/gemm.h"
 #include "core/flow/isa.h"
 #include "core/flow/packed_linear.h"
@@ -183,8 +184,15 @@ void layernorm_backward(T* dx, Index lddx, T* dw, T* db, const T* dy, Index lddy
 
 // ---------------------------------------------------------------------------------------
 // GELU, tanh form: 0.5 x (1 + tanh(sqrt(2/pi) (x + 0.044715 x^3))). Contiguous n values.
+// float GELU runs on AVX-512 (gelu_kernels.h) where kernel_isa() chose it.
+inline bool gelu_avx512() {
+    static const bool ok = kernel_isa() == Isa::Avx512 && detail::gelu_avx512_built();
+    return ok;
+}
 template <class T>
 void gelu_forward(T* y, const T* x, Index n) {
+    if constexpr (std::is_same_v<T, float>)
+        if (gelu_avx512()) return detail::gelu_forward_avx512(y, x, n);
     const T k0 = T(0.7978845608028654), k1 = T(0.044715);
     CArrMap<T> X(x, n);
     ArrMap<T>(y, n) = T(0.5) * X * (T(1) + (k0 * (X + k1 * X * X * X)).tanh());
@@ -193,6 +201,8 @@ void gelu_forward(T* y, const T* x, Index n) {
 // twice in g it would be computed three times.
 template <class T>
 void gelu_backward(T* dx, const T* dy, const T* x, Index n, bool set_dx = false) {
+    if constexpr (std::is_same_v<T, float>)
+        if (gelu_avx512()) return detail::gelu_backward_avx512(dx, dy, x, n, set_dx);
     const T k0 = T(0.7978845608028654), k1 = T(0.044715);
     constexpr Index kBlock = 512;
     alignas(64) T tb[kBlock];

@@ -1,8 +1,10 @@
-// Which instruction set the flow's row kernels (packed_linear.h) run on in this process,
+// Which instruction set the flow's row kernels (packed_linear.h), attention16 and GELU
+// (attention16_kernels.h, gelu_kernels.h) run on in this process,
 // and whether the bf16 matrix-vector kernel (bf16_kernels.h) may run.
 //
 // The default build targets any x86-64 with AVX2 + FMA; the row kernels are also compiled
-// a second time with AVX-512F (packed_linear_avx512.cpp), and the process picks one at run
+// a second time with AVX-512F (packed_linear_avx512.cpp, attention16_avx512.cpp,
+// gelu_avx512.cpp), and the process picks one at run
 // time: AVX-512 where that variant was built (the compiler took -mavx512f) and the CPU and
 // OS support AVX-512F, else AVX2. FLOWSTYLE_ISA=avx2 forces the AVX2 kernels (tests and
 // benchmarks compare the two); FLOWSTYLE_ISA=avx512 asks for AVX-512 and falls back to AVX2

@@ -51,7 +51,7 @@ inline void load_transposed(__m512 t[16], const float* a, int64_t ld, int64_t Tk
 
 }  // namespace
 
-void attention16_forward_avx512(float* o, int64_t ldo, float* P, const Attention16Args& a) {
+void attention16_forward_avx512(float* o, int64_t ldo, float* P, const kernels::AttentionInputs<float>& a) {
     const int64_t Tq = a.Tq, Tk = a.Tk, H = a.H;
     const __mmask16 keys = static_cast<__mmask16>((1u << Tk) - 1);
     const __m512 scale = _mm512_set1_ps(a.scale);
@@ -81,8 +81,9 @@ void attention16_forward_avx512(float* o, int64_t ldo, float* P, const Attention
         }
 }
 
-void attention16_backward_avx512(float* dq, int64_t lddq, float* dk, float* dv, int64_t lddkv, const float* dout,
-                                 int64_t ldo, const float* P, const Attention16Args& a, bool set) {
+void attention16_backward_avx512(const kernels::AttentionGrads<float>& g, const float* dout, int64_t ldo, const float* P,
+                                 const kernels::AttentionInputs<float>& a, bool set) {
+    const auto [dq, lddq, dk, dv, lddkv] = g;
     const int64_t Tq = a.Tq, Tk = a.Tk, H = a.H;
     const __mmask16 keys = static_cast<__mmask16>((1u << Tk) - 1);
     const __m512 scale = _mm512_set1_ps(a.scale);
@@ -134,9 +135,9 @@ bool attention16_avx512_built() { return true; }
 
 namespace fs::flow::detail {
 
-void attention16_forward_avx512(float*, int64_t, float*, const Attention16Args&) {}
-void attention16_backward_avx512(float*, int64_t, float*, float*, int64_t, const float*, int64_t, const float*,
-                                 const Attention16Args&, bool) {}
+void attention16_forward_avx512(float*, int64_t, float*, const kernels::AttentionInputs<float>&) {}
+void attention16_backward_avx512(const kernels::AttentionGrads<float>&, const float*, int64_t, const float*,
+                                 const kernels::AttentionInputs<float>&, bool) {}
 bool attention16_avx512_built() { return false; }
 
 }  // namespace fs::flow::detail

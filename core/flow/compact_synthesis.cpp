@@ -56,7 +56,7 @@ void attend_rows(float* o, int64_t ldo, float* P, const float* q, const float* k
     if (dh == 16 && tokens <= 16 && kernels::attention16_avx512()) {
         // (the template attention16_forward transposes each head's keys through memory, which at
         // 1 to 6 query rows costs more than it saves; AVX-512's transposes in registers)
-        detail::attention16_forward_avx512(o, ldo, P, {q, ld, k, v, ld, 1, nq, tokens, H, scale});
+        detail::attention16_forward_avx512(o, ldo, P, {q, ld, k, v, ld, 1, nq, tokens, H, 16, scale});
         return;
     }
     const int pad = key_pad(tokens);

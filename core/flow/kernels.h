@@ -11,6 +11,7 @@
 #pragma once
 
 #include "core/flow/attention16_kernels.h"
+#include "core/flow/attention_views.h"
 #include "core/flow/gelu_kernels.h"
 #include "core/flow/gemm.h"
 #include "core/flow/isa.h"
@@ -28,6 +29,7 @@
 namespace fs::flow::kernels {
 
 using Index = Eigen::Index;
+static_assert(std::is_same_v<Index, std::ptrdiff_t>, "attention_views.h spells Eigen::Index as std::ptrdiff_t");
 template <class T> using RowMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 template <class T> using MatMap = Eigen::Map<RowMat<T>, Eigen::Unaligned, Eigen::OuterStride<>>;
 template <class T> using CMatMap = Eigen::Map<const RowMat<T>, Eigen::Unaligned, Eigen::OuterStride<>>;
@@ -258,27 +260,7 @@ void softmax_rows_backward(T* dp, const T* p, Index rows, Index cols, Index ld) 
 // q row r of sequence s is q + (s*Tq + r)*ldq, head h at column h*dh (same for k, v, o).
 // P (S x H x Tq x Tk) keeps the probabilities for the backward pass.
 //
-// The operands as views: q (S*Tq rows, ldq apart), k and v (S*Tk rows, ldkv apart, often
-// interleaved in one Q|K|V buffer), the sizes and the score scale (1/sqrt(dh)).
-template <class T>
-struct AttentionInputs {
-    const T* q;
-    Index ldq;
-    const T* k;
-    const T* v;
-    Index ldkv;
-    Index S, Tq, Tk, H, dh;
-    T scale;
-};
-// Gradients of q, k, v: the same layouts with their own row strides.
-template <class T>
-struct AttentionGrads {
-    T* dq;
-    Index lddq;
-    T* dk;
-    T* dv;
-    Index lddkv;
-};
+// The operands: AttentionInputs and AttentionGrads (attention_views.h).
 //
 // HeadAt: where head h of sequence s starts in a query-side array (q, o, dq, dout: Tq
 // rows per sequence), in a key-side one (k, v, dk, dv: Tk rows), and in P.
@@ -401,16 +383,13 @@ inline bool attention16_avx512() {
     static const bool ok = kernel_isa() == Isa::Avx512 && detail::attention16_avx512_built();
     return ok;
 }
-inline detail::Attention16Args attention16_args(const AttentionInputs<float>& a) {
-    return {a.q, a.ldq, a.k, a.v, a.ldkv, a.S, a.Tq, a.Tk, a.H, a.scale};
-}
 
 template <class T>
 void attention_forward(T* o, Index ldo, T* P, const AttentionInputs<T>& a) {
     const auto [q, ldq, kk, v, ldkv, S, Tq, Tk, H, dh, scale] = a;
     if (dh == 16 && Tk <= 16) {
         if constexpr (std::is_same_v<T, float>)
-            if (attention16_avx512()) return detail::attention16_forward_avx512(o, ldo, P, attention16_args(a));
+            if (attention16_avx512()) return detail::attention16_forward_avx512(o, ldo, P, a);
         attention16_forward(o, ldo, P, a);
         return;
     }
@@ -437,7 +416,7 @@ void attention_backward(const AttentionGrads<T>& g, const T* dout, Index ldo, co
     if (dh == 16 && Tk <= 16) {
         if constexpr (std::is_same_v<T, float>)
             if (attention16_avx512())
-                return detail::attention16_backward_avx512(dq, lddq, dk, dv, lddkv, dout, ldo, P, attention16_args(a), set);
+                return detail::attention16_backward_avx512(g, dout, ldo, P, a, set);
         attention16_backward(g, dout, ldo, P, a, set);
         return;
     }

@@ -49,7 +49,7 @@ TEST_CASE("attention16 on AVX-512 equals the template in double", "[flow][kernel
                                                       H, 16, double(scale)};
             std::vector<float> o(size_t(S * Tq * d)), P(size_t(S * H * Tq * Tk));
             std::vector<double> od(o.size()), Pd(P.size());
-            detail::attention16_forward_avx512(o.data(), d, P.data(), kernels::attention16_args(af));
+            detail::attention16_forward_avx512(o.data(), d, P.data(), af);
             kernels::attention16_forward(od.data(), d, Pd.data(), ad);
             CHECK(max_diff(o, od) < 2e-6 * 8);
             CHECK(max_diff(P, Pd) < 2e-6);
@@ -58,8 +58,8 @@ TEST_CASE("attention16 on AVX-512 equals the template in double", "[flow][kernel
                 // start from 1 so that "add" and "set" differ
                 std::vector<float> dq(qf.size(), 1.0f), dkv(qkv.size(), 1.0f);
                 std::vector<double> dqd(dq.size(), 1.0), dkvd(dkv.size(), 1.0);
-                detail::attention16_backward_avx512(dq.data(), d, dkv.data() + d, dkv.data() + 2 * d, ld, dout.data(), d,
-                                                    P.data(), kernels::attention16_args(af), set);
+                detail::attention16_backward_avx512({dq.data(), d, dkv.data() + d, dkv.data() + 2 * d, ld}, dout.data(), d,
+                                                    P.data(), af, set);
                 kernels::attention16_backward(kernels::AttentionGrads<double>{dqd.data(), d, dkvd.data() + d,
                                                                               dkvd.data() + 2 * d, ld},
                                               doutd.data(), d, Pd.data(), ad, set);
@@ -88,7 +88,7 @@ TEST_CASE("attention16's probabilities sum to one and ignore keys past Tk", "[fl
     std::copy(kr.begin(), kr.end(), k.begin());
     std::copy(vr.begin(), vr.end(), v.begin());
     std::vector<float> o(size_t(Tk * d)), P(size_t(Tk * Tk));
-    detail::attention16_forward_avx512(o.data(), d, P.data(), {q.data(), d, k.data(), v.data(), ld, 1, Tk, Tk, 1, 1.0f});
+    detail::attention16_forward_avx512(o.data(), d, P.data(), {q.data(), d, k.data(), v.data(), ld, 1, Tk, Tk, 1, 16, 1.0f});
     for (int i = 0; i < Tk; ++i) {
         double sum = 0;
         for (int j = 0; j < Tk; ++j) {

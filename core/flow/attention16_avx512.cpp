@@ -17,36 +17,10 @@
 namespace fs::flow::detail {
 namespace {
 
-// r[c] lane j = r_in[j] lane c.
-inline void transpose16(__m512 r[16]) {
-    __m512 t[16];
-    for (int i = 0; i < 8; ++i) {
-        t[2 * i] = _mm512_unpacklo_ps(r[2 * i], r[2 * i + 1]);
-        t[2 * i + 1] = _mm512_unpackhi_ps(r[2 * i], r[2 * i + 1]);
-    }
-    for (int i = 0; i < 4; ++i) {
-        const int b = 4 * i;
-        r[b + 0] = _mm512_shuffle_ps(t[b + 0], t[b + 2], _MM_SHUFFLE(1, 0, 1, 0));
-        r[b + 1] = _mm512_shuffle_ps(t[b + 0], t[b + 2], _MM_SHUFFLE(3, 2, 3, 2));
-        r[b + 2] = _mm512_shuffle_ps(t[b + 1], t[b + 3], _MM_SHUFFLE(1, 0, 1, 0));
-        r[b + 3] = _mm512_shuffle_ps(t[b + 1], t[b + 3], _MM_SHUFFLE(3, 2, 3, 2));
-    }
-    for (int i = 0; i < 4; ++i) {
-        t[i] = _mm512_shuffle_f32x4(r[i], r[i + 4], 0x88);
-        t[i + 4] = _mm512_shuffle_f32x4(r[i], r[i + 4], 0xdd);
-        t[i + 8] = _mm512_shuffle_f32x4(r[i + 8], r[i + 12], 0x88);
-        t[i + 12] = _mm512_shuffle_f32x4(r[i + 8], r[i + 12], 0xdd);
-    }
-    for (int i = 0; i < 8; ++i) {
-        r[i] = _mm512_shuffle_f32x4(t[i], t[i + 8], 0x88);
-        r[i + 8] = _mm512_shuffle_f32x4(t[i], t[i + 8], 0xdd);
-    }
-}
-
 // The Tk rows of one head (ld apart) as columns: lane j of t[c] = row j, channel c; 0 for j >= Tk.
-inline void load_transposed(__m512 t[16], const float* a, int64_t ld, int64_t Tk) {
+inline void load_transposed(__m512 (&t)[16], const float* a, int64_t ld, int64_t Tk) {
     for (int j = 0; j < 16; ++j) t[j] = j < Tk ? _mm512_loadu_ps(a + j * ld) : _mm512_setzero_ps();
-    transpose16(t);
+    avx512::transpose16(t);
 }
 
 }  // namespace

@@ -53,12 +53,10 @@ struct Local {
 // vectorised softmax treats every row the same way.
 void attend_rows(float* o, int64_t ldo, float* P, const float* q, const float* k, const float* v, int64_t ld, int nq,
                  int tokens, int H, int dh, float scale) {
-    if (dh == 16 && tokens <= 16 && kernels::attention16_avx512()) {
-        // (the template attention16_forward transposes each head's keys through memory, which at
-        // 1 to 6 query rows costs more than it saves; AVX-512's transposes in registers)
-        detail::attention16_forward_avx512(o, ldo, P, {q, ld, k, v, ld, 1, nq, tokens, H, 16, scale});
-        return;
-    }
+    // (Only AVX-512's attention16, which transposes the keys in registers: the template one
+    // transposes them through memory, which at 1 to 6 query rows costs more than it saves.)
+    if (kernels::attention16_fits(dh, tokens) && kernels::attention16_avx512())
+        return kernels::attention_forward(o, ldo, P, {q, ld, k, v, ld, 1, nq, tokens, H, dh, scale});
     const int pad = key_pad(tokens);
     for (int h = 0; h < H; ++h) {
         auto Q = kernels::cmat(q + h * dh, nq, dh, ld);

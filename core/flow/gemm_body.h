@@ -14,6 +14,7 @@
 // zeros; the tile stores its valid rows, with masks for the column tail.
 #pragma once
 
+#include "core/flow/avx512_math.h"
 #include "core/flow/gemm_kernels.h"
 
 namespace fs::flow::detail {
@@ -28,30 +29,6 @@ inline int64_t round_up(int64_t a, int64_t m) { return (a + m - 1) / m * m; }
 inline __mmask16 lanes(int64_t n) { return n >= 16 ? __mmask16(0xFFFF) : n <= 0 ? __mmask16(0) : __mmask16((1u << n) - 1); }
 
 // ---- packing: 16 values of k at a time, as vectors across a panel --------------------------
-// r[i] (16 lanes) becomes column i of the 16 x 16 block r[0..15] (the rows).
-inline void transpose16(__m512 (&r)[16]) {
-    __m512 t[16];
-    for (int i = 0; i < 8; ++i) {
-        t[2 * i] = _mm512_unpacklo_ps(r[2 * i], r[2 * i + 1]);
-        t[2 * i + 1] = _mm512_unpackhi_ps(r[2 * i], r[2 * i + 1]);
-    }
-    for (int i = 0; i < 4; ++i) {
-        r[4 * i] = _mm512_shuffle_ps(t[4 * i], t[4 * i + 2], 0x44);
-        r[4 * i + 1] = _mm512_shuffle_ps(t[4 * i], t[4 * i + 2], 0xEE);
-        r[4 * i + 2] = _mm512_shuffle_ps(t[4 * i + 1], t[4 * i + 3], 0x44);
-        r[4 * i + 3] = _mm512_shuffle_ps(t[4 * i + 1], t[4 * i + 3], 0xEE);
-    }
-    for (int i = 0; i < 4; ++i) {
-        t[i] = _mm512_shuffle_f32x4(r[i], r[4 + i], 0x88);
-        t[4 + i] = _mm512_shuffle_f32x4(r[i], r[4 + i], 0xDD);
-        t[8 + i] = _mm512_shuffle_f32x4(r[8 + i], r[12 + i], 0x88);
-        t[12 + i] = _mm512_shuffle_f32x4(r[8 + i], r[12 + i], 0xDD);
-    }
-    for (int i = 0; i < 8; ++i) {
-        r[i] = _mm512_shuffle_f32x4(t[i], t[8 + i], 0x88);
-        r[8 + i] = _mm512_shuffle_f32x4(t[i], t[8 + i], 0xDD);
-    }
-}
 // v[c] = row c of a block of `rows` rows (ld apart) and `cols` columns, 0 past them; with
 // transposed, v[c] = column c of it.
 inline void load_block(__m512 (&v)[16], const float* src, int64_t ld, int64_t rows, int64_t cols, bool transposed) {
@@ -61,7 +38,7 @@ inline void load_block(__m512 (&v)[16], const float* src, int64_t ld, int64_t ro
     // A transposed block reads 16 rows side by side, more streams than the hardware
     // prefetcher follows: ask for each row's line 256 bytes ahead.
     for (int i = 0; i < 16 && i < rows; ++i) _mm_prefetch(reinterpret_cast<const char*>(src + i * ld + 64), _MM_HINT_T0);
-    transpose16(v);
+    avx512::transpose16(v);
 }
 // v[c], lane r = op(A)(m + r, k + c), for r < mr and c < kn (else 0).
 inline void a_vectors(__m512 (&v)[16], const GemmArgs& g, int64_t m, int64_t mr, int64_t k, int64_t kn) {

@@ -378,7 +378,9 @@ void attention16_backward(const AttentionGrads<T>& g, const T* dout, Index ldo, 
         }
 }
 
-// float attention16 runs on AVX-512 (attention16_kernels.h) where kernel_isa() chose it.
+// Heads attention16 takes: 16 channels over at most 16 keys (compact's 11 tokens). Its
+// float version runs on AVX-512 (attention16_kernels.h) where kernel_isa() chose it.
+inline bool attention16_fits(Index dh, Index Tk) { return dh == 16 && Tk <= 16; }
 inline bool attention16_avx512() {
     static const bool ok = kernel_isa() == Isa::Avx512 && detail::attention16_avx512_built();
     return ok;
@@ -387,7 +389,7 @@ inline bool attention16_avx512() {
 template <class T>
 void attention_forward(T* o, Index ldo, T* P, const AttentionInputs<T>& a) {
     const auto [q, ldq, kk, v, ldkv, S, Tq, Tk, H, dh, scale] = a;
-    if (dh == 16 && Tk <= 16) {
+    if (attention16_fits(dh, Tk)) {
         if constexpr (std::is_same_v<T, float>)
             if (attention16_avx512()) return detail::attention16_forward_avx512(o, ldo, P, a);
         attention16_forward(o, ldo, P, a);
@@ -413,7 +415,7 @@ void attention_backward(const AttentionGrads<T>& g, const T* dout, Index ldo, co
                         T* scratch, bool set = false) {
     const auto [q, ldq, kk, v, ldkv, S, Tq, Tk, H, dh, scale] = a;
     const auto [dq, lddq, dk, dv, lddkv] = g;
-    if (dh == 16 && Tk <= 16) {
+    if (attention16_fits(dh, Tk)) {
         if constexpr (std::is_same_v<T, float>)
             if (attention16_avx512())
                 return detail::attention16_backward_avx512(g, dout, ldo, P, a, set);

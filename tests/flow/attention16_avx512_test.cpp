@@ -51,7 +51,7 @@ TEST_CASE("attention16 on AVX-512 equals the template in double", "[flow][kernel
             std::vector<double> od(o.size()), Pd(P.size());
             detail::attention16_forward_avx512(o.data(), d, P.data(), af);
             kernels::attention16_forward(od.data(), d, Pd.data(), ad);
-            CHECK(max_diff(o, od) < 2e-6 * 8);
+            CHECK(max_diff(o, od) < 1.6e-5);
             CHECK(max_diff(P, Pd) < 2e-6);
             for (bool set : {true, false}) {
                 INFO("set " << set);

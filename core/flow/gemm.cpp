@@ -63,6 +63,10 @@ void gemm(const GemmArgs& g, Precision precision) {
         detail::gemm_bf16_avx512(g, workspace(detail::gemm_workspace_floats(g.N)));
         return;
     }
+    if (gemm_in_place(g)) {
+        detail::gemm_f32_in_place_avx512(g);
+        return;
+    }
     if (gemm_blocked()) {
         detail::gemm_f32_avx512(g, workspace(detail::gemm_workspace_floats(g.N)));
         return;

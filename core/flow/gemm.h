@@ -7,8 +7,8 @@
 //   bias: N values added to every row, or null; ignored with accumulate.
 //
 // Where kernel_isa() is AVX-512, the blocked kernel of gemm_kernels.h runs (packed
-// panels, 12 x 32 register tiles, one thread: callers split rows over threads); elsewhere
-// Eigen's GEMM. Precision::bf16 rounds both operands to bfloat16 and needs
+// panels, 12 x 32 register tiles, one thread: callers split rows over threads; small
+// weight gradients read in place); elsewhere Eigen's GEMM. Precision::bf16 rounds both operands to bfloat16 and needs
 // bf16_available() (isa.h); the caller checks, gemm() throws std::logic_error otherwise.
 #pragma once
 
@@ -26,6 +26,11 @@ void gemm(const GemmArgs& g, Precision precision = Precision::fp32);
 // The blocked kernel is what gemm() runs in fp32 here (an AVX-512 CPU and build, and
 // FLOWSTYLE_ISA allows it).
 bool gemm_blocked();
+// fp32 products the blocked kernel reads in place, unpacked (gemm_kernels.h): weight
+// gradients C += A^T B small enough that packing would not pay. Any K.
+inline bool gemm_in_place(const GemmArgs& g) {
+    return gemm_blocked() && g.trans_a && !g.trans_b && g.M * g.N <= detail::kGemmInPlaceMaxMN;
+}
 // Products worth the blocked kernel's packing: below this, callers keep their own paths.
 inline bool gemm_worth_blocking(int64_t M, int64_t N, int64_t K) {
     return M >= 32 && N >= 16 && K >= 32 && M * N * K >= (int64_t(1) << 21);

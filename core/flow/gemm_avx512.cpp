@@ -18,6 +18,8 @@ void gemm_f32_avx512(const GemmArgs& g, float* work) {
         [](__m512 acc, __m512 a, __m512 b) { return _mm512_fmadd_ps(a, b, acc); });
 }
 
+void gemm_f32_in_place_avx512(const GemmArgs& g) { in_place(g); }
+
 bool gemm_avx512_built() { return true; }
 
 }  // namespace fs::flow::detail
@@ -27,6 +29,7 @@ bool gemm_avx512_built() { return true; }
 namespace fs::flow::detail {
 int64_t gemm_workspace_floats(int64_t) { return 0; }
 void gemm_f32_avx512(const GemmArgs&, float*) {}
+void gemm_f32_in_place_avx512(const GemmArgs&) {}
 bool gemm_avx512_built() { return false; }
 }  // namespace fs::flow::detail
 

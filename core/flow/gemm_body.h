@@ -119,10 +119,84 @@ inline void tile(Madd madd, int64_t steps, const float* __restrict a, const floa
     }
 }
 
+// ---- products read in place (fp32, A stored K x M, B stored K x N) ----------------------
+// The weight gradients of a layer (dW = dy^T x) are such products: a long reduction over a
+// chunk's rows into a small matrix. Each packed panel of them would serve only M / MC or
+// N / NR tiles, so packing costs as much as it saves; here the tile broadcasts op(A)'s
+// values from A's row k and loads op(B)'s 32 values from B's row k, in place.
+// mr rows (R at compile time) of the 12 x 32 tile over steps values of k, then C rows =
+// base + acc as tile() (the same chain, so the same bits as the packed kernel).
+constexpr int64_t kAhead = 16;
+template <int R>
+inline void tile_in_place(int64_t steps, const float* a, int64_t lda, const float* b, int64_t ldb, float* c, int64_t ldc,
+                          __mmask16 m0, __mmask16 m1, const float* bias, bool load_c) {
+    __m512 acc[R][2];
+#pragma GCC unroll 12
+    for (int r = 0; r < R; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
+    for (int64_t k = 0; k < steps; ++k) {
+        const __m512 b0 = _mm512_maskz_loadu_ps(m0, b), b1 = _mm512_maskz_loadu_ps(m1, b + 16);
+        _mm_prefetch(reinterpret_cast<const char*>(b + kAhead * ldb), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(b + kAhead * ldb + 16), _MM_HINT_T0);
+#pragma GCC unroll 12
+        for (int r = 0; r < R; ++r) {
+            const __m512 ar = _mm512_set1_ps(a[r]);
+            acc[r][0] = _mm512_fmadd_ps(ar, b0, acc[r][0]);
+            acc[r][1] = _mm512_fmadd_ps(ar, b1, acc[r][1]);
+        }
+        a += lda;
+        b += ldb;
+    }
+    const __m512 z = _mm512_setzero_ps();
+    const __m512 bias0 = bias ? _mm512_maskz_loadu_ps(m0, bias) : z, bias1 = bias ? _mm512_maskz_loadu_ps(m1, bias + 16) : z;
+#pragma GCC unroll 12
+    for (int r = 0; r < R; ++r) {
+        float* cr = c + r * ldc;
+        const __m512 c0 = load_c ? _mm512_maskz_loadu_ps(m0, cr) : bias0;
+        const __m512 c1 = load_c ? _mm512_maskz_loadu_ps(m1, cr + 16) : bias1;
+        _mm512_mask_storeu_ps(cr, m0, _mm512_add_ps(c0, acc[r][0]));
+        _mm512_mask_storeu_ps(cr + 16, m1, _mm512_add_ps(c1, acc[r][1]));
+    }
+}
+template <int R = MR>
+inline void tile_in_place_rows(int mr, int64_t steps, const float* a, int64_t lda, const float* b, int64_t ldb, float* c,
+                               int64_t ldc, __mmask16 m0, __mmask16 m1, const float* bias, bool load_c) {
+    if constexpr (R > 1) {
+        if (mr < R) return tile_in_place_rows<R - 1>(mr, steps, a, lda, b, ldb, c, ldc, m0, m1, bias, load_c);
+    }
+    tile_in_place<R>(steps, a, lda, b, ldb, c, ldc, m0, m1, bias, load_c);
+}
 // C = bias (or 0) where K is 0 and the product adds nothing.
 void fill_bias(const GemmArgs& g) {
     for (int64_t i = 0; i < g.M; ++i)
         for (int64_t j = 0; j < g.N; ++j) g.C[i * g.ldc + j] = g.bias ? g.bias[j] : 0.0f;
+}
+
+// The loops of the in-place path: the same k blocks as blocked(), and for each, every
+// 32-column block of B against every 12-row block of A^T (the wider operand's block
+// outermost, so that the narrower one's rows are the ones read again).
+inline void in_place(const GemmArgs& g) {
+    if (g.M <= 0 || g.N <= 0) return;
+    if (g.K <= 0) {
+        if (!g.accumulate) fill_bias(g);
+        return;
+    }
+    for (int64_t k0 = 0; k0 < g.K; k0 += KC) {
+        const int64_t kc = min64(KC, g.K - k0);
+        const bool load_c = g.accumulate || k0 > 0;
+        const float* bias = load_c ? nullptr : g.bias;
+        const auto one = [&](int64_t p, int64_t j) {
+            const int64_t nr = min64(NR, g.N - j);
+            tile_in_place_rows(int(min64(MR, g.M - p)), kc, g.A + k0 * g.lda + p, g.lda, g.B + k0 * g.ldb + j, g.ldb,
+                               g.C + p * g.ldc + j, g.ldc, lanes(nr), lanes(nr - 16), bias ? bias + j : nullptr, load_c);
+        };
+        if (g.N > g.M) {
+            for (int64_t p = 0; p < g.M; p += MR)
+                for (int64_t j = 0; j < g.N; j += NR) one(p, j);
+        } else {
+            for (int64_t j = 0; j < g.N; j += NR)
+                for (int64_t p = 0; p < g.M; p += MR) one(p, j);
+        }
+    }
 }
 
 // The loops over blocks, panels and tiles, for either precision: kb values of k per block,

@@ -34,6 +34,9 @@ struct GemmArgs {
 constexpr int64_t kGemmKc = 256;
 constexpr int kGemmMr = 12, kGemmNr = 32;
 constexpr int64_t kGemmMc = 144;   // rows of op(A) per packed block (a multiple of kGemmMr)
+// fp32 products of op(A) = A^T and op(B) = B (the weight gradients dW = dy^T x) with
+// M x N up to this many values read their operands in place (gemm_f32_in_place_avx512).
+constexpr int64_t kGemmInPlaceMaxMN = 256 * 256;
 
 // Floats of workspace gemm_*_avx512 needs for N columns: the packed A block and a packed
 // B block of all N columns (64-byte aligned by the caller).
@@ -41,6 +44,11 @@ int64_t gemm_workspace_floats(int64_t N);
 
 // fp32 products on AVX-512F. work: gemm_workspace_floats(N) floats, 64-byte aligned.
 void gemm_f32_avx512(const GemmArgs& g, float* work);
+// The same products for trans_a and not trans_b, with no packing and no workspace: the
+// tile broadcasts A's row k and loads B's row k where they are. Each packed panel of a
+// small M x N product over a long K would serve only a few tiles, so packing cost as
+// much as it saved. Same k blocks and chains as gemm_f32_avx512, so the same bits.
+void gemm_f32_in_place_avx512(const GemmArgs& g);
 // bf16 products (AVX512_BF16): A and B rounded to bfloat16 (nearest even) as they are
 // packed, pairs of k multiplied and summed in float32 (_mm512_dpbf16_ps), C in float32.
 void gemm_bf16_avx512(const GemmArgs& g, float* work);

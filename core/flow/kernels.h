@@ -79,8 +79,9 @@ inline void linear_dx_rows(float* dx, Index lddx, const float* dy, Index lddy, c
 // The blocked GEMM takes a float product where it runs, the product is large
 // (gemm_worth_blocking) and its reduction is at least kBlockedMinK long; bf16 asks for it
 // in bfloat16 whatever the reduction (callers check bf16_available()). So compact's forward
-// and dx products (reductions of 64-128) stay on the row kernel, and its dW products (a
-// reduction over the chunk's rows) take the blocked one.
+// and dx products (reductions of 64-128) stay on the row kernel. Its dW products (a
+// reduction over the chunk's rows into a small matrix) take the blocked kernel's in-place
+// path (gemm_in_place) at any length.
 constexpr Index kBlockedMinK = 256;
 inline bool blocked_shape(Index M, Index N, Index K, Precision p) {
     return gemm_worth_blocking(M, N, K) && (p == Precision::bf16 || (gemm_blocked() && K >= kBlockedMinK));
@@ -115,7 +116,8 @@ template <class T>
 void linear_dw(T* dW, const T* dy, Index lddy, const T* x, Index ldx, Index N, Index in, Index out,
                Precision p = Precision::fp32) {
     if constexpr (std::is_same_v<T, float>) {
-        if (blocked_shape(out, in, N, p)) return gemm({true, false, out, in, N, dy, lddy, x, ldx, dW, in, nullptr, true}, p);
+        const GemmArgs g{true, false, out, in, N, dy, lddy, x, ldx, dW, in, nullptr, true};
+        if (blocked_shape(out, in, N, p) || (p == Precision::fp32 && gemm_in_place(g))) return gemm(g, p);
     }
     // (Elsewhere Eigen's GEMM: it measured faster than the row kernel on this long reduction.)
     mat(dW, out, in, in).noalias() += cmat(dy, N, out, lddy).transpose() * cmat(x, N, in, ldx);

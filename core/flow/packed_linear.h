@@ -4,7 +4,7 @@
 // Why: batch-1 synthesis multiplies 1 to 11 token rows by each weight matrix, 16 couplings
 // a frame. A general GEMM re-packs the weight operand on every call, which at these sizes
 // costs about as much as the arithmetic. Here W^T (in x out_pad, row-major, out_pad a
-// multiple of 32) is laid out once and a register-blocked kernel (up to 6 rows x 32
+// multiple of 32) is laid out once and a register-blocked kernel (up to 6 or 12 rows x 32
 // columns of accumulators) streams it; every output element is bias + sum over k in
 // increasing k, whatever the row count, so splitting rows over threads gives the same bits.
 #pragma once

@@ -9,10 +9,13 @@
 namespace fs::flow::detail {
 namespace {
 
+// The tallest block: 6 rows x 2 ymm accumulators fit the 16 registers.
+constexpr int kMaxRows = 6;
+
 // One block: MR rows x 32 columns, accumulators in registers, k in increasing order. The
 // accumulators start from b (a row of 32), or from y itself when b is null.
 #if defined(__AVX2__) && defined(__FMA__)
-// 32 columns as two 16-column halves: 6 rows x 2 ymm accumulators fit the 16 registers.
+// 32 columns as two 16-column halves.
 template <int MR>
 void half(float* y, int64_t ldy, const float* x, int64_t ldx, const float* w, int64_t ldw, const float* b, int K) {
     __m256 acc[MR][2];

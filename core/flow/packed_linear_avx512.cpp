@@ -1,5 +1,5 @@
-// The row kernel on AVX-512F: 6 rows x 2 zmm accumulators (of the 32 registers) per
-// 32-column block. core/CMakeLists.txt compiles this file alone with -mavx512f -mfma where
+// The row kernel on AVX-512F: up to 12 rows x 2 zmm accumulators (of the 32 registers)
+// per 32-column block. core/CMakeLists.txt compiles this file alone with -mavx512f -mfma where
 // the compiler takes them; the process calls it only after isa.cpp's CPU check. Nothing but
 // raw intrinsics and this file's own internal functions: see packed_linear_kernels.h.
 #include "core/flow/packed_linear_kernels.h"
@@ -9,6 +9,9 @@
 
 namespace fs::flow::detail {
 namespace {
+
+// The tallest block: 12 rows x 2 zmm accumulators, so each load of w feeds 12 FMAs.
+constexpr int kMaxRows = 12;
 
 // The accumulators start from b (a row of 32), or from y itself when b is null.
 template <int MR>

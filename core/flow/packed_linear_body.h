@@ -1,6 +1,6 @@
 // The row kernel's driver, compiled once per instruction set: included only by
 // packed_linear_avx2.cpp and packed_linear_avx512.cpp, after each has defined its
-// block<MR> (MR rows x 32 columns) in this namespace. Everything here has internal linkage (an anonymous
+// block<MR> (MR rows x 32 columns, MR up to its kMaxRows) in this namespace. Everything here has internal linkage (an anonymous
 // namespace, no std:: templates), so the AVX-512 copy can never stand in for the AVX2 one.
 #pragma once
 
@@ -11,11 +11,15 @@
 namespace fs::flow::detail {
 namespace {
 
-constexpr int kMaxRows = 6;
-
-using BlockFn = void (*)(float*, int64_t, const float*, int64_t, const float*, int64_t, const float*, int);
-// blocks[mr] computes mr rows of one 32-column block: this TU's block<MR>.
-constexpr BlockFn kBlocks[kMaxRows + 1] = {nullptr, block<1>, block<2>, block<3>, block<4>, block<5>, block<6>};
+// mr (1..kMaxRows, the including TU's tallest block) rows of one 32-column block.
+template <int MR = kMaxRows>
+inline void block_rows(int mr, float* y, int64_t ldy, const float* x, int64_t ldx, const float* w, int64_t ldw,
+                       const float* b, int K) {
+    if constexpr (MR > 1) {
+        if (mr < MR) return block_rows<MR - 1>(mr, y, ldy, x, ldx, w, ldw, b, K);
+    }
+    block<MR>(y, ldy, x, ldx, w, ldw, b, K);
+}
 
 inline int64_t min_i64(int64_t a, int64_t b) { return a < b ? a : b; }
 
@@ -24,14 +28,15 @@ inline void gemm_rows_driver(float* y, int64_t ldy, const float* x, int64_t ldx,
                              const float* bias, int64_t M, int K, int N, bool accumulate) {
     alignas(64) static const float zeros[kColBlock] = {};
     // Row panels of 96 keep a panel's x rows in L1 while the column blocks sweep B.
-    constexpr int64_t kPanel = 16 * kMaxRows;
+    constexpr int64_t kPanel = 96;
+    static_assert(kPanel % kMaxRows == 0, "whole blocks per panel");
     for (int64_t p0 = 0; p0 < M; p0 += kPanel) {
         const int64_t p1 = min_i64(M, p0 + kPanel);
         for (int c0 = 0; c0 < N; c0 += kColBlock) {
             const float* b0 = accumulate ? nullptr : bias ? bias + c0 : zeros;
             for (int64_t r0 = p0; r0 < p1; r0 += kMaxRows) {
                 const int mr = static_cast<int>(min_i64(kMaxRows, p1 - r0));
-                kBlocks[mr](y + r0 * ldy + c0, ldy, x + r0 * ldx, ldx, B + c0, ldb, b0, K);
+                block_rows(mr, y + r0 * ldy + c0, ldy, x + r0 * ldx, ldx, B + c0, ldb, b0, K);
             }
         }
     }

@@ -1,7 +1,8 @@
 // The blocked GEMM (core/flow/gemm.h, gemm_kernels.h) against a double reference for every
 // transpose, tails of the 12 x 32 tile and of the 16-wide packing, several k blocks, row
 // strides wider than the matrix, bias and accumulation; its split invariance (rows and
-// 32-column blocks computed apart give the same bits); and the bf16 kernel against the
+// 32-column blocks computed apart give the same bits); that weight gradients read in place
+// give the packed kernel's bits; and the bf16 kernel against the
 // same product of bfloat16-rounded inputs. The kernels run only where this CPU has them.
 #include "core/flow/gemm.h"
 #include "core/flow/isa.h"
@@ -73,7 +74,8 @@ struct Problem {
 const Case kCases[] = {
     {false, true, 50, 70, 600},     // forward: x W^T, three k blocks of fp32, tails everywhere
     {false, false, 37, 45, 300},    // dx = dy W
-    {true, false, 29, 100, 270},    // dW = dy^T x
+    {true, false, 29, 100, 270},    // dW = dy^T x, read in place (gemm_in_place)
+    {true, false, 270, 250, 300},   // dW too large for in place: packed
     {true, true, 13, 33, 17},       // both transposed, one short k block
     {false, true, 12, 32, 16},      // exactly one tile
     {false, false, 1, 1, 1},
@@ -150,6 +152,36 @@ TEST_CASE("gemm gives the same bits for rows and column blocks computed apart", 
         fs::flow::gemm(g);
     }
     CHECK(whole == parts);
+}
+
+TEST_CASE("dW products read in place give the packed kernel's bits", "[flow][kernels][gemm]") {
+    if (!fs::flow::gemm_blocked()) {
+        WARN("the blocked kernel does not run here: gemm() is Eigen's product");
+        return;
+    }
+    // 270 x 250 is past the in-place size and packs; its corner 100 x 130 (and a 7-row,
+    // 20-column tail) is read in place. Every element is the same chain of k blocks.
+    const Problem p({true, false, 270, 250, 600}, 33);
+    REQUIRE_FALSE(fs::flow::gemm_in_place(p.args(nullptr, nullptr, true)));
+    for (bool accumulate : {false, true}) {
+        std::vector<float> packed = p.C0;
+        fs::flow::gemm(p.args(packed.data(), p.bias.data(), accumulate));
+        for (auto [M, N] : {std::pair<int64_t, int64_t>{100, 130}, {7, 20}}) {
+            INFO("accumulate " << accumulate << " M " << M << " N " << N);
+            std::vector<float> corner = p.C0;
+            GemmArgs g = p.args(corner.data(), p.bias.data(), accumulate);
+            g.M = M;
+            g.N = N;
+            REQUIRE(fs::flow::gemm_in_place(g));
+            fs::flow::gemm(g);
+            bool same = true;
+            for (int64_t m = 0; m < M; ++m)
+                for (int64_t n = 0; n < N; ++n) same = same && corner[size_t(m * p.ldc + n)] == packed[size_t(m * p.ldc + n)];
+            CHECK(same);
+            CHECK(corner[size_t(M * p.ldc)] == p.C0[size_t(M * p.ldc)]);   // the row below: untouched
+            CHECK(corner[size_t(N)] == p.C0[size_t(N)]);                   // the column right of it
+        }
+    }
 }
 
 TEST_CASE("bf16 gemm equals the product of bfloat16-rounded inputs", "[flow][kernels][gemm][bf16]") {

@@ -1,6 +1,7 @@
 // attention16 on AVX-512 against the template in double (kernels.h, itself gradient-checked
 // in gradcheck_test.cpp): every key count a register takes, query-only and full attention,
-// the compact conditioner's interleaved Q|K|V strides, and both backward modes (add, set).
+// the compact conditioner's interleaved Q|K|V strides, and both backward modes (add, set);
+// and the forward pass's two layouts (queries one at a time, queries in lanes) bit for bit.
 #include "core/flow/attention16_kernels.h"
 #include "core/flow/isa.h"
 #include "core/flow/kernels.h"
@@ -36,7 +37,7 @@ TEST_CASE("attention16 on AVX-512 equals the template in double", "[flow][kernel
     std::mt19937_64 g(11);
     const int S = 3, H = 4, d = 16 * H, ld = 3 * d;   // one Q|K|V buffer per token, as compact's
     for (int Tk : {1, 2, 5, 11, 16})
-        for (int Tq : {1, Tk}) {
+        for (int Tq : {1, 3, Tk, 20}) {   // one query at a time (1, 3), in lanes (5 and up; 20: 16 + 4)
             INFO("Tq " << Tq << " Tk " << Tk);
             const float scale = 0.25f;
             std::vector<float> qkv = fs::flow::test::randn<float>(g, size_t(S * Tk * ld), 1.5);
@@ -97,5 +98,34 @@ TEST_CASE("attention16's probabilities sum to one and ignore keys past Tk", "[fl
         }
         CHECK(std::abs(sum - 1.0) < 1e-6);
         for (int c = 0; c < d; ++c) CHECK(std::isfinite(o[size_t(i * d + c)]));
+    }
+}
+
+TEST_CASE("attention16's queries in lanes give the bits of one query at a time", "[flow][kernels]") {
+    if (!detail::attention16_avx512_built() || !fs::flow::avx512_available()) {
+        WARN("AVX-512 attention16 not built or not supported here: skipped");
+        return;
+    }
+    // Batch-1 synthesis splits a layer's 11 token rows over threads (6 + 5, 3 + 3 + 3 + 2):
+    // a row's output must not depend on which rows it ran with.
+    std::mt19937_64 g(5);
+    const int H = 4, d = 16 * H, ld = 3 * d;
+    for (int Tk : {1, 7, 11, 16}) {
+        const int Tq = Tk + 9;   // 10 to 25 rows: one or two groups of lanes
+        INFO("Tq " << Tq << " Tk " << Tk);
+        const std::vector<float> qkv = fs::flow::test::randn<float>(g, size_t(Tk * ld), 2.0),
+                                 q = fs::flow::test::randn<float>(g, size_t(Tq * ld), 2.0);
+        std::vector<float> o(size_t(Tq * d)), P(size_t(H * Tq * Tk)), o1(static_cast<size_t>(d)), P1(size_t(H * Tk));
+        detail::attention16_forward_avx512(o.data(), d, P.data(),
+                                           {q.data(), ld, qkv.data() + d, qkv.data() + 2 * d, ld, 1, Tq, Tk, H, 16, 0.25f});
+        bool same = true;
+        for (int i = 0; i < Tq; ++i) {
+            detail::attention16_forward_avx512(o1.data(), d, P1.data(), {q.data() + i * ld, ld, qkv.data() + d,
+                                                                         qkv.data() + 2 * d, ld, 1, 1, Tk, H, 16, 0.25f});
+            for (int c = 0; c < d; ++c) same = same && o1[size_t(c)] == o[size_t(i * d + c)];
+            for (int h = 0; h < H; ++h)
+                for (int j = 0; j < Tk; ++j) same = same && P1[size_t(h * Tk + j)] == P[size_t((h * Tq + i) * Tk + j)];
+        }
+        CHECK(same);
     }
 }

@@ -54,6 +54,12 @@ void block(float* y, int64_t ldy, const float* x, int64_t ldx, const float* w, i
 }
 #endif
 
+// One row over nb 32-column blocks: block<1> on each (16 registers hold no more).
+constexpr int kRowBlocks = 1;
+void one_row(int nb, float* y, const float* x, const float* w, int64_t ldw, const float* b, int K) {
+    for (int i = 0; i < nb; ++i) block<1>(y + 32 * i, 0, x, 0, w + 32 * i, ldw, b ? b + 32 * i : nullptr, K);
+}
+
 }  // namespace
 }  // namespace fs::flow::detail
 

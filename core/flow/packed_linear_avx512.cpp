@@ -35,6 +35,28 @@ void block(float* y, int64_t ldy, const float* x, int64_t ldx, const float* w, i
     }
 }
 
+// One row over NB 32-column blocks at once (NB up to kRowBlocks): 2 NB independent chains
+// instead of block<1>'s two, which wait on the FMA's latency, and w read row after row
+// (batch-1 synthesis streams its weights from the L3). Same chains as block<1>.
+constexpr int kRowBlocks = 8;
+template <int NB>
+void row_blocks(float* y, const float* x, const float* w, int64_t ldw, const float* b, int K) {
+    __m512 acc[2 * NB];
+    for (int c = 0; c < 2 * NB; ++c) acc[c] = _mm512_loadu_ps(b ? b + 16 * c : y + 16 * c);
+    for (int k = 0; k < K; ++k) {
+        const __m512 xk = _mm512_set1_ps(x[k]);
+        for (int c = 0; c < 2 * NB; ++c) acc[c] = _mm512_fmadd_ps(xk, _mm512_loadu_ps(w + k * ldw + 16 * c), acc[c]);
+    }
+    for (int c = 0; c < 2 * NB; ++c) _mm512_storeu_ps(y + 16 * c, acc[c]);
+}
+template <int NB = kRowBlocks>
+void one_row(int nb, float* y, const float* x, const float* w, int64_t ldw, const float* b, int K) {
+    if constexpr (NB > 1) {
+        if (nb < NB) return one_row<NB - 1>(nb, y, x, w, ldw, b, K);
+    }
+    row_blocks<NB>(y, x, w, ldw, b, K);
+}
+
 }  // namespace
 }  // namespace fs::flow::detail
 

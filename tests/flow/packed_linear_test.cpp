@@ -80,7 +80,9 @@ TEST_CASE("gemm_rows on AVX2 and on AVX-512 equal x B + bias and each other's bi
     const auto fill = [&](RM& m) {
         for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(g);
     };
-    for (auto [M, K, N] : {std::tuple{1, 5, 32}, {6, 64, 64}, {13, 66, 96}, {97, 128, 32}, {200, 63, 160}}) {
+    // One row: up to 256 columns at once on AVX-512 (320: 256 then 64), a block at a time on AVX2.
+    for (auto [M, K, N] : {std::tuple{1, 5, 32}, {1, 64, 192}, {1, 40, 320}, {6, 64, 64}, {13, 66, 96}, {97, 128, 32},
+                           {200, 63, 160}}) {
         const int ldy = N + 8, ldx = K + 3, ldb = N + 16;
         RM X(M, ldx), B(K, ldb), bias(1, N), Y0(M, ldy);
         fill(X);

@@ -274,7 +274,7 @@ private:
         // h_out = h_mid + ff2(gelu(ff1(ln2(h_mid))))
         std::memcpy(S.dhmid, dout, sizeof(T) * static_cast<size_t>(rq * d));
         linear_backward(S.dg, F_, G(b.ff2_w), G(b.ff2_b), dout, d, X.gl, F_, ps.val(b.ff2_w), rq, F_, d, true);
-        gelu_backward(S.df1, S.dg, X.f1, rq * F_, true);
+        gelu_backward(S.df1, S.dg, X.f1, X.gl, rq * F_, true);
         linear_backward(S.dln2, d, G(b.ff1_w), G(b.ff1_b), S.df1, F_, X.ln2, d, ps.val(b.ff1_w), rq, d, F_, true);
         layernorm_backward(S.dhmid, d, G(b.ln2_w), G(b.ln2_b), S.dln2, d, X.hmid, d, X.m2, X.r2, ps.val(b.ln2_w), rq, d);
         // h_mid = x_q + proj(o)

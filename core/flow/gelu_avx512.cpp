@@ -33,16 +33,18 @@ void gelu_forward_avx512(float* y, const float* x, int64_t n) {
     }
 }
 
-void gelu_backward_avx512(float* dx, const float* dy, const float* x, int64_t n, bool set) {
-    const __m512 one = _mm512_set1_ps(1.0f);
+void gelu_backward_avx512(float* dx, const float* dy, const float* x, const float* y, int64_t n, bool set) {
+    const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f);
     for (int64_t i = 0; i < n; i += 16) {
         const __mmask16 m = tail(n - i);
-        const __m512 xv = _mm512_maskz_loadu_ps(m, x + i);
-        const __m512 s = sig2u(xv);
-        // s + 2 x s (1 - s) k0 (1 + 3 k1 x^2)
+        const __m512 xv = _mm512_maskz_loadu_ps(m, x + i), yv = _mm512_maskz_loadu_ps(m, y + i);
+        // s = y / x (y = x s); at x = 0, s = sigmoid(0)
+        const __mmask16 nz = _mm512_cmp_ps_mask(xv, _mm512_setzero_ps(), _CMP_NEQ_OQ);
+        const __m512 s = _mm512_mask_div_ps(half, nz, yv, xv);
+        // s + 2 x s (1 - s) k0 (1 + 3 k1 x^2), with x s = y
         const __m512 du = _mm512_mul_ps(_mm512_set1_ps(2.0f * kK0),
                                         _mm512_fmadd_ps(_mm512_set1_ps(3.0f * kK1), _mm512_mul_ps(xv, xv), one));
-        const __m512 d = _mm512_fmadd_ps(_mm512_mul_ps(_mm512_mul_ps(xv, s), _mm512_sub_ps(one, s)), du, s);
+        const __m512 d = _mm512_fmadd_ps(_mm512_mul_ps(yv, _mm512_sub_ps(one, s)), du, s);
         __m512 g = _mm512_mul_ps(_mm512_maskz_loadu_ps(m, dy + i), d);
         if (!set) g = _mm512_add_ps(_mm512_maskz_loadu_ps(m, dx + i), g);
         _mm512_mask_storeu_ps(dx + i, m, g);
@@ -58,7 +60,7 @@ bool gelu_avx512_built() { return true; }
 namespace fs::flow::detail {
 
 void gelu_forward_avx512(float*, const float*, int64_t) {}
-void gelu_backward_avx512(float*, const float*, const float*, int64_t, bool) {}
+void gelu_backward_avx512(float*, const float*, const float*, const float*, int64_t, bool) {}
 bool gelu_avx512_built() { return false; }
 
 }  // namespace fs::flow::detail

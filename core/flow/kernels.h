@@ -201,12 +201,13 @@ void gelu_forward(T* y, const T* x, Index n) {
     CArrMap<T> X(x, n);
     ArrMap<T>(y, n) = T(0.5) * X * (T(1) + (k0 * (X + k1 * X * X * X)).tanh());
 }
-// tanh is evaluated once per element into a block on the stack: as an Eigen expression used
-// twice in g it would be computed three times.
+// y: gelu(x) as gelu_forward wrote it. The AVX-512 kernel reads sigmoid(2u) off it
+// (gelu_kernels.h); here tanh is evaluated again, once per element into a block on the
+// stack: as an Eigen expression used twice in g it would be computed three times.
 template <class T>
-void gelu_backward(T* dx, const T* dy, const T* x, Index n, bool set_dx = false) {
+void gelu_backward(T* dx, const T* dy, const T* x, [[maybe_unused]] const T* y, Index n, bool set_dx = false) {
     if constexpr (std::is_same_v<T, float>)
-        if (gelu_avx512()) return detail::gelu_backward_avx512(dx, dy, x, n, set_dx);
+        if (gelu_avx512()) return detail::gelu_backward_avx512(dx, dy, x, y, n, set_dx);
     const T k0 = T(0.7978845608028654), k1 = T(0.044715);
     constexpr Index kBlock = 512;
     alignas(64) T tb[kBlock];

@@ -51,7 +51,8 @@ TEST_CASE("layer backward passes match finite differences", "[flow][grad]") {
         V x = randv(g, n, 2), R = randv(g, n), y(n);
         auto lg = [&] { kernels::gelu_forward(y.data(), x.data(), n); return dot(R, y); };
         V dx(n, 0);
-        kernels::gelu_backward(dx.data(), R.data(), x.data(), n);
+        lg();   // y = gelu(x), which the backward pass takes
+        kernels::gelu_backward(dx.data(), R.data(), x.data(), y.data(), n);
         check_grad("gelu", x, dx, lg);
         for (auto& v : x) if (std::abs(v) < 1e-3) v = 0.5;   // away from the kink
         auto lr = [&] { kernels::relu_forward(y.data(), x.data(), n); return dot(R, y); };

@@ -115,8 +115,10 @@ void CompactSynthesis::pack(const std::vector<CompactStepView>& steps) {
         s.lnf_b = v.lnf_b;
         s.an_inv = steps[k].an_inv;
         s.an_b = steps[k].an_b;
-        s.E.resize(size_t(tau_) * d);
-        s.qkvc.resize(size_t(tau_) * 3 * d);
+        for (int b = 0; b < 2; ++b) {
+            s.E[b].resize(size_t(tau_) * d);
+            s.qkvc[b].resize(size_t(tau_) * 3 * d);
+        }
         s.ring.resize(size_t(tau_) * d);
     }
 }
@@ -136,12 +138,31 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
     alignas(64) float h[64] = {};
     Buf X(size_t(tok) * d), QKV[2] = {Buf(size_t(tok) * ld3), Buf(size_t(tok) * ld3)};
 
+    // Context tokens i in [i0, i1) of the frame at t into step s's buffer b: E = ring + pos
+    // (the ring holds frames t - tau .. t - 1), then layer 0's LayerNorm and Q|K|V.
+    const auto context_rows = [&](Step& s, int b, int t, int i0, int i1, Local& W) {
+        if (i1 <= i0) return;
+        const Layer& y = s.layers[0];
+        float* E = s.E[b].data();
+        for (int i = i0; i < i1; ++i) {
+            const float* e = s.ring.data() + size_t((t - tau + i) % tau) * d;
+            const float* p = s.pos + size_t(1 + i) * d;
+            for (int c = 0; c < d; ++c) E[size_t(i) * d + c] = e[c] + p[c];
+        }
+        kernels::layernorm_forward(W.lnc.data(), d, W.mean.data(), W.rstd.data(), E + size_t(i0) * d, d, y.ln1_w, y.ln1_b,
+                                   i1 - i0, d);
+        y.qkv.apply(s.qkvc[b].data() + size_t(i0) * ld3, ld3, W.lnc.data(), d, i1 - i0);
+    };
+
     const auto frame_loop = [&](int P, int tid, SpinBarrier& bar, Local& W) {
         const auto [r0, r1] = ThreadPool::chunk(tok, P, tid);
         const int nr = static_cast<int>(r1 - r0);
         const auto [k0, k1] = ThreadPool::chunk(K, P, tid);
         for (int j = 0; j < Tn; ++j) {
-            const int t = j + tau;
+            const int t = j + tau, cur = j & 1;
+            // With helpers, context tokens 0 .. tau - 2 of this frame (frames before t - 1)
+            // were made during the last frame's couplings; the first frame makes them all.
+            const int made = P > 1 && j > 0 ? tau - 1 : 0;
             // Phase A: context tokens of this thread's couplings.
             for (int i = 0; i < tau; ++i) {
                 std::memcpy(W.ctxin.data() + i * kCtxIn, out + size_t(t - tau + i) * kD, sizeof(float) * kD);
@@ -149,7 +170,6 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
             }
             for (int64_t k = k0; k < k1; ++k) {
                 Step& s = steps_[size_t(k)];
-                const Layer& y = s.layers[0];
                 // W_ctx [x; c] + b of a frame does not depend on its token position: keep
                 // them in a ring (slot = frame % tau) and embed only the newest frame.
                 if (j == 0) {
@@ -160,15 +180,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                     s.ctx_in.apply(s.ring.data() + size_t((t - 1) % tau) * d, d,
                                    W.ctxin.data() + (tau - 1) * kCtxIn, kCtxIn, 1);
                 }
-                for (int i = 0; i < tau; ++i) {
-                    const float* e = s.ring.data() + size_t((t - tau + i) % tau) * d;
-                    const float* p = s.pos + size_t(1 + i) * d;
-                    float* E = s.E.data() + size_t(i) * d;
-                    for (int c = 0; c < d; ++c) E[c] = e[c] + p[c];
-                }
-                kernels::layernorm_forward(W.lnc.data(), d, W.mean.data(), W.rstd.data(), s.E.data(), d, y.ln1_w, y.ln1_b,
-                                     tau, d);
-                y.qkv.apply(s.qkvc.data(), ld3, W.lnc.data(), d, tau);
+                context_rows(s, cur, t, made, tau, W);
             }
             if (tid == 0) std::memcpy(h, z + size_t(j) * kD, sizeof(float) * kD);
             bar.wait();
@@ -185,12 +197,12 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                 kernels::layernorm_forward(W.ln0.data(), d, W.mean.data(), W.rstd.data(), W.e0.data(), d, y0.ln1_w,
                                      y0.ln1_b, 1, d);
                 y0.qkv.apply(W.keys.data(), ld3, W.ln0.data(), d, 1);
-                std::memcpy(W.keys.data() + ld3, s.qkvc.data(), sizeof(float) * size_t(tau) * size_t(ld3));
+                std::memcpy(W.keys.data() + ld3, s.qkvc[cur].data(), sizeof(float) * size_t(tau) * size_t(ld3));
 
                 const float* keys = W.keys.data();
                 const auto xin = [&](int l, int64_t r) -> const float* {
                     if (l > 0) return X.data() + r * d;
-                    return r == 0 ? W.e0.data() : s.E.data() + (r - 1) * d;
+                    return r == 0 ? W.e0.data() : s.E[cur].data() + (r - 1) * d;
                 };
                 for (int l = 0; l + 1 < L; ++l) {
                     const Layer& y = s.layers[size_t(l)];
@@ -223,6 +235,11 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                     }
                     bar.wait();
                     keys = QKV[(l + 1) & 1].data();
+                }
+                if (tid > 0 && k % (P - 1) == tid - 1) {
+                    // While thread 0 finishes the step: context tokens 0 .. tau - 2 of the
+                    // next frame for this step (their frames are all known by now).
+                    context_rows(steps_[size_t(k)], cur ^ 1, t + 1, 0, tau - 1, W);
                 }
                 if (tid == 0) {
                     // Last layer, query row only; then invert the step.

@@ -5,9 +5,12 @@
 // tau + 1 tokens (tau = the model's context, 10 by default): tau context tokens (the
 // previous frames) and the query token [a'; c_t]. The work splits in two:
 // - the context tokens' embeddings and their first-layer LayerNorm and Q, K, V depend
-//   only on the previous frames, not on a'. They are computed for all K couplings at the
-//   start of the frame, couplings divided over the threads (each frame's context
-//   embedding W_ctx [x; c] is kept in a ring, so only the newest frame is embedded);
+//   only on the previous frames, not on a'. Each frame's context embedding W_ctx [x; c]
+//   is kept in a ring, so only the newest frame is embedded, at the start of the frame,
+//   couplings divided over the threads. Alone, a thread makes all tau tokens there; with
+//   helpers, only the newest frame's token, because tokens 0 .. tau - 2 (older frames)
+//   were made during the previous frame, by the helpers while thread 0 finished each
+//   coupling (below), into the second of two buffers;
 // - the rest follows a' from coupling to coupling. Every operation except attention is
 //   row-wise, so the tau + 1 token rows are divided over the threads, which meet at a spin
 //   barrier once per layer (after each has written its rows' keys and values). The last
@@ -58,7 +61,9 @@ public:
         PackedLinear ctx_in, q_in, head, winv;
         std::vector<Layer> layers;
         const float *pos, *lnf_w, *lnf_b, *an_inv, *an_b;
-        AlignedVector<float> E, qkvc;   // per frame: context tokens (tau x d) and their layer-0 Q|K|V (tau x 3d)
+        // Per frame, two frames apart (this frame's, the next one's): context tokens (tau x d)
+        // and their layer-0 Q|K|V (tau x 3d).
+        AlignedVector<float> E[2], qkvc[2];
         AlignedVector<float> ring;      // W_ctx [x; c] + b of the last tau frames, slot = frame % tau
     };
 

@@ -20,7 +20,9 @@
 // "synthesis" as asked (--synthesis generic: the Eigen reference path), "synth_kernels"
 // as run, and where counted the matrix weights one frame reads ("weight_mb_per_frame")
 // and that times the median frames/s ("weight_gb_per_s", to set against bench/peak's
-// read bandwidth).
+// read bandwidth). "synth_threads" is the frame split's team, "synth_alone_repeats" the
+// repeats (warm-up included) in which the team's barrier found the machine busy and thread 0
+// went on alone: a run where it is not 0 did not measure the team.
 #include "app/cli/command.h"
 
 #include "core/common/thread_pool.h"
@@ -192,7 +194,13 @@ int run_bench_flow(const Options& o) {
                           m.basic().flops_per_frame(N) / 1e6, double(F) * re / cpu, products.c_str());
             row(json, cname, threads, "encode", "frames/s", F, secs, extra);
         }
-        auto secs = time_it([&] { st = m.synthesize(z.data(), F, x.data(), u.data(), xo.data()); }, seq ? 0 : 1, rs, &cpu);
+        int alone = 0;   // repeats in which thread 0 went on alone (a busy machine)
+        auto secs = time_it(
+            [&] {
+                st = m.synthesize(z.data(), F, x.data(), u.data(), xo.data());
+                alone += m.basic().last_synthesis().team.alone_from >= 0;
+            },
+            seq ? 0 : 1, rs, &cpu);
         if (!st) return fail(st.error().str());
         float mx = 0;
         for (float v : xo) mx = std::max(mx, std::abs(v));
@@ -203,9 +211,11 @@ int run_bench_flow(const Options& o) {
         const double med_fps = fps.size() % 2 ? fps[fps.size() / 2] : 0.5 * (fps[fps.size() / 2 - 1] + fps[fps.size() / 2]);
         std::snprintf(extra, sizeof extra,
                       ",\"frames\":%d,\"max_abs_x\":%.2f,\"frames_per_cpu_s\":%.1f,\"precision\":\"%s\",\"synthesis\":\"%s\","
-                      "\"synth_kernels\":\"%s\",\"weight_mb_per_frame\":%.1f,\"weight_gb_per_s\":%.2f",
+                      "\"synth_kernels\":\"%s\",\"weight_mb_per_frame\":%.1f,\"weight_gb_per_s\":%.2f,"
+                      "\"synth_threads\":%d,\"synth_alone_repeats\":%d",
                       F, double(mx), double(F) * rs / cpu, o.precision.c_str(), o.synthesis.c_str(), rep.kernels.c_str(),
-                      double(rep.weight_bytes_per_frame) / 1e6, double(rep.weight_bytes_per_frame) * med_fps / 1e9);
+                      double(rep.weight_bytes_per_frame) / 1e6, double(rep.weight_bytes_per_frame) * med_fps / 1e9,
+                      rep.team.threads, alone);
         row(json, cname, threads, "synthesize", "frames/s", F, secs, extra);
     }
     return 0;

@@ -237,7 +237,7 @@ struct BasicFlowModel<T>::Impl {
     mutable AlignedVector<T> syn_cache, syn_tmp, syn_cond;
     void synth_wen(const T* z, int Tn, const T* init, const T* controls, T* out) const {
         if (synth_wen_fast(z, Tn, init, controls, out)) return;
-        syn_report = {"eigen", wen_weight_bytes()};
+        syn_report = {"eigen", wen_weight_bytes(), {}};
         const int tau = this->tau();
         std::memcpy(out, init, sizeof(T) * size_t(tau) * kD);
         if (Tn <= 0) return;
@@ -288,8 +288,8 @@ struct BasicFlowModel<T>::Impl {
                 wen_synth.pack(views, syn_opts.precision);
                 wen_synth_current = true;
             }
-            wen_synth.run(z, Tn, this->tau(), init, controls, out, pool);
-            syn_report = {wen_synth.kernels(), wen_synth.weight_bytes_per_frame()};
+            const SynthesisTeam team = wen_synth.run(z, Tn, this->tau(), init, controls, out, pool);
+            syn_report = {wen_synth.kernels(), wen_synth.weight_bytes_per_frame(), team};
             return true;
         }
     }
@@ -324,8 +324,8 @@ struct BasicFlowModel<T>::Impl {
                 compact_synth.pack(views);
                 compact_synth_current = true;
             }
-            compact_synth.run(z, Tn, init, controls, out, pool);
-            syn_report = {std::string("rows-fp32-") + isa_name(kernel_isa()), 0};
+            const SynthesisTeam team = compact_synth.run(z, Tn, init, controls, out, pool);
+            syn_report = {std::string("rows-fp32-") + isa_name(kernel_isa()), 0, team};
             return true;
         }
     }
@@ -620,7 +620,7 @@ void BasicFlowModel<T>::synthesize(const T* z, int Tn, const T* init_poses, cons
     case ConditionerKind::lstm:
         break;
     }
-    I.syn_report = {"eigen", 0};
+    I.syn_report = {"eigen", 0, {}};
     synthesize_uncached(z, Tn, init_poses, controls, out);
 }
 

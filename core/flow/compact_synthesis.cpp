@@ -5,6 +5,7 @@
 #include "core/flow/kernels.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -123,11 +124,11 @@ void CompactSynthesis::pack(const std::vector<CompactStepView>& steps) {
     }
 }
 
-void CompactSynthesis::run(const float* z, int Tn, const float* init, const float* controls, float* out,
+SynthesisTeam CompactSynthesis::run(const float* z, int Tn, const float* init, const float* controls, float* out,
                            ThreadPool* pool) {
     const int tau = tau_, tok = tau + 1;   // tokens: the query (row 0) and tau context frames
     std::memcpy(out, init, sizeof(float) * size_t(tau) * kD);
-    if (Tn <= 0 || steps_.empty()) return;
+    if (Tn <= 0 || steps_.empty()) return {};
     const int d = d_, H = H_, L = L_, F = F_, dh = d / H, K = static_cast<int>(steps_.size());
     const int64_t ld3 = 3 * d;
     const float scale = 1.0f / std::sqrt(float(dh));
@@ -154,15 +155,23 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
         y.qkv.apply(s.qkvc[b].data() + size_t(i0) * ld3, ld3, W.lnc.data(), d, i1 - i0);
     };
 
-    const auto frame_loop = [&](int P, int tid, SpinBarrier& bar, Local& W) {
-        const auto [r0, r1] = ThreadPool::chunk(tok, P, tid);
-        const int nr = static_cast<int>(r1 - r0);
-        const auto [k0, k1] = ThreadPool::chunk(K, P, tid);
+    // Set by thread 0 when the team's barrier had to sleep (a partner descheduled on a busy
+    // machine): from the next frame on, thread 0 goes on alone and the helpers leave.
+    std::atomic<bool> alone{false};
+    int alone_from = -1;   // thread 0's
+    SpinBarrier solo(1);
+    const auto frame_loop = [&](int P, int tid, SpinBarrier& team_bar, Local& W) {
+        SpinBarrier* bar = &team_bar;
+        auto [r0, r1] = ThreadPool::chunk(tok, P, tid);
+        int nr = static_cast<int>(r1 - r0);
+        auto [k0, k1] = ThreadPool::chunk(K, P, tid);
+        bool helped = false;           // helpers made this frame's older context tokens
+        int64_t slept = 0;             // the barrier's sleeps before this frame
         for (int j = 0; j < Tn; ++j) {
             const int t = j + tau, cur = j & 1;
             // With helpers, context tokens 0 .. tau - 2 of this frame (frames before t - 1)
             // were made during the last frame's couplings; the first frame makes them all.
-            const int made = P > 1 && j > 0 ? tau - 1 : 0;
+            const int made = helped ? tau - 1 : 0;
             // Phase A: context tokens of this thread's couplings.
             for (int i = 0; i < tau; ++i) {
                 std::memcpy(W.ctxin.data() + i * kCtxIn, out + size_t(t - tau + i) * kD, sizeof(float) * kD);
@@ -182,8 +191,16 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                 }
                 context_rows(s, cur, t, made, tau, W);
             }
-            if (tid == 0) std::memcpy(h, z + size_t(j) * kD, sizeof(float) * kD);
-            bar.wait();
+            if (tid == 0) {
+                std::memcpy(h, z + size_t(j) * kD, sizeof(float) * kD);
+                if (P > 1 && team_is_late(team_bar, slept)) alone.store(true, std::memory_order_relaxed);
+            }
+            bar->wait();
+            if (P > 1 && alone.load(std::memory_order_relaxed)) {
+                if (tid > 0) return;
+                P = 1, bar = &solo, r0 = 0, r1 = tok, nr = tok, k0 = 0, k1 = K, alone_from = j;
+            }
+            helped = P > 1;
 
             // Phase B: the couplings in inverse order.
             for (int k = K - 1; k >= 0; --k) {
@@ -233,7 +250,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                             yn.qkv.apply(q + r0 * ld3, ld3, W.lnl.data(), d, nr);
                         }
                     }
-                    bar.wait();
+                    bar->wait();
                     keys = QKV[(l + 1) & 1].data();
                 }
                 if (tid > 0 && k % (P - 1) == tid - 1) {
@@ -262,7 +279,7 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
                     actnorm_inverse(h, W.tmp.data(), 1, s.an_b, s.an_inv);
                     if (k == 0) std::memcpy(out + size_t(t) * kD, h, sizeof(float) * kD);
                 }
-                bar.wait();
+                bar->wait();
             }
         }
     };
@@ -270,7 +287,12 @@ void CompactSynthesis::run(const float* z, int Tn, const float* init, const floa
     int P = pool ? std::min(pool->size(), 4) : 1;
     std::vector<Local> locals(size_t(std::max(P, 1)));
     for (auto& w : locals) w.size(tau, d, F, H_);
-    run_spinning_team(pool, P, [&](int team, int tid, SpinBarrier& bar) { frame_loop(team, tid, bar, locals[size_t(tid)]); });
+    int team_size = 1;
+    run_spinning_team(pool, P, [&](int team, int tid, SpinBarrier& bar) {
+        if (tid == 0) team_size = team;
+        frame_loop(team, tid, bar, locals[size_t(tid)]);
+    });
+    return {team_size, alone_from};
 }
 
 }  // namespace fs::flow

@@ -26,6 +26,7 @@
 #include "core/flow/aligned_vector.h"
 #include "core/flow/compact_conditioner.h"
 #include "core/flow/packed_linear.h"
+#include "core/flow/synthesis_options.h"
 
 #include <vector>
 
@@ -50,8 +51,10 @@ public:
 
     // Same contract as BasicFlowModel::synthesize: z (Tn x 63), init_poses (tau x 63),
     // controls ((tau + Tn) x 3), out ((tau + Tn) x 63; the first tau rows are init_poses).
-    // Uses up to 4 threads of the pool (fewer if the pool is busy or smaller).
-    void run(const float* z, int Tn, const float* init_poses, const float* controls, float* out, ThreadPool* pool);
+    // Uses up to 4 threads of the pool (fewer if the pool is busy or smaller); on a busy
+    // machine thread 0 goes on alone (SynthesisTeam says from which frame).
+    SynthesisTeam run(const float* z, int Tn, const float* init_poses, const float* controls, float* out,
+                      ThreadPool* pool);
 
     struct Layer {
         PackedLinear qkv, q, kv, proj, ff1, ff2;   // q and kv: the last layer's split

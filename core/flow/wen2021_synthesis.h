@@ -23,6 +23,7 @@
 #include "core/flow/aligned_vector.h"
 #include "core/flow/flow_layers.h"
 #include "core/flow/packed_gemv.h"
+#include "core/flow/synthesis_options.h"
 #include "core/flow/wen2021_conditioner.h"
 
 #include <vector>
@@ -57,9 +58,10 @@ public:
 
     // Same contract as BasicFlowModel::synthesize with a context of tau frames: z (Tn x 63),
     // init_poses (tau x 63), controls ((tau + Tn) x 3), out ((tau + Tn) x 63; the first tau
-    // rows are init_poses). Uses every thread of the pool (one if it is busy or null).
-    void run(const float* z, int Tn, int tau, const float* init_poses, const float* controls, float* out,
-             ThreadPool* pool);
+    // rows are init_poses). Uses every thread of the pool (one if it is busy or null); on
+    // a busy machine thread 0 goes on alone (SynthesisTeam says from which frame).
+    SynthesisTeam run(const float* z, int Tn, int tau, const float* init_poses, const float* controls, float* out,
+                      ThreadPool* pool);
 
     struct Layer {
         PackedGemv qkv, proj, ff1, ff2;

@@ -233,6 +233,26 @@ TEST_CASE("compact split-frame synthesis equals the generic inverse, at any thre
     }
 }
 
+TEST_CASE("compact synthesis on a busy machine goes on with thread 0 alone, with the same bits", "[flow][synth][threads]") {
+    auto [m, x, c, z] = synth_case(cfg("compact", 16), 3, 21, 60);
+    const int Tn = 60, N = m.config().context + Tn;
+    std::vector<float> one(size_t(N) * kD), out(one.size());
+    m.synthesize(z.data(), Tn, x.data(), c.data(), one.data());
+    CHECK(m.last_synthesis().team.threads == 1);
+    ThreadPool p2(2);
+    m.set_thread_pool(&p2);
+    m.synthesize(z.data(), Tn, x.data(), c.data(), out.data());
+    CHECK(m.last_synthesis().team.threads == 2);
+    fs::flow::test::busy_synthesis_bits(
+        one,
+        [&] {
+            m.synthesize(z.data(), Tn, x.data(), c.data(), out.data());
+            return out;
+        },
+        [&] { return m.last_synthesis().team.alone_from >= 0; }, 40);
+    m.set_thread_pool(nullptr);
+}
+
 TEST_CASE("at contexts 4 and 17 synthesis inverts the training path, the split-frame path the generic one",
           "[flow][synth][context]") {
     for (int tau : {4, 17}) {

@@ -12,7 +12,9 @@
 #include <cstdint>
 #include <functional>
 #include <random>
+#include <atomic>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace fs::flow::test {
@@ -108,6 +110,42 @@ inline void check_linear_case(const LinearCase& c) {
     CHECK(worst_gap(c.dxd, c.dxf, c.N, c.in, c.ldx) < 1e-4);
     CHECK(worst_gap(c.dWd, c.dWf, c.out, c.in, c.in) < 1e-3);
     CHECK(worst_gap(c.dbd, c.dbf, 1, c.out, c.out) < 1e-3);
+}
+
+// A busy machine for as long as it lives: one spinning thread per core and one more, so
+// that the scheduler takes turns and a team's threads get descheduled mid-frame.
+struct BusyCores {
+    std::atomic<bool> stop{false};
+    std::vector<std::thread> hogs;
+    BusyCores() {
+        const unsigned n = std::max(1u, std::thread::hardware_concurrency()) + 1;
+        for (unsigned i = 0; i < n; ++i)
+            hogs.emplace_back([this] {
+                while (!stop.load(std::memory_order_relaxed)) {
+                }
+            });
+    }
+    ~BusyCores() {
+        stop = true;
+        for (auto& t : hogs) t.join();
+    }
+};
+
+// Synthesizes with synth() (which returns the frames) on a busy machine until thread 0 has
+// gone on alone twice (at most `tries` times): every result must have the bits of `want`.
+// Returns how often it went on alone.
+template <class Synth, class Alone>
+int busy_synthesis_bits(const std::vector<float>& want, Synth synth, Alone went_alone, int tries) {
+    BusyCores busy;
+    int alone = 0;
+    bool same = true;
+    for (int i = 0; i < tries && alone < 2; ++i) {
+        same = same && synth() == want;
+        alone += went_alone();
+    }
+    CHECK(same);
+    if (alone == 0) WARN("the team never found the machine busy: only the bits of a team were checked");
+    return alone;
 }
 
 }  // namespace fs::flow::test

@@ -124,8 +124,11 @@ inline void tile(Madd madd, int64_t steps, const float* __restrict a, const floa
 // chunk's rows into a small matrix. Each packed panel of them would serve only M / MC or
 // N / NR tiles, so packing costs as much as it saves; here the tile broadcasts op(A)'s
 // values from A's row k and loads op(B)'s 32 values from B's row k, in place.
-// mr rows (R at compile time) of the 12 x 32 tile over steps values of k, then C rows =
-// base + acc as tile() (the same chain, so the same bits as the packed kernel).
+// R rows of the 12 x 32 tile over steps values of k, then C rows = base + acc as tile()
+// (the same chain, so the same bits as the packed kernel). B's rows are prefetched kAhead
+// rows ahead: they are the activations of the forward pass, long out of the caches
+// (measured: the in-place kernel with it 7 % faster a training step, without it no faster
+// than packing).
 constexpr int64_t kAhead = 16;
 template <int R>
 inline void tile_in_place(int64_t steps, const float* a, int64_t lda, const float* b, int64_t ldb, float* c, int64_t ldc,
@@ -172,8 +175,8 @@ void fill_bias(const GemmArgs& g) {
 }
 
 // The loops of the in-place path: the same k blocks as blocked(), and for each, every
-// 32-column block of B against every 12-row block of A^T (the wider operand's block
-// outermost, so that the narrower one's rows are the ones read again).
+// 32-column block of B against every 12-row block of A^T. (The other loop order, for
+// products wider than tall, measured the same.)
 inline void in_place(const GemmArgs& g) {
     if (g.M <= 0 || g.N <= 0) return;
     if (g.K <= 0) {
@@ -184,17 +187,12 @@ inline void in_place(const GemmArgs& g) {
         const int64_t kc = min64(KC, g.K - k0);
         const bool load_c = g.accumulate || k0 > 0;
         const float* bias = load_c ? nullptr : g.bias;
-        const auto one = [&](int64_t p, int64_t j) {
+        for (int64_t j = 0; j < g.N; j += NR) {
             const int64_t nr = min64(NR, g.N - j);
-            tile_in_place_rows(int(min64(MR, g.M - p)), kc, g.A + k0 * g.lda + p, g.lda, g.B + k0 * g.ldb + j, g.ldb,
-                               g.C + p * g.ldc + j, g.ldc, lanes(nr), lanes(nr - 16), bias ? bias + j : nullptr, load_c);
-        };
-        if (g.N > g.M) {
             for (int64_t p = 0; p < g.M; p += MR)
-                for (int64_t j = 0; j < g.N; j += NR) one(p, j);
-        } else {
-            for (int64_t j = 0; j < g.N; j += NR)
-                for (int64_t p = 0; p < g.M; p += MR) one(p, j);
+                tile_in_place_rows(int(min64(MR, g.M - p)), kc, g.A + k0 * g.lda + p, g.lda, g.B + k0 * g.ldb + j,
+                                   g.ldb, g.C + p * g.ldc + j, g.ldc, lanes(nr), lanes(nr - 16), bias ? bias + j : nullptr,
+                                   load_c);
         }
     }
 }

@@ -26,5 +26,5 @@ check packed_linear_avx512.cpp.o '^fs::flow::detail::(gemm_rows_avx(512|2)\(|avx
 check attention16_avx512.cpp.o '^fs::flow::detail::(attention16_(forward|backward)_avx512\(|attention16_avx512_built\(\))'
 check gelu_avx512.cpp.o '^fs::flow::detail::(gelu_(forward|backward)_avx512\(|gelu_avx512_built\(\))'
 check bf16_gemv_avx512.cpp.o '^fs::flow::detail::(gemv_bf16_avx512\(|bf16_pairs_avx512\(|bf16_kernels_built\(\))'
-check gemm_avx512.cpp.o '^fs::flow::detail::(gemm_f32_avx512\(|gemm_workspace_floats\(|gemm_avx512_built\(\))'
+check gemm_avx512.cpp.o '^fs::flow::detail::(gemm_f32_avx512\(|gemm_f32_in_place_avx512\(|gemm_workspace_floats\(|gemm_avx512_built\(\))'
 check gemm_bf16_avx512.cpp.o '^fs::flow::detail::(gemm_bf16_avx512\(|gemm_bf16_built\(\))'

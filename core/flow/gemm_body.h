@@ -84,6 +84,24 @@ void pack_b_panels(float* Bp, const GemmArgs& g, int64_t k0, int64_t kc, Row row
             }
 }
 
+// C rows [0, rows) of a tile (R rows of 2 x 16 accumulators; columns masked by m0, m1)
+// = base + acc, base = C itself (load_c), else bias, else 0.
+template <int R>
+inline void store_rows(const __m512 (&acc)[R][2], int rows, float* c, int64_t ldc, __mmask16 m0, __mmask16 m1,
+                       const float* bias, bool load_c) {
+    const __m512 z = _mm512_setzero_ps();
+    const __m512 bias0 = bias ? _mm512_maskz_loadu_ps(m0, bias) : z, bias1 = bias ? _mm512_maskz_loadu_ps(m1, bias + 16) : z;
+#pragma GCC unroll 12
+    for (int r = 0; r < R; ++r) {
+        if (r >= rows) break;
+        float* cr = c + r * ldc;
+        const __m512 c0 = load_c ? _mm512_maskz_loadu_ps(m0, cr) : bias0;
+        const __m512 c1 = load_c ? _mm512_maskz_loadu_ps(m1, cr + 16) : bias1;
+        _mm512_mask_storeu_ps(cr, m0, _mm512_add_ps(c0, acc[r][0]));
+        _mm512_mask_storeu_ps(cr + 16, m1, _mm512_add_ps(c1, acc[r][1]));
+    }
+}
+
 // ---- the tile -------------------------------------------------------------------------
 // steps rows of the 12 x 32 tile on packed panels a (steps x MR) and b (steps x NR), then
 // C rows [0, mr) = base + acc, base = C itself (load_c), else bias, else 0. madd(acc, a, b)
@@ -106,17 +124,7 @@ inline void tile(Madd madd, int64_t steps, const float* __restrict a, const floa
         a += MR;
         b += NR;
     }
-    const __m512 z = _mm512_setzero_ps();
-    const __m512 bias0 = bias ? _mm512_maskz_loadu_ps(m0, bias) : z, bias1 = bias ? _mm512_maskz_loadu_ps(m1, bias + 16) : z;
-#pragma GCC unroll 12
-    for (int r = 0; r < MR; ++r) {
-        if (r >= mr) break;
-        float* cr = c + r * ldc;
-        const __m512 c0 = load_c ? _mm512_maskz_loadu_ps(m0, cr) : bias0;
-        const __m512 c1 = load_c ? _mm512_maskz_loadu_ps(m1, cr + 16) : bias1;
-        _mm512_mask_storeu_ps(cr, m0, _mm512_add_ps(c0, acc[r][0]));
-        _mm512_mask_storeu_ps(cr + 16, m1, _mm512_add_ps(c1, acc[r][1]));
-    }
+    store_rows<MR>(acc, mr, c, ldc, m0, m1, bias, load_c);
 }
 
 // ---- products read in place (fp32, A stored K x M, B stored K x N) ----------------------
@@ -149,16 +157,7 @@ inline void tile_in_place(int64_t steps, const float* a, int64_t lda, const floa
         a += lda;
         b += ldb;
     }
-    const __m512 z = _mm512_setzero_ps();
-    const __m512 bias0 = bias ? _mm512_maskz_loadu_ps(m0, bias) : z, bias1 = bias ? _mm512_maskz_loadu_ps(m1, bias + 16) : z;
-#pragma GCC unroll 12
-    for (int r = 0; r < R; ++r) {
-        float* cr = c + r * ldc;
-        const __m512 c0 = load_c ? _mm512_maskz_loadu_ps(m0, cr) : bias0;
-        const __m512 c1 = load_c ? _mm512_maskz_loadu_ps(m1, cr + 16) : bias1;
-        _mm512_mask_storeu_ps(cr, m0, _mm512_add_ps(c0, acc[r][0]));
-        _mm512_mask_storeu_ps(cr + 16, m1, _mm512_add_ps(c1, acc[r][1]));
-    }
+    store_rows<R>(acc, R, c, ldc, m0, m1, bias, load_c);
 }
 template <int R = MR>
 inline void tile_in_place_rows(int mr, int64_t steps, const float* a, int64_t lda, const float* b, int64_t ldb, float* c,

@@ -23,8 +23,8 @@ namespace fs {
 class SpinBarrier {
 public:
     // How long a waiter spins before it sleeps: far above a quiet machine's waits (a few
-    // microseconds), far below a time slice (milliseconds).
-    static constexpr std::chrono::microseconds kSpin{50};
+    // microseconds for compact, tens for wen2021), below a time slice (milliseconds).
+    static constexpr std::chrono::microseconds kSpin{1000};
 
     explicit SpinBarrier(int n) : n_(n) {}
 
@@ -70,7 +70,8 @@ private:
 
 // Thread 0's test, once a frame, of whether its team should leave it to go on alone: the
 // team's barrier slept at least twice since `mark` (then updated). The answer must reach
-// the others through a meeting of the barrier that follows.
+// the others through a meeting of the barrier that follows. (Used by compact's synthesis;
+// callers skip the first frame, whose waits include the helpers' waking.)
 inline bool team_is_late(const SpinBarrier& bar, int64_t& mark) {
     const int64_t now = bar.sleeps();
     const bool late = now - mark >= 2;

@@ -193,7 +193,7 @@ SynthesisTeam CompactSynthesis::run(const float* z, int Tn, const float* init, c
             }
             if (tid == 0) {
                 std::memcpy(h, z + size_t(j) * kD, sizeof(float) * kD);
-                if (P > 1 && team_is_late(team_bar, slept)) alone.store(true, std::memory_order_relaxed);
+                if (P > 1 && team_is_late(team_bar, slept) && j > 1) alone.store(true, std::memory_order_relaxed);
             }
             bar->wait();
             if (P > 1 && alone.load(std::memory_order_relaxed)) {

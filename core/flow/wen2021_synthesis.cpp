@@ -5,7 +5,6 @@
 #include "core/flow/kernels.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -104,14 +103,7 @@ SynthesisTeam Wen2021Synthesis::run(const float* z, int Tn, int tau, const float
         w.xp.resize(size_t(std::max(d, F) + 1) / 2);
     }
 
-    // Set by thread 0 when the team's barrier had to sleep (a partner descheduled on a busy
-    // machine): from the next frame on, thread 0 goes on alone and the helpers leave.
-    std::atomic<bool> alone{false};
-    int alone_from = -1;   // thread 0's
-    SpinBarrier solo(1);
-    const auto frame_loop = [&](int team, int tid, SpinBarrier& team_bar, Local& w) {
-        SpinBarrier* bar = &team_bar;
-        int64_t slept = 0;
+    const auto frame_loop = [&](int team, int tid, SpinBarrier& bar, Local& w) {
         // This thread's column blocks of a product, and the product on them.
         const auto mine = [&](const PackedGemv& g) {
             const auto [b0, b1] = ThreadPool::chunk(g.blocks, team, tid);
@@ -127,14 +119,6 @@ SynthesisTeam Wen2021Synthesis::run(const float* z, int Tn, int tau, const float
         float* x = w.x.data();
         for (int j = 0; j < Tn; ++j) {
             const int t = tau + j;
-            if (team > 1) {   // every thread has its own history, so thread 0 can go on alone
-                if (tid == 0 && team_is_late(team_bar, slept)) alone.store(true, std::memory_order_relaxed);
-                bar->wait();
-                if (alone.load(std::memory_order_relaxed)) {
-                    if (tid > 0) return;
-                    team = 1, bar = &solo, alone_from = j;
-                }
-            }
             pe_->pe_row(j, w.pe.data());
             // cond = [x_{t-tau..t-1}; c_{t-tau..t}], the poses from this thread's history.
             for (int i = 0; i < tau; ++i)
@@ -160,7 +144,7 @@ SynthesisTeam Wen2021Synthesis::run(const float* z, int Tn, int tau, const float
                         for (int c = std::max(c0, d); c < std::min(c1, 2 * d); ++c) Kc[slot * d + c - d] = qkv_[size_t(c)];
                         for (int c = std::max(c0, 2 * d); c < c1; ++c) Vc[slot * d + c - 2 * d] = qkv_[size_t(c)];
                     }
-                    bar->wait();
+                    bar.wait();
                     for (int hd = 0; hd < H; ++hd) {
                         auto Kh = kernels::cmat(Kc + hd * dh, filled, dh, d);
                         auto Vh = kernels::cmat(Vc + hd * dh, filled, dh, d);
@@ -171,7 +155,7 @@ SynthesisTeam Wen2021Synthesis::run(const float* z, int Tn, int tau, const float
                         kernels::mat(w.o.data() + hd * dh, 1, dh, d).noalias() = sc * Vh;
                     }
                     product(y.proj, r1_.data(), w.o.data());
-                    bar->wait();
+                    bar.wait();
                     float m, rs;
                     for (int c = 0; c < d; ++c) w.r[size_t(c)] = r1_[size_t(c)] + x[c];
                     kernels::layernorm_forward(w.h1.data(), d, &m, &rs, w.r.data(), d, y.n1_w, y.n1_b, 1, d);
@@ -181,14 +165,14 @@ SynthesisTeam Wen2021Synthesis::run(const float* z, int Tn, int tau, const float
                         for (int c = b0 * PackedGemv::kBlock; c < std::min(b1 * PackedGemv::kBlock, F); ++c)
                             f1_[size_t(c)] = std::max(f1_[size_t(c)], 0.0f);
                     }
-                    bar->wait();
+                    bar.wait();
                     product(y.ff2, r2_.data(), f1_.data());
-                    bar->wait();
+                    bar.wait();
                     for (int c = 0; c < d; ++c) w.r[size_t(c)] = r2_[size_t(c)] + w.h1[size_t(c)];
                     kernels::layernorm_forward(x, d, &m, &rs, w.r.data(), d, y.n2_w, y.n2_b, 1, d);
                 }
                 product(s.head, mus_.data(), x);
-                bar->wait();
+                bar.wait();
                 coupling_inverse(w.h, mus_.data(), 1);
                 invlinear_inverse(w.tmp, w.h, 1, *s.lin);
                 actnorm_inverse(w.h, w.tmp, 1, s.an_b, s.an_inv);
@@ -203,7 +187,7 @@ SynthesisTeam Wen2021Synthesis::run(const float* z, int Tn, int tau, const float
         if (tid == 0) team_size = team;
         frame_loop(team, tid, bar, locals_[size_t(tid)]);
     });
-    return {team_size, alone_from};
+    return {team_size, -1};
 }
 
 }  // namespace fs::flow

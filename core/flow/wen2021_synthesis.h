@@ -58,8 +58,9 @@ public:
 
     // Same contract as BasicFlowModel::synthesize with a context of tau frames: z (Tn x 63),
     // init_poses (tau x 63), controls ((tau + Tn) x 3), out ((tau + Tn) x 63; the first tau
-    // rows are init_poses). Uses every thread of the pool (one if it is busy or null); on
-    // a busy machine thread 0 goes on alone (SynthesisTeam says from which frame).
+    // rows are init_poses). Uses every thread of the pool (one if it is busy or null).
+    // (Its team does not leave thread 0 alone on a busy machine, as compact's does: its
+    // phases are longer, and the rule fell back on a quiet machine too.)
     SynthesisTeam run(const float* z, int Tn, int tau, const float* init_poses, const float* controls, float* out,
                       ThreadPool* pool);
 

@@ -85,16 +85,6 @@ TEST_CASE("wen2021 fast fp32 synthesis equals the generic cached path, at any th
     CHECK(w.m.last_synthesis().weight_bytes_per_frame == 3 * (2 * (d_ * 2112 + d_ * 704 + d_ * 64 + 40 * 704) + d_ * 64) * 4);
 }
 
-TEST_CASE("wen2021 synthesis on a busy machine goes on with thread 0 alone, with the same bits", "[flow][synth][threads]") {
-    WenCase w = wen_case(3);
-    const std::vector<float> one = synth(w, nullptr);
-    CHECK(w.m.last_synthesis().team.threads == 1);
-    ThreadPool p2(2);
-    test::busy_synthesis_bits(
-        one, [&] { return synth(w, &p2); }, [&] { return w.m.last_synthesis().team.alone_from >= 0; }, 200);
-    CHECK(w.m.last_synthesis().team.threads == 2);
-}
-
 TEST_CASE("wen2021 fast synthesis packs again after parameters_changed()", "[flow][synth]") {
     WenCase w = wen_case(4);
     const std::vector<float> before = synth(w, nullptr);

@@ -82,14 +82,16 @@ inline bool team_is_late(const SpinBarrier& bar, int64_t& mark) {
 // fn(team, tid, barrier) on `team` threads of the pool meeting at one SpinBarrier, or on
 // the calling thread alone (team 1, a barrier of one) when team < 2 or the pool is busy
 // (run_team refused): how the batch-1 synthesis paths split a frame over the cores.
+// Returns the team it ran on.
 template <class F>
-void run_spinning_team(ThreadPool* pool, int team, F&& fn) {
+int run_spinning_team(ThreadPool* pool, int team, F&& fn) {
     if (pool && team > 1) {
         SpinBarrier bar(team);
-        if (pool->run_team(team, [&](int tid) { fn(team, tid, bar); })) return;
+        if (pool->run_team(team, [&](int tid) { fn(team, tid, bar); })) return team;
     }
     SpinBarrier solo(1);
     fn(1, 0, solo);
+    return 1;
 }
 
 }  // namespace fs

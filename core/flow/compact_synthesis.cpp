@@ -165,13 +165,13 @@ SynthesisTeam CompactSynthesis::run(const float* z, int Tn, const float* init, c
         auto [r0, r1] = ThreadPool::chunk(tok, P, tid);
         int nr = static_cast<int>(r1 - r0);
         auto [k0, k1] = ThreadPool::chunk(K, P, tid);
-        bool helped = false;           // helpers made this frame's older context tokens
         int64_t slept = 0;             // the barrier's sleeps before this frame
         for (int j = 0; j < Tn; ++j) {
             const int t = j + tau, cur = j & 1;
             // With helpers, context tokens 0 .. tau - 2 of this frame (frames before t - 1)
             // were made during the last frame's couplings; the first frame makes them all.
-            const int made = helped ? tau - 1 : 0;
+            // (P is the team's size up to here: a fall-back to thread 0 alone comes below.)
+            const int made = P > 1 && j > 0 ? tau - 1 : 0;
             // Phase A: context tokens of this thread's couplings.
             for (int i = 0; i < tau; ++i) {
                 std::memcpy(W.ctxin.data() + i * kCtxIn, out + size_t(t - tau + i) * kD, sizeof(float) * kD);
@@ -200,7 +200,6 @@ SynthesisTeam CompactSynthesis::run(const float* z, int Tn, const float* init, c
                 if (tid > 0) return;
                 P = 1, bar = &solo, r0 = 0, r1 = tok, nr = tok, k0 = 0, k1 = K, alone_from = j;
             }
-            helped = P > 1;
 
             // Phase B: the couplings in inverse order.
             for (int k = K - 1; k >= 0; --k) {
@@ -287,12 +286,9 @@ SynthesisTeam CompactSynthesis::run(const float* z, int Tn, const float* init, c
     int P = pool ? std::min(pool->size(), 4) : 1;
     std::vector<Local> locals(size_t(std::max(P, 1)));
     for (auto& w : locals) w.size(tau, d, F, H_);
-    int team_size = 1;
-    run_spinning_team(pool, P, [&](int team, int tid, SpinBarrier& bar) {
-        if (tid == 0) team_size = team;
-        frame_loop(team, tid, bar, locals[size_t(tid)]);
-    });
-    return {team_size, alone_from};
+    const int team = run_spinning_team(
+        pool, P, [&](int team, int tid, SpinBarrier& bar) { frame_loop(team, tid, bar, locals[size_t(tid)]); });
+    return {team, alone_from};
 }
 
 }  // namespace fs::flow

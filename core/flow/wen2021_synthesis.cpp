@@ -182,12 +182,9 @@ SynthesisTeam Wen2021Synthesis::run(const float* z, int Tn, int tau, const float
         }
     };
 
-    int team_size = 1;
-    run_spinning_team(pool, P, [&](int team, int tid, SpinBarrier& bar) {
-        if (tid == 0) team_size = team;
-        frame_loop(team, tid, bar, locals_[size_t(tid)]);
-    });
-    return {team_size, -1};
+    const int team = run_spinning_team(
+        pool, P, [&](int team, int tid, SpinBarrier& bar) { frame_loop(team, tid, bar, locals_[size_t(tid)]); });
+    return {team, -1};
 }
 
 }  // namespace fs::flow

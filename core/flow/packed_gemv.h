@@ -11,7 +11,6 @@
 #pragma once
 
 #include "core/flow/aligned_vector.h"
-#include "core/flow/huge_page_vector.h"
 #include "core/flow/packed_linear_kernels.h"
 #include "core/flow/synthesis_options.h"
 
@@ -24,8 +23,8 @@ struct PackedGemv {
 
     int in = 0, out = 0, blocks = 0;   // blocks = ceil(out / 32)
     Precision precision = Precision::fp32;
-    HugePageVector<float> w32;         // fp32: blocks x in x 32 (on 2 MiB pages where large)
-    HugePageVector<uint16_t> w16;      // bf16: blocks x ceil(in / 2) x 64
+    AlignedVector<float> w32;          // fp32: blocks x in x 32 (on 2 MiB pages where large)
+    AlignedVector<uint16_t> w16;       // bf16: blocks x ceil(in / 2) x 64
     AlignedVector<float> b;            // blocks x 32 (0 without bias and in the padding)
 
     // W: out x in (row-major), bias: out or null. Re-uses the buffers when called again.

@@ -70,8 +70,9 @@ private:
 
 // Thread 0's test, once a frame, of whether its team should leave it to go on alone: the
 // team's barrier slept at least twice since `mark` (then updated). The answer must reach
-// the others through a meeting of the barrier that follows. (Used by compact's synthesis;
-// callers skip the first frame, whose waits include the helpers' waking.)
+// the others through a meeting of the barrier that follows. (Used by compact's synthesis,
+// which acts on it from the third frame: the first frames' waits include the helpers'
+// waking. It still calls it every frame, so that `mark` keeps up.)
 inline bool team_is_late(const SpinBarrier& bar, int64_t& mark) {
     const int64_t now = bar.sleeps();
     const bool late = now - mark >= 2;

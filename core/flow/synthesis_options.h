@@ -23,9 +23,6 @@ struct SynthesisOptions {
     bool fast = true;
 };
 
-// What the last synthesize() call ran, for benchmarks: the products' kernels (e.g.
-// "gemv-bf16-avx512bf16", "gemv-fp32-avx512", "rows-fp32-avx512", "eigen") and the bytes
-// of matrix-product weights one frame reads (0 where not counted).
 // How the frames were split over the cores: the team's threads, and the frame from which
 // thread 0 went on alone because the team's barrier had to sleep (a busy machine; -1: it
 // never did). Paths without a frame split report one thread.
@@ -33,6 +30,9 @@ struct SynthesisTeam {
     int threads = 1;
     int alone_from = -1;
 };
+// What the last synthesize() call ran, for benchmarks: the products' kernels (e.g.
+// "gemv-bf16-avx512bf16", "gemv-fp32-avx512", "rows-fp32-avx512", "eigen"), the bytes of
+// matrix-product weights one frame reads (0 where not counted) and the team.
 struct SynthesisReport {
     std::string kernels;
     int64_t weight_bytes_per_frame = 0;

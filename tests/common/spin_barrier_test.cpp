@@ -58,8 +58,8 @@ TEST_CASE("SpinBarrier: a waiter whose partner is late sleeps", "[common][thread
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     bar.wait();
     waiter.join();
-    // Spinning through the 300 ms would take about 0.3 s of CPU; sleeping, the spin's 50 us
-    // and a wake-up.
+    // Spinning through the 300 ms would take about 0.3 s of CPU; sleeping, the spin
+    // (SpinBarrier::kSpin, 1 ms) and a wake-up.
     INFO("the waiter used " << waiter_cpu << " s of CPU in a 0.3 s wait");
     CHECK(waiter_cpu >= 0);
     CHECK(waiter_cpu < 0.1);

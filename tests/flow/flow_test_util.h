@@ -1,5 +1,6 @@
-// Helpers shared by the flow tests: random tensors and random coupling heads (a fresh
-// model's heads are zero, so every coupling would be the identity).
+// Helpers shared by the flow tests: random tensors, random coupling heads (a fresh model's
+// heads are zero, so every coupling would be the identity), and a busy machine for the
+// synthesis paths' fall-back to one thread.
 #pragma once
 
 #include "core/flow/basic_flow_model.h"
@@ -8,11 +9,11 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <random>
-#include <atomic>
 #include <string>
 #include <thread>
 #include <vector>

@@ -36,6 +36,9 @@ target_link_libraries(flowstyle_core INTERFACE fs_eval fs_analysis fs_style fs_t
 # The gradient sum of data-parallel training must round the same on one process and on N
 # ranks (core/train/data_parallel.h): no fused multiply-add contraction there.
 set_source_files_properties(train/data_parallel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Adam's update takes a square root per element; without errno to set (v >= 0 always) GCC
+# vectorises the loop, with the same operations per element.
+set_source_files_properties(train/adam.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 # The flow's row kernel, attention16 and GELU are compiled a second time for AVX-512 and
 # picked at run time (core/flow/isa.h). Only these files get the flags: they include no Eigen and no std::

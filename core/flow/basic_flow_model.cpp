@@ -227,6 +227,37 @@ struct BasicFlowModel<T>::Impl {
         }
     }
 
+    // Adds the chunks' gradients into the parameters' (element j: chunk 0's, then chunk
+    // 1's, ...), then each step's reduced dense dW into its LU parameters' gradients. Both
+    // are split over the pool, by ranges of the flat layout and by steps; neither split
+    // changes any element's order of sums, so the bits do not depend on it.
+    void reduce_grads(int64_t units) {
+        const int P = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(threads(), units)));
+        for_ranges(pool, ps.total, [&](int64_t b, int64_t e) {
+            for (size_t pi = 0; pi < ps.list.size(); ++pi) {
+                const int64_t off = ps.offset[pi];
+                if (off < 0) continue;
+                T* g = ps.list[pi].grad.data();
+                const int64_t lo = std::max(b, off), hi = std::min(e, off + static_cast<int64_t>(ps.list[pi].grad.size()));
+                for (int ci = 0; ci < P; ++ci) {
+                    const T* src = chunks[static_cast<size_t>(ci)].grad.data();
+                    for (int64_t j = lo; j < hi; ++j) g[j - off] += src[j];
+                }
+            }
+        });
+        for_ranges(pool, K(), [&](int64_t k0, int64_t k1) {
+            std::vector<double> dW(kD * kD);
+            for (int64_t k = k0; k < k1; ++k) {
+                std::fill(dW.begin(), dW.end(), 0.0);
+                for (int ci = 0; ci < P; ++ci) {
+                    const T* src = chunks[static_cast<size_t>(ci)].dW.data() + size_t(k) * kD * kD;
+                    for (size_t j = 0; j < dW.size(); ++j) dW[j] += double(src[j]);
+                }
+                lu_grad(steps[static_cast<size_t>(k)], dW);
+            }
+        });
+    }
+
     // Adds the reduced dense dW (63 x 63) of step s into its LU parameter gradients.
     void lu_grad(Step& s, const std::vector<double>& dW) {
         invlinear_lu_backward(ps.list[static_cast<size_t>(s.l)].grad.data(), ps.list[static_cast<size_t>(s.u)].grad.data(),
@@ -439,7 +470,11 @@ void BasicFlowModel<T>::parameters_changed() {
 }
 template <class T>
 void BasicFlowModel<T>::zero_grad() {
-    for (auto& p : impl_->ps.list) std::fill(p.grad.begin(), p.grad.end(), T(0));
+    // split over the pool by parameters: 5 MB (compact) to 340 MB (wen2021) of stores
+    auto& list = impl_->ps.list;
+    for_ranges(impl_->pool, static_cast<int64_t>(list.size()), [&](int64_t b, int64_t e) {
+        for (int64_t i = b; i < e; ++i) std::fill(list[size_t(i)].grad.begin(), list[size_t(i)].grad.end(), T(0));
+    });
 }
 template <class T> bool BasicFlowModel<T>::initialized() const { return impl_->ps.val(impl_->init_flag)[0] != T(0); }
 template <class T> void BasicFlowModel<T>::set_thread_pool(ThreadPool* pool) {
@@ -502,27 +537,7 @@ double BasicFlowModel<T>::nll(const BasicWindowBatch<T>& b, bool accumulate_grad
     });
     double total = 0;
     for (double p : part) total += p;
-    if (accumulate_grad) {
-        const int P = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(I.threads(), I.units(b))));
-        for (size_t pi = 0; pi < I.ps.list.size(); ++pi) {
-            const int64_t off = I.ps.offset[pi];
-            if (off < 0) continue;
-            auto& g = I.ps.list[pi].grad;
-            for (int ci = 0; ci < P; ++ci) {
-                const T* src = I.chunks[static_cast<size_t>(ci)].grad.data() + off;
-                for (size_t j = 0; j < g.size(); ++j) g[j] += src[j];
-            }
-        }
-        std::vector<double> dW(kD * kD);
-        for (int k = 0; k < I.K(); ++k) {
-            std::fill(dW.begin(), dW.end(), 0.0);
-            for (int ci = 0; ci < P; ++ci) {
-                const T* src = I.chunks[static_cast<size_t>(ci)].dW.data() + size_t(k) * kD * kD;
-                for (size_t j = 0; j < dW.size(); ++j) dW[j] += double(src[j]);
-            }
-            I.lu_grad(I.steps[static_cast<size_t>(k)], dW);
-        }
-    }
+    if (accumulate_grad) I.reduce_grads(I.units(b));
     return total / double(rows);
 }
 

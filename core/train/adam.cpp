@@ -56,6 +56,22 @@ std::vector<double> clip_and_square(const std::vector<flow::Parameter*>& params,
     });
     return part;
 }
+struct Coefficients {
+    float b1, b2, c1, c2, step_size, sqrt_bc2, eps;
+};
+// One block of the update. GCC vectorises it because the buffers are distinct, the
+// coefficients plain values and sqrt sets no errno (-fno-math-errno, core/CMakeLists.txt);
+// in the lambda, as before, it stayed scalar at ~10 cycles an element. Vector and scalar
+// forms do the same operations per element (sqrt and division are exact), so the same bits.
+void update(float* __restrict m, float* __restrict v, const float* __restrict g, float* __restrict x, size_t n,
+            Coefficients k) {
+    for (size_t i = 0; i < n; ++i) {
+        m[i] = k.b1 * m[i] + k.c1 * g[i];
+        v[i] = k.b2 * v[i] + k.c2 * g[i] * g[i];
+        const float denom = std::sqrt(v[i]) / k.sqrt_bc2 + k.eps;
+        x[i] -= k.step_size * (m[i] / denom);
+    }
+}
 double root_of_sum(const std::vector<double>& part) {
     double s = 0;
     for (double x : part) s += x;
@@ -74,19 +90,11 @@ void Adam::step(double lr, ThreadPool* pool) {
     const float c1 = static_cast<float>(1.0 - opt_.beta1), c2 = static_cast<float>(1.0 - opt_.beta2);
     const float step_size = static_cast<float>(lr / bc1);
     const float sqrt_bc2 = static_cast<float>(std::sqrt(bc2));
-    const float eps = static_cast<float>(opt_.eps);
+    const Coefficients k{b1, b2, c1, c2, step_size, sqrt_bc2, static_cast<float>(opt_.eps)};
     for_blocks(blocks_of(params_), pool, [&](size_t, const Block& b) {
         flow::Parameter& p = *params_[b.param];
-        float* mi = m[b.param].data();
-        float* vi = v[b.param].data();
-        const float* g = p.grad.data();
-        float* x = p.value.data();
-        for (size_t k = b.begin; k < b.end; ++k) {
-            mi[k] = b1 * mi[k] + c1 * g[k];
-            vi[k] = b2 * vi[k] + c2 * g[k] * g[k];
-            const float denom = std::sqrt(vi[k]) / sqrt_bc2 + eps;
-            x[k] -= step_size * (mi[k] / denom);
-        }
+        update(m[b.param].data() + b.begin, v[b.param].data() + b.begin, p.grad.data() + b.begin,
+               p.value.data() + b.begin, b.end - b.begin, k);
     });
 }
 

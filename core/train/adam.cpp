@@ -39,20 +39,40 @@ void for_blocks(const std::vector<Block>& blocks, ThreadPool* pool, F&& fn) {
         for (int64_t i = b; i < e; ++i) fn(size_t(i), blocks[size_t(i)]);
     });
 }
+// x clipped into [-c, c]; NaN stays NaN (both comparisons are false), so the caller sees a
+// non-finite norm and skips the batch.
+inline float clip(float x, float c) {
+    const float lo = x < -c ? -c : x;
+    return c < lo ? c : lo;
+}
+// The sum of squares of n grads, after clipping each into [-c, c] in place when Clip. Eight partial sums, added as a tree at the end, so that GCC
+// vectorises the loop; one running sum was a chain of dependent double additions, four
+// cycles an element. Each square is exact in double; only the order of the sum is fixed here.
+template <bool Clip>
+double clip_and_square_block(float* __restrict g, size_t n, float c) {
+    double acc[8] = {};
+    size_t k = 0;
+    for (; k + 8 <= n; k += 8)
+        for (size_t l = 0; l < 8; ++l) {
+            float x = g[k + l];
+            if constexpr (Clip) g[k + l] = x = clip(x, c);
+            acc[l] += static_cast<double>(x) * x;
+        }
+    double s = ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
+    for (; k < n; ++k) {
+        float x = g[k];
+        if constexpr (Clip) g[k] = x = clip(x, c);
+        s += static_cast<double>(x) * x;
+    }
+    return s;
+}
 // Each block's sum of squared grads, after clipping them into [-c, c] in place when c > 0.
 std::vector<double> clip_and_square(const std::vector<flow::Parameter*>& params, const std::vector<Block>& blocks,
                                     float c, ThreadPool* pool) {
     std::vector<double> part(blocks.size(), 0.0);
     for_blocks(blocks, pool, [&](size_t i, const Block& b) {
-        float* g = params[b.param]->grad.data();
-        double s = 0;
-        for (size_t k = b.begin; k < b.end; ++k) {
-            // NaN stays NaN (std::clamp would keep it too, but be explicit): the caller
-            // sees a non-finite norm and skips the batch.
-            if (c > 0 && !std::isnan(g[k])) g[k] = std::clamp(g[k], -c, c);
-            s += static_cast<double>(g[k]) * g[k];
-        }
-        part[i] = s;
+        float* g = params[b.param]->grad.data() + b.begin;
+        part[i] = c > 0 ? clip_and_square_block<true>(g, b.end - b.begin, c) : clip_and_square_block<false>(g, b.end - b.begin, c);
     });
     return part;
 }

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -86,6 +87,29 @@ TEST_CASE("Noam schedule matches the peer's noam_lr", "[schedule]") {
     CHECK(c.at(123456) == 1e-3);
 }
 
+TEST_CASE("Adam over a long parameter: the vector body and its tail follow the formulas", "[adam]") {
+    // torch's four-element case above only reaches the loop's tail; 1,003 elements run the
+    // vectorised body too. Each element against the formulas in double, three steps.
+    const size_t n = 1003;
+    std::vector<float> init(n);
+    for (size_t i = 0; i < n; ++i) init[i] = float(int(i % 17) - 8) * 0.25f;
+    Parameter p = make_param(init);
+    Adam adam({&p});
+    std::vector<double> x(init.begin(), init.end()), m(n, 0.0), v(n, 0.0);
+    for (int t = 1; t <= 3; ++t) {
+        for (size_t i = 0; i < n; ++i) p.grad[i] = float(int((i * 7 + size_t(t)) % 13) - 6) * 0.1f;
+        adam.step(0.01);
+        const double bc1 = 1 - std::pow(0.9, t), bc2 = 1 - std::pow(0.999, t);
+        for (size_t i = 0; i < n; ++i) {
+            const double g = p.grad[i];
+            m[i] = 0.9 * m[i] + 0.1 * g;
+            v[i] = 0.999 * v[i] + 0.001 * g * g;
+            x[i] -= 0.01 / bc1 * m[i] / (std::sqrt(v[i]) / std::sqrt(bc2) + 1e-8);
+        }
+    }
+    for (size_t i = 0; i < n; ++i) CHECK(p.value[i] == Approx(x[i]).epsilon(1e-6).margin(1e-7));
+}
+
 TEST_CASE("gradient clipping by value then by norm matches torch", "[clip]") {
     Parameter a = make_param({0, 0, 0}), b = make_param({0, 0});
     a.grad = {10.f, -7.f, 1.f};
@@ -121,4 +145,36 @@ TEST_CASE("a non-finite gradient gives a non-finite norm", "[clip]") {
     CHECK_FALSE(std::isfinite(fs::train::clip_gradients(ps, 5, 100)));
     a.grad = {1.f, std::numeric_limits<float>::infinity()};
     CHECK_FALSE(std::isfinite(fs::train::clip_gradients(ps, 0, 100)));
+}
+
+TEST_CASE("clipping long gradients: every element clipped, the norm as a double sum, NaN anywhere seen", "[clip]") {
+    // Long enough for the eight-lane body and a tail (1,003 = 125 x 8 + 3).
+    Parameter a = make_param(std::vector<float>(1003, 0.f));
+    std::vector<Parameter*> ps{&a};
+    auto fill = [&] {
+        for (size_t i = 0; i < a.grad.size(); ++i) a.grad[i] = float(int(i % 23) - 11) * 0.75f;   // -8.25 .. 8.25
+    };
+    fill();
+    double want = 0;
+    for (float g : a.grad) {
+        const double c = std::min(5.0, std::max(-5.0, double(g)));
+        want += c * c;
+    }
+    CHECK(fs::train::clip_gradients(ps, 5.0, 0) == Approx(std::sqrt(want)).epsilon(1e-12));
+    for (size_t i = 0; i < a.grad.size(); ++i) {
+        const float g = float(int(i % 23) - 11) * 0.75f;
+        CHECK(a.grad[i] == std::min(5.f, std::max(-5.f, g)));
+    }
+    // A NaN in the body and one in the tail: the norm is not finite and the NaN is kept.
+    for (size_t at : {size_t(517), size_t(1001)}) {
+        fill();
+        a.grad[at] = std::numeric_limits<float>::quiet_NaN();
+        CHECK_FALSE(std::isfinite(fs::train::clip_gradients(ps, 5.0, 100)));
+        CHECK(std::isnan(a.grad[at]));
+    }
+    // Infinities clip to the limit, as torch's clip_grad_value_.
+    fill();
+    a.grad[300] = -std::numeric_limits<float>::infinity();
+    fs::train::clip_gradients(ps, 5.0, 0);
+    CHECK(a.grad[300] == -5.f);
 }

@@ -5,6 +5,7 @@
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/resample.h"
 
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -29,14 +30,40 @@ constexpr double kToeDropPerLeg = 0.06;    // and below it
 
 }  // namespace
 
+std::array<Eigen::Vector3d, 2> stand_in_toe_offsets(const Skeleton& sk, const JointMapping& m, const UnitsAxes& units) {
+    std::array<Eigen::Vector3d, 2> out = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    const auto src = [&](int c) { return m.source[static_cast<size_t>(c)]; };
+    if (src(kToesL) >= 0 && src(kToesR) >= 0) return out;
+    // Rest pose: OFFSETs alone (joints precede their children), in metres, Y up.
+    std::vector<Eigen::Vector3d> rest(sk.joints.size(), Eigen::Vector3d::Zero());
+    for (size_t j = 0; j < sk.joints.size(); ++j) {
+        const int p = sk.joints[j].parent;
+        rest[j] = (p >= 0 ? rest[static_cast<size_t>(p)] : Eigen::Vector3d::Zero()) + sk.joints[j].offset;
+    }
+    const auto at = [&](int c) { return units.to_metres_y_up(rest[static_cast<size_t>(src(c))]); };
+    for (const int c : {kUpperLegL, kUpperLegR, kLowerLegL, kLowerLegR, kFootL, kFootR})
+        if (src(c) < 0) return out;   // callers need a usable mapping (the legs are required)
+    const Eigen::Vector3d across = at(kUpperLegL) - at(kUpperLegR);
+    Eigen::Vector3d fwd(-across.z(), 0, across.x());   // across x up
+    fwd = fwd.norm() > 1e-9 ? fwd.normalized() : Eigen::Vector3d::UnitZ();
+    const int toes[2] = {kToesL, kToesR}, feet[2] = {kFootL, kFootR}, uppers[2] = {kUpperLegL, kUpperLegR},
+              lowers[2] = {kLowerLegL, kLowerLegR};
+    for (int s = 0; s < 2; ++s) {
+        if (src(toes[s]) >= 0) continue;
+        const double leg = (at(uppers[s]) - at(lowers[s])).norm() + (at(lowers[s]) - at(feet[s])).norm();
+        // At rest every joint's world rotation is the identity: the foot's frame is the file's axes.
+        out[static_cast<size_t>(s)] = units.to_internal.transpose() * (leg * (kToeLengthPerLeg * fwd - kToeDropPerLeg * Eigen::Vector3d::UnitY()));
+    }
+    return out;
+}
+
 std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& sk, const Motion& mo, const JointMapping& m, const UnitsAxes& units) {
     std::vector<Eigen::Vector3d> out(static_cast<size_t>(std::max(mo.num_frames, 0)) * kCanonicalJoints, Eigen::Vector3d::Zero());
     const auto src = [&](int c) { return m.source[static_cast<size_t>(c)]; };
     const Eigen::Matrix3d R = units.to_internal;
 
-    // Toes missing: an offset in the foot's own frame, set up at frame 0 (ahead along the
-    // facing direction, a little down), then carried by the foot's rotation.
-    Eigen::Vector3d toe_local[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    // Toes missing: an offset in the foot's own frame, carried by the foot's rotation.
+    const std::array<Eigen::Vector3d, 2> toe_local = stand_in_toe_offsets(sk, m, units);
     const BodyProportions canonical;
     WorldPose pose;
     for (int f = 0; f < mo.num_frames; ++f) {
@@ -66,20 +93,11 @@ std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& sk, const Mo
             }
         }
 
-        const int toes[2] = {kToesL, kToesR}, feet[2] = {kFootL, kFootR}, uppers[2] = {kUpperLegL, kUpperLegR},
-                  lowers[2] = {kLowerLegL, kLowerLegR};
+        const int toes[2] = {kToesL, kToesR}, feet[2] = {kFootL, kFootR};
         for (int s = 0; s < 2; ++s) {
             if (src(toes[s]) >= 0) continue;
             const Eigen::Matrix3d foot_rot = R * pose.rotations[static_cast<size_t>(src(feet[s]))].toRotationMatrix();
-            if (f == 0) {
-                const double leg = (row[uppers[s]] - row[lowers[s]]).norm() + (row[lowers[s]] - row[feet[s]]).norm();
-                const Eigen::Vector3d across = row[kUpperLegL] - row[kUpperLegR];
-                Eigen::Vector3d fwd(-across.z(), 0, across.x());   // across x up
-                fwd = fwd.norm() > 1e-9 ? fwd.normalized() : Eigen::Vector3d::UnitZ();
-                const Eigen::Vector3d off = leg * (kToeLengthPerLeg * fwd - kToeDropPerLeg * Eigen::Vector3d::UnitY());
-                toe_local[s] = foot_rot.transpose() * off;
-            }
-            row[toes[s]] = row[feet[s]] + foot_rot * toe_local[s];
+            row[toes[s]] = row[feet[s]] + foot_rot * toe_local[static_cast<size_t>(s)];
         }
     }
     return out;

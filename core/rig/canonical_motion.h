@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <vector>
 
 namespace fs {
@@ -46,8 +47,7 @@ struct CanonicalMotion {
 // stand-ins: Spine/Chest/Neck interpolated along Hips -> Head at the Bandai rig's bone
 // proportions, Shoulder_* behind and inwards of UpperArm_* along the Bandai clavicle's
 // mean direction in the thorax frame (Chest -> Neck up, across the upper arms), Toes_*
-// ahead of and below the foot (set at frame 0 from the hip line, then carried by the
-// foot's rotation).
+// ahead of and below the foot, carried by the foot's rotation (stand_in_toe_offsets).
 // Positions are those of the source joints, metres, after the up-axis rotation (a clip
 // not at 30 fps is resampled, core/motion/resample.h, before FK), then brought to `body`
 // (null: the canonical Bandai body, BodyProportions{}) by normalise_proportions; a clip
@@ -65,6 +65,15 @@ Result<CanonicalMotion> to_source_body(const Clip& clip, const MappingOverride* 
 // source index a joint of it; unchecked) and the motion must match its channel count.
 std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& skeleton, const Motion& motion, const JointMapping& mapping,
                                                     const UnitsAxes& units);
+
+// A toeless rig's stand-in toes, [left, right]: each one's offset from its Foot joint in
+// that joint's own frame (file axes, metres), so Toes = Foot + R W_foot offset with W_foot
+// the joint's world rotation and R units.to_internal. Set on the rig's rest pose (OFFSETs,
+// no rotation), ahead of the ankle along the rest hip line's facing direction and below
+// it, scaled by the rest leg; a property of the rig, not of a clip's frames, so that the
+// export (core/style/rig_export.h) can turn a foot to put its stand-in toe on a generated
+// one and a read-back finds it there. Zero for a side whose toe joint is mapped.
+std::array<Eigen::Vector3d, 2> stand_in_toe_offsets(const Skeleton& skeleton, const JointMapping& mapping, const UnitsAxes& units);
 
 // Copies like's rig conventions onto m: mapping, units, source frame rate and proportion
 // parameters (leg_scale, floor_offset, foot_pitch, proportions_applied), so an export of m

@@ -85,6 +85,7 @@ constexpr Synonym kSynonyms[] = {
     {"clavicle", Part::Clavicle}, {"collar", Part::Clavicle}, {"collarbone", Part::Clavicle},
     {"shoulder", Part::Shoulder},
     {"arm", Part::UpperArm}, {"upperarm", Part::UpperArm}, {"uparm", Part::UpperArm}, {"humerus", Part::UpperArm},
+    {"shldr", Part::UpperArm},   // Poser and DAZ: lCollar, lShldr, lForeArm
     {"forearm", Part::ForeArm}, {"lowerarm", Part::ForeArm}, {"elbow", Part::ForeArm}, {"radius", Part::ForeArm},
     {"hand", Part::Hand}, {"wrist", Part::Hand},
     {"upleg", Part::UpperLeg}, {"upperleg", Part::UpperLeg}, {"thigh", Part::UpperLeg}, {"femur", Part::UpperLeg},
@@ -97,7 +98,10 @@ constexpr Synonym kSynonyms[] = {
 constexpr const char* kFingerWords[] = {"thumb", "index", "middle", "ring", "pinky", "pinkie", "little", "finger", "fingers", "carpal"};
 constexpr const char* kHelperWords[] = {"twist", "roll", "helper", "prop", "weapon", "ik", "pole", "target", "ctrl", "control"};
 constexpr const char* kEndWords[] = {"end", "nub", "top", "tip", "site"};
-constexpr const char* kNoiseWords[] = {"joint", "jnt", "bone", "bn", "def", "deform", "mixamorig", "bip", "biped", "character", "skel", "sk", "b"};
+// "bend": DAZ Genesis 3 and 8 split a limb bone into lShldrBend (the joint) and lShldrTwist (a helper).
+constexpr const char* kNoiseWords[] = {"joint", "jnt", "bone", "bn", "def", "deform", "mixamorig", "bip", "biped", "character", "skel", "sk", "b", "bend"};
+// A torso part split in two (DAZ: abdomenLower, chestUpper, neckLower): the part itself.
+constexpr const char* kTorsoModifiers[] = {"lower", "upper", "mid", "middle"};
 
 bool in(const std::string& w, const auto& list) {
     for (const char* x : list)
@@ -147,6 +151,14 @@ NameInfo classify(const std::string& raw) {
         info.part = lookup(joined);
         // "LeftHip" is a hip link (CMU) or an upper leg (Kinect): decided by topology.
         if (info.part == Part::Hips && info.side != kNoSide) info.part = Part::HipLink;
+        if (info.part == Part::None) {
+            for (const char* w : kTorsoModifiers) {
+                const std::string mod = w;
+                if (joined.size() <= mod.size() || joined.compare(joined.size() - mod.size(), mod.size(), mod) != 0) continue;
+                const Part stem = lookup(joined.substr(0, joined.size() - mod.size()));
+                if (stem == Part::Spine || stem == Part::Neck || stem == Part::Head) info.part = stem;
+            }
+        }
         if (info.part == Part::None) {
             // Compound names ending in a known part ("HandIndex" caught above; "LeftFootToe"...).
             for (const auto& s : kSynonyms) {
@@ -294,6 +306,8 @@ std::string family(const Skeleton& sk, const Rig& rig) {
     if (has("LHipJoint") && has("RHipJoint") && has("LowerBack")) return "cmu31";
     if (has("LeftUpLeg") && has("LeftForeArm") && has("Neck1") && !has("Neck") && !has("LHipJoint")) return "cmu21";
     if (has("Hips") && has("LeftUpLeg") && has("LeftForeArm") && has("Spine") && has("Neck")) return "hik";
+    if (has("hip") && has("lShldrBend") && has("lThighBend") && has("abdomenLower")) return "daz";     // Genesis 3 and 8
+    if (has("hip") && has("lShldr") && has("lThigh") && has("abdomen")) return "poser";               // Poser, DAZ Genesis 1-2
     return "";
 }
 
@@ -342,11 +356,16 @@ Result<JointMapping> map_joints(const Skeleton& sk, const MappingOverride* overr
     const Limb leg_l = find_leg(rig, kLeft), leg_r = find_leg(rig, kRight);
     const Limb arm_l = find_arm(rig, kLeft), arm_r = find_arm(rig, kRight);
 
-    // Hips: the deepest hips-like joint above both legs; else where the legs meet.
+    // Hips: the deepest hips-like joint above both legs and the head; else where they meet.
+    // (DAZ hangs the legs from a pelvis below the hip, and the spine from the hip itself.)
     int hips = -1;
-    const int legs_meet = (leg_l.upper >= 0 && leg_r.upper >= 0) ? rig.lca(leg_l.upper, leg_r.upper)
-                          : leg_l.upper >= 0 ? rig.parent(leg_l.upper)
-                          : leg_r.upper >= 0 ? rig.parent(leg_r.upper) : -1;
+    int legs_meet = (leg_l.upper >= 0 && leg_r.upper >= 0) ? rig.lca(leg_l.upper, leg_r.upper)
+                    : leg_l.upper >= 0 ? rig.parent(leg_l.upper)
+                    : leg_r.upper >= 0 ? rig.parent(leg_r.upper) : -1;
+    if (const int head_any = rig.find_below(-1, Part::Head, kNoSide); legs_meet >= 0 && head_any >= 0) {
+        const int meet = rig.lca(legs_meet, head_any);
+        if (meet >= 0) legs_meet = meet;
+    }
     for (Part want : {Part::Hips, Part::RootLike}) {
         for (int j = 0; j < rig.num(); ++j) {
             if (rig.part(j) != want || rig.side(j) != kNoSide) continue;

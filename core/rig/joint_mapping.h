@@ -22,7 +22,7 @@
 namespace fs {
 
 struct JointMapping {
-    std::string rig;                                // detected family: "bandai", "cmu31", "cmu21", "mixamo", "hik", "custom", "unknown"
+    std::string rig;                                // detected family: "bandai", "cmu31", "cmu21", "mixamo", "hik", "daz", "poser", "custom", "unknown"
     std::array<int, kCanonicalJoints> source{};     // source joint index per canonical joint, -1 if missing
     std::vector<std::string> missing;               // canonical names with no source joint
     std::vector<std::string> unmapped;              // source joint names not used (End Sites excluded)

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace fs::style {
@@ -149,6 +150,16 @@ Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content
         if (canon_of[static_cast<size_t>(j)] >= 0 && rot[static_cast<size_t>(j)].full)
             nearest_mapped(sk, canon_of, j, targets[static_cast<size_t>(j)]);
     }
+    // A toeless foot turns its stand-in toe (a fixed offset in its frame, file units) onto
+    // the generated toe, so a read-back places the toe where it was generated.
+    std::vector<Vector3d> toe_of(static_cast<size_t>(nj), Vector3d::Zero());
+    {
+        const std::array<Vector3d, 2> off = stand_in_toe_offsets(sk, generated.mapping, units);
+        for (auto [foot, s] : {std::pair{kFootL, 0}, std::pair{kFootR, 1}}) {
+            const int j = generated.mapping.source[static_cast<size_t>(foot)];
+            if (j >= 0 && rot[static_cast<size_t>(j)].full) toe_of[static_cast<size_t>(j)] = off[static_cast<size_t>(s)] / units.metres_per_unit;
+        }
+    }
 
     // At C's frame times, then back on C's own body (the inverse of to_canonical's
     // proportion normalisation, against C's own joints at that frame: frame for frame, so
@@ -210,7 +221,8 @@ Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content
             const Quaterniond base = (Wp * joint_local_rotation(jt, crow)).normalized();   // C's local on the new parent
             Quaterniond world = base;
             const std::vector<int>& tg = targets[static_cast<size_t>(j)];
-            if (!tg.empty()) {
+            const Vector3d& toe = toe_of[static_cast<size_t>(j)];
+            if (!tg.empty() || toe.norm() > kEps) {
                 // Bones in j's own frame (C's pose this frame) and their generated directions.
                 const Quaterniond Wc_inv = c_pose.rotations[static_cast<size_t>(j)].conjugate();
                 const Vector3d gj = gen(canon_of[static_cast<size_t>(j)]);
@@ -222,6 +234,14 @@ Result<Clip> export_on_rig(const CanonicalMotion& generated, const Clip& content
                     if (vd.norm() > kEps && dir.norm() > kEps) {
                         v.push_back(vd);
                         u.push_back(dir.normalized() * vd.norm());
+                    }
+                }
+                if (toe.norm() > kEps) {
+                    const int foot = canon_of[static_cast<size_t>(j)];
+                    const Vector3d dir = At * (gen(foot == kFootL ? kToesL : kToesR) - gj);
+                    if (dir.norm() > kEps) {
+                        v.push_back(toe);
+                        u.push_back(dir.normalized() * toe.norm());
                     }
                 }
                 Matrix3d R;

@@ -186,6 +186,41 @@ TEST_CASE("Rokoko-style names at 60 fps: Thigh/Shin legs, Chest is Spine4 where 
     CHECK(cm->num_frames == 60);   // 120 frames at 60 fps = 2 s
 }
 
+TEST_CASE("DAZ Genesis 8: legs under a pelvis below the hip, Bend and Twist bones, split torso parts", "[rig]") {
+    const MappedFixture f = map_fixture("daz_genesis8_twist.bvh");
+    CHECK(f.mapping.rig == "daz");
+    // The hip, not the pelvis: the spine hangs from the hip, so only it is above both.
+    check_all(f.clip.skeleton, f.mapping, {"hip", "abdomenLower", "chestUpper", "neckLower", "head",
+                                  "lCollar", "lShldrBend", "lForearmBend", "lHand",
+                                  "rCollar", "rShldrBend", "rForearmBend", "rHand",
+                                  "lThighBend", "lShin", "lFoot", "lToe", "rThighBend", "rShin", "rFoot", "rToe"});
+    for (const char* kept : {"pelvis", "lShldrTwist", "lForearmTwist", "rThighTwist", "lMetatarsals", "abdomenUpper",
+                             "chestLower", "neckUpper", "lEye", "lCarpal1", "rSmallToe1"})
+        CHECK(contains(f.mapping.unmapped, kept));
+    CHECK(f.units.up == UpAxis::Y);
+    CHECK(f.units.metres_per_unit == Approx(0.01));
+    auto cm = to_canonical(f.clip);
+    REQUIRE(cm.ok());
+    // Upright: the head above the hips above the feet, every frame.
+    for (int t = 0; t < cm->num_frames; ++t) {
+        CHECK(cm->at(t, kHead).y() > cm->at(t, kHips).y() + 0.4);
+        CHECK(cm->at(t, kHips).y() > cm->at(t, kFootL).y() + 0.6);
+    }
+}
+
+TEST_CASE("Poser / DAZ Genesis 1-2 names: lShldr is the upper arm, lButtock a hip link, no toes", "[rig]") {
+    const Clip clip = rigtest::load(rigtest::fixture("poser_classic_zxy.bvh"));
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(m->rig == "poser");
+    CHECK(m->usable());
+    check_all(clip.skeleton, *m, {"hip", "abdomen", "chest", "neck", "head",
+                                  "lCollar", "lShldr", "lForeArm", "lHand", "rCollar", "rShldr", "rForeArm", "rHand",
+                                  "lThigh", "lShin", "lFoot", "", "rThigh", "rShin", "rFoot", ""});
+    CHECK(m->synthesized == std::vector<std::string>{"Toes_L", "Toes_R"});
+    CHECK(m->unmapped == std::vector<std::string>{"lButtock", "rButtock"});
+}
+
 TEST_CASE("One spine joint, no clavicles, no toes (Kinect names): stand-ins synthesized", "[rig]") {
     const Clip clip = rigtest::load(rigtest::fixture("kinect_one_spine.bvh"));
     auto m = map_joints(clip.skeleton);

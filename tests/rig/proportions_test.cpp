@@ -174,9 +174,7 @@ double denormalise_error_m(const Clip& clip) {
 }  // namespace
 
 TEST_CASE("denormalising a normalised clip gives its source body back on every fixture rig", "[proportions]") {
-    for (const char* f : {"cmu31_120fps.bvh", "mixamo_fingers.bvh", "hik_4spine_inches_24fps.bvh", "blender_zup_metres_60fps.bvh",
-                          "kinect_one_spine.bvh", "ue4_mannequin_cm.bvh", "max_biped_spaces_inches.bvh",
-                          "rokoko_4spine_60fps.bvh"}) {
+    for (const char* f : rigtest::kFixtureRigs) {
         const double err = denormalise_error_m(rigtest::load(rigtest::fixture(f)));
         std::printf("denormalise round trip %-30s max %.3g m\n", f, err);
         INFO(f);

@@ -175,9 +175,7 @@ void round_trip(const std::string& path, const char* label) {
 }  // namespace
 
 TEST_CASE("rig export: round trips reproduce the content on every fixture rig", "[style][rig_export]") {
-    for (const char* f : {"cmu31_120fps.bvh", "mixamo_fingers.bvh", "hik_4spine_inches_24fps.bvh", "blender_zup_metres_60fps.bvh",
-                          "kinect_one_spine.bvh", "ue4_mannequin_cm.bvh", "max_biped_spaces_inches.bvh",
-                          "rokoko_4spine_60fps.bvh"})
+    for (const char* f : rigtest::kFixtureRigs)
         round_trip(rigtest::fixture(f), f);
 }
 
@@ -369,7 +367,8 @@ TEST_CASE("rig export: the transfer export keeps the feet above C's floor on C's
     REQUIRE(loaded.ok());
     const CanonicalMotion style = canonical(load(rigtest::sample_clip("dataset-2_walk_elderly_001.bvh")));
     std::vector<std::string> rigs = {rigtest::fixture("cmu31_120fps.bvh"), rigtest::fixture("mixamo_fingers.bvh"),
-                                     rigtest::fixture("hik_4spine_inches_24fps.bvh"), rigtest::fixture("kinect_one_spine.bvh")};
+                                     rigtest::fixture("hik_4spine_inches_24fps.bvh"), rigtest::fixture("kinect_one_spine.bvh"),
+                                     rigtest::fixture("daz_genesis8_twist.bvh")};
     if (std::filesystem::is_directory(cmu21_dir())) rigs.push_back(cmu21_dir() + "/walk.bvh");
     for (const auto& path : rigs) {
         INFO(path);
@@ -474,6 +473,22 @@ TEST_CASE("rig export: a walk written on a rig with its shoulders on the chest (
     for (int j : {fs::kFootL, fs::kToesR}) CHECK(mean_pose_change(back, walk, j) < 0.0005);
 }
 
+TEST_CASE("rig export: a walk written on toeless rigs reads back with its toes where they were", "[style][rig_export]") {
+    // A toeless foot carries its stand-in toe at an offset fixed by the rig's rest pose; the
+    // export turns the foot to put it on the walk's toe. When the offset was set at each
+    // clip's frame 0 instead, the read-back toes were 29-35 mm off and the hips 2 cm low.
+    const CanonicalMotion walk = canonical(load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh")));
+    for (const char* rig : {"poser_classic_zxy.bvh", "kinect_one_spine.bvh"}) {
+        INFO(rig);
+        const CanonicalMotion back = walk_through_rig(walk, rigtest::fixture(rig));
+        REQUIRE(back.mapping.synthesized.size() >= 2);   // Toes_L, Toes_R at least
+        for (int j : {fs::kFootL, fs::kFootR, fs::kToesL, fs::kToesR}) CHECK(mean_pose_change(back, walk, j) < 0.001);
+        double dy = 0;
+        for (int f = 0; f < std::min(back.num_frames, walk.num_frames); ++f) dy += back.at(f, fs::kHips).y() - walk.at(f, fs::kHips).y();
+        CHECK(std::abs(dy / std::min(back.num_frames, walk.num_frames)) < 0.002);
+    }
+}
+
 // Issue 9's question "is the rig path or the motion out of distribution?" (hidden:
 // `test_style "[measure]"`): a Bandai walk, written on each foreign rig by export_on_rig and
 // read back through to_canonical, scored by the shipped model against the same walk scored
@@ -485,7 +500,8 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
     const CanonicalMotion walk = canonical(load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh")));
     std::vector<std::string> rigs = {rigtest::fixture("cmu31_120fps.bvh"), rigtest::fixture("mixamo_fingers.bvh"),
                                      rigtest::fixture("hik_4spine_inches_24fps.bvh"), rigtest::fixture("blender_zup_metres_60fps.bvh"),
-                                     rigtest::fixture("kinect_one_spine.bvh")};
+                                     rigtest::fixture("kinect_one_spine.bvh"), rigtest::fixture("daz_genesis8_twist.bvh"),
+                                     rigtest::fixture("poser_classic_zxy.bvh")};
     if (std::filesystem::is_directory(cmu21_dir())) rigs.push_back(cmu21_dir() + "/walk.bvh");
     // How much millimetres cost: the same walk with Gaussian noise of sigma mm on every
     // joint's position, scored directly.

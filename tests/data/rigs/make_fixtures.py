@@ -255,6 +255,45 @@ def rokoko():
     return J("Hips", [0, 0, 0], legs + [spine])
 
 
+def daz_genesis8():
+    # DAZ Genesis 8: the hip is the root, the legs hang from a pelvis below it and the spine
+    # from the hip itself; limbs split into Bend and Twist bones (lShldrBend -> lShldrTwist
+    # -> lForearmBend -> lForearmTwist -> lHand, lThighBend -> lThighTwist -> lShin); lower
+    # and upper abdomen, chest and neck; eyes, a carpal and small toes as extras.
+    def arm_twist(side, p):
+        s = 1 if side == "L" else -1
+        hand = J(p + "Hand", [s * 25.0, 0, 0], [J(p + "Carpal1", [s * 4.0, 0, 1.0], kind="finger")], kind="hand" + side)
+        ftw = J(p + "ForearmTwist", [s * 13.5, 0, 0], [hand])
+        fb = J(p + "ForearmBend", [s * 13.5, 0, 0], [ftw], kind="elbow" + side)
+        stw = J(p + "ShldrTwist", [s * 12.0, 0, 0], [fb])
+        sb = J(p + "ShldrBend", [s * 12.0, 0, 0], [stw], kind="shoulder" + side)
+        return J(p + "Collar", [s * 5.0, 4.0, 0], [sb], kind="clavicle")
+
+    def leg_twist(side, p):
+        s = 1 if side == "L" else -1
+        toe = J(p + "Toe", [0, -1.0, 6.0], [J(p + "SmallToe1", [s * 2.0, 0, 3.0])], kind="toes" + side)
+        foot = J(p + "Foot", [0, -41.0, 0], [J(p + "Metatarsals", [0, -2.0, 6.0], [toe])], kind="foot" + side)
+        shin = J(p + "Shin", [0, -21.0, 0], [foot], kind="knee" + side)
+        return J(p + "ThighBend", [s * 9.0, -6.0, 0], [J(p + "ThighTwist", [0, -21.0, 0], [shin])], kind="hip" + side)
+
+    head = J("head", [0, 6.0, 0], [J("lEye", [3.0, 8.0, 8.0]), J("rEye", [-3.0, 8.0, 8.0])], kind="head")
+    neck = J("neckLower", [0, 6.0, 0], [J("neckUpper", [0, 4.0, 0], [head], kind="neck")], kind="neck")
+    chest_u = J("chestUpper", [0, 10.0, 0], [neck, arm_twist("L", "l"), arm_twist("R", "r")], kind="spine")
+    spine = J("abdomenLower", [0, 4.0, 0], [J("abdomenUpper", [0, 10.0, 0], [J("chestLower", [0, 10.0, 0], [chest_u], kind="spine")], kind="spine")], kind="spine")
+    return J("hip", [0, 0, 0], [J("pelvis", [0, 0, 0], [leg_twist("L", "l"), leg_twist("R", "r")]), spine])
+
+
+def poser_classic():
+    # Poser / DAZ Genesis 1-2 names, as in the widely shared "DAZ-friendly" conversions of
+    # the CMU library: hip, abdomen, chest, lCollar/lShldr/lForeArm/lHand, lButtock above
+    # lThigh/lShin/lFoot, no toes.
+    arms = [arm("L", ["lCollar", "lShldr", "lForeArm", "lHand"]), arm("R", ["rCollar", "rShldr", "rForeArm", "rHand"])]
+    spine = spine_chain(["abdomen", "chest"], 1, arms, ("neck", "head"))
+    legs = [leg("L", ["lThigh", "lShin", "lFoot", None], hip_link="lButtock"),
+            leg("R", ["rThigh", "rShin", "rFoot", None], hip_link="rButtock")]
+    return J("hip", [0, 0, 0], legs + [spine])
+
+
 if __name__ == "__main__":
     write("mixamo_fingers.bvh", mixamo(), fps=30, frames=40)
     write("cmu31_120fps.bvh", cmu31(), fps=120, frames=121, units=0.0254 / 0.45, rot_order="ZYX")
@@ -264,3 +303,5 @@ if __name__ == "__main__":
     write("ue4_mannequin_cm.bvh", ue4_mannequin(), fps=30, frames=60)
     write("max_biped_spaces_inches.bvh", max_biped(), fps=30, frames=60, units=0.0254, rot_order="ZYX")
     write("rokoko_4spine_60fps.bvh", rokoko(), fps=60, frames=120)
+    write("daz_genesis8_twist.bvh", daz_genesis8(), fps=30, frames=60, rot_order="YZX", root_order="ZXY")
+    write("poser_classic_zxy.bvh", poser_classic(), fps=30, frames=60, rot_order="ZXY", root_order="ZYX")

@@ -40,7 +40,7 @@ set_source_files_properties(train/data_parallel.cpp PROPERTIES COMPILE_OPTIONS -
 # vectorises the loop, with the same operations per element.
 set_source_files_properties(train/adam.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
-# The flow's row kernel, attention16 and GELU are compiled a second time for AVX-512 and
+# The flow's row kernel, attention16, GELU and LayerNorm are compiled a second time for AVX-512 and
 # picked at run time (core/flow/isa.h). Only these files get the flags: they include no Eigen and no std::
 # templates, so no inline code compiled with AVX-512 is shared with another object.
 include(CheckCXXCompilerFlag)
@@ -48,7 +48,7 @@ check_cxx_compiler_flag("-mavx512f -mfma" FLOWSTYLE_CXX_HAS_AVX512F)
 if(FLOWSTYLE_CXX_HAS_AVX512F)
   set_source_files_properties(flow/packed_linear_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
   # (its transpose's shuffles: GCC 12's false positive, as for the blocked GEMM below)
-  set_source_files_properties(flow/attention16_avx512.cpp flow/gelu_avx512.cpp PROPERTIES COMPILE_OPTIONS
+  set_source_files_properties(flow/attention16_avx512.cpp flow/gelu_avx512.cpp flow/layernorm_avx512.cpp PROPERTIES COMPILE_OPTIONS
     "-mavx512f;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")
 endif()
 # The bf16 matrix-vector kernel (core/flow/bf16_kernels.h), under the same rule: only this

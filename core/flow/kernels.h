@@ -15,6 +15,7 @@
 #include "core/flow/gelu_kernels.h"
 #include "core/flow/gemm.h"
 #include "core/flow/isa.h"
+#include "core/flow/layernorm_kernels.h"
 #include "core/flow/packed_linear.h"
 
 #include <Eigen/Core>
@@ -156,8 +157,15 @@ void layernorm_forward_rows(T* y, Index ldy, T* mean, T* rstd, const T* x, Index
         rstd[i] = r;
     }
 }
+// float rows of 64 run on AVX-512 (layernorm_kernels.h) where kernel_isa() chose it.
+inline bool layernorm_avx512() {
+    static const bool ok = kernel_isa() == Isa::Avx512 && detail::layernorm_avx512_built();
+    return ok;
+}
 template <class T>
 void layernorm_forward(T* y, Index ldy, T* mean, T* rstd, const T* x, Index ldx, const T* w, const T* b, Index N, Index C) {
+    if constexpr (std::is_same_v<T, float>)
+        if (C == 64 && layernorm_avx512()) return detail::layernorm64_forward_avx512(y, ldy, mean, rstd, x, ldx, w, b, N);
     if (C == 64) layernorm_forward_rows<T, 64>(y, ldy, mean, rstd, x, ldx, w, b, N, C);
     else layernorm_forward_rows<T, Eigen::Dynamic>(y, ldy, mean, rstd, x, ldx, w, b, N, C);
 }
@@ -182,6 +190,9 @@ void layernorm_backward_rows(T* dx, Index lddx, T* dw, T* db, const T* dy, Index
 template <class T>
 void layernorm_backward(T* dx, Index lddx, T* dw, T* db, const T* dy, Index lddy, const T* x, Index ldx,
                         const T* mean, const T* rstd, const T* w, Index N, Index C) {
+    if constexpr (std::is_same_v<T, float>)
+        if (C == 64 && layernorm_avx512())
+            return detail::layernorm64_backward_avx512(dx, lddx, dw, db, dy, lddy, x, ldx, mean, rstd, w, N);
     if (C == 64) layernorm_backward_rows<T, 64>(dx, lddx, dw, db, dy, lddy, x, ldx, mean, rstd, w, N, C);
     else layernorm_backward_rows<T, Eigen::Dynamic>(dx, lddx, dw, db, dy, lddy, x, ldx, mean, rstd, w, N, C);
 }

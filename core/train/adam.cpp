@@ -45,9 +45,10 @@ inline float clip(float x, float c) {
     const float lo = x < -c ? -c : x;
     return c < lo ? c : lo;
 }
-// The sum of squares of n grads, after clipping each into [-c, c] in place when Clip. Eight partial sums, added as a tree at the end, so that GCC
-// vectorises the loop; one running sum was a chain of dependent double additions, four
-// cycles an element. Each square is exact in double; only the order of the sum is fixed here.
+// The sum of squares of n grads, after clipping each into [-c, c] in place when Clip.
+// Eight partial sums, added as a tree at the end, so that GCC vectorises the loop; one
+// running sum was a chain of dependent double additions, four cycles an element. Each
+// square is exact in double; only the order of the sum is fixed here.
 template <bool Clip>
 double clip_and_square_block(float* __restrict g, size_t n, float c) {
     double acc[8] = {};

@@ -14,11 +14,14 @@
 //     the rotation best aligning all of them (Kabsch). A bone is the vector from the joint
 //     to its nearest mapped descendant in C's pose at that frame, so unmapped joints in
 //     between (CMU's LHipJoint, Mixamo's Spine1) keep their own motion.
-//   - Mapped joints with no mapped descendant (head, hands, a foot without toes), mapped
-//     joints with fewer than three rotation axes, and every unmapped joint (fingers, props,
-//     Bandai's joint_Root) keep C's own channel values frame for frame, but for the
-//     position channels that move the hips (below). Stand-in canonical
-//     joints (JointMapping::synthesized) are not on C's rig and drive nothing.
+//   - A foot without toes turns its stand-in toe (stand_in_toe_offsets, a fixed offset in
+//     the foot's frame, core/rig/canonical_motion.h) onto the generated toe, the minimal
+//     swing on top of C's rotation, so that a read-back places the toe where it was made.
+//   - Mapped joints with no mapped descendant (head, hands), mapped joints with fewer than
+//     three rotation axes, and every unmapped joint (fingers, props, Bandai's joint_Root)
+//     keep C's own channel values frame for frame, but for the position channels that
+//     move the hips (below). The other stand-in canonical joints
+//     (JointMapping::synthesized) are not on C's rig and drive nothing.
 //   - Body: a generated motion on the model's body (proportions_applied, as every motion
 //     from a foreign C is) first goes back onto C's own body, frame for frame at C's frame
 //     times, by denormalise_proportions (core/rig/proportions.h) against C's own joints:

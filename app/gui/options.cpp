@@ -29,8 +29,8 @@ CLI::Validator window_size(Options& o) {
 
 // The editor's options, declared once: parsing, --help and every usage error come from here.
 void declare(CLI::App& app, Options& o) {
-    app.add_option("--style", o.style_path, "style clip to open (default: the sample clip in assets/clips)")->type_name("FILE.bvh");
-    app.add_option("--content", o.content_path, "content clip to open (default: the sample clip in assets/clips)")->type_name("FILE.bvh");
+    app.add_option("--style", o.style_path, "style clip to open (with neither --style nor --content: an elderly walk of assets/clips)")->type_name("FILE.bvh");
+    app.add_option("--content", o.content_path, "content clip to open (with neither: a normal walk of assets/clips)")->type_name("FILE.bvh");
     auto* shot = app.add_option("--screenshot", o.screenshot_path,
                                 "after loading, run --frames frames, save the window as this PNG and exit")->type_name("OUT.png");
     app.add_option("--frames", o.frames, "frames a screenshot run draws first")->type_name("N")->check(cli::integer_in(1, 1000000))->capture_default_str();

@@ -231,14 +231,14 @@ struct BasicFlowModel<T>::Impl {
     // 1's, ...), then each step's reduced dense dW into its LU parameters' gradients. Both
     // are split over the pool, by ranges of the flat layout and by steps; neither split
     // changes any element's order of sums, so the bits do not depend on it.
-    void reduce_grads(int64_t units) {
-        const int P = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(threads(), units)));
-        for_ranges(pool, ps.total, [&](int64_t b, int64_t e) {
+    void reduce_grads(const BasicWindowBatch<T>& b) {
+        const int P = chunk_count(b);
+        for_ranges(pool, ps.total, [&](int64_t r0, int64_t r1) {
             for (size_t pi = 0; pi < ps.list.size(); ++pi) {
                 const int64_t off = ps.offset[pi];
                 if (off < 0) continue;
                 T* g = ps.list[pi].grad.data();
-                const int64_t lo = std::max(b, off), hi = std::min(e, off + static_cast<int64_t>(ps.list[pi].grad.size()));
+                const int64_t lo = std::max(r0, off), hi = std::min(r1, off + static_cast<int64_t>(ps.list[pi].grad.size()));
                 for (int ci = 0; ci < P; ++ci) {
                     const T* src = chunks[static_cast<size_t>(ci)].grad.data();
                     for (int64_t j = lo; j < hi; ++j) g[j - off] += src[j];
@@ -369,10 +369,14 @@ struct BasicFlowModel<T>::Impl {
         const int64_t Tn = b.frames - tau();
         return causal() ? std::make_pair(u0 * Tn, u1 * Tn) : std::make_pair(u0, u1);
     }
+    // The chunks a batch is cut into: one per thread, never more than its units.
+    int chunk_count(const BasicWindowBatch<T>& b) const {
+        return static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(threads(), units(b))));
+    }
     template <class F>
     void for_chunks(const BasicWindowBatch<T>& b, F&& fn) const {
         const int64_t U = units(b);
-        const int P = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(threads(), U)));
+        const int P = chunk_count(b);
         if (chunks.size() < static_cast<size_t>(P)) chunks.resize(static_cast<size_t>(P));
         auto body = [&](int ci) {
             auto [u0, u1] = ThreadPool::chunk(U, P, ci);
@@ -537,7 +541,7 @@ double BasicFlowModel<T>::nll(const BasicWindowBatch<T>& b, bool accumulate_grad
     });
     double total = 0;
     for (double p : part) total += p;
-    if (accumulate_grad) I.reduce_grads(I.units(b));
+    if (accumulate_grad) I.reduce_grads(b);
     return total / double(rows);
 }
 

@@ -54,6 +54,15 @@ void forward_kinematics(const Skeleton& skeleton, const double* frame_values, Wo
     }
 }
 
+std::vector<Eigen::Vector3d> rest_positions(const Skeleton& skeleton) {
+    std::vector<Eigen::Vector3d> out(skeleton.joints.size(), Eigen::Vector3d::Zero());
+    for (size_t j = 0; j < skeleton.joints.size(); ++j) {   // parents come first
+        const int p = skeleton.joints[j].parent;
+        out[j] = (p >= 0 ? out[static_cast<size_t>(p)] : Eigen::Vector3d::Zero()) + skeleton.joints[j].offset;
+    }
+    return out;
+}
+
 std::vector<Eigen::Vector3d> forward_kinematics_positions(const Skeleton& skeleton, const Motion& motion) {
     const size_t nj = skeleton.joints.size();
     std::vector<Eigen::Vector3d> out(static_cast<size_t>(motion.num_frames) * nj);

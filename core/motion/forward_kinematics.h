@@ -25,6 +25,10 @@ Eigen::Quaterniond joint_local_rotation(const Joint& joint, const double* frame_
 // One frame. `frame_values` points at num_channels values.
 void forward_kinematics(const Skeleton& skeleton, const double* frame_values, WorldPose& out);
 
+// The rest pose: each joint's world position from the OFFSETs alone (no rotation, position
+// channels at the offsets they replace), file units and axes, End Sites included.
+std::vector<Eigen::Vector3d> rest_positions(const Skeleton& skeleton);
+
 // Every frame: positions row-major (num_frames x num_joints), End Sites included.
 std::vector<Eigen::Vector3d> forward_kinematics_positions(const Skeleton& skeleton, const Motion& motion);
 

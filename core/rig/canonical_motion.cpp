@@ -34,12 +34,7 @@ std::array<Eigen::Vector3d, 2> stand_in_toe_offsets(const Skeleton& sk, const Jo
     std::array<Eigen::Vector3d, 2> out = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     const auto src = [&](int c) { return m.source[static_cast<size_t>(c)]; };
     if (src(kToesL) >= 0 && src(kToesR) >= 0) return out;
-    // Rest pose: OFFSETs alone (joints precede their children), in metres, Y up.
-    std::vector<Eigen::Vector3d> rest(sk.joints.size(), Eigen::Vector3d::Zero());
-    for (size_t j = 0; j < sk.joints.size(); ++j) {
-        const int p = sk.joints[j].parent;
-        rest[j] = (p >= 0 ? rest[static_cast<size_t>(p)] : Eigen::Vector3d::Zero()) + sk.joints[j].offset;
-    }
+    const std::vector<Eigen::Vector3d> rest = rest_positions(sk);   // metres, Y up below
     const auto at = [&](int c) { return units.to_metres_y_up(rest[static_cast<size_t>(src(c))]); };
     for (const int c : {kUpperLegL, kUpperLegR, kLowerLegL, kLowerLegR, kFootL, kFootR})
         if (src(c) < 0) return out;   // callers need a usable mapping (the legs are required)

@@ -14,6 +14,7 @@
 #include "core/rig/joint_mapping.h"
 
 #include "core/common/atomic_file.h"
+#include "core/motion/forward_kinematics.h"
 
 #include <nlohmann/json.hpp>
 
@@ -180,21 +181,15 @@ struct Rig {
     std::vector<int> depth;
     std::vector<Eigen::Vector3d> rest;   // rest world positions from offsets only
 
-    explicit Rig(const Skeleton& s) : sk(s) {
+    explicit Rig(const Skeleton& s) : sk(s), rest(rest_positions(s)) {
         const size_t n = sk.joints.size();
         info.resize(n);
         depth.assign(n, 0);
-        rest.assign(n, Eigen::Vector3d::Zero());
         for (size_t i = 0; i < n; ++i) {
             const Joint& j = sk.joints[i];
             info[i] = classify(j.name);
             if (j.is_end_site) info[i].part = Part::End;
-            if (j.parent >= 0) {
-                depth[i] = depth[static_cast<size_t>(j.parent)] + 1;
-                rest[i] = rest[static_cast<size_t>(j.parent)] + j.offset;
-            } else {
-                rest[i] = j.offset;
-            }
+            if (j.parent >= 0) depth[i] = depth[static_cast<size_t>(j.parent)] + 1;
         }
     }
     int parent(int j) const { return sk.joints[static_cast<size_t>(j)].parent; }

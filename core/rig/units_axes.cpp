@@ -86,16 +86,7 @@ UnitsAxes detect_units_axes(const Skeleton& sk, const Motion& motion, const Join
             forward_kinematics(sk, motion.frame(f), pose);
             poses.push_back(pose.positions);
         }
-        if (poses.empty()) {
-            std::vector<double> zeros(static_cast<size_t>(sk.num_channels), 0.0);
-            std::vector<double> rest = zeros;
-            // Position channels at rest hold the offsets they replace.
-            for (const auto& j : sk.joints)
-                for (size_t k = 0; k < j.channels.size(); ++k)
-                    if (is_position(j.channels[k])) rest[static_cast<size_t>(j.first_channel) + k] = j.offset[channel_axis(j.channels[k])];
-            forward_kinematics(sk, rest.data(), pose);
-            poses.push_back(pose.positions);
-        }
+        if (poses.empty()) poses.push_back(rest_positions(sk));
     }
 
     // Up: average unit direction feet -> head (or hips -> top of the spine).

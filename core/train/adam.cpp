@@ -51,20 +51,17 @@ inline float clip(float x, float c) {
 // square is exact in double; only the order of the sum is fixed here.
 template <bool Clip>
 double clip_and_square_block(float* __restrict g, size_t n, float c) {
+    const auto square = [&](size_t i) {
+        float x = g[i];
+        if constexpr (Clip) g[i] = x = clip(x, c);
+        return static_cast<double>(x) * x;
+    };
     double acc[8] = {};
     size_t k = 0;
     for (; k + 8 <= n; k += 8)
-        for (size_t l = 0; l < 8; ++l) {
-            float x = g[k + l];
-            if constexpr (Clip) g[k + l] = x = clip(x, c);
-            acc[l] += static_cast<double>(x) * x;
-        }
+        for (size_t l = 0; l < 8; ++l) acc[l] += square(k + l);
     double s = ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
-    for (; k < n; ++k) {
-        float x = g[k];
-        if constexpr (Clip) g[k] = x = clip(x, c);
-        s += static_cast<double>(x) * x;
-    }
+    for (; k < n; ++k) s += square(k);
     return s;
 }
 // Each block's sum of squared grads, after clipping them into [-c, c] in place when c > 0.
@@ -107,11 +104,13 @@ void Adam::step(double lr, ThreadPool* pool) {
     const double bc2 = 1.0 - std::pow(opt_.beta2, static_cast<double>(t_));
     // Coefficients rounded to float from double (as torch does with its scalar
     // arguments), not computed in float: 1.0f - 0.999f is 5e-5 off.
-    const float b1 = static_cast<float>(opt_.beta1), b2 = static_cast<float>(opt_.beta2);
-    const float c1 = static_cast<float>(1.0 - opt_.beta1), c2 = static_cast<float>(1.0 - opt_.beta2);
-    const float step_size = static_cast<float>(lr / bc1);
-    const float sqrt_bc2 = static_cast<float>(std::sqrt(bc2));
-    const Coefficients k{b1, b2, c1, c2, step_size, sqrt_bc2, static_cast<float>(opt_.eps)};
+    const Coefficients k{.b1 = static_cast<float>(opt_.beta1),
+                         .b2 = static_cast<float>(opt_.beta2),
+                         .c1 = static_cast<float>(1.0 - opt_.beta1),
+                         .c2 = static_cast<float>(1.0 - opt_.beta2),
+                         .step_size = static_cast<float>(lr / bc1),
+                         .sqrt_bc2 = static_cast<float>(std::sqrt(bc2)),
+                         .eps = static_cast<float>(opt_.eps)};
     for_blocks(blocks_of(params_), pool, [&](size_t, const Block& b) {
         flow::Parameter& p = *params_[b.param];
         update(m[b.param].data() + b.begin, v[b.param].data() + b.begin, p.grad.data() + b.begin,

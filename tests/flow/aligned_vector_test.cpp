@@ -10,7 +10,8 @@ using fs::flow::AlignedVector;
 
 TEST_CASE("AlignedVector aligns large buffers to 2 MiB and small ones to 64 bytes", "[flow][huge_pages]") {
     AlignedVector<float> big(size_t(3) << 20, 1.5f);   // 12 MiB
-    CHECK(reinterpret_cast<uintptr_t>(big.data()) % (size_t(2) << 20) == 0);
+    constexpr size_t kHuge = fs::flow::HugePageAllocator<float>::kHuge;   // 2 MiB
+    CHECK(reinterpret_cast<uintptr_t>(big.data()) % kHuge == 0);
     CHECK(big.front() == 1.5f);
     CHECK(big.back() == 1.5f);
     AlignedVector<uint16_t> small(100, 7);
@@ -19,7 +20,7 @@ TEST_CASE("AlignedVector aligns large buffers to 2 MiB and small ones to 64 byte
     AlignedVector<float> grown;
     for (int i = 0; i < 1 << 20; ++i) grown.push_back(float(i));   // reallocations cross the 2 MiB size
     CHECK(grown[123456] == 123456.0f);
-    CHECK(reinterpret_cast<uintptr_t>(grown.data()) % (size_t(2) << 20) == 0);
+    CHECK(reinterpret_cast<uintptr_t>(grown.data()) % kHuge == 0);
     // a zero-size request still gets a pointer that free() takes
     fs::flow::HugePageAllocator<float> alloc;
     float* p = alloc.allocate(0);

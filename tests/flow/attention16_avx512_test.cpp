@@ -3,8 +3,8 @@
 // the compact conditioner's interleaved Q|K|V strides, and both backward modes (add, set);
 // and the forward pass's two layouts (queries one at a time, queries in lanes) bit for bit.
 #include "core/flow/attention16_kernels.h"
-#include "core/flow/isa.h"
 #include "core/flow/kernels.h"
+#include "flow/avx512_test_util.h"
 #include "flow/flow_test_util.h"
 
 #include <catch2/catch.hpp>
@@ -30,10 +30,7 @@ double max_diff(const std::vector<float>& a, const std::vector<double>& b) {
 }  // namespace
 
 TEST_CASE("attention16 on AVX-512 equals the template in double", "[flow][kernels]") {
-    if (!detail::attention16_avx512_built() || !fs::flow::avx512_available()) {
-        WARN("AVX-512 attention16 not built or not supported here: skipped");
-        return;
-    }
+    if (!avx512_kernel_runs(detail::attention16_avx512_built(), "attention16")) return;
     std::mt19937_64 g(11);
     const int S = 3, H = 4, d = 16 * H, ld = 3 * d;   // one Q|K|V buffer per token, as compact's
     for (int Tk : {1, 2, 5, 11, 16})
@@ -74,10 +71,7 @@ TEST_CASE("attention16 on AVX-512 equals the template in double", "[flow][kernel
 }
 
 TEST_CASE("attention16's probabilities sum to one and ignore keys past Tk", "[flow][kernels]") {
-    if (!detail::attention16_avx512_built() || !fs::flow::avx512_available()) {
-        WARN("AVX-512 attention16 not built or not supported here: skipped");
-        return;
-    }
+    if (!avx512_kernel_runs(detail::attention16_avx512_built(), "attention16")) return;
     // Large scores (up to 80 after scaling) test the exponential's range; NaN keys past Tk
     // must not leak into the probabilities.
     std::mt19937_64 g(3);
@@ -102,10 +96,7 @@ TEST_CASE("attention16's probabilities sum to one and ignore keys past Tk", "[fl
 }
 
 TEST_CASE("attention16's queries in lanes give the bits of one query at a time", "[flow][kernels]") {
-    if (!detail::attention16_avx512_built() || !fs::flow::avx512_available()) {
-        WARN("AVX-512 attention16 not built or not supported here: skipped");
-        return;
-    }
+    if (!avx512_kernel_runs(detail::attention16_avx512_built(), "attention16")) return;
     // Batch-1 synthesis splits a layer's 11 token rows over threads (6 + 5, 3 + 3 + 3 + 2):
     // a row's output must not depend on which rows it ran with.
     std::mt19937_64 g(5);

@@ -2,8 +2,8 @@
 // gradcheck_test.cpp): lengths with and without a tail, values far out on both sides, and
 // both backward modes (add, set).
 #include "core/flow/gelu_kernels.h"
-#include "core/flow/isa.h"
 #include "core/flow/kernels.h"
+#include "flow/avx512_test_util.h"
 
 #include <catch2/catch.hpp>
 
@@ -15,10 +15,7 @@ namespace kernels = fs::flow::kernels;
 namespace detail = fs::flow::detail;
 
 TEST_CASE("GELU on AVX-512 equals the template in double", "[flow][kernels]") {
-    if (!detail::gelu_avx512_built() || !fs::flow::avx512_available()) {
-        WARN("AVX-512 GELU not built or not supported here: skipped");
-        return;
-    }
+    if (!avx512_kernel_runs(detail::gelu_avx512_built(), "GELU")) return;
     std::mt19937_64 g(2);
     std::normal_distribution<float> nd(0, 3);
     for (int n : {1, 15, 16, 17, 200}) {

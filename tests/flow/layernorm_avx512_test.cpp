@@ -1,9 +1,9 @@
 // LayerNorm of 64 channels on AVX-512 against the template in double (kernels.h, itself
 // gradient-checked in gradcheck_test.cpp): row strides wider than the row, large offsets
 // and scales, dx added to, dw and db accumulated over rows or left alone when null.
-#include "core/flow/isa.h"
 #include "core/flow/kernels.h"
 #include "core/flow/layernorm_kernels.h"
+#include "flow/avx512_test_util.h"
 
 #include <catch2/catch.hpp>
 
@@ -15,10 +15,7 @@ namespace kernels = fs::flow::kernels;
 namespace detail = fs::flow::detail;
 
 TEST_CASE("LayerNorm of 64 channels on AVX-512 equals the template in double", "[flow][kernels]") {
-    if (!detail::layernorm_avx512_built() || !fs::flow::avx512_available()) {
-        WARN("AVX-512 LayerNorm not built or not supported here: skipped");
-        return;
-    }
+    if (!avx512_kernel_runs(detail::layernorm_avx512_built(), "LayerNorm")) return;
     constexpr int C = 64;
     std::mt19937_64 g(3);
     std::normal_distribution<float> nd(0, 1);

@@ -9,6 +9,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <iterator>
+#include <vector>
 
 namespace {
 
@@ -148,4 +150,23 @@ TEST_CASE("fk: several roots are independent", "[motion][fk]") {
     check_vec(pose.positions[1], {1, 3, 3});
     check_vec(pose.positions[2], {5, 0, 0});
     check_vec(pose.rotations[2] * Eigen::Vector3d(0, 1, 0), {0, std::sqrt(0.5), std::sqrt(0.5)});
+}
+
+TEST_CASE("fk: the rest pose is the sum of the OFFSETs, whatever the frames hold", "[motion][fk]") {
+    // Two roots, a branch and an End Site; frame 0 rotates and moves everything, which the
+    // rest pose ignores.
+    fs::Clip c = parse(
+        "HIERARCHY\nROOT Root\n{\nOFFSET 1 2 3\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+        "JOINT A\n{\nOFFSET 0 10 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 0 0 5\n}\n}\n"
+        "JOINT B\n{\nOFFSET 4 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 1 1 1\n}\n}\n}\n"
+        "ROOT Other\n{\nOFFSET -7 0 0\nCHANNELS 3 Xposition Yposition Zposition\nEnd Site\n{\nOFFSET 0 -1 0\n}\n}\n"
+        "MOTION\nFrames: 1\nFrame Time: 0.1\n50 60 70 30 40 50 10 20 30 40 50 60 9 9 9\n");
+    const std::vector<Eigen::Vector3d> rest = fs::rest_positions(c.skeleton);
+    REQUIRE(rest.size() == c.skeleton.joints.size());
+    const Eigen::Vector3d want[] = {{1, 2, 3}, {1, 12, 3}, {1, 12, 8}, {5, 2, 3}, {6, 3, 4}, {-7, 0, 0}, {-7, -1, 0}};
+    REQUIRE(rest.size() == std::size(want));
+    for (size_t j = 0; j < rest.size(); ++j) {
+        INFO(c.skeleton.joints[j].name);
+        check_vec(rest[j], want[j]);
+    }
 }

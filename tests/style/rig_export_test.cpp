@@ -498,10 +498,8 @@ TEST_CASE("rig export: a Bandai walk on foreign rigs scores like itself", "[.][m
     auto loaded = fs::flow::load_model(model_path);
     REQUIRE(loaded.ok());
     const CanonicalMotion walk = canonical(load(rigtest::sample_clip("dataset-2_walk_normal_001.bvh")));
-    std::vector<std::string> rigs = {rigtest::fixture("cmu31_120fps.bvh"), rigtest::fixture("mixamo_fingers.bvh"),
-                                     rigtest::fixture("hik_4spine_inches_24fps.bvh"), rigtest::fixture("blender_zup_metres_60fps.bvh"),
-                                     rigtest::fixture("kinect_one_spine.bvh"), rigtest::fixture("daz_genesis8_twist.bvh"),
-                                     rigtest::fixture("poser_classic_zxy.bvh")};
+    std::vector<std::string> rigs;
+    for (const char* f : rigtest::kFixtureRigs) rigs.push_back(rigtest::fixture(f));
     if (std::filesystem::is_directory(cmu21_dir())) rigs.push_back(cmu21_dir() + "/walk.bvh");
     // How much millimetres cost: the same walk with Gaussian noise of sigma mm on every
     // joint's position, scored directly.

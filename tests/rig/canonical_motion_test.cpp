@@ -79,3 +79,30 @@ TEST_CASE("stand-in shoulders sit where a Bandai walk's clavicles put them", "[r
     CHECK(mean_mm < 10);
     CHECK(mean_mm < 0.5 * line_mm);
 }
+
+TEST_CASE("a stand-in spine bows as a Bandai walk's does", "[rig][stand-in]") {
+    // The walk read with its Spine, and again as a rig with one spine bone (Kinect's).
+    const Clip clip = rigtest::load(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/clips/dataset-2_walk_normal_001.bvh");
+    auto full = to_source_body(clip);
+    REQUIRE(full.ok());
+    JointMapping without = full->mapping;
+    without.source[kSpine] = -1;
+    const auto p = source_joint_positions(clip.skeleton, clip.motion, without, full->units);
+    double mean_mm = 0, worst_mm = 0, line_mm = 0;
+    for (int f = 0; f < full->num_frames; ++f) {
+        const double mm = 1000 * (p[static_cast<size_t>(f) * kCanonicalJoints + kSpine] - full->at(f, kSpine)).norm();
+        mean_mm += mm;
+        worst_mm = std::max(worst_mm, mm);
+        const Eigen::Vector3d hips = full->at(f, kHips), chest = full->at(f, kChest);
+        line_mm += 1000 * (hips + 0.33 / 0.52 * (chest - hips) - full->at(f, kSpine)).norm();   // straight up the line
+        for (int j = 0; j < kCanonicalJoints; ++j)   // nothing else moves
+            if (j != kSpine) REQUIRE(p[static_cast<size_t>(f) * kCanonicalJoints + j] == full->at(f, j));
+    }
+    mean_mm /= full->num_frames;
+    line_mm /= full->num_frames;
+    std::printf("stand-in spine on a Bandai walk: %.2f mm from its own on average, %.2f worst (on the line Hips -> Chest: %.2f mm)\n",
+                mean_mm, worst_mm, line_mm);
+    CHECK(mean_mm < 0.6);
+    CHECK(worst_mm < 2);
+    CHECK(mean_mm < 0.3 * line_mm);
+}

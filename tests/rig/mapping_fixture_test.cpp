@@ -246,9 +246,12 @@ TEST_CASE("One spine joint, no clavicles, no toes (Kinect names): stand-ins synt
     auto cm = to_source_body(clip);
     REQUIRE(cm.ok());
     for (int f = 0; f < cm->num_frames; ++f) {
-        // Spine between hips and chest; shoulders between chest and upper arms.
+        // Spine between hips and chest, near the line (it bows away from the neck's lean:
+        // canonical_motion_test.cpp); shoulders between chest and upper arms.
         const Eigen::Vector3d hips = cm->at(f, kHips), chest = cm->at(f, kChest), spine = cm->at(f, kSpine);
-        CHECK((spine - hips).norm() + (chest - spine).norm() == Approx((chest - hips).norm()).epsilon(1e-9));
+        const Eigen::Vector3d up = (chest - hips).normalized();
+        CHECK((spine - hips).dot(up) == Approx(0.6366 * (chest - hips).norm()).epsilon(1e-9));
+        CHECK(((spine - hips) - (spine - hips).dot(up) * up).norm() < 0.05 * (chest - hips).norm());
         CHECK(spine.y() > hips.y());
         CHECK(spine.y() < chest.y());
         CHECK((cm->at(f, kShoulderL) - chest).norm() < (cm->at(f, kUpperArmL) - chest).norm());

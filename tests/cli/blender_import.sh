@@ -11,10 +11,7 @@ source "$(dirname "$0")/cli_test.bash" "$@"
 MODEL="$SRC/assets/models/flowstyle.fsm"
 [ -f "$MODEL" ] || fail "no shipped model at $MODEL"
 RIGS="$SRC/tests/data/rigs"
-CONTENTS=("$SRC/assets/clips/dataset-2_walk_normal_001.bvh" "$RIGS/cmu31_120fps.bvh" "$RIGS/mixamo_fingers.bvh"
-          "$RIGS/hik_4spine_inches_24fps.bvh" "$RIGS/blender_zup_metres_60fps.bvh" "$RIGS/kinect_one_spine.bvh"
-          "$RIGS/ue4_mannequin_cm.bvh" "$RIGS/max_biped_spaces_inches.bvh" "$RIGS/rokoko_4spine_60fps.bvh"
-          "$RIGS/daz_genesis8_twist.bvh" "$RIGS/poser_classic_zxy.bvh")
+CONTENTS=("$SRC/assets/clips/dataset-2_walk_normal_001.bvh" "$RIGS"/*.bvh)   # every fixture rig
 
 BLENDER=$(command -v blender || true)
 [ -n "$BLENDER" ] || echo "blender_import: NOTICE: blender is not installed (scripts/deps --test installs it): the Blender import checks are skipped"

@@ -162,6 +162,20 @@ TEST_CASE("Unreal mannequin: a root bone above the pelvis stays unmapped, ball_l
     CHECK(f.units.metres_per_unit == Approx(0.01));
 }
 
+TEST_CASE("Unreal 5 mannequin: five spine bones, two neck bones, twist and IK helper bones stay unmapped", "[rig]") {
+    const MappedFixture f = map_fixture("ue5_manny_ik_bones.bvh");
+    check_all(f.clip.skeleton, f.mapping, {"pelvis", "spine_01", "spine_05", "neck_01", "head",
+                                  "clavicle_l", "upperarm_l", "lowerarm_l", "hand_l",
+                                  "clavicle_r", "upperarm_r", "lowerarm_r", "hand_r",
+                                  "thigh_l", "calf_l", "foot_l", "ball_l", "thigh_r", "calf_r", "foot_r", "ball_r"});
+    // ik_foot_l and ik_hand_l are named like a foot and a hand, but hang from the root.
+    for (const char* helper : {"ik_foot_root", "ik_foot_l", "ik_foot_r", "ik_hand_root", "ik_hand_gun", "ik_hand_l", "ik_hand_r",
+                               "upperarm_twist_01_l", "lowerarm_twist_02_r", "thigh_twist_01_l", "calf_twist_01_r", "neck_02"})
+        CHECK(std::find(f.mapping.unmapped.begin(), f.mapping.unmapped.end(), helper) != f.mapping.unmapped.end());
+    CHECK(f.mapping.complete());
+    CHECK(f.units.metres_per_unit == Approx(0.01));
+}
+
 TEST_CASE("3ds Max Biped: joint names with spaces, inches, Bip01 above the pelvis", "[rig]") {
     const MappedFixture f = map_fixture("max_biped_spaces_inches.bvh");
     check_all(f.clip.skeleton, f.mapping, {"Bip01 Pelvis", "Bip01 Spine", "Bip01 Spine2", "Bip01 Neck", "Bip01 Head",

@@ -294,6 +294,35 @@ def poser_classic():
     return J("hip", [0, 0, 0], legs + [spine])
 
 
+def ue5_manny():
+    # Unreal Engine 5's mannequin (Manny): root -> pelvis, five spine bones with the
+    # clavicles on spine_05, two neck bones, twist bones beside the limb bones (children of
+    # upperarm, lowerarm, thigh and calf next to the next limb bone), a finger, and the IK
+    # helper bones UE exports under the root (ik_foot_l sits near the foot, ik_hand_l near
+    # the hand): none of those may be taken for a limb.
+    def arm5(side):
+        s, x = (1, "l") if side == "L" else (-1, "r")
+        hand = J(f"hand_{x}", [s * 25.0, 0, 0], [J(f"index_01_{x}", [s * 8.0, 0, 2.0], [J(f"index_02_{x}", [s * 3.0, 0, 0], kind="finger")], kind="finger")], kind="hand" + side)
+        fore = J(f"lowerarm_{x}", [s * 27.0, 0, 0], [hand, J(f"lowerarm_twist_01_{x}", [s * 13.0, 0, 0]), J(f"lowerarm_twist_02_{x}", [s * 20.0, 0, 0])], kind="elbow" + side)
+        upper = J(f"upperarm_{x}", [s * 12.0, 0, 0], [fore, J(f"upperarm_twist_01_{x}", [s * 6.0, 0, 0]), J(f"upperarm_twist_02_{x}", [s * 12.0, 0, 0])], kind="shoulder" + side)
+        return J(f"clavicle_{x}", [s * 5.0, 14.0, 0], [upper], kind="clavicle")
+
+    def leg5(side):
+        s, x = (1, "l") if side == "L" else (-1, "r")
+        foot = J(f"foot_{x}", [0, -41.0, 0], [J(f"ball_{x}", [0, -3.0, 12.0], kind="toes" + side)], kind="foot" + side)
+        calf = J(f"calf_{x}", [0, -42.0, 0], [foot, J(f"calf_twist_01_{x}", [0, -20.0, 0])], kind="knee" + side)
+        return J(f"thigh_{x}", [s * 9.0, -6.0, 0], [calf, J(f"thigh_twist_01_{x}", [0, -20.0, 0])], kind="hip" + side)
+
+    neck = J("neck_01", [0, 6.0, 0], [J("neck_02", [0, 4.0, 0], [J("head", [0, 10.0, 0], kind="head")], kind="neck")], kind="neck")
+    node = None
+    for i in range(4, -1, -1):
+        kids = ([node] if node else [neck]) + ([arm5("L"), arm5("R")] if i == 4 else [])
+        node = J(f"spine_0{i + 1}", [0, 7.0 if i > 0 else 4.0, 0], kids, kind="spine")
+    ik_feet = J("ik_foot_root", [0, 0, 0], [J("ik_foot_l", [9.0, 10.0, 0]), J("ik_foot_r", [-9.0, 10.0, 0])])
+    ik_hands = J("ik_hand_root", [0, 0, 0], [J("ik_hand_gun", [20.0, 100.0, 20.0], [J("ik_hand_l", [10.0, 0, 0]), J("ik_hand_r", [-10.0, 0, 0])])])
+    return J("root", [0, 0, 0], [J("pelvis", [0, 0, 0], [leg5("L"), leg5("R"), node]), ik_feet, ik_hands])
+
+
 if __name__ == "__main__":
     write("mixamo_fingers.bvh", mixamo(), fps=30, frames=40)
     write("cmu31_120fps.bvh", cmu31(), fps=120, frames=121, units=0.0254 / 0.45, rot_order="ZYX")
@@ -305,3 +334,4 @@ if __name__ == "__main__":
     write("rokoko_4spine_60fps.bvh", rokoko(), fps=60, frames=120)
     write("daz_genesis8_twist.bvh", daz_genesis8(), fps=30, frames=60, rot_order="YZX", root_order="ZXY")
     write("poser_classic_zxy.bvh", poser_classic(), fps=30, frames=60, rot_order="ZXY", root_order="ZYX")
+    write("ue5_manny_ik_bones.bvh", ue5_manny(), fps=30, frames=60)

@@ -11,6 +11,8 @@
 //    when the chain just continues.
 // 3. The spine is the path from Hips to Neck (or Head): Spine is its first joint clear of
 //    the hips, Chest the joint the arms branch from (else the last one before the neck).
+//    A rig whose neck has another name has it found by place: the lowest joint between
+//    the arms' branch and the head.
 #include "core/rig/joint_mapping.h"
 
 #include "core/common/atomic_file.h"
@@ -389,10 +391,27 @@ Result<JointMapping> map_joints(const Skeleton& sk, const MappingOverride* overr
     // Spine chain: Hips -> ... -> Neck -> ... -> Head.
     const int head = below_hips(rig.find_below(hips, Part::Head, kNoSide));
     set(kHead, head);
+    // Where the arms branch (their common ancestor): the Chest if it is on the spine's path.
+    int arm_branch = -1;
+    {
+        const int al = arm_l.root_link >= 0 ? arm_l.root_link : arm_l.upper;
+        const int ar = arm_r.root_link >= 0 ? arm_r.root_link : arm_r.upper;
+        if (al >= 0 && ar >= 0) arm_branch = rig.lca(al, ar);
+        else if (al >= 0) arm_branch = rig.parent(al);
+        else if (ar >= 0) arm_branch = rig.parent(ar);
+    }
     int neck = -1;
     if (head >= 0) {
         for (int x = rig.parent(head); x >= 0 && x != hips; x = rig.parent(x))
             if (rig.part(x) == Part::Neck) neck = x;   // keeps the lowest neck joint
+        // None named so: the lowest joint between the arms' branch and the head is the neck,
+        // whatever its name says (Character Creator's CC_Base_NeckTwist01 is its only neck).
+        int below_head = -1, x = rig.parent(head);
+        for (; neck < 0 && x >= 0 && x != hips && x != arm_branch; x = rig.parent(x)) below_head = x;
+        if (neck < 0 && x == arm_branch && below_head >= 0) {
+            neck = below_head;
+            m.notes.push_back("Neck: " + sk.joints[static_cast<size_t>(neck)].name + ", the lowest joint between the arms and the head");
+        }
     } else {
         neck = below_hips(rig.find_below(hips, Part::Neck, kNoSide));
     }
@@ -402,15 +421,6 @@ Result<JointMapping> map_joints(const Skeleton& sk, const MappingOverride* overr
     if (top >= 0) {
         for (int x = rig.parent(top); x >= 0 && x != hips; x = rig.parent(x)) path.push_back(x);
         std::reverse(path.begin(), path.end());
-    }
-    // Chest: where the arms branch (their common ancestor) if that is on the path.
-    int arm_branch = -1;
-    {
-        const int al = arm_l.root_link >= 0 ? arm_l.root_link : arm_l.upper;
-        const int ar = arm_r.root_link >= 0 ? arm_r.root_link : arm_r.upper;
-        if (al >= 0 && ar >= 0) arm_branch = rig.lca(al, ar);
-        else if (al >= 0) arm_branch = rig.parent(al);
-        else if (ar >= 0) arm_branch = rig.parent(ar);
     }
     int chest = -1, spine = -1;
     if (std::find(path.begin(), path.end(), arm_branch) != path.end()) chest = arm_branch;

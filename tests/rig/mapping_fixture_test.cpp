@@ -176,6 +176,30 @@ TEST_CASE("Unreal 5 mannequin: five spine bones, two neck bones, twist and IK he
     CHECK(f.units.metres_per_unit == Approx(0.01));
 }
 
+TEST_CASE("Character Creator 4: the neck is where it sits, whatever it is called (NeckTwist01); helpers unmapped", "[rig]") {
+    const MappedFixture f = map_fixture("character_creator_neck_twist.bvh");
+    check_all(f.clip.skeleton, f.mapping, {"CC_Base_Hip", "CC_Base_Waist", "CC_Base_Spine02", "CC_Base_NeckTwist01", "CC_Base_Head",
+                                  "CC_Base_L_Clavicle", "CC_Base_L_Upperarm", "CC_Base_L_Forearm", "CC_Base_L_Hand",
+                                  "CC_Base_R_Clavicle", "CC_Base_R_Upperarm", "CC_Base_R_Forearm", "CC_Base_R_Hand",
+                                  "CC_Base_L_Thigh", "CC_Base_L_Calf", "CC_Base_L_Foot", "CC_Base_L_ToeBase",
+                                  "CC_Base_R_Thigh", "CC_Base_R_Calf", "CC_Base_R_Foot", "CC_Base_R_ToeBase"});
+    CHECK(f.mapping.complete());
+    CHECK(f.mapping.notes == std::vector<std::string>{"Neck: CC_Base_NeckTwist01, the lowest joint between the arms and the head"});
+    for (const char* helper : {"CC_Base_BoneRoot", "CC_Base_Pelvis", "CC_Base_NeckTwist02", "CC_Base_L_UpperarmTwist01", "CC_Base_R_ForearmTwist02",
+                               "CC_Base_L_KneeShareBone", "CC_Base_R_ToeBaseShareBone", "CC_Base_L_RibsTwist", "CC_Base_FacialBone"})
+        CHECK(std::find(f.mapping.unmapped.begin(), f.mapping.unmapped.end(), helper) != f.mapping.unmapped.end());
+}
+
+TEST_CASE("Xsens MVN: vertebra names (L5 ... T8) are the spine, the clavicles branch at T8", "[rig]") {
+    const MappedFixture f = map_fixture("xsens_mvn_vertebrae_60fps.bvh");
+    check_all(f.clip.skeleton, f.mapping, {"Pelvis", "L5", "T8", "Neck", "Head",
+                                  "LeftShoulder", "LeftUpperArm", "LeftForeArm", "LeftHand",
+                                  "RightShoulder", "RightUpperArm", "RightForeArm", "RightHand",
+                                  "LeftUpperLeg", "LeftLowerLeg", "LeftFoot", "LeftToe",
+                                  "RightUpperLeg", "RightLowerLeg", "RightFoot", "RightToe"});
+    CHECK(f.mapping.unmapped == std::vector<std::string>{"L3", "T12"});
+}
+
 TEST_CASE("3ds Max Biped: joint names with spaces, inches, Bip01 above the pelvis", "[rig]") {
     const MappedFixture f = map_fixture("max_biped_spaces_inches.bvh");
     check_all(f.clip.skeleton, f.mapping, {"Bip01 Pelvis", "Bip01 Spine", "Bip01 Spine2", "Bip01 Neck", "Bip01 Head",

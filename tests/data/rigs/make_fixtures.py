@@ -323,6 +323,48 @@ def ue5_manny():
     return J("root", [0, 0, 0], [J("pelvis", [0, 0, 0], [leg5("L"), leg5("R"), node]), ik_feet, ik_hands])
 
 
+def character_creator():
+    # Reallusion Character Creator 4 / iClone (CC_Base_ names): BoneRoot -> Hip, the legs
+    # under a Pelvis below it and the spine (Waist, Spine01, Spine02) from the Hip itself, as
+    # DAZ does; the only neck bones are NeckTwist01 -> NeckTwist02; twist and "ShareBone"
+    # helpers beside every limb bone, ribs and breasts on Spine02, a face under the head.
+    p = "CC_Base_"
+
+    def arm_cc(side):
+        s = 1 if side == "L" else -1
+        q = p + side + "_"
+        hand = J(q + "Hand", [s * 25.0, 0, 0], [J(q + "Index1", [s * 8.0, 0, 2.0], [J(q + "Index2", [s * 3.0, 0, 0], kind="finger")], kind="finger")], kind="hand" + side)
+        fore = J(q + "Forearm", [s * 27.0, 0, 0], [J(q + "ForearmTwist01", [s * 9.0, 0, 0]), J(q + "ForearmTwist02", [s * 18.0, 0, 0]), hand,
+                                                   J(q + "ElbowShareBone", [s * 1.0, 0, -2.0])], kind="elbow" + side)
+        upper = J(q + "Upperarm", [s * 12.0, 0, 0], [J(q + "UpperarmTwist01", [s * 6.0, 0, 0]), fore, J(q + "UpperarmTwist02", [s * 12.0, 0, 0])], kind="shoulder" + side)
+        return J(q + "Clavicle", [s * 5.0, 14.0, 0], [upper], kind="clavicle")
+
+    def leg_cc(side):
+        s = 1 if side == "L" else -1
+        q = p + side + "_"
+        toe = J(q + "ToeBase", [0, -3.0, 12.0], [J(q + "BigToe1", [s * 1.0, 0, 4.0]), J(q + "ToeBaseShareBone", [0, 0, 1.0])], kind="toes" + side)
+        foot = J(q + "Foot", [0, -41.0, 0], [toe], kind="foot" + side)
+        calf = J(q + "Calf", [0, -42.0, 0], [J(q + "CalfTwist01", [0, -14.0, 0]), J(q + "CalfTwist02", [0, -28.0, 0]), foot,
+                                            J(q + "KneeShareBone", [0, 0, 2.0])], kind="knee" + side)
+        return J(q + "Thigh", [s * 9.0, -6.0, 0], [calf, J(q + "ThighTwist01", [0, -14.0, 0]), J(q + "ThighTwist02", [0, -28.0, 0])], kind="hip" + side)
+
+    face = J(p + "FacialBone", [0, 4.0, 6.0], [J(p + "JawRoot", [0, -3.0, 2.0], [J(p + "Teeth02", [0, 0, 3.0])]), J(p + "L_Eye", [3.0, 4.0, 3.0]), J(p + "R_Eye", [-3.0, 4.0, 3.0])])
+    neck = J(p + "NeckTwist01", [0, 6.0, 0], [J(p + "NeckTwist02", [0, 4.0, 0], [J(p + "Head", [0, 4.0, 0], [face], kind="head")], kind="neck")], kind="neck")
+    ribs = [J(p + "L_RibsTwist", [6.0, 5.0, 4.0], [J(p + "L_Breast", [2.0, -2.0, 6.0])]), J(p + "R_RibsTwist", [-6.0, 5.0, 4.0], [J(p + "R_Breast", [-2.0, -2.0, 6.0])])]
+    chest = J(p + "Spine02", [0, 12.0, 0], [neck, arm_cc("L"), arm_cc("R")] + ribs, kind="spine")
+    waist = J(p + "Waist", [0, 6.0, 0], [J(p + "Spine01", [0, 12.0, 0], [chest], kind="spine")], kind="spine")
+    return J(p + "BoneRoot", [0, 0, 0], [J(p + "Hip", [0, 0, 0], [J(p + "Pelvis", [0, 0, 0], [leg_cc("L"), leg_cc("R")]), waist])])
+
+
+def xsens_mvn():
+    # Xsens MVN: vertebra names for the spine (L5, L3, T12, T8, the clavicles on T8),
+    # UpperLeg/LowerLeg and UpperArm/ForeArm, at 60 fps.
+    arms = [arm("L", ["LeftShoulder", "LeftUpperArm", "LeftForeArm", "LeftHand"]), arm("R", ["RightShoulder", "RightUpperArm", "RightForeArm", "RightHand"])]
+    spine = spine_chain(["L5", "L3", "T12", "T8"], 3, arms, ("Neck", "Head"))
+    legs = [leg("L", ["LeftUpperLeg", "LeftLowerLeg", "LeftFoot", "LeftToe"]), leg("R", ["RightUpperLeg", "RightLowerLeg", "RightFoot", "RightToe"])]
+    return J("Pelvis", [0, 0, 0], legs + [spine])
+
+
 if __name__ == "__main__":
     write("mixamo_fingers.bvh", mixamo(), fps=30, frames=40)
     write("cmu31_120fps.bvh", cmu31(), fps=120, frames=121, units=0.0254 / 0.45, rot_order="ZYX")
@@ -335,3 +377,5 @@ if __name__ == "__main__":
     write("daz_genesis8_twist.bvh", daz_genesis8(), fps=30, frames=60, rot_order="YZX", root_order="ZXY")
     write("poser_classic_zxy.bvh", poser_classic(), fps=30, frames=60, rot_order="ZXY", root_order="ZYX")
     write("ue5_manny_ik_bones.bvh", ue5_manny(), fps=30, frames=60)
+    write("character_creator_neck_twist.bvh", character_creator(), fps=30, frames=60)
+    write("xsens_mvn_vertebrae_60fps.bvh", xsens_mvn(), fps=60, frames=120)

@@ -11,8 +11,9 @@
 //    when the chain just continues.
 // 3. The spine is the path from Hips to Neck (or Head): Spine is its first joint clear of
 //    the hips, Chest the joint the arms branch from (else the last one before the neck).
-//    A rig whose neck has another name has it found by place: the lowest joint between
-//    the arms' branch and the head.
+//    A rig whose head or neck has another name has them found by place: the head is the
+//    top of the chain going on up from the arms' branch, the neck the lowest joint between
+//    that branch and the head.
 #include "core/rig/joint_mapping.h"
 
 #include "core/common/atomic_file.h"
@@ -389,17 +390,30 @@ Result<JointMapping> map_joints(const Skeleton& sk, const MappingOverride* overr
     set(kLowerArmR, below_hips(arm_r.lower));     set(kHandR, below_hips(arm_r.end));
 
     // Spine chain: Hips -> ... -> Neck -> ... -> Head.
-    const int head = below_hips(rig.find_below(hips, Part::Head, kNoSide));
-    set(kHead, head);
     // Where the arms branch (their common ancestor): the Chest if it is on the spine's path.
+    const int arm_root_l = arm_l.root_link >= 0 ? arm_l.root_link : arm_l.upper;
+    const int arm_root_r = arm_r.root_link >= 0 ? arm_r.root_link : arm_r.upper;
     int arm_branch = -1;
-    {
-        const int al = arm_l.root_link >= 0 ? arm_l.root_link : arm_l.upper;
-        const int ar = arm_r.root_link >= 0 ? arm_r.root_link : arm_r.upper;
-        if (al >= 0 && ar >= 0) arm_branch = rig.lca(al, ar);
-        else if (al >= 0) arm_branch = rig.parent(al);
-        else if (ar >= 0) arm_branch = rig.parent(ar);
+    if (arm_root_l >= 0 && arm_root_r >= 0) arm_branch = rig.lca(arm_root_l, arm_root_r);
+    else if (arm_root_l >= 0) arm_branch = rig.parent(arm_root_l);
+    else if (arm_root_r >= 0) arm_branch = rig.parent(arm_root_r);
+    int head = below_hips(rig.find_below(hips, Part::Head, kNoSide));
+    if (head < 0 && below_hips(arm_branch) >= 0) {
+        // None named so (Rigify: DEF-spine.004 to .006): the top of the chain that goes on
+        // up from where the arms branch, the branch reaching farthest from the hips.
+        double reach = 0;
+        for (int c : sk.children(arm_branch)) {
+            const Part p = rig.part(c);
+            if (p == Part::End || p == Part::Finger || p == Part::Helper || rig.is_ancestor(c, arm_root_l) || rig.is_ancestor(c, arm_root_r))
+                continue;
+            int top = c;
+            for (int next = rig.chain_child(top); next >= 0; next = rig.chain_child(top)) top = next;
+            const double d = (rig.rest[static_cast<size_t>(top)] - rig.rest[static_cast<size_t>(hips)]).norm();
+            if (d > reach) reach = d, head = top;
+        }
+        if (head >= 0) m.notes.push_back("Head: " + sk.joints[static_cast<size_t>(head)].name + ", the top of the chain above the arms");
     }
+    set(kHead, head);
     int neck = -1;
     if (head >= 0) {
         for (int x = rig.parent(head); x >= 0 && x != hips; x = rig.parent(x))

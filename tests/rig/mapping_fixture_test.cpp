@@ -200,6 +200,47 @@ TEST_CASE("Xsens MVN: vertebra names (L5 ... T8) are the spine, the clavicles br
     CHECK(f.mapping.unmapped == std::vector<std::string>{"L3", "T12"});
 }
 
+TEST_CASE("Rigify deform bones: an unnamed neck and head found by place, split limb bones", "[rig]") {
+    const MappedFixture f = map_fixture("rigify_def_24fps.bvh");
+    check_all(f.clip.skeleton, f.mapping, {"DEF-spine", "DEF-spine.001", "DEF-spine.003", "DEF-spine.004", "DEF-spine.006",
+                                  "DEF-shoulder.L", "DEF-upper_arm.L", "DEF-forearm.L", "DEF-hand.L",
+                                  "DEF-shoulder.R", "DEF-upper_arm.R", "DEF-forearm.R", "DEF-hand.R",
+                                  "DEF-thigh.L", "DEF-shin.L", "DEF-foot.L", "DEF-toe.L",
+                                  "DEF-thigh.R", "DEF-shin.R", "DEF-foot.R", "DEF-toe.R"});
+    CHECK(f.mapping.complete());
+    CHECK(f.mapping.notes == std::vector<std::string>{"Head: DEF-spine.006, the top of the chain above the arms",
+                                                      "Neck: DEF-spine.004, the lowest joint between the arms and the head"});
+    CHECK(f.mapping.unmapped == std::vector<std::string>{"DEF-thigh.L.001", "DEF-shin.L.001", "DEF-thigh.R.001", "DEF-shin.R.001",
+                                                         "DEF-spine.002", "DEF-spine.005", "DEF-upper_arm.L.001", "DEF-forearm.L.001",
+                                                         "DEF-upper_arm.R.001", "DEF-forearm.R.001"});
+}
+
+TEST_CASE("A rig's head is never an arm or a breast: the farthest chain above the arms", "[rig]") {
+    // Rigify with breasts on the chest and the head renamed past recognition.
+    Clip clip = rigtest::load(rigtest::fixture("rigify_def_24fps.bvh"));
+    const int chest = clip.skeleton.find("DEF-spine.003");
+    REQUIRE(chest >= 0);
+    for (const char* side : {"L", "R"}) {
+        Joint breast;
+        breast.name = std::string("DEF-breast.") + side;
+        breast.parent = chest;
+        breast.offset = Eigen::Vector3d(side[0] == 'L' ? 6.0 : -6.0, -3.0, 8.0);
+        clip.skeleton.joints.push_back(breast);
+    }
+    auto m = map_joints(clip.skeleton);
+    REQUIRE(m.ok());
+    CHECK(rigtest::mapped(clip.skeleton, *m, kHead) == "DEF-spine.006");
+    CHECK(rigtest::mapped(clip.skeleton, *m, kNeck) == "DEF-spine.004");
+    // With no arms there is no branch to climb from: the rig is refused, naming the head.
+    for (auto& j : clip.skeleton.joints)
+        if (j.name.find("arm") != std::string::npos || j.name.find("hand") != std::string::npos || j.name.find("shoulder") != std::string::npos)
+            j.name = "prop_" + std::to_string(&j - clip.skeleton.joints.data());
+    auto armless = map_joints(clip.skeleton);
+    REQUIRE(armless.ok());
+    CHECK_FALSE(armless->usable());
+    CHECK(std::find(armless->required_missing.begin(), armless->required_missing.end(), "Head") != armless->required_missing.end());
+}
+
 TEST_CASE("3ds Max Biped: joint names with spaces, inches, Bip01 above the pelvis", "[rig]") {
     const MappedFixture f = map_fixture("max_biped_spaces_inches.bvh");
     check_all(f.clip.skeleton, f.mapping, {"Bip01 Pelvis", "Bip01 Spine", "Bip01 Spine2", "Bip01 Neck", "Bip01 Head",

@@ -44,7 +44,7 @@ inline constexpr const char* kFixtureRigs[] = {
     "cmu31_120fps.bvh",     "mixamo_fingers.bvh",       "hik_4spine_inches_24fps.bvh", "blender_zup_metres_60fps.bvh",
     "kinect_one_spine.bvh", "ue4_mannequin_cm.bvh",     "max_biped_spaces_inches.bvh", "rokoko_4spine_60fps.bvh",
     "daz_genesis8_twist.bvh", "poser_classic_zxy.bvh",  "ue5_manny_ik_bones.bvh",      "character_creator_neck_twist.bvh",
-    "xsens_mvn_vertebrae_60fps.bvh"};
+    "xsens_mvn_vertebrae_60fps.bvh", "rigify_def_24fps.bvh"};
 
 // Source joint name mapped to a canonical joint, "" when missing.
 inline std::string mapped(const fs::Skeleton& sk, const fs::JointMapping& m, int canonical) {

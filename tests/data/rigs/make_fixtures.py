@@ -365,6 +365,31 @@ def xsens_mvn():
     return J("Pelvis", [0, 0, 0], legs + [spine])
 
 
+def rigify():
+    # Blender's Rigify, its deform (DEF-) bones as a BVH export writes them, at Blender's
+    # default 24 fps: the spine is DEF-spine (the hips) to DEF-spine.006, so neither the
+    # neck (.004, .005) nor the head (.006) is named; every limb bone is split in two
+    # (DEF-thigh.L -> DEF-thigh.L.001 -> DEF-shin.L), the clavicle is DEF-shoulder.L.
+    def arm_rg(side):
+        s = 1 if side == "L" else -1
+        hand = J(f"DEF-hand.{side}", [s * 25.0, 0, 0], kind="hand" + side)
+        fore = J(f"DEF-forearm.{side}", [s * 13.5, 0, 0], [J(f"DEF-forearm.{side}.001", [s * 13.5, 0, 0], [hand])], kind="elbow" + side)
+        upper = J(f"DEF-upper_arm.{side}", [s * 6.0, 0, 0], [J(f"DEF-upper_arm.{side}.001", [s * 6.0, 0, 0], [fore])], kind="shoulder" + side)
+        return J(f"DEF-shoulder.{side}", [s * 5.0, 14.0, 0], [upper], kind="clavicle")
+
+    def leg_rg(side):
+        s = 1 if side == "L" else -1
+        foot = J(f"DEF-foot.{side}", [0, -41.0, 0], [J(f"DEF-toe.{side}", [0, -3.0, 12.0], kind="toes" + side)], kind="foot" + side)
+        shin = J(f"DEF-shin.{side}", [0, -21.0, 0], [J(f"DEF-shin.{side}.001", [0, -21.0, 0], [foot])], kind="knee" + side)
+        return J(f"DEF-thigh.{side}", [s * 9.0, -6.0, 0], [J(f"DEF-thigh.{side}.001", [0, -21.0, 0], [shin])], kind="hip" + side)
+
+    head = J("DEF-spine.006", [0, 5.0, 0], kind="head")
+    neck = J("DEF-spine.004", [0, 6.0, 0], [J("DEF-spine.005", [0, 5.0, 0], [head], kind="neck")], kind="neck")
+    chest = J("DEF-spine.003", [0, 12.0, 0], [neck, arm_rg("L"), arm_rg("R")], kind="spine")
+    spine = J("DEF-spine.001", [0, 10.0, 0], [J("DEF-spine.002", [0, 10.0, 0], [chest], kind="spine")], kind="spine")
+    return J("DEF-spine", [0, 0, 0], [leg_rg("L"), leg_rg("R"), spine])
+
+
 if __name__ == "__main__":
     write("mixamo_fingers.bvh", mixamo(), fps=30, frames=40)
     write("cmu31_120fps.bvh", cmu31(), fps=120, frames=121, units=0.0254 / 0.45, rot_order="ZYX")
@@ -379,3 +404,4 @@ if __name__ == "__main__":
     write("ue5_manny_ik_bones.bvh", ue5_manny(), fps=30, frames=60)
     write("character_creator_neck_twist.bvh", character_creator(), fps=30, frames=60)
     write("xsens_mvn_vertebrae_60fps.bvh", xsens_mvn(), fps=60, frames=120)
+    write("rigify_def_24fps.bvh", rigify(), fps=24, frames=48)

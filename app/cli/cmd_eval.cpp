@@ -16,7 +16,8 @@
 //   model's posture prior, or one fit on every clip of the data's training split
 //   (core/style/posture_prior.h);
 //   the style space: silhouette and CHI by style label of the held-out locomotion clips'
-//   style codes, beside those of their posture statistics (core/eval/style_space_scores.h).
+//   style codes, beside those of their posture statistics (core/eval/style_space_scores.h);
+//   on clips that cannot give one (a clip per style) "style_space" is {"not_scored": why}.
 // --max-pairs N keeps at most N pairs of each group, drawn with --seed (which also seeds
 // --latents sampled). --max-frames N cuts every held-out clip to its first N frames at
 // 30 fps (judges, pairs and NLL alike) to bound the synthesis time. --adapt-steps N runs
@@ -201,8 +202,10 @@ int run_eval(const Options& o) {
     if (!floo) return fail("eval: frame judges: " + floo.error().message);
     const double floo_style = (*floo)[0], floo_content = (*floo)[1];
 
-    auto space = eval::score_style_space(loaded->model, loaded->stats, clips);
-    if (!space) return fail("eval: style space: " + space.error().str());
+    // A small set (one clip per style, as the sample clips are) has no silhouette: the rest
+    // is still measured and the style space says why it is missing.
+    const auto space = eval::score_style_space(loaded->model, loaded->stats, clips);
+    const std::string space_missing = space ? "" : space.error().str();
 
     if (!json) eopt.progress = [](int done, int total) { std::fprintf(stderr, "\r%d / %d pairs", done, total); if (done == total) std::fprintf(stderr, "\n"); };
     auto results = eval::evaluate_pairs(loaded->model, loaded->stats, clips, judge_clips, pairs, eopt);
@@ -230,13 +233,16 @@ int run_eval(const Options& o) {
                        {"frames", {{"style_loo_accuracy", floo_style}, {"content_loo_accuracy", floo_content},
                                    {"features", "a vote of the clip's frames, each labelled as its nearest real frame (standardized "
                                                 "facing-frame coordinates, every 2nd frame of the judge clips)"}}}};
-        j["style_space"] = {{"clips", space->clips}, {"styles", space->styles},
-                            {"code", "style code (embed): mean and std of the neutral-context latents, root motion taken out "
-                                     "over these clips (the map's, core/style/style_space.h)"},
-                            {"silhouette", space->silhouette}, {"chi", space->chi},
-                            {"raw_silhouette", space->raw_silhouette}, {"raw_chi", space->raw_chi},
-                            {"statistics_silhouette", space->statistics_silhouette},
-                            {"statistics_chi", space->statistics_chi}};
+        if (space)
+            j["style_space"] = {{"clips", space->clips}, {"styles", space->styles},
+                                {"code", "style code (embed): mean and std of the neutral-context latents, root motion taken out "
+                                         "over these clips (the map's, core/style/style_space.h)"},
+                                {"silhouette", space->silhouette}, {"chi", space->chi},
+                                {"raw_silhouette", space->raw_silhouette}, {"raw_chi", space->raw_chi},
+                                {"statistics_silhouette", space->statistics_silhouette},
+                                {"statistics_chi", space->statistics_chi}};
+        else
+            j["style_space"] = {{"not_scored", space_missing}};
         j["max_pairs_per_group"] = max_pairs;
         j["max_frames"] = max_frames;
         j["summary"] = nlohmann::json::array();
@@ -269,10 +275,13 @@ int run_eval(const Options& o) {
                     *loo_style, *loo_content, judges_s.c_str());
         std::printf("frame-vote judges (nearest real frames): leave-one-out accuracy style %.3f, content %.3f\n", floo_style, floo_content);
         std::printf("posture prior of the analogy methods: %lld clips, %s\n", static_cast<long long>(prior->clips), prior_from);
-        std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f (root motion left in: %.3f, %.2f); "
-                    "posture statistics silhouette %.3f CHI %.2f\n",
-                    space->clips, space->styles, space->silhouette, space->chi, space->raw_silhouette, space->raw_chi,
-                    space->statistics_silhouette, space->statistics_chi);
+        if (space)
+            std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f (root motion left in: %.3f, %.2f); "
+                        "posture statistics silhouette %.3f CHI %.2f\n",
+                        space->clips, space->styles, space->silhouette, space->chi, space->raw_silhouette, space->raw_chi,
+                        space->statistics_silhouette, space->statistics_chi);
+        else
+            std::printf("style space: not scored (%s)\n", space_missing.c_str());
         std::printf("%-7s %-18s %5s %6s %6s %7s %7s %6s %6s %8s %8s %8s\n", "group", "method", "pairs", "SRA", "cont", "SRA-fr",
                     "cont-fr", "SC", "CC", "slide/C", "jitter/C", "NLL");
         for (const auto& s : summary)

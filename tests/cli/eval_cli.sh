@@ -131,6 +131,20 @@ assert t['style_start'] == 1 and t['foot_lock'] is True and t['zero_init'] is Fa
 " "$T/eval-start.json" || fail "eval --style-start / --foot-lock not in the JSON"
 "$BIN" eval --data "$T/data" --max-pairs 1 --max-frames 60 --threads 1 --judges all --zero-init >/dev/null 2>&1 \
   || fail "eval --zero-init"
+# One clip per style (the sample clips are such a set): no silhouette, but every other
+# figure is still measured, and the style space says why it is missing.
+mkdir -p "$T/one-each"
+for c in dataset-2_walk_normal_002 dataset-2_walk_exhausted_004 dataset-2_walk_active_018 dataset-2_run_elderly_021 \
+         dataset-2_run_feminine_024 dataset-2_run_masculine_025; do
+  ln -s "$D/$c.bvh" "$T/one-each/$c.bvh" || fail "link $c"
+done
+"$BIN" eval --data "$T/one-each" --max-pairs 1 --max-frames 60 --threads 1 --json >"$T/one-each.json" 2>"$T/one-each.err" \
+  || { cat "$T/one-each.err"; fail "eval on one clip per style exited $?"; }
+py "
+import json; j = json.load(open('$T/one-each.json'))
+assert 'styles' in j['style_space']['not_scored'] and 'silhouette' not in j['style_space'], j['style_space']
+assert any(s['group'] == 'all' and s['method'] == 'flow' and s['pairs'] > 0 for s in j['summary']), j['summary']
+" || fail "eval on one clip per style: the style space should be marked not scored and the pairs measured"
 "$BIN" eval --data "$T/data" --style-start 1.5 2>/dev/null; [ $? -eq 2 ] || fail "eval --style-start 1.5 should exit 2"
 "$BIN" eval 2>/dev/null; [ $? -eq 2 ] || fail "eval without --data should exit 2"
 "$BIN" eval --data "$T/data" --judges maybe 2>/dev/null; [ $? -eq 2 ] || fail "eval --judges maybe should exit 2"

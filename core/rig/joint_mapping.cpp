@@ -306,6 +306,11 @@ std::string family(const Skeleton& sk, const Rig& rig) {
     if (has("Hips") && has("LeftUpLeg") && has("LeftForeArm") && has("Spine") && has("Neck")) return "hik";
     if (has("hip") && has("lShldrBend") && has("lThighBend") && has("abdomenLower")) return "daz";     // Genesis 3 and 8
     if (has("hip") && has("lShldr") && has("lThigh") && has("abdomen")) return "poser";               // Poser, DAZ Genesis 1-2
+    if (has("pelvis") && has("spine_01") && has("thigh_l") && has("calf_l")) return "unreal";          // UE4 and UE5 mannequins
+    if (has("DEF-spine") && has("DEF-thigh.L")) return "rigify";                                       // Blender's Rigify, deform bones
+    if (has("CC_Base_Hip") && has("CC_Base_L_Thigh")) return "character_creator";                      // Reallusion CC3/CC4, iClone
+    if (has("Pelvis") && has("L5") && has("T8")) return "xsens";                                       // Xsens MVN
+    if (has("Bip01 Pelvis") || has("Bip001 Pelvis")) return "max_biped";                              // 3ds Max Biped
     return "";
 }
 

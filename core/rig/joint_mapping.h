@@ -22,13 +22,15 @@
 namespace fs {
 
 struct JointMapping {
-    std::string rig;                                // detected family: "bandai", "cmu31", "cmu21", "mixamo", "hik", "daz", "poser", "custom", "unknown"
+    // Detected family, for display: "bandai", "cmu31", "cmu21", "mixamo", "hik", "daz", "poser",
+    // "unreal", "rigify", "character_creator", "xsens", "max_biped", "custom", "unknown".
+    std::string rig;
     std::array<int, kCanonicalJoints> source{};     // source joint index per canonical joint, -1 if missing
     std::vector<std::string> missing;               // canonical names with no source joint
     std::vector<std::string> unmapped;              // source joint names not used (End Sites excluded)
     // Missing joints to_canonical places from their neighbours instead (Spine, Chest, Neck:
-    // interpolated along the chain; Shoulder_*: a clavicle in from the upper arm; Toes_*:
-    // ahead of the foot).
+    // along the chain, a Spine bowing as Bandai's, core/rig/canonical_motion.h; Shoulder_*:
+    // a clavicle in from the upper arm; Toes_*: ahead of the foot).
     std::vector<std::string> synthesized;
     // Missing joints the model cannot do without (Hips, Head, arms, legs); to_canonical
     // refuses a clip while this is not empty.

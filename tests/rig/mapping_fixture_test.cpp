@@ -153,6 +153,7 @@ TEST_CASE("Blender-style Z-up file in metres, 60 fps: Z up, scale 1, lands Y up"
 
 TEST_CASE("Unreal mannequin: a root bone above the pelvis stays unmapped, ball_l is the toe", "[rig]") {
     const MappedFixture f = map_fixture("ue4_mannequin_cm.bvh");
+    CHECK(f.mapping.rig == "unreal");
     check_all(f.clip.skeleton, f.mapping, {"pelvis", "spine_01", "spine_03", "neck_01", "head",
                                   "clavicle_l", "upperarm_l", "lowerarm_l", "hand_l",
                                   "clavicle_r", "upperarm_r", "lowerarm_r", "hand_r",
@@ -164,6 +165,7 @@ TEST_CASE("Unreal mannequin: a root bone above the pelvis stays unmapped, ball_l
 
 TEST_CASE("Unreal 5 mannequin: five spine bones, two neck bones, twist and IK helper bones stay unmapped", "[rig]") {
     const MappedFixture f = map_fixture("ue5_manny_ik_bones.bvh");
+    CHECK(f.mapping.rig == "unreal");
     check_all(f.clip.skeleton, f.mapping, {"pelvis", "spine_01", "spine_05", "neck_01", "head",
                                   "clavicle_l", "upperarm_l", "lowerarm_l", "hand_l",
                                   "clavicle_r", "upperarm_r", "lowerarm_r", "hand_r",
@@ -178,6 +180,7 @@ TEST_CASE("Unreal 5 mannequin: five spine bones, two neck bones, twist and IK he
 
 TEST_CASE("Character Creator 4: the neck is where it sits, whatever it is called (NeckTwist01); helpers unmapped", "[rig]") {
     const MappedFixture f = map_fixture("character_creator_neck_twist.bvh");
+    CHECK(f.mapping.rig == "character_creator");
     check_all(f.clip.skeleton, f.mapping, {"CC_Base_Hip", "CC_Base_Waist", "CC_Base_Spine02", "CC_Base_NeckTwist01", "CC_Base_Head",
                                   "CC_Base_L_Clavicle", "CC_Base_L_Upperarm", "CC_Base_L_Forearm", "CC_Base_L_Hand",
                                   "CC_Base_R_Clavicle", "CC_Base_R_Upperarm", "CC_Base_R_Forearm", "CC_Base_R_Hand",
@@ -192,6 +195,7 @@ TEST_CASE("Character Creator 4: the neck is where it sits, whatever it is called
 
 TEST_CASE("Xsens MVN: vertebra names (L5 ... T8) are the spine, the clavicles branch at T8", "[rig]") {
     const MappedFixture f = map_fixture("xsens_mvn_vertebrae_60fps.bvh");
+    CHECK(f.mapping.rig == "xsens");
     check_all(f.clip.skeleton, f.mapping, {"Pelvis", "L5", "T8", "Neck", "Head",
                                   "LeftShoulder", "LeftUpperArm", "LeftForeArm", "LeftHand",
                                   "RightShoulder", "RightUpperArm", "RightForeArm", "RightHand",
@@ -202,6 +206,7 @@ TEST_CASE("Xsens MVN: vertebra names (L5 ... T8) are the spine, the clavicles br
 
 TEST_CASE("Rigify deform bones: an unnamed neck and head found by place, split limb bones", "[rig]") {
     const MappedFixture f = map_fixture("rigify_def_24fps.bvh");
+    CHECK(f.mapping.rig == "rigify");
     check_all(f.clip.skeleton, f.mapping, {"DEF-spine", "DEF-spine.001", "DEF-spine.003", "DEF-spine.004", "DEF-spine.006",
                                   "DEF-shoulder.L", "DEF-upper_arm.L", "DEF-forearm.L", "DEF-hand.L",
                                   "DEF-shoulder.R", "DEF-upper_arm.R", "DEF-forearm.R", "DEF-hand.R",
@@ -243,6 +248,7 @@ TEST_CASE("A rig's head is never an arm or a breast: the farthest chain above th
 
 TEST_CASE("3ds Max Biped: joint names with spaces, inches, Bip01 above the pelvis", "[rig]") {
     const MappedFixture f = map_fixture("max_biped_spaces_inches.bvh");
+    CHECK(f.mapping.rig == "max_biped");
     check_all(f.clip.skeleton, f.mapping, {"Bip01 Pelvis", "Bip01 Spine", "Bip01 Spine2", "Bip01 Neck", "Bip01 Head",
                                   "Bip01 L Clavicle", "Bip01 L UpperArm", "Bip01 L Forearm", "Bip01 L Hand",
                                   "Bip01 R Clavicle", "Bip01 R UpperArm", "Bip01 R Forearm", "Bip01 R Hand",

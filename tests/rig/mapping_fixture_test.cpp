@@ -178,7 +178,7 @@ TEST_CASE("Unreal 5 mannequin: five spine bones, two neck bones, twist and IK he
     CHECK(f.units.metres_per_unit == Approx(0.01));
 }
 
-TEST_CASE("Character Creator 4: the neck is where it sits, whatever it is called (NeckTwist01); helpers unmapped", "[rig]") {
+TEST_CASE("Character Creator 4: the neck is where it sits, whatever it is called (NeckTwist01), helpers unmapped", "[rig]") {
     const MappedFixture f = map_fixture("character_creator_neck_twist.bvh");
     CHECK(f.mapping.rig == "character_creator");
     check_all(f.clip.skeleton, f.mapping, {"CC_Base_Hip", "CC_Base_Waist", "CC_Base_Spine02", "CC_Base_NeckTwist01", "CC_Base_Head",

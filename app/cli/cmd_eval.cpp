@@ -175,7 +175,11 @@ int run_eval(const Options& o) {
     }
     std::vector<eval::EvalPair> pairs = same;
     pairs.insert(pairs.end(), across.begin(), across.end());
-    if (pairs.empty()) return fail("eval: no pairs: the held-out clips hold no locomotion content of style 'normal' with clips of another style");
+    if (pairs.empty())
+        return fail("eval: no pairs: of the " + std::to_string(held_out.size()) + " held-out clips, " + std::to_string(clips.size()) +
+                    " are labeled locomotion (walk, run, walk-turn-left, walk-turn-right), and a pair needs a content clip of style "
+                    "'normal' and a clip of another style from the same dataset; the labels come from Bandai file names, "
+                    "dataset-N_<content>_<style>_<id>.bvh");
 
     // How well the statistics separate the real clips at all (leave-one-out).
     std::vector<std::vector<float>> rows;

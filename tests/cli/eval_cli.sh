@@ -148,6 +148,9 @@ assert any(s['group'] == 'all' and s['method'] == 'flow' and s['pairs'] > 0 for 
 "$BIN" eval --data "$T/data" --style-start 1.5 2>/dev/null; [ $? -eq 2 ] || fail "eval --style-start 1.5 should exit 2"
 "$BIN" eval 2>/dev/null; [ $? -eq 2 ] || fail "eval without --data should exit 2"
 "$BIN" eval --data "$T/data" --judges maybe 2>/dev/null; [ $? -eq 2 ] || fail "eval --judges maybe should exit 2"
+# Clips without labels (the rig fixtures): no pairs, and the error says where labels come from.
+"$BIN" eval --data "$SRC/tests/data/rigs" --test-fraction 0.99 2>"$T/nolabel.err"; [ $? -eq 1 ] || fail "eval on unlabeled clips should fail"
+grep -q "held-out clips, 0 are labeled.*dataset-N_<content>_<style>_<id>.bvh" "$T/nolabel.err" || { cat "$T/nolabel.err"; fail "the no-pairs error does not say where labels come from"; }
 "$BIN" eval --data "$T/nowhere" 2>"$T/e.err"; [ $? -eq 1 ] || fail "eval on a missing folder should fail"
 grep -q "nowhere" "$T/e.err" || fail "the error does not name the missing folder"
 # 6. Adaptation (core/style/style_adaptation.h), on by default in transfer: reported; off

@@ -39,6 +39,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <iterator>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -49,8 +50,11 @@
 namespace fs::cli {
 namespace {
 
+// The content types eval pairs and judges.
+constexpr const char* kLocomotion[] = {"walk", "run", "walk-turn-left", "walk-turn-right"};
+
 bool is_locomotion(const std::string& content) {
-    return content == "walk" || content == "walk-turn-left" || content == "walk-turn-right" || content == "run";
+    return std::find(std::begin(kLocomotion), std::end(kLocomotion), content) != std::end(kLocomotion);
 }
 
 nlohmann::json summary_json(const eval::MethodSummary& s) {
@@ -175,11 +179,13 @@ int run_eval(const Options& o) {
     }
     std::vector<eval::EvalPair> pairs = same;
     pairs.insert(pairs.end(), across.begin(), across.end());
-    if (pairs.empty())
+    if (pairs.empty()) {
+        std::string contents;
+        for (const char* c : kLocomotion) contents += (contents.empty() ? "" : ", ") + std::string(c);
         return fail("eval: no pairs: of the " + std::to_string(held_out.size()) + " held-out clips, " + std::to_string(clips.size()) +
-                    " are labeled locomotion (walk, run, walk-turn-left, walk-turn-right), and a pair needs a content clip of style "
-                    "'normal' and a clip of another style from the same dataset; the labels come from Bandai file names, "
-                    "dataset-N_<content>_<style>_<id>.bvh");
+                    " are labeled locomotion (" + contents + "), and a pair needs a content clip of style 'normal' and a clip of "
+                    "another style from the same dataset; the labels come from Bandai file names, dataset-N_<content>_<style>_<id>.bvh");
+    }
 
     // How well the statistics separate the real clips at all (leave-one-out).
     std::vector<std::vector<float>> rows;
@@ -209,7 +215,6 @@ int run_eval(const Options& o) {
     // A small set (one clip per style, as the sample clips are) has no silhouette: the rest
     // is still measured and the style space says why it is missing.
     const auto space = eval::score_style_space(loaded->model, loaded->stats, clips);
-    const std::string space_missing = space ? "" : space.error().str();
 
     if (!json) eopt.progress = [](int done, int total) { std::fprintf(stderr, "\r%d / %d pairs", done, total); if (done == total) std::fprintf(stderr, "\n"); };
     auto results = eval::evaluate_pairs(loaded->model, loaded->stats, clips, judge_clips, pairs, eopt);
@@ -246,7 +251,7 @@ int run_eval(const Options& o) {
                                 {"statistics_silhouette", space->statistics_silhouette},
                                 {"statistics_chi", space->statistics_chi}};
         else
-            j["style_space"] = {{"not_scored", space_missing}};
+            j["style_space"] = {{"not_scored", space.error().str()}};
         j["max_pairs_per_group"] = max_pairs;
         j["max_frames"] = max_frames;
         j["summary"] = nlohmann::json::array();
@@ -285,7 +290,7 @@ int run_eval(const Options& o) {
                         space->clips, space->styles, space->silhouette, space->chi, space->raw_silhouette, space->raw_chi,
                         space->statistics_silhouette, space->statistics_chi);
         else
-            std::printf("style space: not scored (%s)\n", space_missing.c_str());
+            std::printf("style space: not scored (%s)\n", space.error().str().c_str());
         std::printf("%-7s %-18s %5s %6s %6s %7s %7s %6s %6s %8s %8s %8s\n", "group", "method", "pairs", "SRA", "cont", "SRA-fr",
                     "cont-fr", "SC", "CC", "slide/C", "jitter/C", "NLL");
         for (const auto& s : summary)

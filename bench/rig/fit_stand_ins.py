@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-# Fits the stand-in Spine that core/rig/canonical_motion.cpp places on rigs with one spine
+# Fits the stand-in Spine that core/rig/canonical_motion.h defines on rigs with one spine
 # bone (Kinect), on the Bandai data's own joints, and prints the constants with each rule's
 # error on the held-out clips (issue 9). Also measures a rule for stand-in Shoulders that was
 # tried and not kept (bench/results/rig-kinect-spine.md).
@@ -43,7 +43,7 @@ n = local(F, unit(P[:, NECK] - P[:, CHEST]))
 t = s[train, 1].mean()
 bow_across = np.linalg.lstsq(n[train, :1], s[train, 0], rcond=None)[0][0]
 bow_fwd = np.linalg.lstsq(n[train, 2:], s[train, 2], rcond=None)[0][0]
-print("Spine: kSpineT = %.4f, kSpineBowAcross = %.4f, kSpineBowForward = %.4f" % (t, bow_across, bow_fwd))
+print("Spine: kStandInSpineT = %.4f, kStandInSpineBowAcross = %.4f, kStandInSpineBowForward = %.4f" % (t, bow_across, bow_fwd))
 report("on the line Hips -> Chest (0.33 / 0.52)", P[:, HIPS] + 0.33 / 0.52 * (P[:, CHEST] - P[:, HIPS]), SPINE)
 report("fixed in F", P[:, HIPS] + L * world(F, np.tile(s[train].mean(0), (len(P), 1))), SPINE)
 report("bowing away from the neck (the rule)", P[:, HIPS] + L * world(F, np.stack([bow_across * n[:, 0], np.full(len(P), t), bow_fwd * n[:, 2]], 1)), SPINE)

@@ -17,15 +17,6 @@ namespace {
 // fraction); a missing one is placed between its nearest present neighbours by these.
 constexpr int kChain[] = {kHips, kSpine, kChest, kNeck, kHead};
 constexpr double kChainT[] = {0.0, 0.33, 0.52, 0.86, 1.0};
-// A missing Spine (the other chain joints present) sits kSpineT of the way up Hips -> Chest
-// and bows away from the neck's lean: in the frame F (up = Hips -> Chest, across = the upper
-// legs' line) it is |Chest - Hips| (kSpineBowAcross n.x, kSpineT, kSpineBowForward n.z) from
-// the Hips, n the neck's direction in F. Fitted on the Bandai clips' own joints
-// (bench/rig/fit_stand_ins.py): 0.22 mm from their Spine on held-out frames, where the
-// straight line was 4.3 mm off and tilted the pelvis that the proportion rebuild reads from it.
-constexpr double kSpineT = 0.6366;
-constexpr double kSpineBowAcross = -0.0864;
-constexpr double kSpineBowForward = -0.0936;
 // A missing Shoulder sits where the Bandai clavicle would put it: behind-inwards of its
 // upper arm by the clavicle's mean direction in the thorax frame (x across to the
 // character's left, y along Chest -> Neck, z forward; the mean over 5,234 frames of 60
@@ -83,7 +74,7 @@ std::vector<Eigen::Vector3d> source_joint_positions(const Skeleton& sk, const Mo
                 frame_of_up(row[kChest] - row[kHips], row[kUpperLegL] - row[kUpperLegR], pelvis)) {
                 const Eigen::Vector3d n = pelvis.transpose() * (row[kNeck] - row[kChest]).normalized();
                 row[kSpine] = row[kHips] + (row[kChest] - row[kHips]).norm() *
-                                               (pelvis * Eigen::Vector3d(kSpineBowAcross * n.x(), kSpineT, kSpineBowForward * n.z()));
+                                               (pelvis * Eigen::Vector3d(kStandInSpineBowAcross * n.x(), kStandInSpineT, kStandInSpineBowForward * n.z()));
                 continue;
             }
             size_t lo = i - 1, hi = i + 1;

@@ -42,10 +42,21 @@ struct CanonicalMotion {
     const Eigen::Vector3d& at(int frame, int joint) const { return positions[static_cast<size_t>(frame) * kCanonicalJoints + joint]; }
 };
 
+// A missing Spine (Chest and Neck present) sits kStandInSpineT of the way up Hips -> Chest
+// and bows away from the neck's lean: in the frame F (up = Hips -> Chest, across = the upper
+// legs' line, core/rig/proportions.h frame_of_up) it is |Chest - Hips| F (kStandInSpineBowAcross
+// n.x, kStandInSpineT, kStandInSpineBowForward n.z) from the Hips, n the neck's direction in
+// F. Fitted on the Bandai clips' own joints (bench/rig/fit_stand_ins.py): 0.22 mm from their
+// Spine on held-out frames, where the straight line was 4.3 mm off and tilted the pelvis
+// that the proportion rebuild reads from it.
+constexpr double kStandInSpineT = 0.6366;
+constexpr double kStandInSpineBowAcross = -0.0864;
+constexpr double kStandInSpineBowForward = -0.0936;
+
 // Fails if the mapping is missing joints the model cannot do without (names them), or the
 // clip has no frames. Optional joints the rig lacks (JointMapping::synthesized) get
-// stand-ins: Spine/Chest/Neck interpolated along Hips -> Head at the Bandai rig's bone
-// proportions, Shoulder_* behind and inwards of UpperArm_* along the Bandai clavicle's
+// stand-ins: a Spine bowing as above, else Spine/Chest/Neck interpolated along Hips -> Head
+// at the Bandai rig's bone proportions, Shoulder_* behind and inwards of UpperArm_* along the Bandai clavicle's
 // mean direction in the thorax frame (Chest -> Neck up, across the upper arms), Toes_*
 // ahead of and below the foot, carried by the foot's rotation (stand_in_toe_offsets).
 // Positions are those of the source joints, metres, after the up-axis rotation (a clip

@@ -423,13 +423,15 @@ Result<JointMapping> map_joints(const Skeleton& sk, const MappingOverride* overr
     if (head >= 0) {
         for (int x = rig.parent(head); x >= 0 && x != hips; x = rig.parent(x))
             if (rig.part(x) == Part::Neck) neck = x;   // keeps the lowest neck joint
-        // None named so: the lowest joint between the arms' branch and the head is the neck,
-        // whatever its name says (Character Creator's CC_Base_NeckTwist01 is its only neck).
-        int below_head = -1, x = rig.parent(head);
-        for (; neck < 0 && x >= 0 && x != hips && x != arm_branch; x = rig.parent(x)) below_head = x;
-        if (neck < 0 && x == arm_branch && below_head >= 0) {
-            neck = below_head;
-            m.notes.push_back("Neck: " + sk.joints[static_cast<size_t>(neck)].name + ", the lowest joint between the arms and the head");
+        if (neck < 0) {
+            // None named so: the lowest joint between the arms' branch and the head is the
+            // neck, whatever its name says (Character Creator's CC_Base_NeckTwist01 is its only neck).
+            int lowest = -1, x = rig.parent(head);
+            for (; x >= 0 && x != hips && x != arm_branch; x = rig.parent(x)) lowest = x;
+            if (x == arm_branch && lowest >= 0) {
+                neck = lowest;
+                m.notes.push_back("Neck: " + sk.joints[static_cast<size_t>(neck)].name + ", the lowest joint between the arms and the head");
+            }
         }
     } else {
         neck = below_hips(rig.find_below(hips, Part::Neck, kNoSide));

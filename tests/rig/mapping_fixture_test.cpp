@@ -23,6 +23,14 @@ void check_all(const Skeleton& sk, const JointMapping& m, const std::array<const
     }
 }
 
+// Each of these source joints is among the mapping's unmapped ones (helpers, twist bones).
+void check_unmapped(const JointMapping& m, std::initializer_list<const char*> names) {
+    for (const char* n : names) {
+        INFO(n);
+        CHECK(std::find(m.unmapped.begin(), m.unmapped.end(), n) != m.unmapped.end());
+    }
+}
+
 // A fixture rig that maps completely: the clip, its mapping, and its units and axes.
 struct MappedFixture {
     Clip clip;
@@ -171,9 +179,8 @@ TEST_CASE("Unreal 5 mannequin: five spine bones, two neck bones, twist and IK he
                                   "clavicle_r", "upperarm_r", "lowerarm_r", "hand_r",
                                   "thigh_l", "calf_l", "foot_l", "ball_l", "thigh_r", "calf_r", "foot_r", "ball_r"});
     // ik_foot_l and ik_hand_l are named like a foot and a hand, but hang from the root.
-    for (const char* helper : {"ik_foot_root", "ik_foot_l", "ik_foot_r", "ik_hand_root", "ik_hand_gun", "ik_hand_l", "ik_hand_r",
-                               "upperarm_twist_01_l", "lowerarm_twist_02_r", "thigh_twist_01_l", "calf_twist_01_r", "neck_02"})
-        CHECK(std::find(f.mapping.unmapped.begin(), f.mapping.unmapped.end(), helper) != f.mapping.unmapped.end());
+    check_unmapped(f.mapping, {"ik_foot_root", "ik_foot_l", "ik_foot_r", "ik_hand_root", "ik_hand_gun", "ik_hand_l", "ik_hand_r",
+                               "upperarm_twist_01_l", "lowerarm_twist_02_r", "thigh_twist_01_l", "calf_twist_01_r", "neck_02"});
     CHECK(f.mapping.complete());
     CHECK(f.units.metres_per_unit == Approx(0.01));
 }
@@ -188,9 +195,8 @@ TEST_CASE("Character Creator 4: the neck is where it sits, whatever it is called
                                   "CC_Base_R_Thigh", "CC_Base_R_Calf", "CC_Base_R_Foot", "CC_Base_R_ToeBase"});
     CHECK(f.mapping.complete());
     CHECK(f.mapping.notes == std::vector<std::string>{"Neck: CC_Base_NeckTwist01, the lowest joint between the arms and the head"});
-    for (const char* helper : {"CC_Base_BoneRoot", "CC_Base_Pelvis", "CC_Base_NeckTwist02", "CC_Base_L_UpperarmTwist01", "CC_Base_R_ForearmTwist02",
-                               "CC_Base_L_KneeShareBone", "CC_Base_R_ToeBaseShareBone", "CC_Base_L_RibsTwist", "CC_Base_FacialBone"})
-        CHECK(std::find(f.mapping.unmapped.begin(), f.mapping.unmapped.end(), helper) != f.mapping.unmapped.end());
+    check_unmapped(f.mapping, {"CC_Base_BoneRoot", "CC_Base_Pelvis", "CC_Base_NeckTwist02", "CC_Base_L_UpperarmTwist01", "CC_Base_R_ForearmTwist02",
+                               "CC_Base_L_KneeShareBone", "CC_Base_R_ToeBaseShareBone", "CC_Base_L_RibsTwist", "CC_Base_FacialBone"});
 }
 
 TEST_CASE("Xsens MVN: vertebra names (L5 ... T8) are the spine, the clavicles branch at T8", "[rig]") {
@@ -335,7 +341,7 @@ TEST_CASE("One spine joint, no clavicles, no toes (Kinect names): stand-ins synt
         // canonical_motion_test.cpp); shoulders between chest and upper arms.
         const Eigen::Vector3d hips = cm->at(f, kHips), chest = cm->at(f, kChest), spine = cm->at(f, kSpine);
         const Eigen::Vector3d up = (chest - hips).normalized();
-        CHECK((spine - hips).dot(up) == Approx(0.6366 * (chest - hips).norm()).epsilon(1e-9));
+        CHECK((spine - hips).dot(up) == Approx(kStandInSpineT * (chest - hips).norm()).epsilon(1e-9));
         CHECK(((spine - hips) - (spine - hips).dot(up) * up).norm() < 0.05 * (chest - hips).norm());
         CHECK(spine.y() > hips.y());
         CHECK(spine.y() < chest.y());

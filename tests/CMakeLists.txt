@@ -3,6 +3,9 @@
 # FLOWSTYLE_SHARED_DATA and print a notice and skip when it is absent.
 add_library(catch_main OBJECT catch_main.cpp)
 target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+# Catch2's own implementation is not code under test and not hot: -O1 and no sanitizer
+# (its compile: 36 s at -O3 -> 13 s; 92 s under ASan+UBSan -> 22 s).
+target_compile_options(catch_main PRIVATE -O1 $<$<BOOL:${FLOWSTYLE_SANITIZE}>:-fno-sanitize=all>)
 
 get_filename_component(FLOWSTYLE_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 set(FLOWSTYLE_SHARED_DIR ${FLOWSTYLE_SHARED_DIR} CACHE PATH "The read-only shared folder (data, bench, spec)")
@@ -29,6 +32,12 @@ function(flowstyle_test_target target)
     FLOWSTYLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     FLOWSTYLE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_options(${target} PRIVATE -Winvalid-pch)   # a header GCC cannot use is an error, not a slow build
+  # Under the sanitizers the tests' own code gets AddressSanitizer only: UBSan's checks on
+  # Catch2's macros and Eigen's templates cost 2.5x the compile time (flow_test.cpp 32 s ->
+  # 14 s), and the code under test, core/, keeps both.
+  if(FLOWSTYLE_SANITIZE)
+    target_compile_options(${target} PRIVATE -fno-sanitize=undefined)
+  endif()
   get_property(owner GLOBAL PROPERTY FLOWSTYLE_TEST_PCH_OWNER)
   if(owner)
     target_precompile_headers(${target} REUSE_FROM ${owner})

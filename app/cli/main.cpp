@@ -72,7 +72,7 @@ nlohmann::json AdaptArgs::to_json() const {
 
 void add_adapt_options(CLI::App& app, AdaptArgs& a) {
     app.add_option("--adapt-steps", a.options.steps, "fine-tune a copy of the model on the style clip(s) for N Adam steps (0: off)")
-        ->check(integer_in(0, 1 << 20))->capture_default_str();
+        ->check(integer_in(0, style::kMaxAdaptSteps))->capture_default_str();
     app.add_option("--adapt-batch", a.options.batch, "windows per adaptation step")->check(integer_in(1, 1 << 16))->capture_default_str();
     app.add_option("--adapt-lr", a.options.lr, "the adaptation's learning rate")->check(number_in(0, 1, true, true))->capture_default_str();
     app.add_option("--adapt-tensors", a.tensors, "what adaptation changes: all|biases")

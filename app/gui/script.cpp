@@ -1,6 +1,7 @@
 #include "app/gui/script.h"
 
 #include "core/common/atomic_file.h"
+#include "core/style/style_adaptation.h"
 
 #include <charconv>
 #include <cmath>
@@ -103,7 +104,8 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
             if (c.a < 0 || c.a > 1) return fail("start: W must be in [0, 1]");
             break;
         case K::Adapt:
-            if (c.a < 0 || c.a != std::floor(c.a) || c.a > 100000) return fail("adapt: N must be a whole number in [0, 100000]");
+            if (c.a < 0 || c.a != std::floor(c.a) || c.a > style::kMaxAdaptSteps)
+                return fail("adapt: N must be a whole number in [0, " + std::to_string(style::kMaxAdaptSteps) + "]");
             break;
         case K::Seed:
             if (c.a < 0 || c.a != std::floor(c.a) || c.a > 9.0e15) return fail("seed: N must be a whole number >= 0");

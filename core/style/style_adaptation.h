@@ -43,6 +43,9 @@ bool is_adapted(const std::string& tensor_name, AdaptedTensors which);
 // What `flowstyle-cli transfer` and the editor adapt with unless told otherwise: the
 // measured best of bench/results/style-adaptation.md (with C's own start, temperature 0.7).
 constexpr int kRecommendedAdaptSteps = 300;
+// The most steps a front end accepts (the CLI's --adapt-steps, the editor's option and
+// script): about an hour of compact adaptation at batch 64 on this project's 2 cores.
+constexpr int kMaxAdaptSteps = 1 << 20;
 // The latent temperature measured best with it (the transfer's and the editor's default,
 // and the neutral reference's synthesis, AdaptOptions::neutral_reference).
 constexpr float kRecommendedTemperature = 0.7f;

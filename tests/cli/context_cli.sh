@@ -23,7 +23,8 @@ assert c['context'] == 20 and c['train_frames'] == 21, c
 " || fail "the model file does not state context 20"
 
 # 2. Transfer with it: the output has the content's frames.
-"$BIN" transfer --model "$T/c20.fsm" --style "$STYLE" --content "$CONTENT" --out "$T/out.bvh" --json >"$T/t.json" 2>"$T/t.err" \
+# (20 adaptation steps: this checks the context, not the adaptation, which eval_cli.sh does.)
+"$BIN" transfer --adapt-steps 20 --model "$T/c20.fsm" --style "$STYLE" --content "$CONTENT" --out "$T/out.bvh" --json >"$T/t.json" 2>"$T/t.err" \
   || { cat "$T/t.err"; fail "transfer with the context-20 model"; }
 "$BIN" info "$T/out.bvh" --json >"$T/out_info.json" || fail "info cannot read the output"
 "$BIN" info "$CONTENT" --json >"$T/c_info.json" || fail "info on the content"
@@ -47,9 +48,9 @@ open('$2', 'w').write('\n'.join(out) + '\n')
 }
 cut_clip "$STYLE" "$T/style21.bvh" 21
 cut_clip "$STYLE" "$T/style20.bvh" 20
-"$BIN" transfer --model "$T/c20.fsm" --style "$T/style21.bvh" --content "$CONTENT" --out "$T/o21.bvh" >/dev/null 2>"$T/o21.err" \
+"$BIN" transfer --adapt-steps 20 --model "$T/c20.fsm" --style "$T/style21.bvh" --content "$CONTENT" --out "$T/o21.bvh" >/dev/null 2>"$T/o21.err" \
   || { cat "$T/o21.err"; fail "a 21-frame style clip should encode at context 20"; }
-"$BIN" transfer --model "$T/c20.fsm" --style "$T/style20.bvh" --content "$CONTENT" --out "$T/o20.bvh" >/dev/null 2>"$T/o20.err"
+"$BIN" transfer --adapt-steps 20 --model "$T/c20.fsm" --style "$T/style20.bvh" --content "$CONTENT" --out "$T/o20.bvh" >/dev/null 2>"$T/o20.err"
 RC=$?
 [ $RC = 1 ] || { cat "$T/o20.err"; fail "a 20-frame style clip: exit $RC, expected 1"; }
 grep -q "style20.bvh" "$T/o20.err" || { cat "$T/o20.err"; fail "the short-clip error does not name the file"; }

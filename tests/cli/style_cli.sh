@@ -19,7 +19,7 @@ fi
 echo "style_cli: model $MODEL"
 
 # 1. Transfer, JSON summary.
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/out.bvh" --json >"$T/t1.json" 2>"$T/t1.err" \
+"$BIN" transfer --adapt-steps 20 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/out.bvh" --json >"$T/t1.json" 2>"$T/t1.err" \
   || { cat "$T/t1.err"; fail "transfer exited $?"; }
 [ -s "$T/out.bvh" ] || fail "no output file"
 "$BIN" info "$T/out.bvh" --json >"$T/info.json" || fail "info cannot read the output"
@@ -61,7 +61,7 @@ cmp -s "$T/r1.bvh" "$T/r2.bvh" || fail "random style with the same seed is not r
 # The same inputs give the same bits wherever the buffers land: a longer output path shifts
 # the heap (an unaligned synthesis buffer once changed Eigen's sums, up to 1e-2 by the end).
 mkdir -p "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it"
-"$BIN" transfer --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it/out.bvh" \
+"$BIN" transfer --adapt-steps 20 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it/out.bvh" \
   >/dev/null || fail "transfer to a long path"
 cmp -s "$T/out.bvh" "$T/a/much/longer/folder/name/that/moves/every/allocation/after/it/out.bvh" \
   || fail "the same transfer gave different motion with a different output path (buffer alignment)"

@@ -97,7 +97,7 @@ grep -q "short.fsm" "$T/short.err" || fail "truncated model: the error does not 
 import numpy as np, sys; c = np.load(sys.argv[1]); assert c.shape == (6, 126) and np.isfinite(c).all(), c.shape" "$T/l_codes.npy" \
   || fail "lstm: embed output"
 set -- $CLIPS
-"$BIN" transfer --model "$T/l.fsm" --style "$1" --content "$4" --out "$T/l_out.bvh" --canonical >/dev/null || fail "lstm: transfer"
+"$BIN" transfer --adapt-steps 20 --model "$T/l.fsm" --style "$1" --content "$4" --out "$T/l_out.bvh" --canonical >/dev/null || fail "lstm: transfer"
 grep -q '^MOTION' "$T/l_out.bvh" || fail "lstm: transfer wrote no BVH"
 "$BIN" train --data "$T/m.fsm.features" --out "$T/l.fsm" --steps 6 $COMMON --resume --json --quiet >"$T/l2.json" \
   || fail "lstm: resume"

@@ -9,7 +9,7 @@ source "$(dirname "$0")/setup.bash"
 MODEL=$SRC_DIR/assets/models/flowstyle.fsm
 [ -f "$MODEL" ] || { echo "compare: no shipped model at $MODEL"; exit 1; }
 
-"$BIN_DIR/flowstyle" --model "$MODEL" --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 40 --compare \
+"$BIN_DIR/flowstyle" --model "$MODEL" --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 40 --compare --adapt-steps 20 \
   --screenshot "$TMP/shot.png" --dump-state "$TMP/state.json" 2> "$TMP/stderr.txt" || {
   echo "flowstyle exited with $?"; cat "$TMP/stderr.txt"; exit 1; }
 "$PY" "$SRC_DIR/tests/gui/png_check.py" "$TMP/shot.png" 1200 700 --skeleton-in 0.26 0.42 0.44 0.60 0.62 0.78 \

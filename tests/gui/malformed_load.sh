@@ -7,7 +7,8 @@ source "$(dirname "$0")/setup.bash"
 "$BIN_DIR/write_malformed_corpus" "$TMP/corpus" > "$TMP/files.txt"
 n=$(wc -l < "$TMP/files.txt")
 [ "$n" -ge 40 ] || { echo "corpus has only $n files"; exit 1; }
-{ while read -r f; do echo "load $f"; done < "$TMP/files.txt"
+# (adapt 20: the synthesis after the bad files is what counts here, not its adaptation.)
+{ echo "adapt 20"; while read -r f; do echo "load $f"; done < "$TMP/files.txt"
   echo "style $STYLE"; echo "content $CONTENT"; echo "wait"; echo "quit"; } > "$TMP/script.txt"
 "$BIN_DIR/flowstyle" --script "$TMP/script.txt" --size 1024x640 --dump-state "$TMP/state.json" > "$TMP/out.txt" 2> "$TMP/err.txt" \
   || { echo "flowstyle exited with $?"; tail -20 "$TMP/err.txt"; exit 1; }

@@ -24,7 +24,7 @@ printf '{"Hips": "node00",\n  "Spine": oops\n}\n' > "$TMP/broken.json"
 
 run() {   # run NAME ARGS...: the editor with the shipped model, state into $TMP/NAME.json
   local name=$1; shift
-  "$BIN_DIR/flowstyle" --model "$MODEL" --style "$STYLE" --content "$TMP/weird.bvh" --size 1200x700 --frames 5 \
+  "$BIN_DIR/flowstyle" --model "$MODEL" --style "$STYLE" --content "$TMP/weird.bvh" --size 1200x700 --frames 5 --adapt-steps 20 \
     --screenshot "$TMP/$name.png" --dump-state "$TMP/$name.json" "$@" 2> "$TMP/$name.err" || {
     echo "flowstyle ($name) exited with $?"; cat "$TMP/$name.err"; exit 1; }
 }

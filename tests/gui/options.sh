@@ -9,7 +9,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 out=$(env -u DISPLAY "$APP" --help 2>&1); rc=$?
 [ $rc -eq 0 ] || fail "--help exited $rc"
-for flag in --screenshot --train-steps --script --stats --no-model; do
+for flag in --screenshot --train-steps --script --stats --no-model --adapt-steps; do
   grep -q -- "$flag" <<<"$out" || fail "--help does not list $flag: $out"
 done
 
@@ -25,6 +25,8 @@ expect_usage_error "--size: expected WxH" --size 12x
 expect_usage_error "--size: expected WxH" --size 100x100
 expect_usage_error "--frames: expected an integer in \[1, 1000000\], got '0'" --frames 0
 expect_usage_error "--samples: expected an integer in \[0, 16\]" --samples 17
+expect_usage_error "--adapt-steps: expected an integer in \[0, 1048576\], got '-1'" --adapt-steps -1
+expect_usage_error "--adapt-steps: expected an integer in \[0, 1048576\], got '1048577'" --adapt-steps 1048577
 expect_usage_error "--style: 1 required" --style
 expect_usage_error "--train-folder requires --train-out" --train-folder /tmp
 expect_usage_error "--train-out requires --train-folder" --train-out m.fsm

@@ -79,8 +79,9 @@ TEST_CASE("bad scripts name the file and line", "[gui][script]") {
         {"temperature nan\n", "s.txt:1: temperature: expected one number, found 'nan'"},
         {"start 1.5\n", "s.txt:1: start: W must be in [0, 1]"},
         {"start\n", "s.txt:1: start: expected one number, found ''"},
-        {"adapt -1\n", "s.txt:1: adapt: N must be a whole number in [0, 100000]"},
-        {"adapt 2.5\n", "s.txt:1: adapt: N must be a whole number in [0, 100000]"},
+        {"adapt -1\n", "s.txt:1: adapt: N must be a whole number in [0, 1048576]"},
+        {"adapt 2.5\n", "s.txt:1: adapt: N must be a whole number in [0, 1048576]"},
+        {"adapt 1048577\n", "s.txt:1: adapt: N must be a whole number in [0, 1048576]"},
     };
     for (const Case& c : cases) {
         INFO(c.text);

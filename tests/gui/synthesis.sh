@@ -16,7 +16,9 @@ if [ ! -f "$MODEL" ]; then
 fi
 echo "synthesis: model $MODEL"
 
-"$BIN_DIR/flowstyle" --model "$MODEL" --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 30 \
+# --adapt-steps 20: the editor's option reaches the synthesis (library_folders.sh checks the
+# default of 300), and the test takes 3 s instead of 30.
+"$BIN_DIR/flowstyle" --model "$MODEL" --style "$STYLE" --content "$CONTENT" --size 1200x700 --frames 30 --adapt-steps 20 \
   --screenshot "$TMP/shot.png" --dump-state "$TMP/state.json" --export "$TMP/result.bvh" 2> "$TMP/stderr.txt" || {
   echo "flowstyle exited with $?"; cat "$TMP/stderr.txt"; exit 1; }
 cat "$TMP/stderr.txt"
@@ -37,6 +39,7 @@ assert r["synthesized"] and r["available"] and not r["busy"] and r["error"] == "
 assert r["finite"] and r["extent_m"] > 0.5, r                    # a person-sized skeleton
 assert r["frames"] == s["slots"]["content"]["display_frames"], (r, s["slots"]["content"])
 assert r["style_latent_frames"] > 0 and r["completed"] == 1, r
+assert r["adapt_steps"] == 20, r
 assert r["export"]["ok"], r["export"]
 assert s["error_modal"] == [], s["error_modal"]
 # Exported on the content's own rig: its joints, channels and frame count.

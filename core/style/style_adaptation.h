@@ -44,7 +44,8 @@ bool is_adapted(const std::string& tensor_name, AdaptedTensors which);
 // measured best of bench/results/style-adaptation.md (with C's own start, temperature 0.7).
 constexpr int kRecommendedAdaptSteps = 300;
 // The most steps a front end accepts (the CLI's --adapt-steps, the editor's option and
-// script): about an hour of compact adaptation at batch 64 on this project's 2 cores.
+// script). Not a practical bound: 300 steps take about 17 s on this project's 2 cores, so
+// 2^20 would take some 16 hours.
 constexpr int kMaxAdaptSteps = 1 << 20;
 // The latent temperature measured best with it (the transfer's and the editor's default,
 // and the neutral reference's synthesis, AdaptOptions::neutral_reference).

@@ -37,13 +37,6 @@ if(FLOWSTYLE_SANITIZE)
   add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# Only core/ is hot. The front ends spend no measurable time in their own code, so in
-# Release they compile at -O2 instead of -O3: a quarter less compile time for CLI11's and
-# ImGui's code. (The tests stay at -O3: at -O2 GCC 12 reports false stringop-overflow and
-# array-bounds errors in them. Under the sanitizers they get AddressSanitizer only,
-# tests/CMakeLists.txt.)
-set(FLOWSTYLE_FRONT_END_OPTIONS $<$<CONFIG:Release>:-O2>)
-
 include(cmake/Dependencies.cmake)
 
 add_subdirectory(core)

@@ -1,13 +1,17 @@
+# Only core/ is hot. The front ends spend no measurable time in their own code, so in
+# Release everything here compiles at -O2 instead of -O3: a quarter less compile time for
+# CLI11's and ImGui's code. (The tests stay at -O3: at -O2 GCC 12 reports false
+# stringop-overflow and array-bounds errors in them.)
+add_compile_options($<$<CONFIG:Release>:-O2>)
+
 # What both front ends share: the CLI11 value checks of their command lines.
 add_library(fs_app_common STATIC ${CMAKE_CURRENT_SOURCE_DIR}/common/validators.cpp)
 target_link_libraries(fs_app_common PUBLIC CLI11::CLI11)
-target_compile_options(fs_app_common PRIVATE ${FLOWSTYLE_FRONT_END_OPTIONS})
 target_include_directories(fs_app_common PUBLIC ${CMAKE_SOURCE_DIR})
 
 # flowstyle-cli: the command-line front end (core only).
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(flowstyle-cli ${CLI_SOURCES})
-target_compile_options(flowstyle-cli PRIVATE ${FLOWSTYLE_FRONT_END_OPTIONS})
 target_link_libraries(flowstyle-cli PRIVATE flowstyle_core fs_app_common)
 # Data-parallel training under mpirun (app/cli/mpi_communicator.cpp); without MPI the CLI
 # trains in one process and says so when an MPI launcher starts it.
@@ -42,12 +46,10 @@ if(FLOWSTYLE_GUI)
   list(TRANSFORM GUI_LOGIC_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/gui/)
   add_library(fs_gui_logic STATIC ${GUI_LOGIC_SOURCES})
   target_link_libraries(fs_gui_logic PUBLIC flowstyle_core)
-  target_compile_options(fs_gui_logic PRIVATE ${FLOWSTYLE_FRONT_END_OPTIONS})
 
   file(GLOB GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
   list(REMOVE_ITEM GUI_SOURCES ${GUI_LOGIC_SOURCES})
   add_executable(flowstyle ${GUI_SOURCES})
-  target_compile_options(flowstyle PRIVATE ${FLOWSTYLE_FRONT_END_OPTIONS})
   # The editor drives synthesis (core/style), so it links the whole core.
   target_link_libraries(flowstyle PRIVATE fs_gui_logic fs_app_common flowstyle_render flowstyle_core imgui_backends)
   target_compile_definitions(flowstyle PRIVATE FLOWSTYLE_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")

@@ -57,7 +57,7 @@ Editor::Editor(const Options& options, const std::string& assets_dir, std::uniqu
     exported_ = opt_.export_path.empty();
     app_.view.samples = choose_samples(opt_.samples, render::renderer_name());
     app_.zero_init = opt_.zero_init;
-    if (opt_.adapt_steps >= 0) app_.choices.adapt_steps = opt_.adapt_steps;
+    app_.choices.adapt_steps = opt_.adapt_steps;
     // The bundled library first, so the map has points before the user adds any.
     const std::string clips_dir = (std::filesystem::path(assets_dir) / "clips").string();
     std::error_code ec;

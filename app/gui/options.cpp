@@ -1,7 +1,6 @@
 #include "app/gui/options.h"
 
 #include "app/common/validators.h"
-#include "core/style/style_adaptation.h"
 
 #include <CLI/CLI.hpp>
 
@@ -44,9 +43,8 @@ void declare(CLI::App& app, Options& o) {
     auto* model = app.add_option("--model", o.model_path,
                                  "flow model to load (default: assets/models/flowstyle.fsm or the first *.fsm there)")->type_name("M.fsm");
     app.add_flag("--no-model", o.no_model, "start without a model (the Result viewport stays empty)")->excludes(model);
-    app.add_option("--adapt-steps", o.adapt_steps, "fine-tune the model on each style clip for N Adam steps (0: off; default "
-                   + std::to_string(style::kRecommendedAdaptSteps) + ")")
-        ->type_name("N")->check(cli::integer_in(0, style::kMaxAdaptSteps));
+    app.add_option("--adapt-steps", o.adapt_steps, "fine-tune the model on each style clip for N Adam steps (0: off)")
+        ->type_name("N")->check(cli::integer_in(0, style::kMaxAdaptSteps))->capture_default_str();
     app.add_flag("--zero-init", o.zero_init, "start synthesis from the mean pose instead of the content's first frames");
     app.add_option("--export", o.export_path, "write the synthesized result as BVH once it is ready")->type_name("OUT.bvh");
     app.add_option("--mapping", o.mapping_path, "read the content clip with this JSON joint mapping (canonical -> source names)")->type_name("MAP.json");

@@ -20,6 +20,7 @@
 #pragma once
 
 #include "core/common/error.h"
+#include "core/style/style_adaptation.h"
 
 #include <string>
 #include <vector>
@@ -42,7 +43,7 @@ struct Options {
     bool stats = false;
     bool check_panel_cache = false;
     bool zero_init = false;
-    int adapt_steps = -1;        // --adapt-steps N; -1 = the recommended (Choices::adapt_steps)
+    int adapt_steps = style::kRecommendedAdaptSteps;   // --adapt-steps N (Choices::adapt_steps)
     bool no_model = false;
     bool compare = false;
     bool size_given = false;     // --size was given (else the saved window size is used)

@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace fs::gui {
@@ -85,13 +86,14 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
             break;
         }
         }
+        const auto whole_in = [](double v, double lo, double hi) { return v >= lo && v <= hi && v == std::floor(v); };
         switch (c.kind) {   // ranges
         case K::Map:
             if (c.a < 0 || c.a > 1 || c.b < 0 || c.b > 1) return fail("map: X and Y must be in 0..1");
             break;
         case K::Slider: {
             std::swap(c.a, c.b);   // a = VALUE, b = K
-            if (c.b != std::floor(c.b) || c.b < 1) return fail("slider: K must be a whole number >= 1");
+            if (!whole_in(c.b, 1, std::numeric_limits<double>::max())) return fail("slider: K must be a whole number >= 1");
             break;
         }
         case K::Strength:
@@ -104,20 +106,20 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
             if (c.a < 0 || c.a > 1) return fail("start: W must be in [0, 1]");
             break;
         case K::Adapt:
-            if (c.a < 0 || c.a != std::floor(c.a) || c.a > style::kMaxAdaptSteps)
+            if (!whole_in(c.a, 0, style::kMaxAdaptSteps))
                 return fail("adapt: N must be a whole number in [0, " + std::to_string(style::kMaxAdaptSteps) + "]");
             break;
         case K::Seed:
-            if (c.a < 0 || c.a != std::floor(c.a) || c.a > 9.0e15) return fail("seed: N must be a whole number >= 0");
+            if (!whole_in(c.a, 0, 9.0e15)) return fail("seed: N must be a whole number >= 0");
             break;
         case K::Blend:
             if (c.a < 0 || c.a > 1) return fail("blend: W must be in [0, 1]");
             break;
         case K::Frame:
-            if (c.a < 0 || c.a != std::floor(c.a)) return fail("frame: N must be a whole number >= 0");
+            if (!whole_in(c.a, 0, std::numeric_limits<double>::max())) return fail("frame: N must be a whole number >= 0");
             break;
         case K::Play:
-            if (c.a < 1 || c.a != std::floor(c.a) || c.a > 1e6) return fail("play: N must be a whole number in [1, 1000000]");
+            if (!whole_in(c.a, 1, 1e6)) return fail("play: N must be a whole number in [1, 1000000]");
             break;
         default:
             break;

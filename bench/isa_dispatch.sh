@@ -7,8 +7,12 @@
 #                         [--cli PATH] [--base-cli PATH] [--out FILE.jsonl] [--peer none|haswell|avx512|both]
 #
 # Each output line is {"side": ..., "round": N, "idle_before": ..., "load1": ...,
-# "others_during": ..., "row": <the bench's JSON row>}: others_during is the share of the
-# two cores that other processes took while the run went (0 = a quiet machine).
+# "others_during": ..., "peak_before": ..., "peak_after": ..., "row": <the bench's JSON row>}:
+# others_during is the share of the two cores that other processes took while the run went
+# (0 = a quiet machine); peak_before and peak_after are the two-thread FMA peak
+# (bench/peak/fma_peak.cpp, GFLOP/s, 0.6 s each) just before and after it. This host's speed
+# drifts by up to 1.5x within minutes with nothing else running and no steal time in
+# /proc/stat, so the table also puts every run at the same ceiling.
 # Sides: base (--base-cli: a build from before the dispatch, e.g. main's), ours-avx2,
 # ours-dispatch, peer-haswell (OPENBLAS_CORETYPE=Haswell as this
 # machine's environment sets it: OpenBLAS's AVX2 kernels), peer-avx512 (OpenBLAS free to
@@ -72,6 +76,13 @@ wait_quiet() {
 }
 . "$here/bench/others_share.sh"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+g++ -O2 -march=native -pthread "$here/bench/peak/fma_peak.cpp" -o "$tmp/fma_peak" 2>/dev/null || echo "# no g++: no peak probe" >&2
+peak() {   # this moment's two-thread FMA peak, GFLOP/s, or null
+  [ -x "$tmp/fma_peak" ] || { echo null; return; }
+  local v
+  v=$("$tmp/fma_peak" 2 | sed -n 's/.*"threads":2,"gflop_per_s":\([0-9.]*\).*/\1/p')
+  echo "${v:-null}"
+}
 n=${#sides[@]}
 for ((r = 1; r <= rounds; ++r)); do
   for ((i = 0; i < n; ++i)); do
@@ -79,12 +90,14 @@ for ((r = 1; r <= rounds; ++r)); do
     wait_quiet
     load=$(cut -d' ' -f1 /proc/loadavg)
     echo "# round $r $side (idle $idle, load $load)" >&2
+    peak_before=$(peak)
     others_share_run "$tmp" "$tmp/rows" run_side "$side"
-    echo "#   others' share of the cores during it: $others" >&2
+    peak_after=$(peak)
+    echo "#   others' share of the cores during it: $others; FMA peak $peak_before -> $peak_after GFLOP/s" >&2
     while IFS= read -r line; do
       case "$line" in
-        \{*) printf '{"side":"%s","round":%d,"idle_before":%s,"load1":%s,"others_during":%s,"row":%s}\n' \
-                "$side" "$r" "$idle" "$load" "$others" "$line" ;;
+        \{*) printf '{"side":"%s","round":%d,"idle_before":%s,"load1":%s,"others_during":%s,"peak_before":%s,"peak_after":%s,"row":%s}\n' \
+                "$side" "$r" "$idle" "$load" "$others" "$peak_before" "$peak_after" "$line" ;;
       esac
     done < "$tmp/rows" >> "$out"
   done

@@ -1,5 +1,9 @@
 """Markdown table of bench/isa_dispatch.sh's rows: per side and `what`, each round's median
 and the median over rounds; ratios of those medians (dispatch / avx2, ours / peer best).
+Where the rows carry the FMA peak measured just before and after each run, a second table
+puts every run at the same ceiling: its rate times (the median of every probe) / (the mean
+of its own two), so a drift of the cores' clock between runs counts against no side (a drift
+in the shared cache or memory it does not see: bench/results/compact-stop34.md).
 
   python3 bench/isa_dispatch_table.py RESULTS.jsonl [FIELD] [MAX_OTHERS]
 
@@ -15,8 +19,12 @@ field = sys.argv[2] if len(sys.argv) > 2 else "median"
 max_others = float(sys.argv[3]) if len(sys.argv) > 3 else None
 vals = {}   # (side, what) -> {round: median}
 loads = {}
-for line in open(sys.argv[1]):
-    r = json.loads(line)
+records = [json.loads(line) for line in open(sys.argv[1])]
+runs = {(r["side"], r["round"]): r for r in records}   # a run writes several rows with the same probes
+probes = [r[k] for r in runs.values() for k in ("peak_before", "peak_after") if isinstance(r.get(k), (int, float))]
+ref_peak = statistics.median(probes) if probes else None
+scaled = {}   # as vals, each run at the reference peak
+for r in records:
     row, side = r["row"], r["side"]
     what = row.get("what", "")
     if side.startswith("peer"):
@@ -28,27 +36,41 @@ for line in open(sys.argv[1]):
     if max_others is not None and r.get("others_during", 0) > max_others:
         continue
     vals.setdefault((side, what), {})[r["round"]] = row[field]
+    if ref_peak and isinstance(r.get("peak_before"), (int, float)) and isinstance(r.get("peak_after"), (int, float)):
+        scaled.setdefault((side, what), {})[r["round"]] = row[field] * ref_peak / (0.5 * (r["peak_before"] + r["peak_after"]))
     loads.setdefault(side, []).append((r["load1"], r.get("idle_before", float("nan")), r.get("others_during", float("nan"))))
 
 sides = [s for s in ("base", "ours-avx2", "ours-dispatch", "peer-haswell", "peer-avx512") if any(k[0] == s for k in vals)]
 whats = [w for w in ("train_step", "encode", "synthesize") if any(k[1] == w for k in vals)]
-med = {k: statistics.median(v.values()) for k, v in vals.items()}
 peers = [p for p in sides if p.startswith("peer")]
 ours = [o for o in sides if not o.startswith("peer")]
 own = [("ours-dispatch", b) for b in ("ours-avx2", "base") if b in sides and "ours-dispatch" in sides]
 head = ["what"] + [f"{s} (rounds; median)" for s in sides] + [f"{a} / {b}" for a, b in own]
 head += [f"{o} / {p}" for p in peers for o in ours]
-print("| " + " | ".join(head) + " |")
-print("|---" * len(head) + "|")
-for w in whats:
-    cells = [w]
-    for s in sides:
-        v = vals.get((s, w), {})
-        cells.append(" / ".join(f"{v[k]:.0f}" for k in sorted(v)) + (f"; **{med[(s, w)]:.0f}**" if v else "-"))
-    ratio = lambda a, b: f"{med[(a, w)] / med[(b, w)]:.2f}" if (a, w) in med and (b, w) in med else "-"
-    cells += [ratio(a, b) for a, b in own]
-    cells += [ratio(o, p) for p in peers for o in ours]
-    print("| " + " | ".join(cells) + " |")
+
+
+def table(vals):
+    med = {k: statistics.median(v.values()) for k, v in vals.items()}
+    print("| " + " | ".join(head) + " |")
+    print("|---" * len(head) + "|")
+    for w in whats:
+        cells = [w]
+        for s in sides:
+            v = vals.get((s, w), {})
+            cells.append(" / ".join(f"{v[k]:.0f}" for k in sorted(v)) + (f"; **{med[(s, w)]:.0f}**" if v else "-"))
+        ratio = lambda a, b: f"{med[(a, w)] / med[(b, w)]:.2f}" if (a, w) in med and (b, w) in med else "-"
+        cells += [ratio(a, b) for a, b in own]
+        cells += [ratio(o, p) for p in peers for o in ours]
+        print("| " + " | ".join(cells) + " |")
+
+
+table(vals)
+if scaled:
+    print()
+    print(f"At the same ceiling (each run's rate x {ref_peak:.0f} GFLOP/s, the median FMA peak of {len(probes)} probes, "
+          f"/ the mean of its own two probes; probes {min(probes):.0f}-{max(probes):.0f}):")
+    print()
+    table(scaled)
 print()
 print("Per side, over its runs: load1 at the start, the idle share of the 3 s before, the other processes' share "
       "of the cores during the run: "

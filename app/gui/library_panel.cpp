@@ -1,6 +1,7 @@
 #include "app/gui/library_panel.h"
 
 #include "app/gui/persistence.h"
+#include "app/gui/text_fit.h"
 
 #include <imgui.h>
 
@@ -29,6 +30,12 @@ std::string short_name(const LibraryEntry& e) {
     if (!e.labels.labelled()) return e.name;
     const size_t first = e.name.find('_'), last = e.name.rfind('_');
     return e.name.substr(8, first - 8) + " #" + e.name.substr(last + 1);
+}
+
+// A cell's text cut in the middle to the cell's width: a clipped "walk-turn-l" hid whether
+// a turn was left or right. The row's tooltip has the whole name.
+std::string fitted(const std::string& text) {
+    return fit_to_width(text, ImGui::GetContentRegionAvail().x, [](const std::string& t) { return ImGui::CalcTextSize(t.c_str()).x; });
 }
 
 }  // namespace
@@ -93,7 +100,9 @@ void draw_library_panel(AppState& app) {
     ImGui::TableSetupColumn("Set/take", ImGuiTableColumnFlags_WidthStretch, 1.1f);
     ImGui::TableSetupColumn("Style / content", ImGuiTableColumnFlags_WidthStretch, 2.2f);
     ImGui::TableSetupColumn("Rig", ImGuiTableColumnFlags_WidthStretch, 0.8f);
-    ImGui::TableSetupColumn("Use as", ImGuiTableColumnFlags_WidthFixed, 48.0f);
+    // Two small buttons and the 4 points between them (a fixed 48 cut the second one off).
+    const float use_as = ImGui::CalcTextSize("S").x + ImGui::CalcTextSize("C").x + 4.0f * ImGui::GetStyle().FramePadding.x + 4.0f;
+    ImGui::TableSetupColumn("Use as", ImGuiTableColumnFlags_WidthFixed, std::max(use_as, ImGui::CalcTextSize("Use as").x));
     ImGui::TableHeadersRow();
     const std::string& style_path = app.choices.style_path;
     const std::string& content_path = app.choices.content_path;
@@ -113,7 +122,7 @@ void draw_library_panel(AppState& app) {
         const bool failed = e.state == LibraryEntry::State::Failed;
         const bool current = e.path == style_path || e.path == content_path;
         // Labelled clips show the rest of their name (set and take): the labels have columns.
-        const std::string shown = short_name(e);
+        const std::string shown = fitted(short_name(e));
         if (failed)
             ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", shown.c_str());
         else if (current)
@@ -132,14 +141,14 @@ void draw_library_panel(AppState& app) {
         }
         ImGui::TableSetColumnIndex(1);
         if (e.labels.labelled())
-            ImGui::Text("%s  %s", e.labels.style.c_str(), e.labels.content.c_str());
+            ImGui::TextUnformatted(fitted(e.labels.style + "  " + e.labels.content).c_str());
         else
             ImGui::TextDisabled("unlabelled");
         ImGui::TableSetColumnIndex(2);
         if (e.state == LibraryEntry::State::Waiting)
             ImGui::TextDisabled("...");
         else
-            ImGui::TextUnformatted(e.rig.empty() ? "?" : e.rig.c_str());
+            ImGui::TextUnformatted(e.rig.empty() ? "?" : fitted(e.rig).c_str());
         ImGui::TableSetColumnIndex(3);
         ImGui::BeginDisabled(failed);
         if (ImGui::SmallButton("S")) app.request(kStyleSlot, e.path);

@@ -23,6 +23,8 @@ from sklearn.linear_model import LogisticRegression
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 
+from clip_features import load, statistics
+
 warnings.filterwarnings("ignore")
 root = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 ap = argparse.ArgumentParser()
@@ -36,19 +38,9 @@ LOCO = {"walk", "run", "walk-turn-left", "walk-turn-right"}
 MAX_FRAMES = 150   # eval's --max-frames in every published run
 
 
-def load(d):
-    clips = json.load(open(f"{d}/labels.json"))["clips"]
-    x = np.load(f"{d}/poses.npy").astype(np.float64) * np.load(f"{d}/pose_std.npy") + np.load(f"{d}/pose_mean.npy")
-    return clips, [x[c["start"]:c["start"] + c["frames"]][:MAX_FRAMES] for c in clips]
-
-
-def statistics(x):   # core/features/clip_statistics.h
-    return np.r_[x.mean(0), x.std(0), np.abs(np.diff(x, axis=0)).mean(0)]
-
-
-clips, poses = load(a.features)
+clips, poses, _ = load(a.features)
 real = [i for i, c in enumerate(clips) if c["dataset"] == "dataset-2" and c["content"] in LOCO]
-X = np.array([statistics(poses[i]) for i in real])
+X = np.array([statistics(poses[i][:MAX_FRAMES]) for i in real])
 y = np.array([clips[i]["content"] for i in real])
 held = np.array([clips[i]["split"] == "test" for i in real])
 names = np.array([os.path.basename(clips[i]["path"]) for i in real])
@@ -68,8 +60,8 @@ for s in styles:
                     "--out", os.path.join(out, os.path.basename(s))], check=True, cwd=root, stdout=subprocess.DEVNULL)
 subprocess.run([a.cli, "features", out, "--out", out + "/features", "--test-fraction", "0"], check=True,
                stdout=subprocess.DEVNULL)
-oclips, oposes = load(out + "/features")
-outputs = [(os.path.basename(c["path"]), statistics(p)) for c, p in zip(oclips, oposes)]
+oclips, oposes, _ = load(out + "/features")
+outputs = [(os.path.basename(c["path"]), statistics(p[:MAX_FRAMES])) for c, p in zip(oclips, oposes)]
 
 for judge, mask in (("held-out clips, without the pair's two (eval's)", held),
                     ("training-split clips", ~held), ("both", np.ones_like(held))):

@@ -5,6 +5,7 @@
 // joint's own channel order, duration kept), write it atomically. Without --rig the
 // hierarchy, names, channel orders and units stay as they were.
 #include "app/cli/command.h"
+#include "app/cli/inputs.h"
 
 #include "core/motion/bvh.h"
 #include "core/motion/resample.h"
@@ -23,7 +24,7 @@ struct Options {
 int run_convert(const Options& o) {
     auto clip = read_bvh(o.in);
     if (!clip) return fail(clip.error().str());
-    for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
+    print_warnings(clip->warnings);
     const int in_frames = clip->motion.num_frames;
     const double in_fps = clip->motion.fps();
     if (!o.rig.empty()) {

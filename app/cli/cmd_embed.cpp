@@ -9,6 +9,7 @@
 // nothing is written. --json prints the model and the file of every row.
 #include "app/cli/command.h"
 #include "app/cli/default_model.h"
+#include "app/cli/inputs.h"
 
 #include "core/common/npy.h"
 #include "core/common/thread_pool.h"
@@ -74,7 +75,7 @@ int run_embed(const Options& o) {
     std::vector<int> frames;
     std::vector<style::RootMotion> roots;
     for (const auto& f : files) {
-        auto clip = load_canonical(f);
+        auto clip = load_clip(f);
         if (!clip) return fail(clip.error().str());
         auto code = style::embed_clip(loaded->model, loaded->stats, *clip);
         if (!code) return fail(in_file(code.error(), f).str());

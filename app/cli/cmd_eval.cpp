@@ -27,6 +27,7 @@
 // default; off here, as the other transfer options default to the reference transfer).
 #include "app/cli/command.h"
 #include "app/cli/default_model.h"
+#include "app/cli/inputs.h"
 
 #include "core/common/rng.h"
 #include "core/common/thread_pool.h"
@@ -124,8 +125,8 @@ int run_eval(const Options& o) {
     double nll_sum = 0;
     long long nll_frames = 0;
     nlohmann::json held_out = nlohmann::json::array();   // per clip: path, latent frames, NLL
-    auto load_clip = [&](const std::string& path) -> Result<eval::EvalClip> {
-        auto motion = load_canonical(path);
+    auto load_eval_clip = [&](const std::string& path) -> Result<eval::EvalClip> {
+        auto motion = load_clip(path);
         if (!motion) return motion.error();
         if (max_frames > 0 && motion->num_frames > max_frames) {   // its first --max-frames frames
             motion->num_frames = max_frames;
@@ -136,7 +137,7 @@ int run_eval(const Options& o) {
     };
     for (const auto& path : *files) {
         if (!is_test_clip(path, test_fraction)) continue;
-        auto c = load_clip(path);
+        auto c = load_eval_clip(path);
         if (!c) { skipped.push_back(c.error().str()); continue; }
         const long long frames = c->motion.num_frames - tau;
         nll_sum += c->nll * static_cast<double>(frames);   // c->nll is per dimension: weight by frames only
@@ -230,7 +231,7 @@ int run_eval(const Options& o) {
             // The file name says whether a clip can judge: only those are read.
             const ClipLabel label = parse_label(path);
             if (is_test_clip(path, test_fraction) || !label.labeled() || !is_locomotion(label.content)) continue;
-            auto c = load_clip(path);
+            auto c = load_eval_clip(path);
             if (!c) { skipped.push_back(c.error().str()); continue; }
             clips.push_back(std::move(c).value());
         }

@@ -5,6 +5,7 @@
 // labeled clips of a style out (train without it, then embed it: the unseen-style test); the
 // split of the other clips stays the same.
 #include "app/cli/command.h"
+#include "app/cli/inputs.h"
 #include "core/features/dataset.h"
 
 #include <chrono>
@@ -49,6 +50,7 @@ int run_features(const Options& o) {
     std::printf("windows (32, overlap 8): %lld\n", static_cast<long long>(count_windows(d)));
     std::printf("skipped: %zu\n", d.skipped.size());
     for (const auto& s : d.skipped) std::printf("  %s\n", s.c_str());
+    print_warnings(d.warnings);
     if (!options.exclude_styles.empty()) {
         std::string names;
         for (const auto& style : options.exclude_styles) names += (names.empty() ? "'" : ", '") + style + "'";

@@ -2,6 +2,7 @@
 // World positions of every joint (End Sites excluded), file order, file units, every
 // frame at the file's frame rate: float32 (frames, joints, 3).
 #include "app/cli/command.h"
+#include "app/cli/inputs.h"
 
 #include "core/common/npy.h"
 #include "core/motion/bvh.h"
@@ -19,7 +20,7 @@ struct Options {
 int run_fk(const Options& o) {
     auto clip = read_bvh(o.in);
     if (!clip) return fail(clip.error().str());
-    for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
+    print_warnings(clip->warnings);
 
     const Skeleton& sk = clip->skeleton;
     std::vector<int> kept;

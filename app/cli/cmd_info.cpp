@@ -8,6 +8,7 @@
 // own held-out NLL). A clip the model cannot read (missing joints, too short) still gets
 // its report, with the reason, naming the file, in "nll_error".
 #include "app/cli/command.h"
+#include "app/cli/inputs.h"
 #include "app/cli/default_model.h"
 
 #include "core/flow/model_file.h"
@@ -81,7 +82,7 @@ int run_info(const Options& o) {
     const bool json = o.json;
     auto clip = read_bvh(o.file);
     if (!clip) return fail(clip.error().str());
-    for (const auto& w : clip->warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
+    print_warnings(clip->warnings);
 
     MappingOverride override_map;
     if (!mapping_path.empty()) {

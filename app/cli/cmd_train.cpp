@@ -12,6 +12,7 @@
 // --grad-shards R fixes the gradient's summation order (core/train/data_parallel.h): one
 // process with --grad-shards 2 and 2 ranks train bit-identical weights.
 #include "app/cli/command.h"
+#include "app/cli/inputs.h"
 #include "app/cli/mpi_communicator.h"
 #include "core/common/thread_pool.h"
 #include "core/style/posture_prior.h"
@@ -107,6 +108,7 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
                      static_cast<long long>(data->num_frames()), data->skipped.size());
         for (size_t i = 0; i < data->skipped.size() && i < 5; ++i)
             std::fprintf(stderr, "  skipped %s\n", data->skipped[i].c_str());
+        print_warnings(data->warnings);
     }
     opt.note = train::training_note("flowstyle-cli", config_name, o.context, data_paths);
     // The posture prior of the training split, stored with the weights (the transfer's

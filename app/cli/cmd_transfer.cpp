@@ -25,6 +25,7 @@
 // models on AVX512_BF16 CPUs, refused elsewhere); the model file is not changed.
 #include "app/cli/command.h"
 #include "app/cli/default_model.h"
+#include "app/cli/inputs.h"
 
 #include "core/common/thread_pool.h"
 #include "core/features/dataset.h"
@@ -113,12 +114,12 @@ int run_transfer(const Options& o) {
     if (Status st = loaded->model.set_synthesis({*flow::parse_precision(o.precision)}); !st)
         return fail(model_path + ": " + st.error().str());
     Clip content_clip;
-    auto content = load_canonical(content_path, &content_clip);
+    auto content = load_clip(content_path, &content_clip);
     if (!content) return fail(content.error().str());
     Clip rig_clip;   // --rig: read and mapped before any synthesis, so a bad rig fails at once
     std::optional<CanonicalMotion> rig;
     if (!o.rig_path.empty()) {
-        auto r = load_canonical(o.rig_path, &rig_clip);
+        auto r = load_clip(o.rig_path, &rig_clip);
         if (!r) return fail(r.error().str());
         rig = std::move(r).value();
     }
@@ -131,7 +132,7 @@ int run_transfer(const Options& o) {
     if (random_style) adapt.steps = 0;   // no clip to adapt to
     std::vector<CanonicalMotion> style_clips;
     for (const auto& path : style_paths) {
-        auto style_clip = load_canonical(path);
+        auto style_clip = load_clip(path);
         if (!style_clip) return fail(style_clip.error().str());
         style_clips.push_back(std::move(style_clip).value());
     }

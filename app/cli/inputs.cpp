@@ -1,12 +1,25 @@
 #include "app/cli/inputs.h"
 
 #include "core/common/npy.h"
-#include "core/motion/bvh.h"
+#include "core/features/dataset.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace fs::cli {
+
+void print_warnings(const std::vector<std::string>& warnings) {
+    for (const std::string& w : warnings) std::fprintf(stderr, "flowstyle-cli: warning: %s\n", w.c_str());
+}
+
+Result<CanonicalMotion> load_clip(const std::string& path, Clip* keep) {
+    Clip read;
+    auto motion = load_canonical(path, &read);
+    print_warnings(read.warnings);
+    if (keep) *keep = std::move(read);
+    return motion;
+}
 
 Result<Codes> read_codes(const std::string& path, int min_rows) {
     auto a = read_npy(path);

@@ -229,12 +229,15 @@ namespace {
 struct Loaded {
     bool ok = false;
     std::string reason;
+    std::vector<std::string> warnings;
     PoseFeatures features;
 };
 
 Loaded load_one(const std::string& path, const DatasetOptions& options) {
     Loaded out;
-    auto motion = options.loader ? options.loader(path) : load_canonical(path);
+    Clip read;
+    auto motion = options.loader ? options.loader(path) : load_canonical(path, &read);
+    out.warnings = std::move(read.warnings);
     if (!motion) {
         const Error& e = motion.error();
         out.reason = e.file.empty() ? path + ": " + e.str() : e.str();
@@ -303,6 +306,7 @@ Result<Dataset> build_dataset(const std::vector<std::string>& paths, const Datas
     int64_t rows = 0;
     for (size_t i = 0; i < files->size(); ++i) {
         if (!loaded[i].ok) { data.skipped.push_back(loaded[i].reason); continue; }
+        for (std::string& w : loaded[i].warnings) data.warnings.push_back(std::move(w));
         rows += loaded[i].features.num_frames;
     }
     data.poses.reserve(static_cast<size_t>(rows) * kPoseDim);

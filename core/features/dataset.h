@@ -44,6 +44,9 @@ struct Dataset {
     Standardization stats;              // of the training split
     std::vector<std::string> skipped;   // "path: reason" for files that were left out
     std::vector<std::string> excluded;  // paths left out by DatasetOptions::exclude_styles (not exported)
+    // The BVH reader's warnings of the clips kept, "path: ..." (a file cut off mid-frame
+    // loads up to its last full frame); of this load only: not exported, not cached.
+    std::vector<std::string> warnings;
 
     int64_t num_frames() const { return static_cast<int64_t>(controls.size() / kControlDim); }
     int num_clips() const { return static_cast<int>(clip_starts.size()); }

@@ -93,4 +93,16 @@ grep -q "x.bvh" "$T/e3.err" || fail "output error does not name the file: $(cat 
 "$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --rig "$T/bad.bvh" --out "$T/e6.bvh" 2>"$T/e6.err" && fail "bad rig accepted"
 grep -q "bad.bvh" "$T/e6.err" || fail "bad rig error does not name the file: $(cat "$T/e6.err")"
 [ ! -e "$T/e1.bvh" ] && [ ! -e "$T/e2.bvh" ] && [ ! -e "$T/e4.bvh" ] && [ ! -e "$T/e5.bvh" ] && [ ! -e "$T/e6.bvh" ] || fail "a failed transfer left an output file"
+
+# 4. A content clip cut off mid-frame (a copy that stopped early) loads up to its last full
+# frame, and transfer and embed say so on stderr: the output is shorter than the file's
+# Frames: line, and the user hears why.
+head -c 40000 "$CONTENT" >"$T/cut.bvh"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$T/cut.bvh" --out "$T/cut_out.bvh" >/dev/null 2>"$T/w1.err" \
+  || { cat "$T/w1.err"; fail "transfer of a cut-off content clip exited $?"; }
+grep -q "warning: $T/cut.bvh: Frames: says .* but the data ends after" "$T/w1.err" || fail "transfer did not warn of the cut-off file: $(cat "$T/w1.err")"
+"$BIN" embed --model "$MODEL" "$T/cut.bvh" --out "$T/cut.npy" >/dev/null 2>"$T/w2.err" || { cat "$T/w2.err"; fail "embed of a cut-off clip exited $?"; }
+grep -q "warning: $T/cut.bvh: Frames: says" "$T/w2.err" || fail "embed did not warn of the cut-off file: $(cat "$T/w2.err")"
+"$BIN" transfer --adapt-steps 0 --model "$MODEL" --style "$STYLE" --content "$CONTENT" --out "$T/whole_out.bvh" >/dev/null 2>"$T/w3.err" || fail "transfer exited $?"
+! grep -q "warning" "$T/w3.err" || fail "a whole file warned: $(cat "$T/w3.err")"
 echo "style_cli: ok"

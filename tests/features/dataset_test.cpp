@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
 #include <unistd.h>
@@ -412,4 +413,25 @@ TEST_CASE("build_dataset and export on real Bandai clips") {
     auto back = import_npy(out.path.string());
     REQUIRE(back.ok());
     CHECK(back->poses == d->poses);
+}
+
+TEST_CASE("build_dataset keeps the reader's warnings: a file cut off mid-frame loads up to its last full frame and says so") {
+    const stdfs::path real = stdfs::path(FLOWSTYLE_SHARED_DIR) / "data" / "bandai" / "dataset-2" / "dataset-2_walk_normal_001.bvh";
+    if (!stdfs::exists(real)) {
+        WARN("no " << real.string() << ": skipping");
+        return;
+    }
+    std::ifstream in(real, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    TempDir dir;
+    const std::string whole = dir.touch("whole.bvh", text);
+    const std::string cut = dir.touch("cut.bvh", text.substr(0, text.size() * 3 / 5));
+    auto d = build_dataset({whole, cut});
+    REQUIRE(d.ok());
+    REQUIRE(d->num_clips() == 2);
+    REQUIRE(d->warnings.size() == 1);
+    CHECK(d->warnings[0].find("cut.bvh: Frames: says") != std::string::npos);
+    CHECK(d->warnings[0].find("but the data ends after") != std::string::npos);
+    const int c = d->paths[0] == cut ? 0 : 1;
+    CHECK(d->clip_end(c) - d->clip_starts[c] < d->clip_end(1 - c) - d->clip_starts[1 - c]);
 }

@@ -7,12 +7,14 @@
 #                         [--cli PATH] [--base-cli PATH] [--out FILE.jsonl] [--peer none|haswell|avx512|both]
 #
 # Each output line is {"side": ..., "round": N, "idle_before": ..., "load1": ...,
-# "others_during": ..., "peak_before": ..., "peak_after": ..., "row": <the bench's JSON row>}:
-# others_during is the share of the two cores that other processes took while the run went
-# (0 = a quiet machine); peak_before and peak_after are the two-thread FMA peak
-# (bench/peak/fma_peak.cpp, GFLOP/s, 0.6 s each) just before and after it. This host's speed
-# drifts by up to 1.5x within minutes with nothing else running and no steal time in
-# /proc/stat, so the table also puts every run at the same ceiling.
+# "others_during": ..., "peak_before": ..., "peak_after": ..., "l3_before": ..., "l3_after": ...,
+# "row": <the bench's JSON row>}: others_during is the share of the two cores that other
+# processes took while the run went (0 = a quiet machine); peak_* are the two-thread FMA
+# peak (bench/peak/fma_peak.cpp, GFLOP/s, 0.6 s) and l3_* the two-thread read bandwidth of
+# an 8 MiB array, which stays in the L3 (bench/peak/read_bandwidth.cpp 8, GB/s, 0.1 s), just
+# before and after it. This host's speed drifts by up to 1.5x within minutes with nothing
+# else running and no steal time in /proc/stat; the probes say which part of it drifts, and
+# the table also puts every run at the same FMA ceiling.
 # Sides: base (--base-cli: a build from before the dispatch, e.g. main's), ours-avx2,
 # ours-dispatch, peer-haswell (OPENBLAS_CORETYPE=Haswell as this
 # machine's environment sets it: OpenBLAS's AVX2 kernels), peer-avx512 (OpenBLAS free to
@@ -77,12 +79,14 @@ wait_quiet() {
 . "$here/bench/others_share.sh"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 g++ -O2 -march=native -pthread "$here/bench/peak/fma_peak.cpp" -o "$tmp/fma_peak" 2>/dev/null || echo "# no g++: no peak probe" >&2
-peak() {   # this moment's two-thread FMA peak, GFLOP/s, or null
-  [ -x "$tmp/fma_peak" ] || { echo null; return; }
-  local v
-  v=$("$tmp/fma_peak" 2 | sed -n 's/.*"threads":2,"gflop_per_s":\([0-9.]*\).*/\1/p')
+g++ -O3 -march=native -pthread "$here/bench/peak/read_bandwidth.cpp" -o "$tmp/read_bw" 2>/dev/null || echo "# no g++: no L3 probe" >&2
+probe() {   # probe BINARY ARGS KEY: this moment's two-thread figure, or null
+  local bin=$1 args=$2 key=$3 v=""
+  [ -x "$bin" ] && v=$("$bin" $args | sed -n "s/.*\"threads\":2,\"$key\":\([0-9.]*\).*/\1/p")
   echo "${v:-null}"
 }
+peak() { probe "$tmp/fma_peak" 2 gflop_per_s; }   # GFLOP/s
+l3() { probe "$tmp/read_bw" 8 gb_per_s; }          # GB/s
 n=${#sides[@]}
 for ((r = 1; r <= rounds; ++r)); do
   for ((i = 0; i < n; ++i)); do
@@ -90,14 +94,14 @@ for ((r = 1; r <= rounds; ++r)); do
     wait_quiet
     load=$(cut -d' ' -f1 /proc/loadavg)
     echo "# round $r $side (idle $idle, load $load)" >&2
-    peak_before=$(peak)
+    peak_before=$(peak) l3_before=$(l3)
     others_share_run "$tmp" "$tmp/rows" run_side "$side"
-    peak_after=$(peak)
-    echo "#   others' share of the cores during it: $others; FMA peak $peak_before -> $peak_after GFLOP/s" >&2
+    peak_after=$(peak) l3_after=$(l3)
+    echo "#   others' share of the cores during it: $others; FMA peak $peak_before -> $peak_after GFLOP/s; L3 read $l3_before -> $l3_after GB/s" >&2
     while IFS= read -r line; do
       case "$line" in
-        \{*) printf '{"side":"%s","round":%d,"idle_before":%s,"load1":%s,"others_during":%s,"peak_before":%s,"peak_after":%s,"row":%s}\n' \
-                "$side" "$r" "$idle" "$load" "$others" "$peak_before" "$peak_after" "$line" ;;
+        \{*) printf '{"side":"%s","round":%d,"idle_before":%s,"load1":%s,"others_during":%s,"peak_before":%s,"peak_after":%s,"l3_before":%s,"l3_after":%s,"row":%s}\n' \
+                "$side" "$r" "$idle" "$load" "$others" "$peak_before" "$peak_after" "$l3_before" "$l3_after" "$line" ;;
       esac
     done < "$tmp/rows" >> "$out"
   done

@@ -71,6 +71,16 @@ if scaled:
           f"/ the mean of its own two probes; probes {min(probes):.0f}-{max(probes):.0f}):")
     print()
     table(scaled)
+if any(isinstance(r.get("l3_before"), (int, float)) for r in runs.values()):
+    print()
+    print("Each run's probes (FMA peak GFLOP/s and L3 read GB/s, before -> after) beside its rates:")
+    print()
+    print("| side | round | FMA peak | L3 read | " + " | ".join(whats) + " |")
+    print("|---" * (4 + len(whats)) + "|")
+    for (side, rnd), r in sorted(runs.items(), key=lambda kv: (kv[0][1], kv[0][0])):
+        rates = [vals.get((side, w), {}).get(rnd) for w in whats]
+        print(f"| {side} | {rnd} | {r.get('peak_before')} -> {r.get('peak_after')} | {r.get('l3_before')} -> {r.get('l3_after')} | "
+              + " | ".join("-" if v is None else f"{v:.0f}" for v in rates) + " |")
 print()
 print("Per side, over its runs: load1 at the start, the idle share of the 3 s before, the other processes' share "
       "of the cores during the run: "

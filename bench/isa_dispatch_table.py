@@ -71,6 +71,22 @@ if scaled:
           f"/ the mean of its own two probes; probes {min(probes):.0f}-{max(probes):.0f}):")
     print()
     table(scaled)
+# Paired by round: ours against the better peer side of the same round, which ran minutes
+# (with --quick, seconds) from it, so a host that drifts meets both sides alike.
+rounds = sorted({k for v in vals.values() for k in v})
+if peers and len(rounds) > 1:
+    print()
+    print("Paired by round (ours / the round's better peer side; median, then the range over rounds):")
+    print()
+    print("| what | " + " | ".join(f"{o} / best peer" for o in ours) + " |")
+    print("|---" * (1 + len(ours)) + "|")
+    for w in whats:
+        cells = [w]
+        for o in ours:
+            ratios = [vals[(o, w)][k] / max(vals[(p, w)][k] for p in peers if k in vals.get((p, w), {}))
+                      for k in rounds if k in vals.get((o, w), {}) and any(k in vals.get((p, w), {}) for p in peers)]
+            cells.append(f"**{statistics.median(ratios):.2f}** ({min(ratios):.2f}-{max(ratios):.2f}, {len(ratios)} rounds)" if ratios else "-")
+        print("| " + " | ".join(cells) + " |")
 if any(isinstance(r.get("l3_before"), (int, float)) for r in runs.values()):
     print()
     print("Each run's probes (FMA peak GFLOP/s and L3 read GB/s, before -> after) beside its rates:")

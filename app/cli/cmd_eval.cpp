@@ -125,7 +125,7 @@ int run_eval(const Options& o) {
     double nll_sum = 0;
     long long nll_frames = 0;
     nlohmann::json held_out = nlohmann::json::array();   // per clip: path, latent frames, NLL
-    auto load_eval_clip = [&](const std::string& path) -> Result<eval::EvalClip> {
+    auto load_cut = [&](const std::string& path) -> Result<CanonicalMotion> {
         auto motion = load_clip(path);
         if (!motion) return motion.error();
         if (max_frames > 0 && motion->num_frames > max_frames) {   // its first --max-frames frames
@@ -133,11 +133,13 @@ int run_eval(const Options& o) {
             motion->positions.resize(static_cast<size_t>(max_frames) * kCanonicalJoints);
         }
         if (motion->num_frames <= tau + 2) return file_error(path, "too short for the model's context");
-        return eval::prepare_clip(loaded->model, loaded->stats, path, std::move(motion).value());
+        return motion;
     };
     for (const auto& path : *files) {
         if (!is_test_clip(path, test_fraction)) continue;
-        auto c = load_eval_clip(path);
+        auto motion = load_cut(path);
+        if (!motion) { skipped.push_back(motion.error().str()); continue; }
+        auto c = eval::prepare_clip(loaded->model, loaded->stats, path, std::move(motion).value());
         if (!c) { skipped.push_back(c.error().str()); continue; }
         const long long frames = c->motion.num_frames - tau;
         nll_sum += c->nll * static_cast<double>(frames);   // c->nll is per dimension: weight by frames only
@@ -231,7 +233,9 @@ int run_eval(const Options& o) {
             // The file name says whether a clip can judge: only those are read.
             const ClipLabel label = parse_label(path);
             if (is_test_clip(path, test_fraction) || !label.labeled() || !is_locomotion(label.content)) continue;
-            auto c = load_eval_clip(path);
+            auto motion = load_cut(path);
+            if (!motion) { skipped.push_back(motion.error().str()); continue; }
+            auto c = eval::prepare_judge_clip(path, std::move(motion).value());
             if (!c) { skipped.push_back(c.error().str()); continue; }
             clips.push_back(std::move(c).value());
         }

@@ -18,14 +18,20 @@ struct Figures {
     double sliding = 0, jitter = 0, nll = 0;
 };
 
-Result<Figures> figures_of(const flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& m,
-                           const ContactThresholds& contact) {
-    Figures f;
+// What the judges read of a motion: its clip statistics and its facing-frame coordinates.
+Status judged_inputs(const CanonicalMotion& m, std::vector<float>& statistics, std::vector<float>& poses) {
     PoseFeatures pf = compute_features(m);
     auto s = clip_statistics(pf);
     if (!s) return s.error();
-    f.statistics = std::move(s).value();
-    f.poses = std::move(pf.poses);
+    statistics = std::move(s).value();
+    poses = std::move(pf.poses);
+    return ok_status();
+}
+
+Result<Figures> figures_of(const flow::FlowModel& model, const Standardization& stats, const CanonicalMotion& m,
+                           const ContactThresholds& contact) {
+    Figures f;
+    if (Status st = judged_inputs(m, f.statistics, f.poses); !st) return st.error();
     auto sl = toe_sliding(m, contact);
     if (!sl) return sl.error();
     f.sliding = sl->sliding;
@@ -112,6 +118,15 @@ Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardizatio
     c.sliding = f->sliding;
     c.jitter = f->jitter;
     c.nll = f->nll;
+    return c;
+}
+
+Result<EvalClip> prepare_judge_clip(const std::string& path, CanonicalMotion motion) {
+    EvalClip c;
+    if (Status st = judged_inputs(motion, c.statistics, c.poses); !st) return in_file(st.error(), path);
+    c.path = path;
+    c.label = parse_label(path);
+    c.motion = std::move(motion);
     return c;
 }
 

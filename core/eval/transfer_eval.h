@@ -62,6 +62,10 @@ struct EvalClip {
 
 Result<EvalClip> prepare_clip(const flow::FlowModel& model, const Standardization& stats, const std::string& path,
                               CanonicalMotion motion, const ContactThresholds& contact = {});
+// A clip that only judges (eval --judge-clips all: the training split's): its label,
+// statistics and poses, what the judges read. No NLL, sliding or jitter (left 0): the
+// model never encodes it, since no figure of a pair reads them.
+Result<EvalClip> prepare_judge_clip(const std::string& path, CanonicalMotion motion);
 
 struct EvalPair {
     int content = 0, style = 0;   // indices into the clips

@@ -132,3 +132,23 @@ TEST_CASE("a transfer that fails is a failed output, a cancel is an error", "[ev
     REQUIRE_FALSE(stopped.ok());
     CHECK(stopped.error().cancelled());
 }
+
+TEST_CASE("prepare_judge_clip gives the judges what prepare_clip gives them, and nothing the model computes", "[eval][pairs]") {
+    const style_test::Fixture fx = style_test::make_fixture();
+    const fs::CanonicalMotion cut = style_test::segment_of(style_test::load_canonical("dataset-2_walk_elderly_001.bvh"), 0, 60);
+    const std::string path = "/nowhere/dataset-2_run_elderly_007.bvh";
+    auto full = fs::eval::prepare_clip(fx.model, fx.stats, path, cut);
+    auto judge = fs::eval::prepare_judge_clip(path, cut);
+    REQUIRE(full.ok());
+    REQUIRE(judge.ok());
+    CHECK(judge->path == path);
+    CHECK(judge->label.style == "elderly");
+    CHECK(judge->label.content == "run");
+    CHECK(judge->statistics == full->statistics);
+    CHECK(judge->poses == full->poses);
+    CHECK(judge->motion.num_frames == 60);
+    CHECK(judge->nll == 0);
+    CHECK(judge->sliding == 0);
+    CHECK(judge->jitter == 0);
+    CHECK(full->nll != 0);
+}

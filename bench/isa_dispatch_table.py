@@ -21,7 +21,14 @@ vals = {}   # (side, what) -> {round: median}
 loads = {}
 records = [json.loads(line) for line in open(sys.argv[1])]
 runs = {(r["side"], r["round"]): r for r in records}   # a run writes several rows with the same probes
-probes = [r[k] for r in runs.values() for k in ("peak_before", "peak_after") if isinstance(r.get(k), (int, float))]
+
+
+def probe(r, key):   # a probe's value, or None (older rows have none; a failed probe is null)
+    v = r.get(key)
+    return v if isinstance(v, (int, float)) else None
+
+
+probes = [probe(r, k) for r in runs.values() for k in ("peak_before", "peak_after") if probe(r, k) is not None]
 ref_peak = statistics.median(probes) if probes else None
 scaled = {}   # as vals, each run at the reference peak
 for r in records:
@@ -36,7 +43,7 @@ for r in records:
     if max_others is not None and r.get("others_during", 0) > max_others:
         continue
     vals.setdefault((side, what), {})[r["round"]] = row[field]
-    if ref_peak and isinstance(r.get("peak_before"), (int, float)) and isinstance(r.get("peak_after"), (int, float)):
+    if ref_peak and probe(r, "peak_before") and probe(r, "peak_after"):
         scaled.setdefault((side, what), {})[r["round"]] = row[field] * ref_peak / (0.5 * (r["peak_before"] + r["peak_after"]))
     loads.setdefault(side, []).append((r["load1"], r.get("idle_before", float("nan")), r.get("others_during", float("nan"))))
 
@@ -87,7 +94,7 @@ if peers and len(rounds) > 1:
                       for k in rounds if k in vals.get((o, w), {}) and any(k in vals.get((p, w), {}) for p in peers)]
             cells.append(f"**{statistics.median(ratios):.2f}** ({min(ratios):.2f}-{max(ratios):.2f}, {len(ratios)} rounds)" if ratios else "-")
         print("| " + " | ".join(cells) + " |")
-if any(isinstance(r.get("l3_before"), (int, float)) for r in runs.values()):
+if any(probe(r, "l3_before") for r in runs.values()):
     print()
     print("Each run's probes (FMA peak GFLOP/s and L3 read GB/s, before -> after) beside its rates:")
     print()

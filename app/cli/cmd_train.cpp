@@ -108,8 +108,8 @@ int train_ranks(const Options& o, MpiCommunicator* comm) {
                      static_cast<long long>(data->num_frames()), data->skipped.size());
         for (size_t i = 0; i < data->skipped.size() && i < 5; ++i)
             std::fprintf(stderr, "  skipped %s\n", data->skipped[i].c_str());
-        print_warnings(data->warnings);
     }
+    if (!comm || comm->rank() == 0) print_warnings(data->warnings);   // not progress: --quiet keeps them
     opt.note = train::training_note("flowstyle-cli", config_name, o.context, data_paths);
     // The posture prior of the training split, stored with the weights (the transfer's
     // posture analogy reads it; only rank 0 writes the model). A library too small for it

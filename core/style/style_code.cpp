@@ -27,28 +27,20 @@ std::vector<float> style_code(const StyleEncoding& enc) {
     return code;
 }
 
-Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standardization& stats,
-                                     const CanonicalMotion& clip) {
-    if (Status st = stats.validate(); !st) return st.error();
+Result<StyleEncoding> encode_neutral_standardized(const flow::FlowModel& model, const float* poses, const float* controls, int n) {
     const int tau = model.context();
-    PoseFeatures f = compute_features(clip);
-    const int n = f.num_frames;
     if (n <= tau)
         return make_error("the clip has " + std::to_string(n) + " frames at 30 fps; the model needs more than " + std::to_string(tau));
-    const auto finite = [](const std::vector<float>& v) { return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }); };
-    if (!finite(f.poses) || !finite(f.controls)) return make_error("the clip's features are not finite");
-    stats.standardize(f.poses.data(), f.controls.data(), n);
-
     StyleEncoding enc;
     enc.frames = n - tau;
     enc.z.resize(static_cast<size_t>(enc.frames) * kPoseDim);
     enc.log_p.resize(static_cast<size_t>(enc.frames));
     // One window of tau + 1 frames per frame: tau mean poses (zeros), then x_t; the
     // controls are the clip's own c_{t-tau..t}.
-    std::vector<float> poses(static_cast<size_t>(tau + 1) * kPoseDim, 0.0f);
+    std::vector<float> window(static_cast<size_t>(tau + 1) * kPoseDim, 0.0f);
     for (int t = tau; t < n; ++t) {
-        std::copy_n(f.poses.begin() + static_cast<ptrdiff_t>(t) * kPoseDim, kPoseDim, poses.begin() + static_cast<ptrdiff_t>(tau) * kPoseDim);
-        if (Status st = model.encode(poses.data(), f.controls.data() + static_cast<size_t>(t - tau) * kControlDim, tau + 1,
+        std::copy_n(poses + static_cast<ptrdiff_t>(t) * kPoseDim, kPoseDim, window.begin() + static_cast<ptrdiff_t>(tau) * kPoseDim);
+        if (Status st = model.encode(window.data(), controls + static_cast<size_t>(t - tau) * kControlDim, tau + 1,
                                      enc.z.data() + static_cast<size_t>(t - tau) * kPoseDim, enc.log_p.data() + (t - tau));
             !st)
             return st.error();
@@ -56,8 +48,23 @@ Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standar
     double sum = 0;
     for (float lp : enc.log_p) sum += lp;
     enc.nll_per_dim = -sum / (static_cast<double>(enc.frames) * kPoseDim);
-    if (!finite(enc.z)) return make_error("the model's encoding of the clip is not finite");
+    if (!std::all_of(enc.z.begin(), enc.z.end(), [](float x) { return std::isfinite(x); }))
+        return make_error("the model's encoding of the clip is not finite");
     return enc;
+}
+
+Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standardization& stats,
+                                     const CanonicalMotion& clip) {
+    if (Status st = stats.validate(); !st) return st.error();
+    PoseFeatures f = compute_features(clip);
+    const int n = f.num_frames;
+    if (n <= model.context())
+        return make_error("the clip has " + std::to_string(n) + " frames at 30 fps; the model needs more than " +
+                          std::to_string(model.context()));
+    const auto finite = [](const std::vector<float>& v) { return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }); };
+    if (!finite(f.poses) || !finite(f.controls)) return make_error("the clip's features are not finite");
+    stats.standardize(f.poses.data(), f.controls.data(), n);
+    return encode_neutral_standardized(model, f.poses.data(), f.controls.data(), n);
 }
 
 Result<std::vector<float>> embed_clip(const flow::FlowModel& model, const Standardization& stats,

@@ -59,6 +59,10 @@ std::vector<float> style_code(const StyleEncoding& enc);
 // is not known here: callers name it.
 Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standardization& stats,
                                      const CanonicalMotion& clip);
+// The same from a clip's features as the model reads them: poses n x 63 and controls n x 3,
+// standardized with the model's statistics (a Dataset's rows, core/features/dataset.h).
+// Fails when n <= tau or the encoding is not finite.
+Result<StyleEncoding> encode_neutral_standardized(const flow::FlowModel& model, const float* poses, const float* controls, int n);
 
 // The clip's style code: style_code(encode_neutral(clip)). Fails when the clip has fewer
 // than tau + kMinCodeFrames frames at 30 fps (the message gives both counts) or the

@@ -1,6 +1,8 @@
 // A library's style space: its clips' style codes (core/style/style_code.h) with what
-// their root motion explains taken out. The map (t-SNE), the latent sliders (PCA) and the
-// eval's silhouette work on these; one clip's own code stays style_code's.
+// their root motion explains taken out. The latent sliders (PCA) work on these, and the map
+// (t-SNE) and the eval's silhouette too where the model has no style metric (with one, they
+// use core/style/style_metric.h, which starts from this removal); one clip's own code stays
+// style_code's.
 //
 // Why. A code is the mean and spread of the clip's neutral-context latents, and what the
 // root does (walk forward, run, turn) moves those more than the style does: on the 83
@@ -42,7 +44,20 @@ RootMotion root_motion(const float* controls, int frames);
 
 // codes: roots.size() rows of kStyleCodeDim floats, row-major. Fails when fewer than
 // kMinRootMotionClips rows, the sizes disagree, or a value is not finite.
+// apply_root_motion(fit_root_motion(codes, roots), codes, roots).
 Result<std::vector<float>> remove_root_motion(const std::vector<float>& codes, const std::vector<RootMotion>& roots);
+
+// The fit above, kept to apply to clips outside the library (core/style/style_metric.h).
+struct RootMotionFit {
+    double mean[2] = {0, 0};      // the library's mean forward speed (m/s) and turning (rad/s)
+    double scale[2] = {0, 0};     // their spreads (population); 0: a column without spread, unused
+    std::vector<double> slopes;   // 2 x kStyleCodeDim, row-major: code units per unit-spread regressor
+};
+// Fails as remove_root_motion does.
+Result<RootMotionFit> fit_root_motion(const std::vector<float>& codes, const std::vector<RootMotion>& roots);
+// Each row i of codes (roots.size() rows of kStyleCodeDim) minus
+// sum_k (root_i[k] - mean[k]) / scale[k] * slopes[k]. The library mean stays.
+std::vector<float> apply_root_motion(const RootMotionFit& fit, const std::vector<float>& codes, const std::vector<RootMotion>& roots);
 
 // The library's style space as the map, the sliders and the eval's silhouette use it:
 // remove_root_motion, or the codes as they are for a library of fewer than

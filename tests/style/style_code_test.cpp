@@ -1,5 +1,7 @@
 #include "core/style/style_code.h"
 
+#include "core/features/pose_features.h"
+
 #include "style_util.h"
 
 #include <catch2/catch.hpp>
@@ -60,6 +62,19 @@ TEST_CASE("neutral-context latents depend on the frame itself, not on the clip's
     bad.pose_std[3] = 0;
     CHECK(!style::encode_neutral(fx.model, bad, fx.clip).ok());
     CHECK(!style::encode_neutral(fx.model, fx.stats, style_test::head_of(fx.clip, tau)).ok());
+}
+
+TEST_CASE("neutral-context latents from a clip's standardized features are the clip's own", "[style_code]") {
+    style_test::Fixture fx = style_test::make_fixture();
+    auto enc = style::encode_neutral(fx.model, fx.stats, fx.clip);
+    REQUIRE(enc.ok());
+    fs::PoseFeatures f = fs::compute_features(fx.clip);
+    fx.stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
+    auto same = style::encode_neutral_standardized(fx.model, f.poses.data(), f.controls.data(), f.num_frames);
+    REQUIRE(same.ok());
+    CHECK(same->z == enc->z);
+    CHECK(same->log_p == enc->log_p);
+    CHECK_FALSE(style::encode_neutral_standardized(fx.model, f.poses.data(), f.controls.data(), fx.model.context()).ok());
 }
 
 TEST_CASE("embed_clip is style_code of the clip's neutral-context encoding, and refuses clips too short", "[style_code]") {

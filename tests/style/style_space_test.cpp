@@ -155,3 +155,36 @@ TEST_CASE("remove_root_motion refuses too few clips, mismatched sizes and non-fi
     REQUIRE_FALSE(bad_root.ok());
     CHECK(bad_root.error().message.find("root motion") != std::string::npos);
 }
+
+TEST_CASE("the root-motion fit applies to clips outside its library as it does inside", "[style][style_space]") {
+    // Codes linear in the root motion plus a pattern: the fit over six clips, applied to the
+    // six and to two new clips, takes out the same slopes (the library mean stays).
+    const double fwd[8] = {1, 1, 2, 2, 1.5, 3, 0.5, 2.5}, turn[8] = {0, 1, 0, 1, 0.5, 0, -0.5, 2};
+    std::vector<RootMotion> roots;
+    std::vector<float> codes;
+    for (int i = 0; i < 8; ++i) {
+        roots.push_back({fwd[i], turn[i]});
+        for (int d = 0; d < D; ++d) codes.push_back(static_cast<float>(0.1 * d + 0.3 * (d % 5) * fwd[i] - 0.2 * (d % 3) * turn[i]));
+    }
+    const std::vector<float> lib(codes.begin(), codes.begin() + 6 * D);
+    const std::vector<RootMotion> lib_roots(roots.begin(), roots.begin() + 6);
+    auto fit = fs::style::fit_root_motion(lib, lib_roots);
+    REQUIRE(fit.ok());
+    CHECK(fit->mean[0] == Approx(1.75));   // the six clips' mean forward speed
+    CHECK(fit->scale[0] > 0);
+    auto removed = fs::style::remove_root_motion(lib, lib_roots);
+    REQUIRE(removed.ok());
+    CHECK(fs::style::apply_root_motion(*fit, lib, lib_roots) == *removed);
+    const std::vector<float> out = fs::style::apply_root_motion(*fit, codes, roots);
+    for (int i = 0; i < 8; ++i)
+        for (int d = 0; d < D; d += 17)
+            CHECK(out[static_cast<size_t>(i) * D + d] ==
+                  Approx(0.1 * d + 0.3 * (d % 5) * fit->mean[0] - 0.2 * (d % 3) * fit->mean[1]).margin(1e-4));
+    // A column without spread is not used.
+    std::vector<RootMotion> still(6, RootMotion{1.0, 0.2});
+    auto flat = fs::style::fit_root_motion(lib, still);
+    REQUIRE(flat.ok());
+    CHECK(flat->scale[0] == 0);
+    CHECK(fs::style::apply_root_motion(*flat, codes, roots) == codes);
+    CHECK_FALSE(fs::style::fit_root_motion(lib, std::vector<RootMotion>(roots.begin(), roots.begin() + 3)));
+}

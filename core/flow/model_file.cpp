@@ -134,6 +134,18 @@ std::string encode_model_file(const ModelFileContents& c) {
     w.str(c.meta.note);
     w.f32vec(c.posture_prior.weights);
     w.i64(c.posture_prior.clips);
+    const StyleMetric& m = c.style_metric;
+    w.f32vec(m.projection);
+    if (!m.empty()) {
+        w.i32(m.dims);
+        w.i32(m.groups);
+        w.i64(m.clips);
+        w.i64(m.untied_clips);
+        for (int k = 0; k < 2; ++k) w.f64(m.root_mean[k]);
+        for (int k = 0; k < 2; ++k) w.f64(m.root_scale[k]);
+        w.f32vec(m.root_slopes);
+        w.f32vec(m.family_mean);
+    }
     w.u32(static_cast<uint32_t>(c.tensors.size()));
     for (const auto& t : c.tensors) {
         w.str(t.name);
@@ -210,6 +222,20 @@ Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::s
         c.posture_prior.weights = r.f32vec("posture prior", kPosturePriorValues);
         c.posture_prior.clips = r.i64("posture prior clips");
     }
+    if (version >= 4) {
+        StyleMetric& m = c.style_metric;
+        m.projection = r.f32vec("style metric", static_cast<size_t>(kStyleMetricCodeDim) * kStyleMetricCodeDim);
+        if (r.ok() && !m.empty()) {
+            m.dims = r.i32("style metric dims");
+            m.groups = r.i32("style metric groups");
+            m.clips = r.i64("style metric clips");
+            m.untied_clips = r.i64("style metric untied clips");
+            for (int k = 0; k < 2; ++k) m.root_mean[k] = r.f64("style metric root mean");
+            for (int k = 0; k < 2; ++k) m.root_scale[k] = r.f64("style metric root scale");
+            m.root_slopes = r.f32vec("style metric root slopes", 2 * kStyleMetricCodeDim);
+            m.family_mean = r.f32vec("style metric family means", 2 * kStyleMetricCodeDim);
+        }
+    }
     uint32_t count = r.u32("tensor count");
     if (r.ok() && count > 1000000) r.fail("tensor count " + std::to_string(count) + " is implausible");
     std::unordered_set<std::string> seen;
@@ -237,6 +263,26 @@ Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::s
     if (r.ok() && r.left() != 0) r.fail(std::to_string(r.left()) + " unexpected bytes after the last tensor");
     if (!r.ok()) return file_error(path, "malformed model file: " + r.what());
     return c;
+}
+
+Status validate_style_metric(const StyleMetric& m) {
+    if (m.empty()) return ok_status();
+    const size_t d = kStyleMetricCodeDim;
+    if (m.dims < 1 || m.dims > kStyleMetricCodeDim || m.projection.size() != d * static_cast<size_t>(m.dims))
+        return make_error(std::to_string(m.projection.size()) + " projection values for " + std::to_string(m.dims) + " dimensions of " +
+                          std::to_string(d));
+    if (m.root_slopes.size() != 2 * d || m.family_mean.size() != 2 * d)
+        return make_error("root slopes or family means are not 2 x " + std::to_string(d) + " values");
+    if (m.groups < 2 || m.clips < 1 || m.untied_clips < 0 || m.untied_clips > m.clips)
+        return make_error(std::to_string(m.groups) + " groups, " + std::to_string(m.clips) + " clips and " + std::to_string(m.untied_clips) +
+                          " untied clips do not make a fit");
+    for (int k = 0; k < 2; ++k)
+        if (!std::isfinite(m.root_mean[k]) || !std::isfinite(m.root_scale[k]) || m.root_scale[k] < 0)
+            return make_error("the root-motion mean or scale is not finite");
+    for (const auto* v : {&m.projection, &m.root_slopes, &m.family_mean})
+        for (float x : *v)
+            if (!std::isfinite(x)) return make_error("holds a non-finite value");
+    return ok_status();
 }
 
 ModelFileContents contents_of(FlowModel& model, const Standardization& stats, const TrainingMeta& meta, const PosturePrior& prior) {
@@ -273,6 +319,7 @@ Result<LoadedModel> model_from_contents(const ModelFileContents& c, const std::s
         if (!std::isfinite(v)) return file_error(path, "the model's posture prior holds a non-finite value");
     if (!prior.empty() && prior.clips < 1)
         return file_error(path, "the model's posture prior was fit on " + std::to_string(prior.clips) + " clips");
+    if (Status st = validate_style_metric(c.style_metric); !st) return file_error(path, "the model's style metric: " + st.error().message);
     auto model = FlowModel::create(*config, 0);
     if (!model) return file_error(path, "cannot build the model the file describes: " + model.error().str());
     std::unordered_set<std::string> filled;
@@ -295,7 +342,7 @@ Result<LoadedModel> model_from_contents(const ModelFileContents& c, const std::s
     for (Parameter* p : model->parameters())
         if (!filled.count(p->name)) return file_error(path, "tensor '" + p->name + "' is missing from the model file");
     model->parameters_changed();
-    return LoadedModel{std::move(*model), c.stats, c.meta, c.skeleton, c.posture_prior};
+    return LoadedModel{std::move(*model), c.stats, c.meta, c.skeleton, c.posture_prior, c.style_metric};
 }
 
 Status save_model(const std::string& path, FlowModel& model, const Standardization& stats, const TrainingMeta& meta,

@@ -15,6 +15,11 @@
 //   prior    (version >= 3) the posture prior of the training library
 //            (core/style/posture_prior.h): f32vec weights (0 values: none, or
 //            kPosturePriorValues), i64 clips it was fit on. Older files have none.
+//   metric   (version >= 4) the style metric of a library (core/style/style_metric.h):
+//            f32vec projection (0 values: none, else kStyleMetricCodeDim x dims); with one,
+//            i32 dims, i32 groups, i64 clips, i64 untied clips, f64 root mean[2], f64 root
+//            scale[2], f32vec root slopes (2 x 126), f32vec family means (2 x 126).
+//            Older files have none.
 //   u32      tensors; per tensor: str name, u8 trainable, u32 ndim, i64 dims[ndim],
 //            u64 count, f32 values[count]                  (FlowModel::parameters() order)
 //   u64      FNV-1a 64 of every byte before it
@@ -43,8 +48,8 @@
 namespace fs::flow {
 
 constexpr char kModelFileMagic[8] = {'F', 'S', 'M', 'O', 'D', 'E', 'L', '\0'};
-constexpr uint32_t kModelFileVersion = 3;
-constexpr uint32_t kOldestModelFileVersion = 1;   // still read: gets the Bandai body (1) and no posture prior (1, 2)
+constexpr uint32_t kModelFileVersion = 4;
+constexpr uint32_t kOldestModelFileVersion = 1;   // still read: gets the Bandai body (1), no posture prior (1, 2), no style metric (1-3)
 // style::kPosturePriorTerms x style::kPosturePriorStats (5 x 126; fs_flow does not see core/style).
 constexpr size_t kPosturePriorValues = 5 * 126;
 
@@ -54,6 +59,25 @@ struct PosturePrior {
     int64_t clips = 0;            // the library it was fit on
     bool empty() const { return weights.empty(); }
 };
+
+// The style metric of a library (what it is and how it is fit: core/style/style_metric.h).
+constexpr int kStyleMetricCodeDim = 126;   // style::kStyleCodeDim (fs_flow does not see core/style)
+struct StyleMetric {
+    double root_mean[2] = {0, 0};       // the root-motion removal (style::RootMotionFit): forward m/s, turning rad/s
+    double root_scale[2] = {0, 0};      // their spreads; 0: unused column
+    std::vector<float> root_slopes;     // 2 x 126, row-major
+    std::vector<float> family_mean;     // 2 x 126: walk family, run family (after the removal)
+    std::vector<float> projection;      // 126 x dims, row-major; empty: no metric
+    int dims = 0;
+    int groups = 0;                     // style groups the fit found
+    int64_t clips = 0;                  // travelling clips it was fit on
+    int64_t untied_clips = 0;           // clips that tied to no other clip
+    bool empty() const { return projection.empty(); }
+};
+
+// Sizes consistent with dims, 2 <= groups, clips >= untied clips >= 0, every value finite.
+// An empty metric passes.
+Status validate_style_metric(const StyleMetric& metric);
 
 struct TrainingMeta {
     int64_t steps = 0;                 // optimiser steps taken
@@ -89,6 +113,7 @@ struct ModelFileContents {
     SkeletonDesc skeleton;
     TrainingMeta meta;
     PosturePrior posture_prior;
+    StyleMetric style_metric;
     std::vector<NamedTensor> tensors;
 };
 
@@ -106,6 +131,7 @@ struct LoadedModel {
     TrainingMeta meta;
     SkeletonDesc skeleton;             // what the model was trained on (pass its body to to_canonical)
     PosturePrior posture_prior;        // empty when the file has none
+    StyleMetric style_metric;          // empty when the file has none
 };
 
 // Builds the model the configuration describes and copies every tensor into it; each

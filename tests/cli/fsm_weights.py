@@ -45,6 +45,13 @@ def tensors(path):
     if version >= 3:               # posture prior: f32vec, i64 clips
         take(4 * u32())
         take(8)
+    if version >= 4:               # style metric: f32vec projection; with one, 2 i32, 2 i64, 4 f64, 2 f32vec
+        if u32():
+            pos -= 4
+            take(4 * u32())
+            take(2 * 4 + 2 * 8 + 4 * 8)
+            take(4 * u32())
+            take(4 * u32())
     out = []
     for _ in range(u32()):
         name = take(u32())

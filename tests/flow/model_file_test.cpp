@@ -385,9 +385,9 @@ TEST_CASE("a version 1 model file (no stored body) still loads, with the Bandai 
     std::string bytes = model_bytes(m);
     auto c = decode_model_file(bytes, "m.fsm");
     REQUIRE(c.ok());
-    // The version 1 layout is version 3's without the body (the rig string and 63 doubles
-    // right after the joint list) and without the posture prior (an empty f32vec and an i64
-    // after the meta's note).
+    // The version 1 layout is version 4's without the body (the rig string and 63 doubles
+    // right after the joint list), without the posture prior (an empty f32vec and an i64
+    // after the meta's note) and without the style metric (an empty f32vec after that).
     ByteWriter head;
     head.raw(kModelFileMagic, sizeof kModelFileMagic);
     head.u32(kModelFileVersion);
@@ -401,7 +401,7 @@ TEST_CASE("a version 1 model file (no stored body) still loads, with the Bandai 
     const size_t body_at = head.bytes.size(), body_size = 4 + c->skeleton.rig.size() + 63 * 8;
     REQUIRE(bytes.compare(0, body_at, head.bytes) == 0);
     REQUIRE(c->posture_prior.empty());
-    const size_t prior_at = prior_block_at(bytes, *c), prior_size = 4 + 8;
+    const size_t prior_at = prior_block_at(bytes, *c), prior_size = 4 + 8 + 4;
     std::string v1 = bytes.substr(0, body_at) + bytes.substr(body_at + body_size, prior_at - body_at - body_size) +
                      bytes.substr(prior_at + prior_size);
     set_version(v1, 1);
@@ -428,12 +428,13 @@ TEST_CASE("a model file keeps its posture prior, a version 2 file has none, a ba
     CHECK(loaded->posture_prior.weights == with.posture_prior.weights);
     CHECK(loaded->posture_prior.clips == 1312);
 
-    // Version 2: the same bytes without the prior block, read as having none.
-    const std::string v3 = encode_model_file(*c);
-    // The prior block of an empty prior (u32 0, i64 0) follows the meta's note.
-    const size_t prior_at = prior_block_at(v3, *c);
-    REQUIRE(v3.compare(prior_at, 12, std::string(12, '\0')) == 0);
-    std::string v2 = v3.substr(0, prior_at) + v3.substr(prior_at + 12);
+    // Version 2: the same bytes without the prior block (and the metric's), read as having none.
+    const std::string v4 = encode_model_file(*c);
+    // The prior block of an empty prior (u32 0, i64 0) follows the meta's note, then the
+    // empty style metric (u32 0).
+    const size_t prior_at = prior_block_at(v4, *c);
+    REQUIRE(v4.compare(prior_at, 16, std::string(16, '\0')) == 0);
+    std::string v2 = v4.substr(0, prior_at) + v4.substr(prior_at + 16);
     set_version(v2, 2);
     auto old = load_bytes(v2, dir, "v2.fsm");
     INFO((old ? std::string("ok") : old.error().str()));
@@ -449,4 +450,82 @@ TEST_CASE("a model file keeps its posture prior, a version 2 file has none, a ba
     ModelFileContents no_clips = with;
     no_clips.posture_prior.clips = 0;
     CHECK(load_error(encode_model_file(no_clips), dir, "no_clips.fsm").find("posture prior") != std::string::npos);
+}
+
+namespace {
+
+fs::flow::StyleMetric some_metric() {
+    fs::flow::StyleMetric m;
+    m.dims = 3;
+    m.groups = 7;
+    m.clips = 793;
+    m.untied_clips = 25;
+    m.root_mean[0] = 1.2, m.root_mean[1] = 0.01, m.root_scale[0] = 0.6, m.root_scale[1] = 0.3;
+    for (int k = 0; k < 2 * kStyleMetricCodeDim; ++k) m.root_slopes.push_back(0.01f * static_cast<float>(k % 17));
+    for (int k = 0; k < 2 * kStyleMetricCodeDim; ++k) m.family_mean.push_back(-0.02f * static_cast<float>(k % 13));
+    for (int k = 0; k < 3 * kStyleMetricCodeDim; ++k) m.projection.push_back(0.5f - 0.003f * static_cast<float>(k));
+    return m;
+}
+
+}  // namespace
+
+TEST_CASE("a model file keeps its style metric, a version 3 file has none, a bad metric is refused", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(24);
+    auto c = decode_model_file(model_bytes(m), "m.fsm");
+    REQUIRE(c.ok());
+    CHECK(c->style_metric.empty());
+    ModelFileContents with = *c;
+    with.style_metric = some_metric();
+    auto loaded = load_bytes(encode_model_file(with), dir, "metric.fsm");
+    INFO((loaded ? std::string("ok") : loaded.error().str()));
+    REQUIRE(loaded.ok());
+    const fs::flow::StyleMetric& got = loaded->style_metric;
+    CHECK(got.projection == with.style_metric.projection);
+    CHECK(got.root_slopes == with.style_metric.root_slopes);
+    CHECK(got.family_mean == with.style_metric.family_mean);
+    CHECK(got.dims == 3);
+    CHECK(got.groups == 7);
+    CHECK(got.clips == 793);
+    CHECK(got.untied_clips == 25);
+    CHECK(got.root_mean[0] == 1.2);
+    CHECK(got.root_scale[1] == 0.3);
+
+    // Version 3: the same bytes without the metric block (an empty f32vec), read as none.
+    const std::string v4 = encode_model_file(*c);
+    const size_t metric_at = prior_block_at(v4, *c) + 12;
+    REQUIRE(v4.compare(metric_at, 4, std::string(4, '\0')) == 0);
+    std::string v3 = v4.substr(0, metric_at) + v4.substr(metric_at + 4);
+    set_version(v3, 3);
+    auto old = load_bytes(v3, dir, "v3.fsm");
+    INFO((old ? std::string("ok") : old.error().str()));
+    REQUIRE(old.ok());
+    CHECK(old->style_metric.empty());
+
+    const auto refused = [&](fs::flow::StyleMetric bad, const char* name) {
+        ModelFileContents b = with;
+        b.style_metric = std::move(bad);
+        CHECK(load_error(encode_model_file(b), dir, name).find("style metric") != std::string::npos);
+    };
+    fs::flow::StyleMetric bad = some_metric();
+    bad.projection.pop_back();   // not 126 x dims
+    refused(bad, "short_metric.fsm");
+    bad = some_metric();
+    bad.family_mean[3] = std::numeric_limits<float>::infinity();
+    refused(bad, "inf_metric.fsm");
+    bad = some_metric();
+    bad.untied_clips = 800;   // more than it was fit on
+    refused(bad, "untied_metric.fsm");
+    bad = some_metric();
+    bad.root_scale[0] = -1;
+    refused(bad, "scale_metric.fsm");
+    bad = some_metric();
+    bad.root_slopes.resize(10);
+    refused(bad, "slopes_metric.fsm");
+    // Truncated inside the metric block: the reader names it.
+    std::string cut = encode_model_file(with);
+    const size_t at = prior_block_at(cut, with) + 12 + 4 + 3 * kStyleMetricCodeDim * 4 + 6;
+    cut = cut.substr(0, at) + cut.substr(at + 9);
+    reseal(cut);
+    CHECK_FALSE(load_bytes(cut, dir, "cut_metric.fsm").ok());
 }

@@ -2,7 +2,7 @@
 # dependency direction is enforced by the linker:
 #   common <- motion <- rig <- features <- train
 #   common <- flow <- train;  style <- flow, features, train (style_adaptation fine-tunes)
-#   common <- analysis;  eval <- style, analysis
+#   common <- analysis <- style (the style metric clusters);  eval <- style, analysis
 # No GL, GLFW or ImGui anywhere in here.
 function(flowstyle_module name)
   file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -24,7 +24,7 @@ flowstyle_module(features fs_rig)
 flowstyle_module(flow fs_common)
 flowstyle_module(train fs_flow fs_features)
 
-flowstyle_module(style fs_flow fs_features fs_train)
+flowstyle_module(style fs_flow fs_features fs_train fs_analysis)
 # analysis: generic numerics over arrays of codes (PCA, t-SNE, cluster scores, classifiers).
 flowstyle_module(analysis fs_common)
 # eval: quality figures of transfers against real clips and baselines.

@@ -2,6 +2,7 @@
 
 #include "core/analysis/cluster_scores.h"
 #include "core/style/style_code.h"
+#include "core/style/style_metric.h"
 #include "core/style/style_space.h"
 
 #include <map>
@@ -10,7 +11,7 @@
 namespace fs::eval {
 
 Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const Standardization& stats,
-                                           const std::vector<EvalClip>& clips) {
+                                           const std::vector<EvalClip>& clips, const flow::StyleMetric& metric) {
     std::map<std::string, int> ids;
     std::vector<int> labels;
     for (const EvalClip& c : clips) {
@@ -43,6 +44,13 @@ Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const S
     s.raw_chi = analysis::calinski_harabasz(codes.data(), n, style::kStyleCodeDim, labels);
     s.statistics_silhouette = analysis::silhouette(statistics.data(), n, static_cast<int>(sd), labels);
     s.statistics_chi = analysis::calinski_harabasz(statistics.data(), n, static_cast<int>(sd), labels);
+    if (!metric.empty()) {
+        auto mapped = style::apply_style_metric(metric, codes, roots);
+        if (!mapped) return mapped.error();
+        s.metric = true;
+        s.metric_silhouette = analysis::silhouette(mapped->data(), n, metric.dims, labels);
+        s.metric_chi = analysis::calinski_harabasz(mapped->data(), n, metric.dims, labels);
+    }
     return s;
 }
 

@@ -11,6 +11,7 @@
 
 #include "core/common/error.h"
 #include "core/eval/transfer_eval.h"
+#include "core/flow/model_file.h"
 
 #include <vector>
 
@@ -21,13 +22,16 @@ struct StyleSpaceScores {
     double silhouette = 0, chi = 0;                        // style codes, root motion taken out (the map's)
     double raw_silhouette = 0, raw_chi = 0;                // style codes as embed_clip gives them
     double statistics_silhouette = 0, statistics_chi = 0;  // posture statistics (EvalClip::statistics)
+    bool metric = false;                                   // the model's style metric scored (core/style/style_metric.h)
+    double metric_silhouette = 0, metric_chi = 0;          // style codes through it
 };
 
 // Every clip must be labeled; fails when fewer than 2 styles are present, when every clip
 // has its own style (the scores need 2 <= styles <= clips - 1) or a clip cannot be embedded
 // (the error names its file). Below style::kMinRootMotionClips clips both code scores are
 // of the codes as they are (core/style/style_space.h, library_style_space).
+// With a non-empty `metric` (the model file's) the codes through it are scored too.
 Result<StyleSpaceScores> score_style_space(const flow::FlowModel& model, const Standardization& stats,
-                                           const std::vector<EvalClip>& clips);
+                                           const std::vector<EvalClip>& clips, const flow::StyleMetric& metric = {});
 
 }  // namespace fs::eval

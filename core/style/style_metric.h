@@ -1,0 +1,109 @@
+// The style metric: a linear map of style codes (core/style/style_code.h, 126 floats) onto
+// kStyleMetricDims directions along which clips of one style lie together whatever they
+// do, learnt from a library of clips without labels.
+//
+// Why. In plain distance the codes of one style spread with what the clip does (walk, run,
+// turn): the library's root-motion removal (style_space.h) leaves a silhouette of 0.20 by
+// style on the held-out Bandai locomotion clips, while a linear map fitted with style
+// labels reaches 0.73. What a label-free fit lacks is which (style, content) cells share a
+// style. One clip keeps its style while its root does several things (a turning walk
+// walks straight, then turns), so its windows fall in several clusters of window codes,
+// and clusters that the same clips visit are one style (bench/results/style_space.md,
+// stop 35).
+//
+// The fit, over the library's travelling clips (mean forward speed >= kTravelMps; a clip
+// that stays in place has no gait to compare), each given by its code, its root motion and
+// the codes of its kWindowFrames-frame windows every kWindowHop frames:
+//  1. codes: the root-motion removal fitted on these clips; the walk family (forward
+//     speed < kRunMps) and the run family, each centred on its own mean;
+//  2. the walk family's window codes: PCA (kWindowPcaDims, whitened), k-means into
+//     kWindowClusters clusters;
+//  3. the clusters' co-occurrence C = H^T H without its diagonal, H the clip x cluster
+//     histograms with rows summed to one. A cluster with under kSharedVisits of its visits
+//     shared with another cluster ties nothing; a clip with half its windows or more in
+//     such clusters leaves the walk family's groups (it is tied in step 5);
+//  4. G groups, G by the largest gap of the normalized Laplacian's eigenvalues over the
+//     tying clusters (2..kMaxStyleGroups), the count most of kClusterings clusterings of
+//     step 2 give (one clustering's gap can fall a group or more either side), with the
+//     first clustering that gives it; spectral
+//     clustering of its clusters into G, a
+//     clip in the group of most of its windows, then kRefineRounds rounds of LDA on the
+//     groups and k-means in its space;
+//  5. the other clips (the run family and step 3's): k-means into G in the walk groups'
+//     LDA space, each cluster matched to a walk group (least total distance of the means;
+//     with fewer than G such clips, each to the nearest group mean);
+//  6. LDA (core/analysis/linear_discriminant.h) of every travelling clip by its group: the
+//     projection.
+// A code c of root motion r maps to (apply_root_motion(c, r) - family_mean[r's family]) . P.
+// Unsupervised: codes and controls only, never a label. Deterministic for a seed.
+//
+// Measured (bench/results/style_space.md, stop 35): fit on dataset 2's 793 travelling
+// training clips, the shipped model's codes of the 83 held-out Bandai locomotion clips
+// through it have a silhouette of 0.515 by style (CHI 108; 7 groups found, every seed 0-3),
+// against 0.205 for the root-motion removal alone and 0.37-0.50 for posture statistics
+// through the same steps (the scikit-learn prototype, bench/style_space/cooccurrence_metric.py).
+// It needs a library of travelling clips with several clips per style, some of which
+// change what they do (turning walks); a handful of clips fits nothing (the errors say so).
+#pragma once
+
+#include "core/common/error.h"
+#include "core/common/standardization.h"
+#include "core/features/dataset.h"
+#include "core/flow/flow_model.h"
+#include "core/flow/model_file.h"
+#include "core/style/style_code.h"
+#include "core/style/style_space.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace fs::style {
+
+constexpr double kTravelMps = 0.25;    // a clip travels at or above this mean forward speed
+constexpr double kRunMps = 1.8;        // the run family from here (humans change gait near 2 m/s)
+constexpr int kStyleMetricDims = 6;
+constexpr int kWindowFrames = 60, kWindowHop = 30;   // 2 s windows every 1 s at 30 fps
+constexpr int kWindowPcaDims = 10;
+constexpr int kWindowClusters = 56;
+constexpr double kSharedVisits = 0.1;
+constexpr int kMaxStyleGroups = 14;
+constexpr int kRefineRounds = 5;
+constexpr int kClusterings = 5;   // window clusterings that vote on the number of groups
+// Fewer travelling clips than this, or fewer walk-family windows than kWindowClusters:
+// nothing to learn a metric from.
+constexpr int kMinMetricClips = 20;
+
+// One clip of the library.
+struct StyleMetricClip {
+    std::vector<float> code;            // kStyleCodeDim: the whole clip's (embed_clip's)
+    RootMotion root;
+    std::vector<float> window_codes;    // windows x kStyleCodeDim
+};
+
+// One type with the model file's (core/flow/model_file.h): the root-motion removal
+// (RootMotionFit's mean, scale, slopes), the family means and the projection.
+using StyleMetric = flow::StyleMetric;
+static_assert(flow::kStyleMetricCodeDim == kStyleCodeDim, "the model file stores the metric at this size");
+
+// The removal the metric stores, as style_space.h applies it.
+RootMotionFit root_motion_fit_of(const StyleMetric& metric);
+
+// Fails when fewer than kMinMetricClips clips travel, the walk family has fewer windows
+// than kWindowClusters or fewer than 3 tying clusters, a code or window code is not
+// kStyleCodeDim finite floats, or a numeric step fails (the message says which).
+Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library, uint64_t seed = 0);
+
+// codes: roots.size() rows of kStyleCodeDim; out: roots.size() x metric.dims. Fails when the
+// metric is empty or malformed, the sizes disagree or a value is not finite.
+Result<std::vector<float>> apply_style_metric(const StyleMetric& metric, const std::vector<float>& codes,
+                                              const std::vector<RootMotion>& roots);
+
+// The library of a dataset's training split (Dataset::split 0), every clip whatever its
+// label: codes of the clip and of its windows from the neutral-context latents
+// (encode_neutral_standardized; a window's code covers its frames' latents), its root
+// motion from its controls. Clips that do not travel are left out, and so are clips too
+// short to embed. model_stats: the model's standardization.
+Result<std::vector<StyleMetricClip>> style_metric_library(const flow::FlowModel& model, const Standardization& model_stats,
+                                                          const Dataset& data);
+
+}  // namespace fs::style

@@ -1,0 +1,139 @@
+#include "core/style/style_metric.h"
+
+#include "core/analysis/cluster_scores.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+using fs::style::RootMotion;
+using fs::style::StyleMetricClip;
+
+namespace {
+
+constexpr int D = fs::style::kStyleCodeDim;
+using Vec = std::vector<float>;
+
+// A synthetic library in code space, shaped like the Bandai locomotion one: 4 styles, each
+// with straight walks, turning walks (their windows first walk straight, then turn) and
+// runs. What a clip does moves its code twice as far as its style does, and a run carries
+// its style at 0.8 of a walk's plus a direction of its own per style (a style's run is not
+// its walk plus a run). `clips` per style and kind.
+struct Library {
+    std::vector<StyleMetricClip> clips;
+    std::vector<int> style;
+};
+
+Library make_library(int clips, uint64_t seed) {
+    std::mt19937_64 rng(42);   // the styles and contents: the same in every library
+    std::normal_distribution<float> g(0, 1);
+    const auto direction = [&](float norm) {
+        Vec v(D);
+        double s = 0;
+        for (float& x : v) x = g(rng), s += x * x;
+        for (float& x : v) x = static_cast<float>(x * norm / std::sqrt(s));
+        return v;
+    };
+    std::vector<Vec> styles, run_styles;
+    for (int s = 0; s < 4; ++s) styles.push_back(direction(5));
+    for (int s = 0; s < 4; ++s) run_styles.push_back(direction(4));
+    const Vec walk = direction(10), turn = direction(10), run = direction(10);
+    std::mt19937_64 noise_rng(seed);
+    std::normal_distribution<float> noise(0, 0.2f);
+    const auto sample = [&](const Vec& a, float sa, const Vec& b, float sb, const Vec& c, float sc) {
+        Vec v(D);
+        for (int d = 0; d < D; ++d) v[static_cast<size_t>(d)] = sa * a[static_cast<size_t>(d)] + sb * b[static_cast<size_t>(d)] + sc * c[static_cast<size_t>(d)] + noise(noise_rng);
+        return v;
+    };
+    const Vec none(D, 0.0f);
+    Library lib;
+    for (int s = 0; s < 4; ++s)
+        for (int kind = 0; kind < 3; ++kind)
+            for (int i = 0; i < clips; ++i) {
+                StyleMetricClip c;
+                const float style_scale = kind == 2 ? 0.8f : 1.0f;
+                for (int w = 0; w < 8; ++w) {
+                    Vec v = kind == 0   ? sample(styles[static_cast<size_t>(s)], 1, walk, 1, none, 0)
+                            : kind == 1 ? sample(styles[static_cast<size_t>(s)], 1, w < 4 ? walk : turn, 1, none, 0)
+                                        : sample(styles[static_cast<size_t>(s)], style_scale, run, 1, run_styles[static_cast<size_t>(s)], 1);
+                    c.window_codes.insert(c.window_codes.end(), v.begin(), v.end());
+                }
+                c.code = kind == 0   ? sample(styles[static_cast<size_t>(s)], 1, walk, 1, none, 0)
+                         : kind == 1 ? sample(styles[static_cast<size_t>(s)], 1, walk, 0.5f, turn, 0.5f)
+                                     : sample(styles[static_cast<size_t>(s)], style_scale, run, 1, run_styles[static_cast<size_t>(s)], 1);
+                c.root = kind == 0 ? RootMotion{1.2, 0.0} : kind == 1 ? RootMotion{1.0, 0.4} : RootMotion{2.6, 0.0};
+                lib.clips.push_back(std::move(c));
+                lib.style.push_back(s);
+            }
+    return lib;
+}
+
+}  // namespace
+
+TEST_CASE("the style metric ties one style's walks, turns and runs together without labels", "[style_metric]") {
+    const Library train = make_library(12, 1), held = make_library(5, 2);
+    auto metric = fs::style::fit_style_metric(train.clips, 0);
+    INFO((metric ? std::string("ok") : metric.error().str()));
+    REQUIRE(metric);
+    CHECK(metric->groups == 4);
+    CHECK(metric->clips == 144);
+    CHECK(metric->dims == 3);   // groups - 1
+    std::vector<float> codes;
+    std::vector<RootMotion> roots;
+    for (const auto& c : held.clips) codes.insert(codes.end(), c.code.begin(), c.code.end()), roots.push_back(c.root);
+    auto mapped = fs::style::apply_style_metric(*metric, codes, roots);
+    REQUIRE(mapped);
+    const int n = static_cast<int>(roots.size());
+    auto removed = fs::style::remove_root_motion(codes, roots);
+    REQUIRE(removed);
+    const double before = fs::analysis::silhouette(removed->data(), n, D, held.style);
+    const double after = fs::analysis::silhouette(mapped->data(), n, metric->dims, held.style);
+    INFO("silhouette by style: root motion removed " << before << ", the metric " << after);
+    CHECK(after > 0.7);
+    CHECK(after > before + 0.2);
+    // One clip's row does not depend on the others.
+    std::vector<float> one(codes.begin(), codes.begin() + D);
+    auto alone = fs::style::apply_style_metric(*metric, one, {roots[0]});
+    REQUIRE(alone);
+    for (int j = 0; j < metric->dims; ++j) CHECK((*alone)[static_cast<size_t>(j)] == Approx((*mapped)[static_cast<size_t>(j)]));
+    // Deterministic for a seed.
+    auto again = fs::style::fit_style_metric(train.clips, 0);
+    REQUIRE(again);
+    CHECK(again->projection == metric->projection);
+}
+
+TEST_CASE("the style metric refuses libraries it cannot learn from", "[style_metric]") {
+    const Library lib = make_library(12, 1);
+    // Too few travelling clips: the same library standing still.
+    std::vector<StyleMetricClip> still = lib.clips;
+    for (auto& c : still) c.root.forward_mps = 0.1;
+    auto e = fs::style::fit_style_metric(still);
+    REQUIRE_FALSE(e);
+    CHECK(e.error().message.find("travel") != std::string::npos);
+    // No clip changes what it does: one window each, no cluster shared.
+    std::vector<StyleMetricClip> single = lib.clips;
+    for (auto& c : single) c.window_codes.resize(D);
+    e = fs::style::fit_style_metric(single);
+    REQUIRE_FALSE(e);
+    CHECK(e.error().message.find("windows") != std::string::npos);
+    // Malformed and non-finite codes are named.
+    std::vector<StyleMetricClip> bad = lib.clips;
+    bad[3].code.pop_back();
+    e = fs::style::fit_style_metric(bad);
+    REQUIRE_FALSE(e);
+    CHECK(e.error().message.find("clip 3") != std::string::npos);
+    bad = lib.clips;
+    bad[5].window_codes[7] = std::numeric_limits<float>::quiet_NaN();
+    CHECK_FALSE(fs::style::fit_style_metric(bad));
+    // Applying: no metric, or codes that do not match their roots.
+    CHECK_FALSE(fs::style::apply_style_metric({}, lib.clips[0].code, {lib.clips[0].root}));
+    auto metric = fs::style::fit_style_metric(lib.clips);
+    REQUIRE(metric);
+    CHECK_FALSE(fs::style::apply_style_metric(*metric, lib.clips[0].code, {}));
+    Vec nan = lib.clips[0].code;
+    nan[0] = std::numeric_limits<float>::infinity();
+    CHECK_FALSE(fs::style::apply_style_metric(*metric, nan, {lib.clips[0].root}));
+}

@@ -1,10 +1,12 @@
-// flowstyle-cli embed [--model M.fsm] FILE.bvh... --out codes.npy [--remove-root-motion] [--threads N] [--json]
+// flowstyle-cli embed [--model M.fsm] FILE.bvh... --out codes.npy [--remove-root-motion | --metric] [--threads N] [--json]
 // The style code of every clip (core/style/style_code.h): float32 (files, kStyleCodeDim),
 // one row per file in argument order (a folder argument stands for its *.bvh files,
 // sorted, at its place). --model defaults to the shipped model. --remove-root-motion
 // writes the codes of the library these files make, as the GUI's map uses them: what the
 // clips' forward speed and turning explain taken out over them (core/style/style_space.h;
-// at least style::kMinRootMotionClips files). Any file that fails (unreadable, an
+// at least style::kMinRootMotionClips files). --metric maps each code with the model's
+// style metric instead (core/style/style_metric.h, fitted over a library by `flowstyle-cli
+// metric`): float32 (files, its dims), one clip's row independent of the others. Any file that fails (unreadable, an
 // unmappable rig, too short to encode) stops the command with an error naming it, and
 // nothing is written. --json prints the model and the file of every row.
 #include "app/cli/command.h"
@@ -16,6 +18,7 @@
 #include "core/features/dataset.h"
 #include "core/flow/model_file.h"
 #include "core/style/style_code.h"
+#include "core/style/style_metric.h"
 #include "core/style/style_space.h"
 
 #include <nlohmann/json.hpp>
@@ -34,6 +37,7 @@ struct Options {
     int threads = 2;
     bool json = false;
     bool remove_root_motion = false;
+    bool metric = false;
 };
 
 int run_embed(const Options& o) {
@@ -67,6 +71,8 @@ int run_embed(const Options& o) {
     ThreadPool pool(o.threads);
     loaded->model.set_thread_pool(&pool);
 
+    if (o.metric && loaded->style_metric.empty())
+        return fail(model_path + ": embed --metric: the model has no style metric (fit one with `flowstyle-cli metric`)");
     if (o.remove_root_motion && files.size() < static_cast<size_t>(style::kMinRootMotionClips))
         return usage_error("embed: --remove-root-motion needs at least " + std::to_string(style::kMinRootMotionClips) + " files, got " +
                            std::to_string(files.size()));
@@ -83,13 +89,19 @@ int run_embed(const Options& o) {
         frames.push_back(clip->num_frames);
         roots.push_back(style::root_motion(*clip));
     }
-    if (o.remove_root_motion) {
+    int dim = style::kStyleCodeDim;
+    if (o.metric) {
+        auto space = style::apply_style_metric(loaded->style_metric, codes, roots);
+        if (!space) return fail(space.error().str());
+        codes = std::move(space).value();
+        dim = loaded->style_metric.dims;
+    } else if (o.remove_root_motion) {
         auto space = style::remove_root_motion(codes, roots);
         if (!space) return fail(space.error().str());
         codes = std::move(space).value();
     }
     const int64_t rows = static_cast<int64_t>(files.size());
-    if (Status st = write_npy(out_path, {rows, style::kStyleCodeDim}, codes.data()); !st) return fail(st.error().str());
+    if (Status st = write_npy(out_path, {rows, dim}, codes.data()); !st) return fail(st.error().str());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     if (json) {
@@ -98,8 +110,9 @@ int run_embed(const Options& o) {
         j["config"] = loaded->model.config().name;
         j["out"] = out_path;
         j["rows"] = rows;
-        j["dim"] = style::kStyleCodeDim;
-        j["root_motion_removed"] = o.remove_root_motion;
+        j["dim"] = dim;
+        j["root_motion_removed"] = o.remove_root_motion || o.metric;
+        j["metric"] = o.metric;
         j["seconds"] = seconds;
         nlohmann::json list = nlohmann::json::array();
         for (size_t i = 0; i < files.size(); ++i)
@@ -109,7 +122,7 @@ int run_embed(const Options& o) {
         std::cout << j.dump(2) << "\n";
     } else {
         std::printf("model  %s (%s)\n", model_path.c_str(), loaded->model.config().name.c_str());
-        std::printf("wrote  %s: %lld codes x %d (%.2f s)\n", out_path.c_str(), static_cast<long long>(rows), style::kStyleCodeDim, seconds);
+        std::printf("wrote  %s: %lld codes x %d (%.2f s)\n", out_path.c_str(), static_cast<long long>(rows), dim, seconds);
     }
     return 0;
 }
@@ -120,6 +133,9 @@ void declare_embed(CLI::App& app, Options& o) {
     app.add_option("--model", o.model_path, "M.fsm (default: the shipped model)");
     app.add_flag("--remove-root-motion", o.remove_root_motion,
                  "take out what the clips' forward speed and turning explain, over these files (the GUI map's codes; >= 4 files)");
+    app.add_flag("--metric", o.metric,
+                 "map the codes with the model's style metric (core/style/style_metric.h; `flowstyle-cli metric` fits one): float32 (files, its dims)")
+        ->excludes("--remove-root-motion");
     add_threads(app, o.threads);
     add_json(app, o.json, "the model and the file of every row and its root motion as JSON");
 }

@@ -18,7 +18,8 @@
 //   model's posture prior, or one fit on every clip of the data's training split
 //   (core/style/posture_prior.h);
 //   the style space: silhouette and CHI by style label of the held-out locomotion clips'
-//   style codes, beside those of their posture statistics (core/eval/style_space_scores.h);
+//   style codes, beside those of their posture statistics (core/eval/style_space_scores.h),
+//   and "metric": the same through the model's style metric where it has one;
 //   on clips that cannot give one (a clip per style) "style_space" is {"not_scored": why}.
 // --max-pairs N keeps at most N pairs of each group, drawn with --seed (which also seeds
 // --latents sampled). --max-frames N cuts every held-out clip to its first N frames at
@@ -222,7 +223,7 @@ int run_eval(const Options& o) {
 
     // A small set (one clip per style, as the sample clips are) has no silhouette: the rest
     // is still measured and the style space says why it is missing.
-    const auto space = eval::score_style_space(loaded->model, loaded->stats, clips);
+    const auto space = eval::score_style_space(loaded->model, loaded->stats, clips, loaded->style_metric);
 
     // --judge-clips all: the judges also learn from the training split's real labeled
     // locomotion clips (never an output, never a latent). The held-out walks of one style
@@ -279,6 +280,10 @@ int run_eval(const Options& o) {
                                 {"statistics_chi", space->statistics_chi}};
         else
             j["style_space"] = {{"not_scored", space.error().str()}};
+        if (space && space->metric)
+            j["style_space"]["metric"] = {{"code", "style codes through the model's style metric (core/style/style_metric.h)"},
+                                          {"silhouette", space->metric_silhouette}, {"chi", space->metric_chi},
+                                          {"dims", loaded->style_metric.dims}, {"fit_clips", loaded->style_metric.clips}};
         j["max_pairs_per_group"] = max_pairs;
         j["max_frames"] = max_frames;
         j["summary"] = nlohmann::json::array();
@@ -312,12 +317,14 @@ int run_eval(const Options& o) {
                     *loo_style, *loo_content, judges_s.c_str());
         std::printf("frame-vote judges (nearest real frames): leave-one-out accuracy style %.3f, content %.3f\n", floo_style, floo_content);
         std::printf("posture prior of the analogy methods: %lld clips, %s\n", static_cast<long long>(prior->clips), prior_from);
-        if (space)
+        if (space) {
             std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f (root motion left in: %.3f, %.2f); "
                         "posture statistics silhouette %.3f CHI %.2f\n",
                         space->clips, space->styles, space->silhouette, space->chi, space->raw_silhouette, space->raw_chi,
                         space->statistics_silhouette, space->statistics_chi);
-        else
+            if (space->metric)
+                std::printf("style space through the model's style metric: silhouette %.3f CHI %.2f\n", space->metric_silhouette, space->metric_chi);
+        } else
             std::printf("style space: not scored (%s)\n", space.error().str().c_str());
         std::printf("%-7s %-18s %5s %6s %6s %7s %7s %6s %6s %8s %8s %8s\n", "group", "method", "pairs", "SRA", "cont", "SRA-fr",
                     "cont-fr", "SC", "CC", "slide/C", "jitter/C", "NLL");

@@ -8,6 +8,7 @@
 #include "core/common/atomic_file.h"
 #include "core/flow/model_file.h"
 #include "core/style/style_code.h"
+#include "core/style/style_metric.h"
 
 #include <algorithm>
 #include <cctype>
@@ -277,6 +278,17 @@ void Library::worker() {
             LibraryMap m;
             const int d = style::kStyleCodeDim, n = static_cast<int>(fit.roots.size());
             std::vector<float> codes = std::move(fit.codes);
+            // The map's positions come from the model's style metric where it has one
+            // (core/style/style_metric.h); the sliders stay in the style space's codes.
+            std::vector<float> placed;
+            if (model && !model->style_metric.empty()) {
+                if (auto mapped = style::apply_style_metric(model->style_metric, codes, fit.roots)) {
+                    placed = std::move(mapped).value();
+                    m.metric = true;
+                } else {
+                    m.error = mapped.error().str();
+                }
+            }
             if (auto space = style::library_style_space(codes, fit.roots)) {
                 codes = std::move(space).value();
                 m.root_motion_removed = n >= style::kMinRootMotionClips;
@@ -287,7 +299,7 @@ void Library::worker() {
             if (n < 2) {
                 m.error = "the map needs at least two embedded clips";
             } else if (m.error.empty()) {
-                auto t = analysis::tsne(codes.data(), n, d);
+                auto t = m.metric ? analysis::tsne(placed.data(), n, model->style_metric.dims) : analysis::tsne(codes.data(), n, d);
                 if (!t)
                     m.error = "t-SNE: " + t.error().str();
                 else

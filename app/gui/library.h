@@ -53,6 +53,7 @@ struct LibraryMap {
     std::vector<float> codes;    // points x kStyleCodeDim: the style space's (root motion out), or the
                                  // codes as they are below style::kMinRootMotionClips points
     bool root_motion_removed = false;   // codes is the style space's
+    bool metric = false;         // xy from the codes through the model's style metric (core/style/style_metric.h)
     analysis::Pca pca;           // of those codes; k = 0 when fewer than 3 points
     std::string error;           // why there is no map (too few clips, t-SNE failed)
     int version = 0;             // bumps each time the map is refitted

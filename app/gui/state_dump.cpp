@@ -145,6 +145,7 @@ std::string state_json(const AppState& app, int window_width, int window_height,
     const LibraryMap& m = app.library.map();
     j["library"] = {{"clips", lib}, {"map_points", m.entries.size()}, {"map_error", m.error}, {"pca_k", m.pca.k},
                     {"map_root_motion_removed", m.root_motion_removed},
+                    {"map_style_metric", m.metric},
                     {"cache", app.library.cache_path()}};
     // Error messages quote file bytes, which need not be UTF-8.
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

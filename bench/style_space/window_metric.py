@@ -13,9 +13,12 @@ scores the silhouette by style label. Labels only score.
     bench/style_space/window_metric.py --features DIR [--model M.fsm] [--cli PATH] [--work DIR]
 (DIR from `flowstyle-cli features ../shared/data/bandai --out DIR`; about 3 minutes.)
 """
-import argparse, json, os, subprocess, tempfile, warnings
+import argparse, json, os, tempfile, warnings
 import numpy as np
 from sklearn.metrics import silhouette_score
+
+import window_codes
+from window_codes import locomotion_clips, remove_root_motion, write_windows
 
 warnings.filterwarnings("ignore")
 root = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -27,51 +30,14 @@ ap.add_argument("--work", default=tempfile.mkdtemp())
 ap.add_argument("--window", type=int, default=60)   # frames at 30 fps
 ap.add_argument("--hop", type=int, default=30)
 a = ap.parse_args()
-LOCO = {"walk", "run", "walk-turn-left", "walk-turn-right"}
-clips = [c for c in json.load(open(os.path.join(a.features, "labels.json")))["clips"]
-         if c["dataset"] == "dataset-2" and c["content"] in LOCO]
-by_name = {os.path.basename(c["path"])[:-4]: c for c in clips}
-
-# Windows of every clip, and the whole clips, as BVH files in two folders.
-for sub in ("windows", "whole"):
-    os.makedirs(os.path.join(a.work, sub), exist_ok=True)
-for c in clips:
-    path = os.path.normpath(os.path.join(root, c["path"]))
-    name = os.path.basename(path)[:-4]
-    lines = open(path).read().split("\n")
-    i = next(k for k, l in enumerate(lines) if l.startswith("Frames:"))
-    body = [l for l in lines[i + 2:] if l.strip()]
-    whole = os.path.join(a.work, "whole", name + ".bvh")
-    if not os.path.exists(whole):
-        os.symlink(path, whole)
-    for s in range(0, max(1, len(body) - a.window + 1), a.hop):
-        f = os.path.join(a.work, "windows", f"{name}__{s:05d}.bvh")
-        if not os.path.exists(f):
-            w = body[s:s + a.window]
-            open(f, "w").write("\n".join(lines[:i] + ["Frames:\t%d" % len(w), lines[i + 1]] + w) + "\n")
-
-
-def embed(sub):   # one call per folder (its *.bvh files, sorted)
-    out = os.path.join(a.work, sub + ".npy")
-    info = json.loads(subprocess.run([a.cli, "embed", os.path.join(a.work, sub), "--model", a.model, "--out", out, "--json"],
-                                     check=True, capture_output=True, text=True).stdout)["files"]
-    return (np.load(out).astype(np.float64), np.array([[f["forward_mps"], f["turning_radps"]] for f in info]),
-            [os.path.basename(f["file"])[:-4] for f in info])
-
-
-Xw, _, nw = embed("windows")
-Xc, Rc, nc = embed("whole")
+by_name = locomotion_clips(a.features)
+write_windows(by_name, root, a.work, a.window, a.hop)
+Xw, _, nw = window_codes.embed(a.cli, a.model, a.work, "windows")
+Xc, Rc, nc = window_codes.embed(a.cli, a.model, a.work, "whole")
 clip_of_window = np.array([n.split("__")[0] for n in nw])
 train_w = np.array([by_name[c]["split"] == "train" for c in clip_of_window])
 held = np.array([by_name[n]["split"] == "test" for n in nc])
 style = np.array([by_name[n]["style"] for n in nc])
-
-
-def remove_root_motion(X, R):   # core/style/style_space.cpp: least squares on centred, unit-spread [forward, turning]
-    A = np.c_[np.ones(len(R)), (R - R.mean(0)) / R.std(0)]
-    B = np.linalg.lstsq(A, X, rcond=None)[0]
-    return X - A @ B + B[0]
-
 
 rows = [{"metric": "the map's style space (root motion removed)", "silhouette": silhouette_score(remove_root_motion(Xc[held], Rc[held]), style[held])}]
 Z, g = Xw[train_w], clip_of_window[train_w]

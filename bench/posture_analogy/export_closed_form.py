@@ -104,7 +104,8 @@ def features_of(sub):
     return {os.path.basename(c["path"]): (xi, ui) for c, xi, ui in zip(clips, x, u)}
 
 
-flow_out, exports, cut_clips = features_of("off"), features_of("on"), features_of("clips")
+flow_out, cut_clips = features_of("off"), features_of("clips")
+exports = features_of("on") if a.check else {}   # --check 0: no C++ exports to check against
 
 # 2. The prior and the judges.
 clips, poses, controls = load(a.features)

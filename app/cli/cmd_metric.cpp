@@ -1,4 +1,4 @@
-// flowstyle-cli metric --model M.fsm --data PATH... --out OUT.fsm [--test-fraction F] [--seed S] [--json]
+// flowstyle-cli metric --model M.fsm --data PATH... --out OUT.fsm [--test-fraction F] [--exclude-style NAME] [--seed S] [--json]
 // Fits the style metric of a library (core/style/style_metric.h: a linear map of style
 // codes under which one style's clips lie together whatever they do, learnt from window
 // co-occurrence, no labels) on the training split of the data and writes the model with it.

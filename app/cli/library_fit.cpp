@@ -14,6 +14,7 @@ void declare_library_fit(CLI::App& app, LibraryFitOptions& o, const std::string&
     app.add_option("--test-fraction", o.test_fraction, "held-out fraction left out of the fit (by a hash of the name)")
         ->check(number_in(0, 1, false, true))
         ->capture_default_str();
+    app.add_option("--exclude-style", o.exclude_styles, "leave out every clip of this style (the unseen-style test); repeatable");
     add_threads(app, o.threads, 64);
     add_json(app, o.json);
 }
@@ -33,6 +34,7 @@ Result<LibraryFit> load_library_fit(const LibraryFitOptions& o) {
     DatasetOptions dopt;
     dopt.test_fraction = o.test_fraction;
     dopt.threads = o.threads;
+    dopt.exclude_styles = o.exclude_styles;
     auto data = build_dataset(o.data_paths, dopt);
     if (!data) return data.error();
     print_warnings(data->warnings);

@@ -1,7 +1,7 @@
 // What `prior` and `metric` share: both fit something over a library's training split and
 // write the model file back with it, every other byte of the file unchanged. Owns the
-// options they both take (--model, --data, --out, --test-fraction, --threads, --json), the
-// loading of the model file and the library, and the atomic write.
+// options they both take (--model, --data, --out, --test-fraction, --exclude-style,
+// --threads, --json), the loading of the model file and the library, and the atomic write.
 #pragma once
 
 #include "app/cli/default_model.h"
@@ -22,6 +22,7 @@ struct LibraryFitOptions {
     std::string model_path = default_model_path(), out_path;
     std::vector<std::string> data_paths;
     double test_fraction = 0.1;
+    std::vector<std::string> exclude_styles;   // labeled clips of these styles are left out (the unseen-style test)
     int threads = 2;
     bool json = false;
 };

@@ -199,7 +199,7 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
     // 3-4. Co-occurrence and the number of groups, over kClusterings clusterings of the
     // windows: the eigengap of one clustering may fall a group either side, so the count most
     // of them give is kept, with the first clustering that gives it.
-    std::vector<Cooccurrence> runs;
+    std::vector<Cooccurrence> clusterings;
     std::vector<int> counts;
     for (int r = 0; r < kClusterings; ++r) {
         auto km = analysis::kmeans(white.data(), nw, pca->k, K, 10, seed * kClusterings + static_cast<uint64_t>(r));
@@ -207,14 +207,14 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
         auto co = cooccurrence(km->labels, window_clip, nc, K);
         if (!co) return co.error();
         counts.push_back(co->groups);
-        runs.push_back(std::move(co).value());
+        clusterings.push_back(std::move(co).value());
     }
     int G = counts[0], most = 0;
     for (int c : counts) {
         const int times = static_cast<int>(std::count(counts.begin(), counts.end(), c));
         if (times > most || (times == most && c < G)) G = c, most = times;
     }
-    const Cooccurrence& co = runs[static_cast<size_t>(std::find(counts.begin(), counts.end(), G) - counts.begin())];
+    const Cooccurrence& co = clusterings[static_cast<size_t>(std::find(counts.begin(), counts.end(), G) - counts.begin())];
     const std::vector<int>& labels = co.labels;
     const std::vector<double>& a = co.affinity;
     const std::vector<char>& ties = co.ties;

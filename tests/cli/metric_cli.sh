@@ -3,8 +3,9 @@
 # locomotion clips (5 styles: walks, turning walks, runs) and writes the model with it;
 # `embed --metric` maps clips with it: (N, dims) float32, one clip's row the same alone or
 # among others, the model's weights untouched (plain codes identical); eval reports it.
-# Bad inputs fail, naming the problem, and write nothing: a library that does not travel,
-# a model without a metric, --metric with --remove-root-motion.
+# --exclude-style leaves a style out of the fit. Bad inputs fail, naming the problem, and
+# write nothing: a library that does not travel, an unknown style to exclude, a model
+# without a metric, --metric with --remove-root-motion.
 # Usage: metric_cli.sh BIN_DIR SHARED_DIR SOURCE_DIR
 source "$(dirname "$0")/cli_test.bash" "$@"
 
@@ -29,6 +30,18 @@ assert 20 <= j['clips'] <= 60 and j['clips'] == j['library_clips'], j
 assert 2 <= j['groups'] <= 14 and 1 <= j['dims'] <= 6, j
 print('metric ok:', j['clips'], 'clips,', j['groups'], 'groups,', j['dims'], 'dims')
 " || fail "metric output"
+
+# 1b. --exclude-style leaves a style's clips out of the fit (the unseen-style test); a style
+# no file carries is refused.
+"$BIN" metric --model "$MODEL" --data "$T/lib" --exclude-style normal --out "$T/m2.fsm" --json >"$T/m2.json" 2>"$T/m2.err" \
+  || { cat "$T/m2.err"; fail "metric --exclude-style"; }
+py "
+import json
+a = json.load(open('$T/metric.json')); b = json.load(open('$T/m2.json'))
+assert 0 < a['clips'] - b['clips'] <= 12, (a['clips'], b['clips'])
+" || fail "metric --exclude-style did not leave the style out"
+"$BIN" metric --model "$MODEL" --data "$T/lib" --exclude-style nosuchstyle --out "$T/m3.fsm" 2>/dev/null && fail "an unknown style was accepted"
+[ -e "$T/m3.fsm" ] && fail "a refused fit wrote a model"
 
 # 2. embed --metric: (N, dims) float32; a clip alone gives its row among the others; the
 # plain codes of the new model are the shipped model's (weights copied unchanged).

@@ -1,5 +1,7 @@
 #include "core/analysis/kmeans.h"
 
+#include "core/common/finite.h"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -112,10 +114,7 @@ Result<KMeans> kmeans(const double* x, int n, int d, int k, int restarts, uint64
     if (k < 1 || k > n)
         return make_error("k-means needs 1 <= k <= points, got k = " + std::to_string(k) + " for " + std::to_string(n) + " points");
     if (restarts < 1) return make_error("k-means needs at least one restart, got " + std::to_string(restarts));
-    for (int i = 0; i < n; ++i)
-        for (int c = 0; c < d; ++c)
-            if (!std::isfinite(x[static_cast<size_t>(i) * d + c]))
-                return make_error("point " + std::to_string(i) + " holds a non-finite value in column " + std::to_string(c));
+    if (Status st = check_finite_rows(x, n, d, "point"); !st) return st.error();
     KMeans best;
     best.inertia = std::numeric_limits<double>::infinity();
     for (int r = 0; r < restarts; ++r) {

@@ -1,5 +1,7 @@
 #include "core/analysis/linear_discriminant.h"
 
+#include "core/common/finite.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -42,10 +44,7 @@ Result<LinearDiscriminant> fit_linear_discriminant(const double* x, int n, int d
         return make_error("linear discriminant needs a label per point: " + std::to_string(labels.size()) + " labels for " +
                           std::to_string(n) + " points");
     if (k < 1) return make_error("linear discriminant needs k >= 1 directions, got " + std::to_string(k));
-    for (int i = 0; i < n; ++i)
-        for (int c = 0; c < d; ++c)
-            if (!std::isfinite(x[static_cast<size_t>(i) * d + c]))
-                return make_error("point " + std::to_string(i) + " holds a non-finite value in column " + std::to_string(c));
+    if (Status st = check_finite_rows(x, n, d, "point"); !st) return st.error();
     std::map<int, std::vector<int>> members;
     for (int i = 0; i < n; ++i) members[labels[static_cast<size_t>(i)]].push_back(i);
     if (members.size() < 2) return make_error("linear discriminant needs at least 2 classes, got " + std::to_string(members.size()));

@@ -1,5 +1,7 @@
 #include "core/analysis/pca.h"
 
+#include "core/common/finite.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -12,10 +14,7 @@ Result<Pca> fit_pca(const float* x, int n, int d, int k) {
     if (n < 2) return make_error("PCA needs at least 2 codes, got " + std::to_string(n));
     if (d < 1) return make_error("PCA needs codes of at least 1 dimension");
     if (k < 1) return make_error("PCA needs k >= 1 directions, got " + std::to_string(k));
-    for (int i = 0; i < n; ++i)
-        for (int c = 0; c < d; ++c)
-            if (!std::isfinite(x[static_cast<size_t>(i) * d + c]))
-                return make_error("code " + std::to_string(i) + " holds a non-finite value in column " + std::to_string(c));
+    if (Status st = check_finite_rows(x, n, d, "code"); !st) return st.error();
     k = std::min({k, n, d});
 
     Eigen::MatrixXd a(n, d);

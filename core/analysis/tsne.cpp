@@ -1,6 +1,7 @@
 #include "core/analysis/tsne.h"
 
 #include "core/common/rng.h"
+#include "core/common/finite.h"
 
 #include "core/analysis/pca.h"
 #include "core/common/thread_pool.h"
@@ -431,11 +432,7 @@ double kl_and_gradient(const SparseP& p, const double* y, double* grad, double t
 Status check_input(const float* x, int n, int d) {
     if (n < 2) return make_error("t-SNE needs at least 2 codes, got " + std::to_string(n));
     if (d < 1) return make_error("t-SNE needs codes of at least 1 dimension");
-    for (int i = 0; i < n; ++i)
-        for (int c = 0; c < d; ++c)
-            if (!std::isfinite(x[static_cast<size_t>(i) * d + c]))
-                return make_error("code " + std::to_string(i) + " holds a non-finite value in column " + std::to_string(c));
-    return ok_status();
+    return check_finite_rows(x, n, d, "code");
 }
 
 }  // namespace

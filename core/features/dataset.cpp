@@ -2,6 +2,7 @@
 #include "core/features/dataset.h"
 
 #include "core/common/atomic_file.h"
+#include "core/common/finite.h"
 #include "core/common/npy.h"
 #include "core/motion/bvh.h"
 
@@ -249,10 +250,7 @@ Loaded load_one(const std::string& path, const DatasetOptions& options) {
                      std::to_string(options.min_frames);
         return out;
     }
-    auto finite = [](const std::vector<float>& v) {
-        return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
-    };
-    if (!finite(out.features.poses) || !finite(out.features.controls)) {
+    if (!all_finite(out.features.poses) || !all_finite(out.features.controls)) {
         out.reason = path + ": non-finite joint positions";
         return out;
     }

@@ -1,5 +1,6 @@
 #include "core/style/style_adaptation.h"
 
+#include "core/common/finite.h"
 #include "core/common/rng.h"
 #include "core/features/pose_features.h"
 #include "core/style/style_transfer.h"
@@ -106,8 +107,7 @@ Result<flow::FlowModel> fine_tune(const flow::FlowModel& base, const Standardiza
         if (f.num_frames < length)
             return make_error("the style clip has " + std::to_string(f.num_frames) + " frames at 30 fps; adapting the model needs " +
                               std::to_string(length));
-        auto finite = [](const std::vector<float>& v) { return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }); };
-        if (!finite(f.poses) || !finite(f.controls)) return make_error("the style clip's features are not finite");
+        if (!all_finite(f.poses) || !all_finite(f.controls)) return make_error("the style clip's features are not finite");
         stats.standardize(f.poses.data(), f.controls.data(), f.num_frames);
         versions.push_back(std::move(f));
     }

@@ -1,5 +1,6 @@
 #include "core/style/style_code.h"
 
+#include "core/common/finite.h"
 #include "core/features/pose_features.h"
 
 #include <algorithm>
@@ -48,8 +49,7 @@ Result<StyleEncoding> encode_neutral_standardized(const flow::FlowModel& model, 
     double sum = 0;
     for (float lp : enc.log_p) sum += lp;
     enc.nll_per_dim = -sum / (static_cast<double>(enc.frames) * kPoseDim);
-    if (!std::all_of(enc.z.begin(), enc.z.end(), [](float x) { return std::isfinite(x); }))
-        return make_error("the model's encoding of the clip is not finite");
+    if (!all_finite(enc.z)) return make_error("the model's encoding of the clip is not finite");
     return enc;
 }
 
@@ -57,12 +57,8 @@ Result<StyleEncoding> encode_neutral(const flow::FlowModel& model, const Standar
                                      const CanonicalMotion& clip) {
     if (Status st = stats.validate(); !st) return st.error();
     PoseFeatures f = compute_features(clip);
-    const int n = f.num_frames;
-    if (n <= model.context())
-        return make_error("the clip has " + std::to_string(n) + " frames at 30 fps; the model needs more than " +
-                          std::to_string(model.context()));
-    const auto finite = [](const std::vector<float>& v) { return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }); };
-    if (!finite(f.poses) || !finite(f.controls)) return make_error("the clip's features are not finite");
+    const int n = f.num_frames;   // encode_neutral_standardized refuses n <= tau
+    if (!all_finite(f.poses) || !all_finite(f.controls)) return make_error("the clip's features are not finite");
     stats.standardize(f.poses.data(), f.controls.data(), n);
     return encode_neutral_standardized(model, f.poses.data(), f.controls.data(), n);
 }

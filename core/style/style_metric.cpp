@@ -6,6 +6,7 @@
 #include "core/analysis/linear_discriminant.h"
 #include "core/analysis/pca.h"
 #include "core/analysis/spectral_clustering.h"
+#include "core/common/finite.h"
 #include "core/style/style_code.h"
 
 #include <algorithm>
@@ -16,10 +17,6 @@ namespace fs::style {
 namespace {
 
 constexpr int kD = kStyleCodeDim;
-
-bool finite(const std::vector<float>& v) {
-    return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
-}
 
 int family_of(const RootMotion& r) { return r.forward_mps >= kRunMps ? 1 : 0; }
 
@@ -133,7 +130,7 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
     std::vector<int> travel;
     for (size_t i = 0; i < library.size(); ++i) {
         const StyleMetricClip& c = library[i];
-        if (c.code.size() != static_cast<size_t>(kD) || !finite(c.code) || c.window_codes.size() % kD != 0 || !finite(c.window_codes) ||
+        if (c.code.size() != static_cast<size_t>(kD) || !all_finite(c.code) || c.window_codes.size() % kD != 0 || !all_finite(c.window_codes) ||
             !std::isfinite(c.root.forward_mps) || !std::isfinite(c.root.turning_radps))
             return make_error("style metric: clip " + std::to_string(i) + " has a malformed or non-finite code, window code or root motion");
         if (c.root.forward_mps >= kTravelMps && !c.window_codes.empty()) travel.push_back(static_cast<int>(i));
@@ -156,6 +153,7 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
     if (!fit) return make_error(step("the root-motion removal", fit.error()));
     for (int k = 0; k < 2; ++k) m.root_mean[k] = fit->mean[k], m.root_scale[k] = fit->scale[k];
     m.root_slopes.assign(fit->slopes.begin(), fit->slopes.end());
+    // Applied as stored (its slopes as floats), so that the fit sees what apply_style_metric gives.
     const std::vector<float> removed = apply_root_motion(root_motion_fit_of(m), codes, roots);
     m.family_mean.assign(2 * kD, 0.0f);
     int count[2] = {0, 0};
@@ -313,7 +311,7 @@ Result<std::vector<float>> apply_style_metric(const StyleMetric& metric, const s
     if (Status st = flow::validate_style_metric(metric); !st) return make_error("style metric: " + st.error().message);
     if (codes.size() != roots.size() * kD)
         return make_error("style metric: " + std::to_string(codes.size()) + " code values for " + std::to_string(roots.size()) + " clips");
-    if (!finite(codes)) return make_error("style metric: a code holds a non-finite value");
+    if (!all_finite(codes)) return make_error("style metric: a code holds a non-finite value");
     const std::vector<float> removed = apply_root_motion(root_motion_fit_of(metric), codes, roots);
     std::vector<float> out(roots.size() * static_cast<size_t>(metric.dims));
     for (size_t i = 0; i < roots.size(); ++i) {

@@ -1,5 +1,6 @@
 #include "core/style/style_transfer.h"
 
+#include "core/common/finite.h"
 #include "core/common/rng.h"
 
 #include <algorithm>
@@ -10,10 +11,6 @@
 
 namespace fs::style {
 namespace {
-
-bool all_finite(const std::vector<float>& v) {
-    return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
-}
 
 // Per-dimension mean and population std of `frames` rows of 63.
 void row_statistics(const float* z, int frames, std::vector<float>& mean, std::vector<float>& spread) {

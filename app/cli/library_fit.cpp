@@ -20,9 +20,7 @@ void declare_library_fit(CLI::App& app, LibraryFitOptions& o, const std::string&
 }
 
 Result<LibraryFit> load_library_fit(const LibraryFitOptions& o) {
-    auto bytes = read_file(o.model_path);
-    if (!bytes) return in_file(bytes.error(), o.model_path);
-    auto contents = flow::decode_model_file(*bytes, o.model_path);
+    auto contents = flow::read_model_file(o.model_path);
     if (!contents) return contents.error();
     auto loaded = flow::model_from_contents(*contents, o.model_path);
     if (!loaded) return loaded.error();

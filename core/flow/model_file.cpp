@@ -354,11 +354,17 @@ Status save_model(const std::string& path, FlowModel& model, const Standardizati
     return write_file_atomic(path, encode_model_file(contents_of(model, stats, meta, prior)));
 }
 
-Result<LoadedModel> load_model(const std::string& path) {
+Result<ModelFileContents> read_model_file(const std::string& path) {
     auto bytes = read_file(path);
     if (!bytes) return in_file(bytes.error(), path);
     auto contents = decode_model_file(*bytes, path);
     if (!contents) return in_file(contents.error(), path);
+    return contents;
+}
+
+Result<LoadedModel> load_model(const std::string& path) {
+    auto contents = read_model_file(path);
+    if (!contents) return contents.error();
     auto loaded = model_from_contents(*contents, path);
     if (!loaded) return in_file(loaded.error(), path);
     return loaded;

@@ -120,6 +120,9 @@ struct ModelFileContents {
 std::string encode_model_file(const ModelFileContents& contents);
 // `path` only names the source in errors.
 Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::string& path);
+// The file at `path`, read and decoded (errors name `path`): what a command that rewrites a
+// model file with one part changed starts from (flowstyle-cli prior and metric).
+Result<ModelFileContents> read_model_file(const std::string& path);
 
 // Snapshot of a model's parameters (values, shapes, names, buffers included).
 ModelFileContents contents_of(FlowModel& model, const Standardization& stats, const TrainingMeta& meta,

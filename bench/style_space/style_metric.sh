@@ -22,12 +22,7 @@ while [ $# -gt 0 ]; do
 done
 [ -n "$FEATURES" ] || { echo "style_metric.sh: --features DIR is required" >&2; exit 2; }
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
-/usr/bin/python3 -c "
-import json
-LOCO = {'walk', 'run', 'walk-turn-left', 'walk-turn-right'}
-for c in json.load(open('$FEATURES/labels.json'))['clips']:
-    if c['split'] == 'test' and c['dataset'] == 'dataset-2' and c['content'] in LOCO: print(c['path'], c['style'], c['content'])
-" >"$T/held.txt"
+PYTHONPATH="$ROOT/bench/style_space" /usr/bin/python3 -c "import window_codes; window_codes.print_held_out('$FEATURES')" >"$T/held.txt"
 : >"$T/rows.jsonl"
 for s in $(seq 0 $((SEEDS - 1))); do
   (cd "$ROOT" && "$CLI" metric --model "$MODEL" --data "$DATA" --out "$T/m.fsm" --seed "$s" --json) >"$T/fit.json"

@@ -1,6 +1,7 @@
-"""What the window-based style-space scripts share, defined once (window_metric.py,
-cooccurrence_metric.py): dataset 2's locomotion clips, their windows as BVH files, and
-`flowstyle-cli embed` codes of a folder of them."""
+"""What the style-space scripts share, defined once (window_metric.py,
+cooccurrence_metric.py, style_metric.sh, ../table1/metric_rows.sh): dataset 2's locomotion
+clips and the held-out ones scored, their windows as BVH files, and `flowstyle-cli embed`
+codes of a folder of them."""
 import json, os, subprocess
 
 import numpy as np
@@ -12,6 +13,15 @@ def locomotion_clips(features):
     """labels.json's clips of dataset 2's four locomotion contents, by name (file name without .bvh)."""
     clips = json.load(open(os.path.join(features, "labels.json")))["clips"]
     return {os.path.basename(c["path"])[:-4]: c for c in clips if c["dataset"] == "dataset-2" and c["content"] in LOCO}
+
+
+def print_held_out(features):
+    """The scored clips, dataset 2's held-out locomotion (the 83 of the Bandai export), one
+    line each: path style content, in labels.json's order."""
+    clips = json.load(open(os.path.join(features, "labels.json")))["clips"]
+    for c in clips:
+        if c["split"] == "test" and c["dataset"] == "dataset-2" and c["content"] in LOCO:
+            print(c["path"], c["style"], c["content"])
 
 
 def write_windows(clips, root, work, window, hop):

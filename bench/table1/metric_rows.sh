@@ -24,12 +24,7 @@ done
 [ -n "$dir" ] && [ -n "$feat" ] || { echo "metric_rows.sh: --dir and --features are required" >&2; exit 2; }
 t=$(mktemp -d); trap 'rm -rf "$t"' EXIT
 d2="$here/../shared/data/bandai/dataset-2"
-/usr/bin/python3 -c "
-import json
-LOCO = {'walk', 'run', 'walk-turn-left', 'walk-turn-right'}
-for c in json.load(open('$feat/labels.json'))['clips']:
-    if c['split'] == 'test' and c['dataset'] == 'dataset-2' and c['content'] in LOCO: print(c['path'], c['style'], c['content'])
-" >"$t/held.txt"
+PYTHONPATH="$here/bench/style_space" /usr/bin/python3 -c "import window_codes; window_codes.print_held_out('$feat')" >"$t/held.txt"
 held=$(cut -d' ' -f1 "$t/held.txt")
 for m in baseline lstm compact "compact-no-$unseen"; do
   [ -f "$dir/$m.fsm" ] || { echo "metric_rows.sh: no $dir/$m.fsm" >&2; exit 1; }

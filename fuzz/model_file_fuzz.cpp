@@ -51,7 +51,19 @@ void write_seed(const char* dir) {
     fs::flow::PosturePrior prior;
     prior.weights.assign(fs::flow::kPosturePriorValues, 0.01f);
     prior.clips = 12;
-    const std::string bytes = fs::flow::encode_model_file(fs::flow::contents_of(*model, stats, {}, prior));
+    auto contents = fs::flow::contents_of(*model, stats, {}, prior);
+    // And a style metric (format version 4), so they reach that block as well.
+    fs::flow::StyleMetric& metric = contents.style_metric;
+    metric.dims = 2;
+    metric.groups = 3;
+    metric.clips = 20;
+    metric.untied_clips = 1;
+    metric.root_mean[0] = 1.2;
+    metric.root_scale[0] = 0.5;
+    metric.root_slopes.assign(2 * fs::flow::kStyleMetricCodeDim, 0.02f);
+    metric.family_mean.assign(2 * fs::flow::kStyleMetricCodeDim, 0.1f);
+    metric.projection.assign(static_cast<size_t>(fs::flow::kStyleMetricCodeDim) * metric.dims, 0.03f);
+    const std::string bytes = fs::flow::encode_model_file(contents);
     std::ofstream(std::string(dir) + "/tiny-compact.fsm", std::ios::binary) << bytes;
 }
 

@@ -52,7 +52,7 @@ void write_seed(const char* dir) {
     prior.weights.assign(fs::flow::kPosturePriorValues, 0.01f);
     prior.clips = 12;
     auto contents = fs::flow::contents_of(*model, stats, {}, prior);
-    // And a style metric (format version 4), so they reach that block as well.
+    // And a style metric with its groups (format versions 4 and 5), so they reach that block as well.
     fs::flow::StyleMetric& metric = contents.style_metric;
     metric.dims = 2;
     metric.groups = 3;
@@ -63,6 +63,8 @@ void write_seed(const char* dir) {
     metric.root_slopes.assign(2 * fs::flow::kStyleMetricCodeDim, 0.02f);
     metric.family_mean.assign(2 * fs::flow::kStyleMetricCodeDim, 0.1f);
     metric.projection.assign(static_cast<size_t>(fs::flow::kStyleMetricCodeDim) * metric.dims, 0.03f);
+    metric.group_means.assign(2 * static_cast<size_t>(metric.groups) * metric.dims, 0.2f);   // and its groups (version 5)
+    metric.group_priors.assign(static_cast<size_t>(metric.groups) * fs::flow::kPosturePriorValues, 0.01f);
     const std::string bytes = fs::flow::encode_model_file(contents);
     std::ofstream(std::string(dir) + "/tiny-compact.fsm", std::ios::binary) << bytes;
 }

@@ -8,7 +8,8 @@
 // style metric instead (core/style/style_metric.h, fitted over a library by `flowstyle-cli
 // metric`): float32 (files, its dims), one clip's row independent of the others. Any file that fails (unreadable, an
 // unmappable rig, too short to encode) stops the command with an error naming it, and
-// nothing is written. --json prints the model and the file of every row.
+// nothing is written. --json prints the model and the file of every row; with --metric,
+// and a metric that has style groups, also each clip's group (style::style_groups).
 #include "app/cli/command.h"
 #include "app/cli/default_model.h"
 #include "app/cli/inputs.h"
@@ -90,6 +91,12 @@ int run_embed(const Options& o) {
         roots.push_back(style::root_motion(*clip));
     }
     int dim = style::kStyleCodeDim;
+    std::vector<int> groups;
+    if (o.metric && loaded->style_metric.has_groups()) {
+        auto g = style::style_groups(loaded->style_metric, codes, roots);
+        if (!g) return fail(g.error().str());
+        groups = std::move(g).value();
+    }
     if (o.metric) {
         auto space = style::apply_style_metric(loaded->style_metric, codes, roots);
         if (!space) return fail(space.error().str());
@@ -115,9 +122,11 @@ int run_embed(const Options& o) {
         j["metric"] = o.metric;
         j["seconds"] = seconds;
         nlohmann::json list = nlohmann::json::array();
-        for (size_t i = 0; i < files.size(); ++i)
+        for (size_t i = 0; i < files.size(); ++i) {
             list.push_back({{"row", i}, {"file", files[i]}, {"frames", frames[i]},
                             {"forward_mps", roots[i].forward_mps}, {"turning_radps", roots[i].turning_radps}});
+            if (!groups.empty()) list.back()["style_group"] = groups[i];
+        }
         j["files"] = list;
         std::cout << j.dump(2) << "\n";
     } else {

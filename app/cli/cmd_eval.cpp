@@ -1,7 +1,7 @@
 // flowstyle-cli eval --data PATH... [--model M] [--json] [--max-pairs N] [--seed N]
 //                    [--strength A] [--latents sequence|statistics|sampled] [--temperature T]
 //                    [--zero-init] [--style-start W] [--foot-lock] [--judges leave-pair-out|all] [--judge-clips held-out|all]
-//                    [--test-fraction F] [--threads N]
+//                    [--test-fraction F] [--threads N] [--analogy-groups auto|off]
 //                    [--max-frames N] [--adapt-steps N [--adapt-batch B] [--adapt-lr R] [--adapt-tensors all|biases] [--adapt-mirror]]
 // The quality figures of style transfer (core/eval/transfer_eval.h) on the held-out clips
 // of the data (the features split: is_test_clip(path, F), F = 0.1 by default):
@@ -16,7 +16,8 @@
 //   baselines content / style / match_mean_spread / match_mean on the same pairs, and the
 //   posture analogy on C and on the flow's output (match_analogy / flow_analogy) with the
 //   model's posture prior, or one fit on every clip of the data's training split
-//   (core/style/posture_prior.h);
+//   (core/style/posture_prior.h), as the group analogy where the model's style metric has
+//   style groups (--analogy-groups off: the plain analogy);
 //   the style space: silhouette and CHI by style label of the held-out locomotion clips'
 //   style codes, beside those of their posture statistics (core/eval/style_space_scores.h),
 //   and "metric": the same through the model's style metric where it has one;
@@ -82,7 +83,8 @@ nlohmann::json summary_json(const eval::MethodSummary& s) {
 }
 
 struct Options {
-    std::string model_path = default_model_path(), latents_s = "sequence", judges_s = "leave-pair-out", judge_clips_s = "held-out";
+    std::string model_path = default_model_path(), latents_s = "sequence", judges_s = "leave-pair-out", judge_clips_s = "held-out",
+                analogy_groups = "auto";
     std::vector<std::string> data_paths;
     bool json = false, zero_init = false, foot_lock = false;
     int max_pairs = 0, threads = 2, max_frames = 0;
@@ -209,6 +211,8 @@ int run_eval(const Options& o) {
     eopt.adapt = o.adapt.resolved();
     eopt.foot_lock = foot_lock;
     eopt.posture_prior = &*prior;
+    const bool group_analogy = o.analogy_groups == "auto" && loaded->style_metric.has_groups();
+    if (group_analogy) eopt.style_metric = &loaded->style_metric;
     eopt.leave_pair_out = judges_s == "leave-pair-out";
     auto loo_style = eval::leave_one_out_accuracy(rows, styles, eopt.judge);
     if (!loo_style) return fail("eval: style judge: " + loo_style.error().message);
@@ -262,7 +266,7 @@ int run_eval(const Options& o) {
         j["transfer"] = {{"strength", strength}, {"latents", latents_s}, {"temperature", temperature},
                          {"zero_init", zero_init}, {"style_start", style_start}, {"foot_lock", foot_lock}, {"seed", seed},
                          {"adapt", o.adapt.to_json()}};
-        j["posture_prior"] = {{"clips", prior->clips}, {"from", prior_from}};
+        j["posture_prior"] = {{"clips", prior->clips}, {"from", prior_from}, {"group_analogy", group_analogy}};
         j["judges"] = {{"training", judges_s}, {"clips", judge_clips.size()}, {"judge_clips", o.judge_clips_s},
                        {"loo_clips", pair_clips}, {"styles", style_set},
                        {"style_loo_accuracy", *loo_style}, {"content_loo_accuracy", *loo_content},
@@ -316,7 +320,8 @@ int run_eval(const Options& o) {
                     judge_clips.size(), judges_see_training_split ? "held-out and training split" : "held-out", pair_clips,
                     *loo_style, *loo_content, judges_s.c_str());
         std::printf("frame-vote judges (nearest real frames): leave-one-out accuracy style %.3f, content %.3f\n", floo_style, floo_content);
-        std::printf("posture prior of the analogy methods: %lld clips, %s\n", static_cast<long long>(prior->clips), prior_from);
+        std::printf("posture prior of the analogy methods: %lld clips, %s; %s\n", static_cast<long long>(prior->clips), prior_from,
+                    group_analogy ? "the group analogy (the model's style groups)" : "the plain analogy");
         if (space) {
             std::printf("style space (%d clips, %d styles): style codes silhouette %.3f CHI %.2f (root motion left in: %.3f, %.2f); "
                         "posture statistics silhouette %.3f CHI %.2f\n",
@@ -364,6 +369,7 @@ void declare_eval(CLI::App& app, Options& o) {
     app.add_option("--test-fraction", o.test_fraction, "the held-out split (is_test_clip)")
         ->check(number_in(0, 1, true, true))->capture_default_str();
     add_adapt_options(app, o.adapt);
+    add_analogy_groups(app, o.analogy_groups);
     add_threads(app, o.threads);
     app.add_option("--max-frames", o.max_frames, "cut every held-out clip to its first N frames at 30 fps (0: whole)")
         ->check(integer_in(0, 1 << 30))->capture_default_str();

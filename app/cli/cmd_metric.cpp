@@ -2,7 +2,8 @@
 // Fits the style metric of a library (core/style/style_metric.h: a linear map of style
 // codes under which one style's clips lie together whatever they do, learnt from window
 // co-occurrence, no labels) on the training split of the data and writes the model with it.
-// The map's style space uses it where the model has one (embed --metric). The weights and
+// The map's style space uses it where the model has one (embed --metric), and transfer's
+// group analogy its style groups (their posture priors start from the model's). The weights and
 // everything else in the file are copied unchanged; OUT is written atomically and may be M.
 #include "app/cli/command.h"
 #include "app/cli/library_fit.h"
@@ -30,7 +31,9 @@ int run_metric(const Options& opt) {
     if (!fit) return fail(fit.error().str());
     auto library = style::style_metric_library(fit->model->model, fit->model->stats, fit->data);
     if (!library) return fail(library.error().str());
-    auto metric = style::fit_style_metric(*library, opt.seed);
+    // The style groups' posture priors start from the model's prior where it has one.
+    const flow::PosturePrior* base = fit->contents.posture_prior.empty() ? nullptr : &fit->contents.posture_prior;
+    auto metric = style::fit_style_metric(*library, opt.seed, base);
     if (!metric) return fail("metric: the data's training split: " + metric.error().message);
     flow::ModelFileContents& contents = fit->contents;
     contents.style_metric = std::move(metric).value();
@@ -40,6 +43,7 @@ int run_metric(const Options& opt) {
     if (o.json) {
         std::cout << nlohmann::json{{"model", o.model_path}, {"out", o.out_path}, {"clips", m.clips}, {"untied_clips", m.untied_clips},
                                     {"groups", m.groups}, {"dims", m.dims}, {"library_clips", library->size()},
+                                    {"group_priors", m.has_groups()}, {"group_prior_base", base ? "the model's posture prior" : "the clips' pooled fit"},
                                     {"skipped", fit->data.skipped}, {"seconds", seconds}}
                          .dump()
                   << "\n";

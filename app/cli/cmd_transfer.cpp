@@ -3,7 +3,7 @@
 //                        [--seed N] [--temperature T] [--style-start W] [--zero-init] [--random-style]
 //                        [--canonical [--keep-30fps] | --rig RIG.bvh] [--threads N] [--precision fp32|bf16] [--json]
 //                        [--adapt-steps N] [--adapt-batch B] [--adapt-lr R] [--adapt-tensors all|biases] [--adapt-mirror]
-//                        [--analogy auto|on|off]
+//                        [--analogy auto|on|off] [--analogy-groups auto|off]
 // Style transfer (core/style/style_transfer.h): the style clip's latents drive the
 // content clip's synthesis; the result is written on the content clip's own rig, feet
 // planted (core/style/rig_export.h), or with --canonical as a 21-joint BVH in the
@@ -20,7 +20,10 @@
 // --adapt-steps 0 turns that off.
 // Then the posture analogy (core/style/posture_prior.h) gives the synthesis the style clips'
 // posture statistics against the model's posture prior, at --strength: --analogy auto (the
-// default) applies it when the model file has a prior, on requires one, off skips it.
+// default) applies it when the model file has a prior, on requires one, off skips it. Where
+// the model's style metric carries style groups, the analogy is the group analogy (the
+// style's change taken between groups at C's own root motion); --analogy-groups off keeps
+// the plain one.
 // --precision bf16 synthesizes with bf16 weights (core/flow/synthesis_options.h; wen2021
 // models on AVX512_BF16 CPUs, refused elsewhere); the model file is not changed.
 #include "app/cli/command.h"
@@ -36,6 +39,7 @@
 #include "core/style/retarget.h"
 #include "core/style/posture_prior.h"
 #include "core/style/rig_export.h"
+#include "core/style/style_metric.h"
 #include "core/style/style_transfer.h"
 
 #include <nlohmann/json.hpp>
@@ -54,7 +58,7 @@ namespace {
 struct Options {
     std::string model_path = default_model_path(), content_path, out_path, latents_s = "sequence", precision = "fp32";
     std::string rig_path;   // --rig: write on this file's rig instead of C's
-    std::string analogy = "auto";
+    std::string analogy = "auto", analogy_groups = "auto";
     std::vector<std::string> style_args;
     // Defaults: the model adapted to the style clip (kRecommendedAdaptSteps), C's own start
     // and temperature kRecommendedTemperature (0.7) measured best for style and content recognition on held-out
@@ -186,12 +190,21 @@ int run_transfer(const Options& o) {
     if (!result) return fail(in_file(result.error(), content_path).str());
     // The posture analogy, measured best with the adapted synthesis (bench/results/posture-analogy.md).
     const bool analogy = !random_style && (o.analogy == "on" || (o.analogy == "auto" && !loaded->posture_prior.empty()));
+    bool group_analogy = false;
     if (analogy) {
         auto prior = style::posture_prior_of(*loaded, model_path);
         if (!prior) return fail(prior.error().str());
         std::vector<const CanonicalMotion*> styles;
         for (const auto& c : style_clips) styles.push_back(&c);
-        auto moved = style::posture_analogy(result->motion, styles, style_weights, *prior, static_cast<float>(strength));
+        std::optional<style::AnalogyGroups> groups;
+        if (o.analogy_groups == "auto" && loaded->style_metric.has_groups()) {
+            auto g = style::analogy_groups(loaded->model, loaded->stats, loaded->style_metric, *content, styles);
+            if (!g) return fail(in_file(g.error(), content_path).str());
+            groups = std::move(g).value();
+        }
+        group_analogy = groups.has_value();
+        auto moved = style::posture_analogy(result->motion, styles, style_weights, *prior, static_cast<float>(strength),
+                                            groups ? &*groups : nullptr);
         if (!moved) return fail(in_file(moved.error(), content_path).str());
         result->motion = std::move(moved).value();
     }
@@ -236,6 +249,7 @@ int run_transfer(const Options& o) {
         j["cycled"] = result->cycled;
         j["zero_init"] = zero_init;
         j["posture_analogy"] = analogy;
+        j["group_analogy"] = group_analogy;
         j["style_start"] = opt.style_start;
         j["temperature"] = temperature;
         j["content_frames"] = content->num_frames;
@@ -294,6 +308,7 @@ void declare_transfer(CLI::App& app, Options& o) {
                    "the posture analogy at --strength (the style clips' posture against the model's prior): auto = when the "
                    "model has a prior, on, off")
         ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+    add_analogy_groups(app, o.analogy_groups);
     app.add_flag("--canonical", o.canonical, "write the 21-joint canonical skeleton, not the content's rig");
     app.add_flag("--keep-30fps", o.keep30, "with --canonical: keep the model's 30 fps");
     app.add_option("--rig", o.rig_path, "RIG.bvh: write on this file's rig (your character) instead of the content's")

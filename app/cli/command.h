@@ -64,6 +64,9 @@ CLI::Option* add_out(CLI::App& app, std::string& out, const std::string& what); 
 CLI::Option* add_threads(CLI::App& app, int& threads, int max = 256);              // --threads N, default as bound
 CLI::Option* add_json(CLI::App& app, bool& json, const std::string& what = "the report as JSON on stdout");
 CLI::Option* add_seed(CLI::App& app, uint64_t& seed, const std::string& what);    // --seed S >= 0
+// --analogy-groups auto|off (transfer, eval): auto = the group analogy (core/style/
+// posture_prior.h) when the model's style metric carries group priors, off = the plain one.
+CLI::Option* add_analogy_groups(CLI::App& app, std::string& mode);
 
 // --adapt-steps, --adapt-batch, --adapt-lr, --adapt-tensors, --adapt-mirror, --adapt-rank,
 // --adapt-neutral: the style

@@ -54,6 +54,13 @@ CLI::Option* add_seed(CLI::App& app, uint64_t& seed, const std::string& what) {
     return app.add_option("--seed", seed, what)->check(unsigned_integer())->capture_default_str();
 }
 
+CLI::Option* add_analogy_groups(CLI::App& app, std::string& mode) {
+    return app.add_option("--analogy-groups", mode,
+                          "the analogy's style change: auto = between the style groups of the model's metric at the content's own root "
+                          "motion, where the metric has them; off = S's difference from the library prior")
+        ->check(CLI::IsMember({"auto", "off"}))->capture_default_str();
+}
+
 style::AdaptOptions AdaptArgs::resolved() const {
     style::AdaptOptions o = options;
     style::adapted_tensors_from_name(tensors, o.tensors);   // the option admits only the names

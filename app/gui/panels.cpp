@@ -264,7 +264,9 @@ void synthesis_section(AppState& app) {
                 row("Frames", "%d @ 30 fps%s%s", o->result.motion.num_frames, o->zero_init ? ", zero initialised" : "",
                     o->result.cycled ? ", style cycled" : "");
                 if (o->temperature != 1.0f) row("Temperature", "%.2f", static_cast<double>(o->temperature));
-                row("Posture", "%s", o->posture_analogy ? "the style's, against the model's prior" : "the flow's own");
+                row("Posture", "%s", !o->posture_analogy ? "the flow's own"
+                                   : o->group_analogy ? "the style group's, at the content's own root motion"
+                                                      : "the style's, against the model's prior");
                 row("Style log p", "%.4f nats/dim over %d frames", -o->style_nll_per_dim, o->style_latent_frames);
                 row("Time", "%.0f ms", o->seconds * 1000.0);
                 ImGui::EndTable();

@@ -110,6 +110,7 @@ std::string state_json(const AppState& app, int window_width, int window_height,
     result["style_start"] = sy.output() ? sy.output()->style_start : 0.0f;
     result["adapt_steps"] = sy.output() ? sy.output()->adapt_steps : 0;
     result["posture_analogy"] = sy.output() ? sy.output()->posture_analogy : false;
+    result["group_analogy"] = sy.output() ? sy.output()->group_analogy : false;
     result["adapt_seconds"] = sy.output() ? sy.output()->adapt_seconds : 0.0;
     j["result"] = result;
     j["compare"] = {{"ghost_content", app.compare.ghost_content}, {"contacts", app.compare.contacts}};

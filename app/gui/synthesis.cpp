@@ -5,6 +5,7 @@
 #include "core/motion/bvh.h"
 #include "core/style/retarget.h"
 #include "core/style/rig_export.h"
+#include "core/style/style_metric.h"
 
 #include <algorithm>
 #include <chrono>
@@ -218,7 +219,16 @@ Result<SynthOutput> run_transfer(const SynthRequest& request, const flow::Loaded
         }
         std::vector<const CanonicalMotion*> styles;
         for (const auto& m : style_motions) styles.push_back(m.get());
-        auto moved = style::posture_analogy(out.result.motion, styles, weights, model.posture_prior, request.strength);
+        // The group analogy where the model's metric has style groups (transfer's default).
+        std::optional<style::AnalogyGroups> groups;
+        if (model.style_metric.has_groups()) {
+            auto g = style::analogy_groups(model.model, model.stats, model.style_metric, *request.content, styles);
+            if (!g) return file_error(request.content_name, g.error().message);
+            groups = std::move(g).value();
+        }
+        out.group_analogy = groups.has_value();
+        auto moved = style::posture_analogy(out.result.motion, styles, weights, model.posture_prior, request.strength,
+                                            groups ? &*groups : nullptr);
         if (!moved) return file_error(request.content_name, moved.error().message);
         out.result.motion = std::move(moved).value();
     }

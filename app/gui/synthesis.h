@@ -77,6 +77,7 @@ struct SynthOutput {
     float style_start = 1.0f;
     int adapt_steps = 0;                               // the adaptation's steps (0: none)
     bool posture_analogy = false;                      // applied (asked for, and the model has a prior)
+    bool group_analogy = false;                        // as the group analogy (the model's metric has style groups)
     double adapt_seconds = 0;                          // of which fine-tuning (0 when every clip was cached)
     int styles_blended = 1;                            // clips in the style blend
     double seconds = 0;                                // encode + synthesize, wall clock

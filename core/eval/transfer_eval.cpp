@@ -8,6 +8,7 @@
 #include "core/style/foot_lock.h"
 
 #include <map>
+#include <optional>
 
 namespace fs::eval {
 namespace {
@@ -214,12 +215,19 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         PairResult r;
         r.pair = p;
         r.same_content = c.label.content == s.label.content;
+        std::optional<style::AnalogyGroups> groups;
+        if (opt.style_metric && opt.style_metric->has_groups()) {
+            auto g = style::analogy_groups(model, stats, *opt.style_metric, c.motion, {&s.motion});
+            if (!g) return make_error(c.path + " and " + s.path + ": " + g.error().message);
+            groups = std::move(g).value();
+        }
+        const style::AnalogyGroups* groups_p = groups ? &*groups : nullptr;
         auto flow_m = flow_output(model, *synthesis_model, stats, enc_it->second, c, opt);
         if (!flow_m && flow_m.error().cancelled()) return flow_m.error();
         if (flow_m) {
             auto f = locked_figures(model, stats, *flow_m, c, opt);
             r.methods[kFlow] = f ? judged(*f, sj, cj, fj, c, s) : failed_output(c, s, f.error());
-            auto a = style::posture_analogy(*flow_m, s.motion, *opt.posture_prior, opt.transfer.strength);   // as transfer does
+            auto a = style::posture_analogy(*flow_m, s.motion, *opt.posture_prior, opt.transfer.strength, groups_p);   // as transfer does
             if (a) {
                 auto fa = locked_figures(model, stats, std::move(a).value(), c, opt);
                 r.methods[kFlowAnalogy] = fa ? judged(*fa, sj, cj, fj, c, s) : failed_output(c, s, fa.error());
@@ -240,7 +248,7 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
             r.methods[method] = judged(*f, sj, cj, fj, c, s);
         }
         {
-            auto m = style::posture_analogy(c.motion, s.motion, *opt.posture_prior);
+            auto m = style::posture_analogy(c.motion, s.motion, *opt.posture_prior, 1.0f, groups_p);
             if (!m) return in_file(m.error(), c.path);
             auto f = locked_figures(model, stats, std::move(m).value(), c, opt);
             if (!f) return in_file(f.error(), c.path);

@@ -37,6 +37,7 @@
 #include "core/rig/canonical_motion.h"
 #include "core/style/posture_prior.h"
 #include "core/style/style_adaptation.h"
+#include "core/style/style_metric.h"
 #include "core/style/style_transfer.h"
 
 #include <array>
@@ -104,6 +105,9 @@ struct EvalOptions {
     // The library prior of the analogy methods (fit on clips that are not the pairs': the
     // CLI fits it on the data's training split). Required.
     const style::PosturePrior* posture_prior = nullptr;
+    // The model's style metric: where it carries the style groups' priors, the analogy
+    // methods are the group analogy (core/style/posture_prior.h), as transfer's default.
+    const style::StyleMetric* style_metric = nullptr;
     bool leave_pair_out = true;   // judges trained without the pair's S and C
     ContactThresholds contact;
     analysis::LogisticRegressionOptions judge;

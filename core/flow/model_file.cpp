@@ -145,6 +145,8 @@ std::string encode_model_file(const ModelFileContents& c) {
         for (int k = 0; k < 2; ++k) w.f64(m.root_scale[k]);
         w.f32vec(m.root_slopes);
         w.f32vec(m.family_mean);
+        w.f32vec(m.group_means);
+        w.f32vec(m.group_priors);
     }
     w.u32(static_cast<uint32_t>(c.tensors.size()));
     for (const auto& t : c.tensors) {
@@ -234,6 +236,10 @@ Result<ModelFileContents> decode_model_file(std::string_view bytes, const std::s
             for (int k = 0; k < 2; ++k) m.root_scale[k] = r.f64("style metric root scale");
             m.root_slopes = r.f32vec("style metric root slopes", 2 * kStyleMetricCodeDim);
             m.family_mean = r.f32vec("style metric family means", 2 * kStyleMetricCodeDim);
+            if (version >= 5) {
+                m.group_means = r.f32vec("style metric group means", 2 * static_cast<size_t>(kStyleMetricCodeDim) * kMaxMetricGroups);
+                m.group_priors = r.f32vec("style metric group priors", kPosturePriorValues * kMaxMetricGroups);
+            }
         }
     }
     uint32_t count = r.u32("tensor count");
@@ -276,10 +282,16 @@ Status validate_style_metric(const StyleMetric& m) {
     if (m.groups < 2 || m.clips < 1 || m.untied_clips < 0 || m.untied_clips > m.clips)
         return make_error(std::to_string(m.groups) + " groups, " + std::to_string(m.clips) + " clips and " + std::to_string(m.untied_clips) +
                           " untied clips do not make a fit");
+    if (m.group_means.empty() != m.group_priors.empty() ||
+        (!m.group_means.empty() && (m.groups > kMaxMetricGroups || m.group_means.size() != 2 * static_cast<size_t>(m.groups) * m.dims ||
+                                    m.group_priors.size() != static_cast<size_t>(m.groups) * kPosturePriorValues)))
+        return make_error(std::to_string(m.group_means.size()) + " group means and " + std::to_string(m.group_priors.size()) +
+                          " group prior values are not 2 x " + std::to_string(m.groups) + " x " + std::to_string(m.dims) + " and " +
+                          std::to_string(m.groups) + " x " + std::to_string(kPosturePriorValues));
     for (int k = 0; k < 2; ++k)
         if (!std::isfinite(m.root_mean[k]) || !std::isfinite(m.root_scale[k]) || m.root_scale[k] < 0)
             return make_error("the root-motion mean or scale is not finite");
-    for (const auto* v : {&m.projection, &m.root_slopes, &m.family_mean})
+    for (const auto* v : {&m.projection, &m.root_slopes, &m.family_mean, &m.group_means, &m.group_priors})
         for (float x : *v)
             if (!std::isfinite(x)) return make_error("holds a non-finite value");
     return ok_status();

@@ -18,8 +18,9 @@
 //   metric   (version >= 4) the style metric of a library (core/style/style_metric.h):
 //            f32vec projection (0 values: none, else kStyleMetricCodeDim x dims); with one,
 //            i32 dims, i32 groups, i64 clips, i64 untied clips, f64 root mean[2], f64 root
-//            scale[2], f32vec root slopes (2 x 126), f32vec family means (2 x 126).
-//            Older files have none.
+//            scale[2], f32vec root slopes (2 x 126), f32vec family means (2 x 126);
+//            (version >= 5) f32vec group means (0 values, or 2 x groups x dims), f32vec
+//            group priors (0 values, or groups x kPosturePriorValues). Older files have none.
 //   u32      tensors; per tensor: str name, u8 trainable, u32 ndim, i64 dims[ndim],
 //            u64 count, f32 values[count]                  (FlowModel::parameters() order)
 //   u64      FNV-1a 64 of every byte before it
@@ -48,8 +49,8 @@
 namespace fs::flow {
 
 constexpr char kModelFileMagic[8] = {'F', 'S', 'M', 'O', 'D', 'E', 'L', '\0'};
-constexpr uint32_t kModelFileVersion = 4;
-constexpr uint32_t kOldestModelFileVersion = 1;   // still read: gets the Bandai body (1), no posture prior (1, 2), no style metric (1-3)
+constexpr uint32_t kModelFileVersion = 5;
+constexpr uint32_t kOldestModelFileVersion = 1;   // still read: gets the Bandai body (1), no posture prior (1, 2), no style metric (1-3), no style groups' priors (1-4)
 // style::kPosturePriorTerms x style::kPosturePriorStats (5 x 126; fs_flow does not see core/style).
 constexpr size_t kPosturePriorValues = 5 * 126;
 
@@ -62,6 +63,7 @@ struct PosturePrior {
 
 // The style metric of a library (what it is and how it is fit: core/style/style_metric.h).
 constexpr int kStyleMetricCodeDim = 126;   // style::kStyleCodeDim (fs_flow does not see core/style)
+constexpr int kMaxMetricGroups = 14;       // the most style groups a fit finds (style::kMaxStyleGroups)
 struct StyleMetric {
     double root_mean[2] = {0, 0};       // the root-motion removal (style::RootMotionFit): forward m/s, turning rad/s
     double root_scale[2] = {0, 0};      // their spreads; 0: unused column
@@ -72,11 +74,16 @@ struct StyleMetric {
     int groups = 0;                     // style groups the fit found
     int64_t clips = 0;                  // travelling clips it was fit on
     int64_t untied_clips = 0;           // clips that tied to no other clip
+    // The style groups the fit found (what they are for: core/style/posture_prior.h's group
+    // analogy). Both empty for a metric of format version 4, or fit without statistics.
+    std::vector<float> group_means;     // 2 x groups x dims: per family (walk, run), each group's mean in the metric's space
+    std::vector<float> group_priors;    // groups x kPosturePriorValues: each group's posture prior
     bool empty() const { return projection.empty(); }
+    bool has_groups() const { return !group_priors.empty(); }
 };
 
-// Sizes consistent with dims, 2 <= groups, clips >= untied clips >= 0, every value finite.
-// An empty metric passes.
+// Sizes consistent with dims and groups (the group means and priors both present or both
+// absent), 2 <= groups, clips >= untied clips >= 0, every value finite. An empty metric passes.
 Status validate_style_metric(const StyleMetric& metric);
 
 struct TrainingMeta {

@@ -25,6 +25,22 @@
 // Why: statistics matching to S itself (mu(S), sigma(S)) carries S's style and S's content
 // with it: a run's spread turns a walk into a run (bench/results/style-adaptation.md).
 // S - E(S) keeps S's stoop or swagger and cancels the run.
+//
+// The group analogy, where the model's style metric carries the style groups' priors E_g
+// (core/style/style_metric.h; each group's own slopes on r, fit on its clips and shrunk to
+// the pooled fit): an elderly run is not an elderly walk plus a normal run, so the style's
+// change is taken at C's own root motion, between S's group and C's, with half of S's own
+// difference from its group (kStyleResidual) for what sets S apart within its group:
+//   mu*_d    = mu(C)_d + E_gS(C)_d - E_gC(C)_d + kStyleResidual (mu(S)_d - E_gS(S)_d)
+//   log sigma*_d = log sigma(C)_d + log E_gS(C)_d - log E_gC(C)_d
+//                  + kStyleResidual (log sigma(S)_d - log E_gS(S)_d)
+// (blends: the weighted sum of each style's terms), then strength and the feet as above.
+// It keeps C's own statistics where the plain analogy puts the prior's: what C does that
+// its root motion does not say (a walk's slight lean into a curve) stays. Measured in
+// closed form on the held-out Bandai pairs (bench/results/posture-analogy.md, stop 36):
+// content kept across types 0.922 -> 0.966, style recognised across 0.865 -> 0.903; in
+// eval's export (the flow, then the analogy) content across 0.931 -> 0.956, SRA across
+// 0.887 -> 0.875, SRA within types 0.950 either way.
 #pragma once
 
 #include "core/common/error.h"
@@ -42,6 +58,10 @@ constexpr int kPosturePriorTerms = 5;                 // the regressors r above
 constexpr int kPosturePriorStats = 2 * kPoseDim;      // mean and spread of the 63 coordinates
 // Fewer clips than this: too few to fit five terms and trust them.
 constexpr int kMinPosturePriorClips = 2 * kPosturePriorTerms;
+// The group priors' shrinkage to the pooled fit: ridge on the difference, in units of the
+// regressors' sums of squares (a group of ~100 clips moves far; one of 5 stays near).
+constexpr double kGroupPriorRidge = 30.0;
+constexpr double kStyleResidual = 0.5;   // the share of S's own difference from its group
 
 static_assert(static_cast<size_t>(kPosturePriorTerms * kPosturePriorStats) == flow::kPosturePriorValues,
               "the model file stores the posture prior at this size");
@@ -54,6 +74,16 @@ using PosturePrior = flow::PosturePrior;
 // Fails when fewer than kMinPosturePriorClips clips, the sizes disagree, or a value is not
 // finite.
 Result<PosturePrior> fit_posture_prior(const std::vector<std::vector<float>>& statistics, const std::vector<RootMotion>& roots);
+
+// Each group's prior: a base plus the group's own ridge fit of its clips' difference from
+// it (kGroupPriorRidge). The base: `base` where given (the model's prior, fit on its whole
+// training library: measured better than these clips' pooled fit, bench/results/
+// posture-analogy.md, stop 36), else the pooled fit over these clips. labels: one per clip
+// in [0, groups), every group used. Out: groups x kPosturePriorTerms x kPosturePriorStats.
+// Fails as fit_posture_prior does, or when a label is out of range, a group has no clip or
+// the base is malformed.
+Result<std::vector<float>> fit_group_posture_priors(const std::vector<std::vector<float>>& statistics, const std::vector<RootMotion>& roots,
+                                                    const std::vector<int>& labels, int groups, const PosturePrior* base = nullptr);
 
 // The prior's statistics at a root motion: kPosturePriorStats values (means, then spreads;
 // a spread may come out below zero far outside the library: callers floor it).
@@ -69,14 +99,25 @@ Result<PosturePrior> fit_posture_prior(const Dataset& data);
 // one with `flowstyle-cli prior`).
 Result<PosturePrior> posture_prior_of(const flow::LoadedModel& model, const std::string& path);
 
-// The analogy above. Output: X's frames, world positions (metres, Y up, 30 fps), X's
+// The group analogy's inputs: C, and the groups of C and of each style clip under the
+// model's style metric (style_groups in core/style/style_metric.h).
+struct AnalogyGroups {
+    const CanonicalMotion* content = nullptr;
+    int content_group = -1;
+    std::vector<int> style_groups;               // one per style clip
+    const std::vector<float>* priors = nullptr;  // groups x kPosturePriorValues (StyleMetric::group_priors)
+};
+
+// The analogy above (the group analogy when groups is given). Output: X's frames, world positions (metres, Y up, 30 fps), X's
 // mapping, units and root trajectory. Fails when the prior is malformed, the strength is
 // outside [0, 2], a clip has < 2 frames or non-finite features, or the weights are not
-// one per style, >= 0, with a positive sum.
+// one per style, >= 0, with a positive sum, or the groups are not one per style and within
+// the priors.
 Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const std::vector<const CanonicalMotion*>& styles,
-                                        const std::vector<float>& weights, const PosturePrior& prior, float strength = 1.0f);
+                                        const std::vector<float>& weights, const PosturePrior& prior, float strength = 1.0f,
+                                        const AnalogyGroups* groups = nullptr);
 // One style clip.
 Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const CanonicalMotion& style, const PosturePrior& prior,
-                                        float strength = 1.0f);
+                                        float strength = 1.0f, const AnalogyGroups* groups = nullptr);
 
 }  // namespace fs::style

@@ -7,6 +7,7 @@
 #include "core/analysis/pca.h"
 #include "core/analysis/spectral_clustering.h"
 #include "core/common/finite.h"
+#include "core/features/clip_statistics.h"
 #include "core/style/style_code.h"
 
 #include <algorithm>
@@ -125,7 +126,7 @@ RootMotionFit root_motion_fit_of(const StyleMetric& metric) {
     return fit;
 }
 
-Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library, uint64_t seed) {
+Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library, uint64_t seed, const PosturePrior* prior) {
     // 0. The travelling clips.
     std::vector<int> travel;
     for (size_t i = 0; i < library.size(); ++i) {
@@ -302,6 +303,108 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
     if (!final_lda) return make_error(step("the library's discriminant", final_lda.error()));
     m.dims = final_lda->k;
     m.projection.assign(final_lda->scalings.begin(), final_lda->scalings.end());
+    m.groups = *std::max_element(label_of.begin(), label_of.end()) + 1;
+
+    // 7. The style groups: the walk family's as above; the run family's clusters of step 5
+    // matched to them again in the metric's space, by means and tempo.
+    const int G7 = m.groups, dims = m.dims;
+    std::vector<double> y(static_cast<size_t>(n) * dims, 0.0);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < dims; ++j)
+            for (int d = 0; d < kD; ++d) y[static_cast<size_t>(i) * dims + j] += x[static_cast<size_t>(i) * kD + d] * m.projection[static_cast<size_t>(d) * dims + j];
+    // Per family and group: its clips' count, mean in the metric's space and mean speed.
+    std::vector<double> count_of(2 * static_cast<size_t>(G7), 0.0), mean(2 * static_cast<size_t>(G7) * dims, 0.0), speed(2 * static_cast<size_t>(G7), 0.0);
+    for (int i = 0; i < n; ++i) {
+        const size_t fg = static_cast<size_t>(family_of(roots[static_cast<size_t>(i)]) * G7 + label_of[static_cast<size_t>(i)]);
+        count_of[fg] += 1;
+        speed[fg] += roots[static_cast<size_t>(i)].forward_mps;
+        for (int j = 0; j < dims; ++j) mean[fg * dims + j] += y[static_cast<size_t>(i) * dims + j];
+    }
+    for (size_t fg = 0; fg < count_of.size(); ++fg) {
+        if (count_of[fg] == 0) continue;
+        speed[fg] /= count_of[fg];
+        for (int j = 0; j < dims; ++j) mean[fg * dims + j] /= count_of[fg];
+    }
+    std::vector<int> walk_groups, run_clusters;   // groups that have walk-family clips; step 5's clusters of runs
+    for (int g = 0; g < G7; ++g) {
+        if (count_of[static_cast<size_t>(g)] > 0) walk_groups.push_back(g);
+        if (count_of[static_cast<size_t>(G7 + g)] > 0) run_clusters.push_back(g);
+    }
+    std::vector<int> run_group(static_cast<size_t>(G7));   // step 5's run cluster -> style group
+    for (int g = 0; g < G7; ++g) run_group[static_cast<size_t>(g)] = g;
+    if (!run_clusters.empty() && !walk_groups.empty()) {
+        const auto standardized = [](std::vector<double> v) {   // over the family's groups; all alike: zeros
+            double mu = 0, var = 0;
+            for (double e : v) mu += e / static_cast<double>(v.size());
+            for (double e : v) var += (e - mu) * (e - mu) / static_cast<double>(v.size());
+            for (double& e : v) e = var > 1e-12 ? (e - mu) / std::sqrt(var) : 0.0;
+            return v;
+        };
+        std::vector<double> sr, sw;
+        for (int g : run_clusters) sr.push_back(speed[static_cast<size_t>(G7 + g)]);
+        for (int g : walk_groups) sw.push_back(speed[static_cast<size_t>(g)]);
+        const std::vector<double> zr = standardized(sr), zw = standardized(sw);
+        // Square for the assignment: rows the run clusters, then free rows; columns the walk groups, then free ones.
+        const int nr = static_cast<int>(run_clusters.size()), nw7 = static_cast<int>(walk_groups.size()), side = std::max(nr, nw7);
+        std::vector<double> dist(static_cast<size_t>(nr) * nw7);
+        double mean_dist = 0;
+        for (int r = 0; r < nr; ++r)
+            for (int w = 0; w < nw7; ++w) {
+                double s2 = 0;
+                for (int j = 0; j < dims; ++j)
+                    s2 += std::pow(mean[static_cast<size_t>(G7 + run_clusters[static_cast<size_t>(r)]) * dims + j] -
+                                       mean[static_cast<size_t>(walk_groups[static_cast<size_t>(w)]) * dims + j], 2);
+                dist[static_cast<size_t>(r) * nw7 + w] = s2;
+                mean_dist += s2 / static_cast<double>(dist.size());
+            }
+        std::vector<double> cost(static_cast<size_t>(side) * side, 0.0);
+        for (int r = 0; r < nr; ++r)
+            for (int w = 0; w < nw7; ++w) {
+                const double dz = zr[static_cast<size_t>(r)] - zw[static_cast<size_t>(w)];
+                cost[static_cast<size_t>(r) * side + w] = dist[static_cast<size_t>(r) * nw7 + w] / std::max(mean_dist, 1e-12) + kTempoWeight * dz * dz;
+            }
+        for (int r = 0; r < nr; ++r)
+            for (int w = nw7; w < side; ++w) cost[static_cast<size_t>(r) * side + w] = 1e6;   // a run cluster takes a walk group while one is free
+        auto match = analysis::min_cost_assignment(cost.data(), side);
+        if (!match) return make_error(step("the match of the runs to the style groups", match.error()));
+        for (int r = 0; r < nr; ++r) {
+            const int w = (*match)[static_cast<size_t>(r)];
+            if (w < nw7) run_group[static_cast<size_t>(run_clusters[static_cast<size_t>(r)])] = walk_groups[static_cast<size_t>(w)];
+        }
+    }
+    std::vector<int> group_of(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i)
+        group_of[static_cast<size_t>(i)] = family_of(roots[static_cast<size_t>(i)]) == 1 ? run_group[static_cast<size_t>(label_of[static_cast<size_t>(i)])]
+                                                                                      : label_of[static_cast<size_t>(i)];
+    // Each family's group means under the new groups; a group with no clip of a family takes the other family's.
+    std::vector<double> gcount(2 * static_cast<size_t>(G7), 0.0), gmean(2 * static_cast<size_t>(G7) * dims, 0.0);
+    for (int i = 0; i < n; ++i) {
+        const size_t fg = static_cast<size_t>(family_of(roots[static_cast<size_t>(i)]) * G7 + group_of[static_cast<size_t>(i)]);
+        gcount[fg] += 1;
+        for (int j = 0; j < dims; ++j) gmean[fg * dims + j] += y[static_cast<size_t>(i) * dims + j];
+    }
+    m.group_means.resize(gmean.size());
+    for (int f = 0; f < 2; ++f)
+        for (int g = 0; g < G7; ++g) {
+            size_t fg = static_cast<size_t>(f * G7 + g);
+            if (gcount[fg] == 0) fg = static_cast<size_t>((1 - f) * G7 + g);
+            for (int j = 0; j < dims; ++j)
+                m.group_means[static_cast<size_t>(f * G7 + g) * dims + j] = gcount[fg] > 0 ? static_cast<float>(gmean[fg * dims + j] / gcount[fg]) : 0.0f;
+        }
+    std::vector<std::vector<float>> statistics;
+    for (int i : travel)
+        if (library[static_cast<size_t>(i)].statistics.size() == static_cast<size_t>(kClipStatDims)) statistics.push_back(library[static_cast<size_t>(i)].statistics);
+    if (statistics.size() == static_cast<size_t>(n)) {
+        // A group no clip is in (every run cluster matched away from it and no walk in it) has no prior: dense ids first.
+        std::vector<int> used(static_cast<size_t>(G7), 0);
+        for (int g : group_of) used[static_cast<size_t>(g)] = 1;
+        if (std::count(used.begin(), used.end(), 1) == G7) {
+            auto priors = fit_group_posture_priors(statistics, roots, group_of, G7, prior);
+            if (!priors) return make_error(step("the groups' posture priors", priors.error()));
+            m.group_priors = std::move(priors).value();
+        }
+    }
+    if (m.group_priors.empty()) m.group_means.clear();
     return m;
 }
 
@@ -326,6 +429,48 @@ Result<std::vector<float>> apply_style_metric(const StyleMetric& metric, const s
     return out;
 }
 
+Result<std::vector<int>> style_groups(const StyleMetric& metric, const std::vector<float>& codes, const std::vector<RootMotion>& roots) {
+    auto space = apply_style_metric(metric, codes, roots);
+    if (!space) return space.error();
+    if (!metric.has_groups()) return make_error("style metric: it has no style groups (a metric of format version 4: refit it with `flowstyle-cli metric`)");
+    std::vector<int> out;
+    for (size_t i = 0; i < roots.size(); ++i) {
+        const float* p = &(*space)[i * static_cast<size_t>(metric.dims)];
+        const float* means = &metric.group_means[static_cast<size_t>(family_of(roots[i]) * metric.groups) * metric.dims];
+        int best = 0;
+        double bd = 0;
+        for (int g = 0; g < metric.groups; ++g) {
+            double d = 0;
+            for (int j = 0; j < metric.dims; ++j) d += std::pow(static_cast<double>(p[j]) - means[static_cast<size_t>(g) * metric.dims + j], 2);
+            if (g == 0 || d < bd) best = g, bd = d;
+        }
+        out.push_back(best);
+    }
+    return out;
+}
+
+Result<AnalogyGroups> analogy_groups(const flow::FlowModel& model, const Standardization& stats, const StyleMetric& metric,
+                                     const CanonicalMotion& content, const std::vector<const CanonicalMotion*>& styles) {
+    std::vector<float> codes;
+    std::vector<RootMotion> roots;
+    for (size_t i = 0; i <= styles.size(); ++i) {
+        const CanonicalMotion& clip = i == 0 ? content : *styles[i - 1];
+        auto code = embed_clip(model, stats, clip);
+        if (!code) return make_error("style groups, the " + (i == 0 ? std::string("content clip") : "style clip " + std::to_string(i)) + ": " +
+                                     code.error().message);
+        codes.insert(codes.end(), code->begin(), code->end());
+        roots.push_back(root_motion(clip));
+    }
+    auto g = style_groups(metric, codes, roots);
+    if (!g) return g.error();
+    AnalogyGroups out;
+    out.content = &content;
+    out.content_group = (*g)[0];
+    out.style_groups.assign(g->begin() + 1, g->end());
+    out.priors = &metric.group_priors;
+    return out;
+}
+
 Result<std::vector<StyleMetricClip>> style_metric_library(const flow::FlowModel& model, const Standardization& model_stats,
                                                           const Dataset& data) {
     if (Status st = model_stats.validate(); !st) return st.error();
@@ -347,6 +492,10 @@ Result<std::vector<StyleMetricClip>> style_metric_library(const flow::FlowModel&
         auto enc = encode_neutral_standardized(model, poses.data(), controls.data(), frames);
         if (!enc) return Error{data.paths[static_cast<size_t>(c)], 0, 0, "style metric: " + enc.error().message};
         clip.code = style_code(*enc);
+        model_stats.destandardize(poses.data(), nullptr, frames);   // back to metres for the statistics
+        auto st = clip_statistics(poses.data(), frames);
+        if (!st) return Error{data.paths[static_cast<size_t>(c)], 0, 0, "style metric: " + st.error().message};
+        clip.statistics = std::move(st).value();
         // Windows [s, s + kWindowFrames) of the clip (the whole clip when shorter): the
         // latents of their frames t >= s + tau.
         const int last = std::max(frames - kWindowFrames, 0);

@@ -33,7 +33,19 @@
 //     LDA space, each cluster matched to a walk group (least total distance of the means;
 //     with fewer than G such clips, each to the nearest group mean);
 //  6. LDA (core/analysis/linear_discriminant.h) of every travelling clip by its group: the
-//     projection.
+//     projection;
+//  7. the style groups, for the group analogy (core/style/posture_prior.h): the walk
+//     family's as in step 6; step 5's clusters of the run family matched to them again in
+//     the projection's space, at least total cost: the squared distance of the means over
+//     its mean, plus kTempoWeight times the squared difference of the mean forward speeds,
+//     each standardized over its family's groups. A style's tempo carries across gaits (an
+//     exhausted run is its family's slowest as an exhausted walk is): step 5's match, on
+//     codes alone, puts the Bandai library's active runs with the exhausted walks and the
+//     exhausted runs with the active ones, and that match is still the projection's, since
+//     it separates the styles within each family best (held-out silhouette 0.515 against
+//     0.366 when the projection is fit on these groups). Then each family's mean of each
+//     group in the projection's space and, where every clip carries its posture
+//     statistics, each group's posture prior (fit_group_posture_priors).
 // A code c of root motion r maps to (apply_root_motion(c, r) - family_mean[r's family]) . P.
 // Unsupervised: codes and controls only, never a label. Deterministic for a seed.
 //
@@ -51,6 +63,7 @@
 #include "core/features/dataset.h"
 #include "core/flow/flow_model.h"
 #include "core/flow/model_file.h"
+#include "core/style/posture_prior.h"
 #include "core/style/style_code.h"
 #include "core/style/style_space.h"
 
@@ -66,9 +79,10 @@ constexpr int kWindowFrames = 60, kWindowHop = 30;   // 2 s windows every 1 s at
 constexpr int kWindowPcaDims = 10;
 constexpr int kWindowClusters = 56;
 constexpr double kSharedVisits = 0.1;
-constexpr int kMaxStyleGroups = 14;
+constexpr int kMaxStyleGroups = flow::kMaxMetricGroups;
 constexpr int kRefineRounds = 5;
 constexpr int kClusterings = 5;   // window clusterings that vote on the number of groups
+constexpr double kTempoWeight = 1.0;   // step 7: the speeds' part of the cost, against the codes' (both of mean 1)
 // Fewer travelling clips than this, or fewer walk-family windows than kWindowClusters:
 // nothing to learn a metric from.
 constexpr int kMinMetricClips = 20;
@@ -78,6 +92,7 @@ struct StyleMetricClip {
     std::vector<float> code;            // kStyleCodeDim: the whole clip's (embed_clip's)
     RootMotion root;
     std::vector<float> window_codes;    // windows x kStyleCodeDim
+    std::vector<float> statistics;      // kClipStatDims (core/features/clip_statistics.h), or empty: no group priors
 };
 
 // One type with the model file's (core/flow/model_file.h): the root-motion removal
@@ -91,12 +106,24 @@ RootMotionFit root_motion_fit_of(const StyleMetric& metric);
 // Fails when fewer than kMinMetricClips clips travel, the walk family has fewer windows
 // than kWindowClusters or fewer than 3 tying clusters, a code or window code is not
 // kStyleCodeDim finite floats, or a numeric step fails (the message says which).
-Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library, uint64_t seed = 0);
+// prior: the base of the groups' posture priors (the model's; null: their pooled fit).
+Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library, uint64_t seed = 0, const PosturePrior* prior = nullptr);
 
 // codes: roots.size() rows of kStyleCodeDim; out: roots.size() x metric.dims. Fails when the
 // metric is empty or malformed, the sizes disagree or a value is not finite.
 Result<std::vector<float>> apply_style_metric(const StyleMetric& metric, const std::vector<float>& codes,
                                               const std::vector<RootMotion>& roots);
+
+// Each clip's style group: the nearest group mean of its family in the metric's space.
+// codes, roots as apply_style_metric's. Fails as apply_style_metric does, or when the
+// metric has no groups (format version 4: refit with `flowstyle-cli metric`).
+Result<std::vector<int>> style_groups(const StyleMetric& metric, const std::vector<float>& codes, const std::vector<RootMotion>& roots);
+
+// The group analogy's inputs (core/style/posture_prior.h) for a transfer of the styles onto
+// content: their codes (embed_clip) through the model's metric. Fails when the metric has
+// no groups, or a clip is too short to embed (the message says which clip).
+Result<AnalogyGroups> analogy_groups(const flow::FlowModel& model, const Standardization& stats, const StyleMetric& metric,
+                                     const CanonicalMotion& content, const std::vector<const CanonicalMotion*>& styles);
 
 // The library of a dataset's training split (Dataset::split 0), every clip whatever its
 // label: codes of the clip and of its windows from the neutral-context latents

@@ -52,6 +52,9 @@ def tensors(path):
             take(2 * 4 + 2 * 8 + 4 * 8)
             take(4 * u32())
             take(4 * u32())
+            if version >= 5:       # its style groups: 2 f32vec (means, posture priors)
+                take(4 * u32())
+                take(4 * u32())
     out = []
     for _ in range(u32()):
         name = take(u32())

@@ -2,7 +2,8 @@
 # End to end: the style metric. `metric` fits one over a small library of real Bandai
 # locomotion clips (5 styles: walks, turning walks, runs) and writes the model with it;
 # `embed --metric` maps clips with it: (N, dims) float32, one clip's row the same alone or
-# among others, the model's weights untouched (plain codes identical); eval reports it.
+# among others, the model's weights untouched (plain codes identical), each clip's style
+# group in --json; transfer's analogy is the group analogy with it; eval reports it.
 # --exclude-style leaves a style out of the fit. Bad inputs fail, naming the problem, and
 # write nothing: a library that does not travel, an unknown style to exclude, a model
 # without a metric, --metric with --remove-root-motion.
@@ -62,6 +63,30 @@ assert (np.load('$T/plain_new.npy') == np.load('$T/plain_old.npy')).all(), 'the 
 print('embed --metric ok:', m.shape)
 " || fail "embed --metric output"
 
+# 2b. The fit's style groups: embed --metric --json gives each clip its group; transfer's
+# analogy is the group analogy with such a model (--analogy-groups off: the plain one, another
+# motion), and the plain one with a model whose metric has none.
+py "
+import json
+j = json.load(open('$T/mapped.json'))
+g = [f['style_group'] for f in j['files']]
+assert all(isinstance(x, int) and 0 <= x < json.load(open('$T/metric.json'))['groups'] for x in g), g
+print('embed style groups ok:', g)
+" || fail "embed --metric --json style groups"
+for mode in auto off; do
+  "$BIN" transfer --model "$T/m.fsm" --style "${CLIPS[1]}" --content "${CLIPS[3]}" --out "$T/t-$mode.bvh" --adapt-steps 0 \
+    --analogy-groups "$mode" --canonical --json >"$T/t-$mode.json" 2>"$T/t-$mode.err" || { cat "$T/t-$mode.err"; fail "transfer --analogy-groups $mode"; }
+done
+py "
+import json
+a = json.load(open('$T/t-auto.json')); b = json.load(open('$T/t-off.json'))
+assert a['posture_analogy'] and a['group_analogy'] is True, a
+assert b['posture_analogy'] and b['group_analogy'] is False, b
+" || fail "transfer's group analogy flags"
+cmp -s "$T/t-auto.bvh" "$T/t-off.bvh" && fail "the group analogy gave the plain analogy's output"
+"$BIN" transfer --model "$T/m.fsm" --style "${CLIPS[1]}" --content "${CLIPS[3]}" --out "$T/t-bad.bvh" --analogy-groups sometimes 2>/dev/null
+[ $? -eq 2 ] || fail "--analogy-groups sometimes is not a usage error"
+
 # 3. eval reports the style space through the metric beside the map's.
 # (Half the library held out, so that each style has several held-out clips to score.)
 "$BIN" eval --model "$T/m.fsm" --data "$T/lib" --test-fraction 0.5 --max-pairs 1 --max-frames 90 --json >"$T/eval.json" 2>"$T/eval.err" \
@@ -84,6 +109,12 @@ grep -q "travel" "$T/still.err" || { cat "$T/still.err"; fail "the error does no
 "$BIN" embed --model "$T/tiny.fsm" --metric "${CLIPS[0]}" --out "$T/none.npy" 2>"$T/none.err" && fail "--metric without a metric was accepted"
 grep -q "no style metric" "$T/none.err" || { cat "$T/none.err"; fail "the error does not name the missing metric"; }
 [ -e "$T/none.npy" ] && fail "a refused embed wrote codes"
+"$BIN" transfer --model "$T/tiny.fsm" --style "${CLIPS[1]}" --content "${CLIPS[3]}" --out "$T/t-tiny.bvh" --adapt-steps 0 \
+  --canonical --json >"$T/t-tiny.json" 2>/dev/null || fail "transfer with a model without a metric"
+py "
+import json
+assert json.load(open('$T/t-tiny.json'))['group_analogy'] is False
+" || fail "a model without a metric gave the group analogy"
 "$BIN" embed --model "$T/m.fsm" --metric --remove-root-motion "${CLIPS[@]}" --out "$T/both.npy" 2>/dev/null
 [ $? -eq 2 ] || fail "--metric with --remove-root-motion is not a usage error"
 [ -e "$T/both.npy" ] && fail "a usage error wrote codes"

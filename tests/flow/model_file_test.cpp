@@ -385,7 +385,7 @@ TEST_CASE("a version 1 model file (no stored body) still loads, with the Bandai 
     std::string bytes = model_bytes(m);
     auto c = decode_model_file(bytes, "m.fsm");
     REQUIRE(c.ok());
-    // The version 1 layout is version 4's without the body (the rig string and 63 doubles
+    // The version 1 layout is the current one without the body (the rig string and 63 doubles
     // right after the joint list), without the posture prior (an empty f32vec and an i64
     // after the meta's note) and without the style metric (an empty f32vec after that).
     ByteWriter head;
@@ -528,4 +528,63 @@ TEST_CASE("a model file keeps its style metric, a version 3 file has none, a bad
     cut = cut.substr(0, at) + cut.substr(at + 9);
     reseal(cut);
     CHECK_FALSE(load_bytes(cut, dir, "cut_metric.fsm").ok());
+}
+
+TEST_CASE("a model file keeps its style groups, a version 4 metric has none, mismatched groups are refused", "[model_file]") {
+    TempDir dir;
+    FlowModel m = perturbed_model(25);
+    auto c = decode_model_file(model_bytes(m), "m.fsm");
+    REQUIRE(c.ok());
+    ModelFileContents with = *c;
+    with.style_metric = some_metric();
+    fs::flow::StyleMetric& g = with.style_metric;
+    for (int k = 0; k < 2 * 7 * 3; ++k) g.group_means.push_back(0.1f * static_cast<float>(k % 5) - 0.2f);
+    for (size_t k = 0; k < 7 * kPosturePriorValues; ++k) g.group_priors.push_back(0.001f * static_cast<float>(k % 23));
+    REQUIRE(g.has_groups());
+    auto loaded = load_bytes(encode_model_file(with), dir, "groups.fsm");
+    INFO((loaded ? std::string("ok") : loaded.error().str()));
+    REQUIRE(loaded.ok());
+    CHECK(loaded->style_metric.group_means == g.group_means);
+    CHECK(loaded->style_metric.group_priors == g.group_priors);
+
+    // Version 4: a metric block ends after the family means (no two group f32vecs).
+    ModelFileContents plain = *c;
+    plain.style_metric = some_metric();
+    const std::string v5 = encode_model_file(plain);
+    const size_t groups_at = prior_block_at(v5, plain) + 12 + 4 + 3 * kStyleMetricCodeDim * 4 + 4 + 4 + 8 + 8 + 16 + 16 +
+                             2 * (4 + 2 * kStyleMetricCodeDim * 4);
+    REQUIRE(v5.compare(groups_at, 8, std::string(8, '\0')) == 0);
+    std::string v4 = v5.substr(0, groups_at) + v5.substr(groups_at + 8);
+    set_version(v4, 4);
+    auto old = load_bytes(v4, dir, "v4.fsm");
+    INFO((old ? std::string("ok") : old.error().str()));
+    REQUIRE(old.ok());
+    CHECK_FALSE(old->style_metric.empty());
+    CHECK_FALSE(old->style_metric.has_groups());
+    CHECK(old->style_metric.projection == plain.style_metric.projection);
+
+    const auto refused = [&](fs::flow::StyleMetric bad, const char* name) {
+        ModelFileContents b = with;
+        b.style_metric = std::move(bad);
+        CHECK(load_error(encode_model_file(b), dir, name).find("group") != std::string::npos);
+    };
+    fs::flow::StyleMetric bad = with.style_metric;
+    bad.group_priors.clear();   // means without priors
+    refused(bad, "no_priors.fsm");
+    bad = with.style_metric;
+    bad.group_means.pop_back();   // not 2 x groups x dims
+    refused(bad, "short_means.fsm");
+    bad = with.style_metric;
+    bad.group_priors.resize(6 * kPosturePriorValues);   // one group's prior missing
+    refused(bad, "short_priors.fsm");
+    bad = with.style_metric;
+    bad.groups = kMaxMetricGroups + 1;
+    bad.group_means.assign(2 * static_cast<size_t>(bad.groups) * 3, 0.0f);
+    bad.group_priors.assign(static_cast<size_t>(bad.groups) * kPosturePriorValues, 0.0f);
+    refused(bad, "many_groups.fsm");
+    bad = with.style_metric;
+    bad.group_priors[5] = std::numeric_limits<float>::quiet_NaN();
+    ModelFileContents b = with;
+    b.style_metric = bad;
+    CHECK(load_error(encode_model_file(b), dir, "nan_priors.fsm").find("non-finite") != std::string::npos);
 }

@@ -2,7 +2,8 @@
 # GUI end to end, scripted: the Posture analogy checkbox. With the shipped model (it has a
 # posture prior) a transfer applies the analogy; `analogy 0` turns it off for the next
 # synthesis and the result moves; `analogy 1` brings it back and the result is the first
-# one again. Usage: bash script_analogy.sh BIN_DIR SHARED_DIR SRC_DIR
+# one again. The shipped model's metric has style groups, so the analogy is the group
+# analogy (state dump group_analogy). Usage: bash script_analogy.sh BIN_DIR SHARED_DIR SRC_DIR
 source "$(dirname "$0")/setup.bash"
 MODEL=$SRC_DIR/assets/models/flowstyle.fsm
 [ -f "$MODEL" ] || { echo "script_analogy: no shipped model at $MODEL"; exit 1; }
@@ -30,6 +31,7 @@ for k, want in (("on", True), ("off", False), ("back", True)):
     r = s[k]["result"]
     assert r["synthesized"] and r["error"] == "", (k, r)
     assert r["posture_analogy"] is want and r["posture_analogy_option"] is want, (k, r)
+    assert r["group_analogy"] is want, (k, r)
 on, off, back = (np.load(f"{t}/{k}.npy") for k in ("on", "off", "back"))
 assert on.shape == off.shape == back.shape, (on.shape, off.shape, back.shape)
 assert np.abs(on - off).max() > 1.0, "the analogy moved nothing (file units)"

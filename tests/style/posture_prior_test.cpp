@@ -196,3 +196,121 @@ TEST_CASE("posture analogy of a blend: weight 1 is that style, two halves of one
     CHECK_FALSE(fs::style::posture_analogy(c, {&a, &b}, {-1.0f, 2.0f}, prior).ok());
     CHECK_FALSE(fs::style::posture_analogy(c, {}, {}, prior).ok());
 }
+
+TEST_CASE("group posture priors: one group is the pooled fit, a group's own slope is found, bad labels are refused", "[style][prior]") {
+    // Two groups of 60 clips over speeds 0.3-3 m/s and turns of both signs; group 1's
+    // statistics grow by 0.05 more per m/s than group 0's.
+    std::vector<std::vector<float>> stats;
+    std::vector<fs::style::RootMotion> roots;
+    std::vector<int> labels;
+    for (int i = 0; i < 120; ++i) {
+        fs::style::RootMotion r{0.3 + 2.7 * (i % 60) / 59.0, 0.5 * std::sin(1.3 * i)};
+        const int g = i / 60;
+        std::vector<float> s(fs::kClipStatDims, 0.5f);
+        for (int k = 0; k < fs::style::kPosturePriorStats; ++k)
+            s[static_cast<size_t>(k)] = static_cast<float>(0.1 + 0.001 * k + (0.02 + 0.05 * g) * r.forward_mps + 0.01 * r.turning_radps);
+        stats.push_back(s);
+        roots.push_back(r);
+        labels.push_back(g);
+    }
+    auto pooled = fs::style::fit_posture_prior(stats, roots);
+    REQUIRE(pooled.ok());
+    auto one = fs::style::fit_group_posture_priors(stats, roots, std::vector<int>(120, 0), 1);
+    REQUIRE(one.ok());
+    REQUIRE(one->size() == pooled->weights.size());
+    for (size_t k = 0; k < one->size(); ++k) CHECK((*one)[k] == Approx(pooled->weights[k]).margin(1e-5));
+    auto two = fs::style::fit_group_posture_priors(stats, roots, labels, 2);
+    REQUIRE(two.ok());
+    // With the pooled fit as the base: the same priors; with a malformed base: refused.
+    auto based = fs::style::fit_group_posture_priors(stats, roots, labels, 2, &*pooled);
+    REQUIRE(based.ok());
+    for (size_t k = 0; k < two->size(); ++k) CHECK((*based)[k] == Approx((*two)[k]).margin(1e-5));
+    fs::style::PosturePrior short_base;
+    short_base.weights.assign(10, 0.0f);
+    CHECK_FALSE(fs::style::fit_group_posture_priors(stats, roots, labels, 2, &short_base).ok());
+    REQUIRE(two->size() == 2 * pooled->weights.size());
+    fs::style::PosturePrior g0, g1;
+    const size_t per = pooled->weights.size();
+    g0.weights.assign(two->begin(), two->begin() + static_cast<long>(per));
+    g1.weights.assign(two->begin() + static_cast<long>(per), two->end());
+    // Each group's change from 1 to 2.5 m/s: 0.03 and 0.105 (0.02 + 0.05 g per m/s, times
+    // 1.5), shrunk toward the pooled 0.0675 by the ridge, by well under a fifth.
+    const fs::style::RootMotion slow{1.0, 0.0}, fast{2.5, 0.0};
+    for (int k : {0, 50, 125}) {
+        const double d0 = fs::style::expected_statistics(g0, fast)[k] - fs::style::expected_statistics(g0, slow)[k];
+        const double d1 = fs::style::expected_statistics(g1, fast)[k] - fs::style::expected_statistics(g1, slow)[k];
+        CHECK(d0 == Approx(0.03).margin(0.0075));
+        CHECK(d1 == Approx(0.105).margin(0.0075));
+    }
+    auto out_of_range = labels;
+    out_of_range[7] = 2;
+    CHECK_FALSE(fs::style::fit_group_posture_priors(stats, roots, out_of_range, 2).ok());
+    CHECK_FALSE(fs::style::fit_group_posture_priors(stats, roots, labels, 3).ok());   // group 2 has no clip
+    CHECK_FALSE(fs::style::fit_group_posture_priors(stats, roots, {labels.begin(), labels.end() - 1}, 2).ok());
+    auto nan_stat = stats;
+    nan_stat[4][2] = NAN;
+    CHECK_FALSE(fs::style::fit_group_posture_priors(nan_stat, roots, labels, 2).ok());
+}
+
+TEST_CASE("group analogy: C's statistics plus the groups' change at C's root and half S's own difference", "[style][prior]") {
+    const fs::style::PosturePrior prior = bundled_prior();
+    const fs::CanonicalMotion c = style_test::load_canonical("dataset-2_walk_normal_001.bvh");
+    const fs::CanonicalMotion s = style_test::load_canonical("dataset-2_run_elderly_021.bvh");
+    // Group 0: the bundled prior; group 1: the same with every height's mean 2 cm higher
+    // and every spread scaled by 1.2 (its intercepts and slopes). (Heights: a sideways or
+    // forward shift of the whole body is the root's, which stays C's.)
+    std::vector<float> priors = prior.weights;
+    priors.insert(priors.end(), prior.weights.begin(), prior.weights.end());
+    const size_t per = prior.weights.size();
+    for (int t = 0; t < fs::style::kPosturePriorTerms; ++t)
+        for (int k = 0; k < fs::style::kPosturePriorStats; ++k) {
+            float& w = priors[per + static_cast<size_t>(t * fs::style::kPosturePriorStats + k)];
+            if (k < fs::kPoseDim) w += t == 0 && k % 3 == 1 ? 0.02f : 0.0f;
+            else w *= 1.2f;
+        }
+    fs::style::AnalogyGroups groups;
+    groups.content = &c;
+    groups.content_group = 0;
+    groups.style_groups = {1};
+    groups.priors = &priors;
+    auto out = fs::style::posture_analogy(c, s, prior, 1.0f, &groups);
+    REQUIRE(out.ok());
+    const std::vector<float> so = statistics_of(*out), ss = statistics_of(s), sc = statistics_of(c);
+    fs::style::PosturePrior g1;
+    g1.weights.assign(priors.begin() + static_cast<long>(per), priors.end());
+    const std::vector<float> es = fs::style::expected_statistics(g1, fs::style::root_motion(s));
+    auto foot_height = [](int d) {
+        return d % 3 == 1 && (d / 3 == fs::kToesL || d / 3 == fs::kToesR || d / 3 == fs::kFootL || d / 3 == fs::kFootR);
+    };
+    const double r = fs::style::kStyleResidual;
+    for (int d = 0; d < fs::kPoseDim; ++d) {
+        const size_t m = static_cast<size_t>(d), v = static_cast<size_t>(fs::kPoseDim + d);
+        if (!foot_height(d)) CHECK(so[m] == Approx(sc[m] + (d % 3 == 1 ? 0.02 : 0.0) + r * (ss[m] - es[m])).margin(3e-3));
+        CHECK(so[v] == Approx(sc[v] * 1.2 * std::pow(ss[v] / std::max(es[v], 1e-3f), r)).margin(3e-3));
+    }
+    CHECK(floor_of(*out, fs::kToesL, fs::kToesR) == Approx(floor_of(c, fs::kToesL, fs::kToesR)).margin(2e-3));
+    // Strength 0 gives C back; the plain analogy is another motion.
+    auto zero = fs::style::posture_analogy(c, s, prior, 0.0f, &groups);
+    REQUIRE(zero.ok());
+    CHECK(max_position_error(*zero, c) < 2e-3);
+    auto plain = fs::style::posture_analogy(c, s, prior);
+    REQUIRE(plain.ok());
+    CHECK(max_position_error(*plain, *out) > 1e-2);
+    // Refused: groups not one per style clip, out of the priors' range, no content, no priors.
+    auto bad = groups;
+    bad.style_groups = {1, 0};
+    CHECK_FALSE(fs::style::posture_analogy(c, s, prior, 1.0f, &bad).ok());
+    bad = groups;
+    bad.style_groups = {2};
+    CHECK_FALSE(fs::style::posture_analogy(c, s, prior, 1.0f, &bad).ok());
+    bad = groups;
+    bad.content_group = -1;
+    CHECK_FALSE(fs::style::posture_analogy(c, s, prior, 1.0f, &bad).ok());
+    bad = groups;
+    bad.content = nullptr;
+    CHECK_FALSE(fs::style::posture_analogy(c, s, prior, 1.0f, &bad).ok());
+    const std::vector<float> short_priors(per + 3, 0.0f);
+    bad = groups;
+    bad.priors = &short_priors;
+    CHECK_FALSE(fs::style::posture_analogy(c, s, prior, 1.0f, &bad).ok());
+}

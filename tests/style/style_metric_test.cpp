@@ -1,6 +1,7 @@
 #include "core/style/style_metric.h"
 
 #include "core/analysis/cluster_scores.h"
+#include "core/features/clip_statistics.h"
 
 #include <catch2/catch.hpp>
 
@@ -21,13 +22,16 @@ using Vec = std::vector<float>;
 // with straight walks, turning walks (their windows first walk straight, then turn) and
 // runs. What a clip does moves its code twice as far as its style does, and a run carries
 // its style at 0.8 of a walk's plus a direction of its own per style (a style's run is not
-// its walk plus a run). `clips` per style and kind.
+// its walk plus a run). `clips` per style and kind. Every clip carries posture statistics
+// (its style's offset on every value, plus its speed's). With `tempo`, a style's walks and
+// runs are both faster the higher its index, and its runs carry none of its walks' style
+// direction, only one of their own: codes alone cannot tell which runs are whose.
 struct Library {
     std::vector<StyleMetricClip> clips;
     std::vector<int> style;
 };
 
-Library make_library(int clips, uint64_t seed) {
+Library make_library(int clips, uint64_t seed, bool tempo = false) {
     std::mt19937_64 rng(42);   // the styles and contents: the same in every library
     std::normal_distribution<float> g(0, 1);
     const auto direction = [&](float norm) {
@@ -43,6 +47,7 @@ Library make_library(int clips, uint64_t seed) {
     const Vec walk = direction(10), turn = direction(10), run = direction(10);
     std::mt19937_64 noise_rng(seed);
     std::normal_distribution<float> noise(0, 0.2f);
+    std::mt19937_64 stat_rng(seed + 100);
     const auto sample = [&](const Vec& a, float sa, const Vec& b, float sb, const Vec& c, float sc) {
         Vec v(D);
         for (int d = 0; d < D; ++d) v[static_cast<size_t>(d)] = sa * a[static_cast<size_t>(d)] + sb * b[static_cast<size_t>(d)] + sc * c[static_cast<size_t>(d)] + noise(noise_rng);
@@ -54,7 +59,7 @@ Library make_library(int clips, uint64_t seed) {
         for (int kind = 0; kind < 3; ++kind)
             for (int i = 0; i < clips; ++i) {
                 StyleMetricClip c;
-                const float style_scale = kind == 2 ? 0.8f : 1.0f;
+                const float style_scale = kind == 2 ? (tempo ? 0.0f : 0.8f) : 1.0f;
                 for (int w = 0; w < 8; ++w) {
                     Vec v = kind == 0   ? sample(styles[static_cast<size_t>(s)], 1, walk, 1, none, 0)
                             : kind == 1 ? sample(styles[static_cast<size_t>(s)], 1, w < 4 ? walk : turn, 1, none, 0)
@@ -65,6 +70,10 @@ Library make_library(int clips, uint64_t seed) {
                          : kind == 1 ? sample(styles[static_cast<size_t>(s)], 1, walk, 0.5f, turn, 0.5f)
                                      : sample(styles[static_cast<size_t>(s)], style_scale, run, 1, run_styles[static_cast<size_t>(s)], 1);
                 c.root = kind == 0 ? RootMotion{1.2, 0.0} : kind == 1 ? RootMotion{1.0, 0.4} : RootMotion{2.6, 0.0};
+                if (tempo) c.root.forward_mps += (kind == 2 ? 0.3 : 0.1) * s + 0.01 * i;
+                c.statistics.assign(fs::kClipStatDims, 0.0f);
+                for (size_t k = 0; k < c.statistics.size(); ++k)
+                    c.statistics[k] = static_cast<float>(0.1 + 0.02 * s + 0.05 * c.root.forward_mps + 0.001 * static_cast<double>(k) + 0.1 * noise(stat_rng));
                 lib.clips.push_back(std::move(c));
                 lib.style.push_back(s);
             }
@@ -136,4 +145,56 @@ TEST_CASE("the style metric refuses libraries it cannot learn from", "[style_met
     Vec nan = lib.clips[0].code;
     nan[0] = std::numeric_limits<float>::infinity();
     CHECK_FALSE(fs::style::apply_style_metric(*metric, nan, {lib.clips[0].root}));
+}
+
+namespace {
+
+// The style group style_groups gives each clip, and whether it is one group per style.
+bool one_group_per_style(const fs::style::StyleMetric& metric, const Library& lib) {
+    std::vector<float> codes;
+    std::vector<RootMotion> roots;
+    for (const auto& c : lib.clips) codes.insert(codes.end(), c.code.begin(), c.code.end()), roots.push_back(c.root);
+    auto groups = fs::style::style_groups(metric, codes, roots);
+    REQUIRE(groups);
+    std::vector<int> of_style(4, -1);
+    for (size_t i = 0; i < lib.clips.size(); ++i) {
+        int& g = of_style[static_cast<size_t>(lib.style[i])];
+        if (g < 0) g = (*groups)[i];
+        if (g != (*groups)[i]) return false;
+    }
+    for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b)
+            if (of_style[static_cast<size_t>(a)] == of_style[static_cast<size_t>(b)]) return false;
+    return true;
+}
+
+}  // namespace
+
+TEST_CASE("the style metric's groups: a group per style over walks and runs, each with a posture prior", "[style_metric]") {
+    const Library train = make_library(12, 1), held = make_library(5, 2);
+    auto metric = fs::style::fit_style_metric(train.clips, 0);
+    REQUIRE(metric);
+    REQUIRE(metric->has_groups());
+    CHECK(metric->group_means.size() == static_cast<size_t>(2 * metric->groups * metric->dims));
+    CHECK(metric->group_priors.size() == static_cast<size_t>(metric->groups) * fs::flow::kPosturePriorValues);
+    CHECK(one_group_per_style(*metric, held));
+    // Without the clips' statistics: a metric, and no groups; style_groups says so.
+    std::vector<StyleMetricClip> bare = train.clips;
+    for (auto& c : bare) c.statistics.clear();
+    auto plain = fs::style::fit_style_metric(bare, 0);
+    REQUIRE(plain);
+    CHECK(plain->projection == metric->projection);
+    CHECK_FALSE(plain->has_groups());
+    auto none = fs::style::style_groups(*plain, held.clips[0].code, {held.clips[0].root});
+    REQUIRE_FALSE(none);
+    CHECK(none.error().message.find("no style groups") != std::string::npos);
+}
+
+TEST_CASE("the style metric ties a style's runs to its walks by tempo where their codes cannot", "[style_metric]") {
+    const Library train = make_library(12, 1, true), held = make_library(5, 2, true);
+    auto metric = fs::style::fit_style_metric(train.clips, 0);
+    INFO((metric ? std::string("ok") : metric.error().str()));
+    REQUIRE(metric);
+    CHECK(metric->groups == 4);
+    CHECK(one_group_per_style(*metric, held));
 }

@@ -32,7 +32,7 @@ import numpy as np
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
-from clip_features import load, statistics
+from clip_features import design, load, move, root_motion, statistics
 
 warnings.filterwarnings("ignore")
 root = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -47,17 +47,6 @@ ap.add_argument("--cli", default=os.path.join(root, "build/bin/flowstyle-cli"))
 a = ap.parse_args()
 N, MAX_FRAMES = 63, 150
 LOCO = {"walk", "run", "walk-turn-left", "walk-turn-right"}
-TOES, FEET = (16, 20), (15, 19)   # core/rig/canonical_skeleton.h: Toes_L/R, Foot_L/R
-
-
-def root_motion(u):   # core/style/style_space.h: mean forward speed and turning, frames 1..
-    return np.array([u[1:, 0].mean(), u[1:, 2].mean()])
-
-
-def design(r):   # core/style/posture_prior.h
-    f, t = r
-    return np.array([1, f, t, f * f, abs(t)])
-
 
 # 1. Transfers.
 def cut(path):
@@ -132,10 +121,6 @@ y_style = np.array([style_of[n] for n in names])
 
 
 # 3. The analogy in closed form (core/style/posture_prior.cpp) and its variants.
-def floor(x, pair):   # core/rig/foot_contact.h's toe_floor: both sides' 5th percentile
-    return np.percentile(np.r_[x[:, 3 * pair[0] + 1], x[:, 3 * pair[1] + 1]], 5)
-
-
 def analogy(x, u, s, su, spread="ratio"):
     ex, es, ss = design(root_motion(u)) @ W, design(root_motion(su)) @ W, statistics(s)
     mu = ex[:N] + ss[:N] - es[:N]
@@ -143,13 +128,7 @@ def analogy(x, u, s, su, spread="ratio"):
     added = np.maximum(ex[N:] + ss[N:2 * N] - es[N:], 1e-3)
     sd = {"ratio": ratio, "difference": added, "difference where C's spread is larger": np.where(ex[N:] > es[N:], added, ratio),
           "geometric mean of the two": np.sqrt(ratio * added)}[spread]
-    m0, s0 = x.mean(0), x.std(0)
-    for pair in (TOES, FEET):
-        fl = floor(x, pair)
-        for j in pair:
-            k = 3 * j + 1
-            mu[k] = fl + sd[k] / max(s0[k], 1e-6) * (m0[k] - fl)
-    return (x - m0) / np.maximum(s0, 1e-6) * sd + mu
+    return move(x, mu, sd)
 
 
 rows, agree = {}, [0, 0]

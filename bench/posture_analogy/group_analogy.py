@@ -23,7 +23,7 @@ import numpy as np
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
-from clip_features import load, statistics
+from clip_features import design, load, move, root_motion as rm, statistics
 
 warnings.filterwarnings("ignore")
 ap = argparse.ArgumentParser()
@@ -35,18 +35,6 @@ ap.add_argument("--residual", type=float, nargs="+", default=[0.0, 0.5, 1.0])
 a = ap.parse_args()
 N, MF, RIDGE = 63, 150, 30.0
 LOCO = {"walk", "run", "walk-turn-left", "walk-turn-right"}
-TOES, FEET = (16, 20), (15, 19)   # core/rig/canonical_skeleton.h
-
-
-def rm(u):   # core/style/style_space.h: mean forward speed and turning, frames 1..
-    return np.array([u[1:, 0].mean(), u[1:, 2].mean()])
-
-
-def design(r):   # core/style/posture_prior.h
-    f, t = r
-    return np.array([1, f, t, f * f, abs(t)])
-
-
 clips, poses, controls = load(a.features)
 group_of = {f["file"]: f["style_group"] for f in json.load(open(a.groups))["files"]}
 path = [c["path"] for c in clips]
@@ -61,20 +49,6 @@ pooled = W if a.base == "prior" else np.linalg.lstsq(X, Y, rcond=None)[0]
 lab = np.array([label(i) for i in trav])
 Wg = {g: pooled + np.linalg.solve(X[lab == g].T @ X[lab == g] + RIDGE * np.eye(5), X[lab == g].T @ (Y[lab == g] - X[lab == g] @ pooled))
       for g in sorted(set(lab))}
-
-
-def floor(x, pair):   # core/rig/foot_contact.h's toe_floor
-    return np.percentile(np.r_[x[:, 3 * pair[0] + 1], x[:, 3 * pair[1] + 1]], 5)
-
-
-def move(x, mu, sd):   # the feet's heights scale about x's floor; the rest move to (mu, sd)
-    m0, s0 = x.mean(0), x.std(0)
-    for pair in (TOES, FEET):
-        fl = floor(x, pair)
-        for j in pair:
-            k = 3 * j + 1
-            mu[k] = fl + sd[k] / max(s0[k], 1e-6) * (m0[k] - fl)
-    return (x - m0) / np.maximum(s0, 1e-6) * sd + mu
 
 
 def plain(x, u, s, su):

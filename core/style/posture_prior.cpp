@@ -193,7 +193,7 @@ Result<CanonicalMotion> posture_analogy(const CanonicalMotion& motion, const std
         if (!c) return make_error("posture analogy, the content clip: " + c.error().message);
         content_stats = std::move(c).value();
     }
-    const std::vector<float> ex = expected_statistics(prior, root);
+    const std::vector<float> ex = groups ? std::vector<float>{} : expected_statistics(prior, root);
     for (int d = 0; d < kPoseDim; ++d) {
         const size_t m = static_cast<size_t>(d), v = static_cast<size_t>(kPoseDim + d);
         base_mu[m] = groups ? content_stats[m] : ex[m];

@@ -308,27 +308,33 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
     // 7. The style groups: the walk family's as above; the run family's clusters of step 5
     // matched to them again in the metric's space, by means and tempo.
     const int G7 = m.groups, dims = m.dims;
-    std::vector<double> y(static_cast<size_t>(n) * dims, 0.0);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < dims; ++j)
-            for (int d = 0; d < kD; ++d) y[static_cast<size_t>(i) * dims + j] += x[static_cast<size_t>(i) * kD + d] * m.projection[static_cast<size_t>(d) * dims + j];
-    // Per family and group: its clips' count, mean in the metric's space and mean speed.
-    std::vector<double> count_of(2 * static_cast<size_t>(G7), 0.0), mean(2 * static_cast<size_t>(G7) * dims, 0.0), speed(2 * static_cast<size_t>(G7), 0.0);
-    for (int i = 0; i < n; ++i) {
-        const size_t fg = static_cast<size_t>(family_of(roots[static_cast<size_t>(i)]) * G7 + label_of[static_cast<size_t>(i)]);
-        count_of[fg] += 1;
-        speed[fg] += roots[static_cast<size_t>(i)].forward_mps;
-        for (int j = 0; j < dims; ++j) mean[fg * dims + j] += y[static_cast<size_t>(i) * dims + j];
-    }
-    for (size_t fg = 0; fg < count_of.size(); ++fg) {
-        if (count_of[fg] == 0) continue;
-        speed[fg] /= count_of[fg];
-        for (int j = 0; j < dims; ++j) mean[fg * dims + j] /= count_of[fg];
-    }
+    const std::vector<double> y = analysis::lda_transform(*final_lda, x.data(), n);   // the clips in the metric's space
+    // Per family f and group g of `labels` (index f * G7 + g): its clips' count, mean in the
+    // metric's space and mean forward speed.
+    struct FamilyGroups {
+        std::vector<double> count, mean, speed;
+    };
+    const auto family_groups = [&](const std::vector<int>& labels) {
+        FamilyGroups fg{std::vector<double>(2 * static_cast<size_t>(G7), 0.0), std::vector<double>(2 * static_cast<size_t>(G7) * dims, 0.0),
+                        std::vector<double>(2 * static_cast<size_t>(G7), 0.0)};
+        for (int i = 0; i < n; ++i) {
+            const size_t c = static_cast<size_t>(family_of(roots[static_cast<size_t>(i)]) * G7 + labels[static_cast<size_t>(i)]);
+            fg.count[c] += 1;
+            fg.speed[c] += roots[static_cast<size_t>(i)].forward_mps;
+            for (int j = 0; j < dims; ++j) fg.mean[c * dims + j] += y[static_cast<size_t>(i) * dims + j];
+        }
+        for (size_t c = 0; c < fg.count.size(); ++c) {
+            if (fg.count[c] == 0) continue;
+            fg.speed[c] /= fg.count[c];
+            for (int j = 0; j < dims; ++j) fg.mean[c * dims + j] /= fg.count[c];
+        }
+        return fg;
+    };
+    const FamilyGroups step5 = family_groups(label_of);
     std::vector<int> walk_groups, run_clusters;   // groups that have walk-family clips; step 5's clusters of runs
     for (int g = 0; g < G7; ++g) {
-        if (count_of[static_cast<size_t>(g)] > 0) walk_groups.push_back(g);
-        if (count_of[static_cast<size_t>(G7 + g)] > 0) run_clusters.push_back(g);
+        if (step5.count[static_cast<size_t>(g)] > 0) walk_groups.push_back(g);
+        if (step5.count[static_cast<size_t>(G7 + g)] > 0) run_clusters.push_back(g);
     }
     std::vector<int> run_group(static_cast<size_t>(G7));   // step 5's run cluster -> style group
     for (int g = 0; g < G7; ++g) run_group[static_cast<size_t>(g)] = g;
@@ -341,8 +347,8 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
             return v;
         };
         std::vector<double> sr, sw;
-        for (int g : run_clusters) sr.push_back(speed[static_cast<size_t>(G7 + g)]);
-        for (int g : walk_groups) sw.push_back(speed[static_cast<size_t>(g)]);
+        for (int g : run_clusters) sr.push_back(step5.speed[static_cast<size_t>(G7 + g)]);
+        for (int g : walk_groups) sw.push_back(step5.speed[static_cast<size_t>(g)]);
         const std::vector<double> zr = standardized(sr), zw = standardized(sw);
         // Square for the assignment: rows the run clusters, then free rows; columns the walk groups, then free ones.
         const int nr = static_cast<int>(run_clusters.size()), nw7 = static_cast<int>(walk_groups.size()), side = std::max(nr, nw7);
@@ -352,8 +358,8 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
             for (int w = 0; w < nw7; ++w) {
                 double s2 = 0;
                 for (int j = 0; j < dims; ++j)
-                    s2 += std::pow(mean[static_cast<size_t>(G7 + run_clusters[static_cast<size_t>(r)]) * dims + j] -
-                                       mean[static_cast<size_t>(walk_groups[static_cast<size_t>(w)]) * dims + j], 2);
+                    s2 += std::pow(step5.mean[static_cast<size_t>(G7 + run_clusters[static_cast<size_t>(r)]) * dims + j] -
+                                       step5.mean[static_cast<size_t>(walk_groups[static_cast<size_t>(w)]) * dims + j], 2);
                 dist[static_cast<size_t>(r) * nw7 + w] = s2;
                 mean_dist += s2 / static_cast<double>(dist.size());
             }
@@ -376,26 +382,22 @@ Result<StyleMetric> fit_style_metric(const std::vector<StyleMetricClip>& library
     for (int i = 0; i < n; ++i)
         group_of[static_cast<size_t>(i)] = family_of(roots[static_cast<size_t>(i)]) == 1 ? run_group[static_cast<size_t>(label_of[static_cast<size_t>(i)])]
                                                                                       : label_of[static_cast<size_t>(i)];
-    // Each family's group means under the new groups; a group with no clip of a family takes the other family's.
-    std::vector<double> gcount(2 * static_cast<size_t>(G7), 0.0), gmean(2 * static_cast<size_t>(G7) * dims, 0.0);
-    for (int i = 0; i < n; ++i) {
-        const size_t fg = static_cast<size_t>(family_of(roots[static_cast<size_t>(i)]) * G7 + group_of[static_cast<size_t>(i)]);
-        gcount[fg] += 1;
-        for (int j = 0; j < dims; ++j) gmean[fg * dims + j] += y[static_cast<size_t>(i) * dims + j];
-    }
-    m.group_means.resize(gmean.size());
+    // Each family's group means under the style groups; a group with no clip of a family takes the other family's.
+    const FamilyGroups styles = family_groups(group_of);
+    m.group_means.resize(styles.mean.size());
     for (int f = 0; f < 2; ++f)
         for (int g = 0; g < G7; ++g) {
-            size_t fg = static_cast<size_t>(f * G7 + g);
-            if (gcount[fg] == 0) fg = static_cast<size_t>((1 - f) * G7 + g);
+            size_t c = static_cast<size_t>(f * G7 + g);
+            if (styles.count[c] == 0) c = static_cast<size_t>((1 - f) * G7 + g);
             for (int j = 0; j < dims; ++j)
-                m.group_means[static_cast<size_t>(f * G7 + g) * dims + j] = gcount[fg] > 0 ? static_cast<float>(gmean[fg * dims + j] / gcount[fg]) : 0.0f;
+                m.group_means[static_cast<size_t>(f * G7 + g) * dims + j] = static_cast<float>(styles.mean[c * dims + j]);   // 0 where both are empty
         }
     std::vector<std::vector<float>> statistics;
     for (int i : travel)
         if (library[static_cast<size_t>(i)].statistics.size() == static_cast<size_t>(kClipStatDims)) statistics.push_back(library[static_cast<size_t>(i)].statistics);
     if (statistics.size() == static_cast<size_t>(n)) {
-        // A group no clip is in (every run cluster matched away from it and no walk in it) has no prior: dense ids first.
+        // A group no clip is in (every run cluster matched away from it and no walk in it)
+        // would have no prior: then the metric keeps no groups.
         std::vector<int> used(static_cast<size_t>(G7), 0);
         for (int g : group_of) used[static_cast<size_t>(g)] = 1;
         if (std::count(used.begin(), used.end(), 1) == G7) {

@@ -95,6 +95,31 @@ void forward_lanes(float* O, int64_t ldo, float* Ph, const float* Q, int64_t ldq
     }
 }
 
+// In training the backward pass reads the forward pass's activations long after they left
+// the caches, and a sequence's rows are too few for the hardware prefetcher to lock on.
+// So head h of sequence s asks for head h's lines of sequence sn = s + 1: its Q, K and V
+// rows, dout and P, and the rows of dq, dk and dv it will write. A hint only: the same
+// bits. Measured: 650-780 -> 400-460 ns a head from DRAM in a micro-benchmark (the same
+// from L1 and L2), and compact's train_step +1.8 % in four interleaved rounds.
+void prefetch_next(const kernels::AttentionGrads<float>& g, const float* dout, int64_t ldo, const float* P,
+                   const kernels::AttentionInputs<float>& a, int64_t sn, int64_t h) {
+    const auto line = [](const float* p) { _mm_prefetch(reinterpret_cast<const char*>(p), _MM_HINT_T0); };
+    const int64_t Tq = a.Tq, Tk = a.Tk;
+    for (int64_t r = 0; r < Tk; ++r) {
+        line(a.k + (sn * Tk + r) * a.ldkv + h * 16);
+        line(a.v + (sn * Tk + r) * a.ldkv + h * 16);
+        __builtin_prefetch(g.dk + (sn * Tk + r) * g.lddkv + h * 16, 1);
+        __builtin_prefetch(g.dv + (sn * Tk + r) * g.lddkv + h * 16, 1);
+    }
+    for (int64_t r = 0; r < Tq; ++r) {
+        line(a.q + (sn * Tq + r) * a.ldq + h * 16);
+        line(dout + (sn * Tq + r) * ldo + h * 16);
+        __builtin_prefetch(g.dq + (sn * Tq + r) * g.lddq + h * 16, 1);
+    }
+    const float* ph = P + (sn * a.H + h) * Tq * Tk;
+    for (int64_t c = 0; c < Tq * Tk; c += 16) line(ph + c);
+}
+
 // Below this many query rows a head runs one query at a time: the lanes' transposes and
 // the exponential of all 16 keys cost more than they save.
 constexpr int64_t kLanesMinQueries = 4;
@@ -131,6 +156,7 @@ void attention16_backward_avx512(const kernels::AttentionGrads<float>& g, const 
     __m512 vt[16], dK[16], dV[16];
     for (int64_t s = 0; s < a.S; ++s)
         for (int64_t h = 0; h < H; ++h) {
+            if (s + 1 < a.S) prefetch_next(g, dout, ldo, P, a, s + 1, h);
             const float* Q = a.q + s * Tq * a.ldq + h * 16;
             const float* K = a.k + s * Tk * a.ldkv + h * 16;
             const float* G = dout + s * Tq * ldo + h * 16;

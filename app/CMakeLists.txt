@@ -39,10 +39,10 @@ if(FLOWSTYLE_GUI)
 
   # The editor's logic that needs neither GL nor ImGui (undo history, file-name labels, map
   # interpolation, the Style viewport's caption, slider edits, script parsing, the code cache,
-  # settings, labels cut to a width, the training job):
+  # settings, labels cut to a width, the training job, the motion the viewports draw):
   # a library of its own, so tests/gui's unit tests link it without a window.
-  set(GUI_LOGIC_SOURCES clip_labels.cpp code_cache.cpp edit_history.cpp latent_directions.cpp panel_regions.cpp script.cpp style_map.cpp
-    style_caption.cpp settings.cpp text_fit.cpp training_job.cpp)
+  set(GUI_LOGIC_SOURCES clip_labels.cpp code_cache.cpp display_motion.cpp edit_history.cpp latent_directions.cpp panel_regions.cpp
+    script.cpp style_map.cpp style_caption.cpp settings.cpp text_fit.cpp training_job.cpp)
   list(TRANSFORM GUI_LOGIC_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/gui/)
   add_library(fs_gui_logic STATIC ${GUI_LOGIC_SOURCES})
   target_link_libraries(fs_gui_logic PUBLIC flowstyle_core)

@@ -31,8 +31,29 @@ bool has_side_token(const std::string& l, char side) {
 }
 
 void finish(DisplayMotion& d) {
-    d.root_path.resize(static_cast<size_t>(d.num_frames));
+    const size_t n = static_cast<size_t>(d.num_frames);
+    d.root_path.resize(n);
     for (int f = 0; f < d.num_frames; ++f) d.root_path[static_cast<size_t>(f)] = d.root_position(f);
+    // The centred average from prefix sums (double: long clips, far from the origin) of the
+    // frames whose root is finite; a window with none keeps the frame's own root.
+    std::vector<glm::dvec2> sum(n + 1, glm::dvec2(0.0));
+    std::vector<int> count(n + 1, 0);
+    for (size_t f = 0; f < n; ++f) {
+        const glm::vec3& r = d.root_path[f];
+        const bool ok = std::isfinite(r.x) && std::isfinite(r.z);
+        sum[f + 1] = sum[f] + (ok ? glm::dvec2(r.x, r.z) : glm::dvec2(0.0));
+        count[f + 1] = count[f] + (ok ? 1 : 0);
+    }
+    const int half = static_cast<int>(std::lround(DisplayMotion::kFollowHalfWindowS * std::clamp(d.fps, 1.0, 1000.0)));
+    d.follow_path.resize(n);
+    for (int f = 0; f < d.num_frames; ++f) {
+        const int w = std::min({half, f, d.num_frames - 1 - f});
+        const size_t a = static_cast<size_t>(f - w), b = static_cast<size_t>(f + w + 1);
+        const glm::vec3& r = d.root_path[static_cast<size_t>(f)];
+        const int k = count[b] - count[a];
+        const glm::dvec2 mean = k > 0 ? (sum[b] - sum[a]) / double(k) : glm::dvec2(r.x, r.z);
+        d.follow_path[static_cast<size_t>(f)] = glm::vec3(float(mean.x), r.y, float(mean.y));
+    }
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
     bool any = false;
     for (const glm::vec3& p : d.positions) {

@@ -50,6 +50,16 @@ struct DisplayMotion {
     glm::vec3 root_position(int f) const { return positions[static_cast<size_t>(f) * num_joints + root]; }
     // Root positions of every frame (the trajectory drawn on the floor).
     std::vector<glm::vec3> root_path;
+    // What a following camera looks at, per frame: the root's x and z averaged over a
+    // window centred on the frame (kFollowHalfWindowS each side, shrunk near the clip's ends
+    // so that it stays centred), y the root's. Centred, it does not lag a runner, as easing
+    // towards the root did (a run at 4 m/s left the character a metre behind, out of a
+    // narrow viewport), and it does not sway with the hips. Metres, Y up.
+    std::vector<glm::vec3> follow_path;
+    static constexpr double kFollowHalfWindowS = 0.5;
+    glm::vec3 follow_point(int f) const {
+        return static_cast<size_t>(f) < follow_path.size() ? follow_path[static_cast<size_t>(f)] : root_position(f);
+    }
     // Horizontal unit vector the character faces at frame f (from the hip line, else the
     // direction of travel, else +Z).
     glm::vec3 facing(int f) const;

@@ -213,17 +213,9 @@ void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, con
     if (!direct_ && target_.texture() == 0) return;
     const DisplayMotion* d = clip && clip->display.num_frames > 0 ? &clip->display : nullptr;
     const int f = d ? std::clamp(frame, 0, d->num_frames - 1) : 0;
-    if (d && follow) {
-        // A jump of the playhead (a seek, a loop, a new clip) snaps; playback glides.
-        // Both tests: a short seek moves the character less than the gap test sees, but
-        // leaves a gliding camera a second behind it (the character walks out of view).
-        const glm::vec3 root = d->root_position(f);
-        const float gap = glm::length(glm::vec2(root.x - camera.target.x, root.z - camera.target.z));
-        const bool jumped = d != followed_motion_ || std::abs(f - followed_frame_) > kMaxPlaybackStep;
-        camera.follow(root, dt_s, jumped || gap > 0.35f * camera.distance ? 0.0f : 0.25f);
-    }
-    followed_motion_ = d;
-    followed_frame_ = f;
+    // The camera sits on the motion's centred follow path (display_motion.h): smooth in
+    // playback, exact after a seek, a loop or a new clip, and never behind the character.
+    if (d && follow) camera.follow(d->follow_point(f), dt_s, 0.0f);
     if (direct_) {
         pending_ = Pending{&scene, d, f, view};
         return;

@@ -113,12 +113,6 @@ private:
     Pending pending_;
     ImVec2 image_min_{0, 0}, image_max_{0, 0};
     bool camera_moved_ = false;
-    // The frame the camera followed last, of which motion: a larger step than playback
-    // makes is a seek (at 2x, the fastest speed, a 30 fps clip steps 6 frames a draw at
-    // 10 draws a second).
-    static constexpr int kMaxPlaybackStep = 8;
-    const DisplayMotion* followed_motion_ = nullptr;
-    int followed_frame_ = 0;
     std::string status_;   // last render error, shown in the overlay
     std::vector<glm::vec3> colors_, ghost_colors_;
     std::vector<int> marker_parents_;

@@ -31,6 +31,8 @@ bool valid_batch(const BasicWindowBatch<T>& b, int tau) {
 template <class T>
 struct Chunk {
     AlignedVector<T> ctx, ct, cond;        // packed conditioning inputs
+    AlignedVector<T> ctx_frames;           // the distinct context frames (Rows::ctx_frames)
+    std::vector<int64_t> ctx_first;
     AlignedVector<T> hs, u1, u2, mus;      // (K+1) x n x 63, K x n x 63, K x n x 63, K x n x 64
     AlignedVector<T> acts, scratch;        // conditioner activations (K or 1 slots), backward scratch
     AlignedVector<T> dh, du1, du2, dmus;
@@ -125,6 +127,7 @@ struct BasicFlowModel<T>::Impl {
             }
             r.ctx = c.ctx.data();
             r.ct = c.ct.data();
+            if (Tn > 1) pack_context_frames(c, r, b, r0, r1);
         } else {
             const int64_t nc = cond_width(int(tau));
             Chunk<T>::grow(c.cond, static_cast<size_t>(n * nc));
@@ -139,6 +142,43 @@ struct BasicFlowModel<T>::Impl {
             r.cond = c.cond.data();
         }
         return r;
+    }
+
+    // Rows [r0, r1) of windows that predict Tn > 1 frames: each window's run of rows needs
+    // its frames t0 - tau .. t1 - 1 once (t0, t1: the run's first and last predicted frame),
+    // not tau times, and the compact conditioner embeds each frame once.
+    void pack_context_frames(Chunk<T>& c, Rows<T>& r, const BasicWindowBatch<T>& b, int64_t r0, int64_t r1) const {
+        const int64_t tau = this->tau(), Tn = b.frames - tau, n = r1 - r0;
+        c.ctx_first.resize(static_cast<size_t>(n));
+        int64_t u = 0, prev_w = -1;
+        for (int64_t i = 0; i < n; ++i) {   // the number of frames first
+            const int64_t w = (r0 + i) / Tn;
+            u += w != prev_w ? tau : 1;
+            prev_w = w;
+        }
+        Chunk<T>::grow(c.ctx_frames, static_cast<size_t>(u * kCtxIn));
+        T* dst = c.ctx_frames.data();
+        int64_t k = 0;
+        prev_w = -1;
+        const auto put = [&](int64_t w, int64_t t) {   // frame t of window w as the next [x; c] row
+            std::memcpy(dst + k * kCtxIn, b.poses + (w * b.frames + t) * kD, sizeof(T) * kD);
+            std::memcpy(dst + k * kCtxIn + kD, b.controls + (w * b.frames + t) * kDC, sizeof(T) * kDC);
+            ++k;
+        };
+        for (int64_t i = 0; i < n; ++i) {
+            const int64_t w = (r0 + i) / Tn, t = tau + (r0 + i) % Tn;
+            if (w != prev_w) {
+                c.ctx_first[static_cast<size_t>(i)] = k;
+                for (int64_t j = 0; j < tau; ++j) put(w, t - tau + j);
+            } else {
+                c.ctx_first[static_cast<size_t>(i)] = c.ctx_first[static_cast<size_t>(i - 1)] + 1;
+                put(w, t - 1);
+            }
+            prev_w = w;
+        }
+        r.ctx_frames = c.ctx_frames.data();
+        r.ctx_first = c.ctx_first.data();
+        r.ctx_nframes = u;
     }
 
     void prepare(Chunk<T>& c, const Rows<T>& r, bool for_backward) const {

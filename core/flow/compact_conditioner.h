@@ -13,6 +13,7 @@
 #include "core/flow/kernels.h"
 
 #include <cstring>
+#include <type_traits>
 
 namespace fs::flow {
 
@@ -90,12 +91,23 @@ public:
             std::memcpy(A.qin + i * (kDA + kDC) + kDA, r.ct + i * kDC, sizeof(T) * kDC);
         }
         linear_forward(A.tok, Tt * d, A.qin, kDA + kDC, ps.val(q_w), ps.val(q_b), n, kDA + kDC, d);
-        linear_forward(A.ectx, d, r.ctx, kCtxIn, ps.val(ctx_w), ps.val(ctx_b), n * tau, kCtxIn, d);
+        // W_ctx [x; c] + b does not depend on the token's position: where rows share context
+        // frames (r.ctx_frames), each frame is embedded once (encode: tau times fewer rows).
+        // Only where the n tau rows would take the row kernel, whose rows do not depend on
+        // which rows they run with, so the tokens are the same bits either way.
+        bool shared = false;
+        if constexpr (std::is_same_v<T, float>) shared = r.ctx_frames && packed_shape(n * tau, d);
+        if (shared) {
+            if constexpr (std::is_same_v<T, float>)
+                linear_forward_rows(A.ectx, d, r.ctx_frames, kCtxIn, ps.val(ctx_w), ps.val(ctx_b), r.ctx_nframes, kCtxIn, d);
+        } else {
+            linear_forward(A.ectx, d, r.ctx, kCtxIn, ps.val(ctx_w), ps.val(ctx_b), n * tau, kCtxIn, d);
+        }
         const T* P = ps.val(pos);
         for (int64_t i = 0; i < n; ++i) {
             T* t = A.tok + i * Tt * d;
             for (int64_t c = 0; c < d; ++c) t[c] += P[c];
-            const T* e = A.ectx + i * tau * d;
+            const T* e = A.ectx + (shared ? r.ctx_first[i] : i * tau) * d;   // its tau frames' embeddings, in order
             for (int64_t j = 0; j < tau * d; ++j) t[d + j] = e[j] + P[d + j];
         }
         const T* x = A.tok;

@@ -91,6 +91,13 @@ struct Rows {
     int64_t len = 0;
     int64_t pos0 = 0;     // wen2021: position of each sequence's first row
     const T* ctx = nullptr;   // compact, lstm: n x tau x 66, row i = [x_{t-tau+i}; c_{t-tau+i}]
+    // compact, lstm, where the chunk's windows predict more than one frame each (encode: one
+    // long window), so that a row shares tau - 1 of its context frames with the next: the
+    // chunk's distinct context frames (ctx_nframes x 66, the same [x; c] rows as ctx) and
+    // each row's first, so that row i's context j is frame ctx_first[i] + j. Null otherwise.
+    const T* ctx_frames = nullptr;
+    const int64_t* ctx_first = nullptr;
+    int64_t ctx_nframes = 0;
     const T* ct = nullptr;    // compact, lstm: n x 3 (c_t)
     const T* cond = nullptr;  // wen2021, baseline: n x cond_width(tau)
     // Set when this chunk is the only one (one long sequence): the conditioner may then

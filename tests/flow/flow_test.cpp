@@ -298,6 +298,57 @@ TEST_CASE("at contexts 4 and 17 synthesis inverts the training path, the split-f
     }
 }
 
+TEST_CASE("compact and lstm: a long window's rows are the same bits as one-frame windows of them", "[flow][threads]") {
+    // Rows of a long window share tau - 1 of their tau context frames with the next, and
+    // the compact conditioner embeds each shared frame once (Rows::ctx_frames); one-frame
+    // windows share nothing. Three windows of 17 predicted frames against 51 one-frame
+    // windows cut from them: the same rows, so the same z, log-dets, NLL and gradients,
+    // on one thread and on two (whose chunks split the rows mid-window).
+    for (std::string name : {"compact", "lstm"}) {
+        DYNAMIC_SECTION(name) {
+            auto m = BasicFlowModel<float>::create(cfg(name, 4), 7).value();
+            const int tau = m.config().context, Tn = 17, W = 3, N = tau + Tn;
+            std::mt19937_64 g(9);
+            const auto x = randn<float>(g, size_t(W) * N * kD), c = randn<float>(g, size_t(W) * N * kDC);
+            const BasicWindowBatch<float> longb{W, N, x.data(), c.data()};
+            std::vector<float> xs, cs;   // window (w, i): frames i .. i + tau of long window w
+            for (int w = 0; w < W; ++w)
+                for (int i = 0; i < Tn; ++i) {
+                    const size_t f0 = size_t(w) * N + size_t(i);
+                    xs.insert(xs.end(), x.begin() + long(f0 * kD), x.begin() + long((f0 + tau + 1) * kD));
+                    cs.insert(cs.end(), c.begin() + long(f0 * kDC), c.begin() + long((f0 + tau + 1) * kDC));
+                }
+            const BasicWindowBatch<float> shortb{W * Tn, tau + 1, xs.data(), cs.data()};
+            m.data_init(longb);
+            randomize_heads(m, 10, 0.0625);
+            ThreadPool pool(2);
+            for (ThreadPool* p : {static_cast<ThreadPool*>(nullptr), &pool}) {
+                INFO("threads " << (p ? 2 : 1));
+                m.set_thread_pool(p);
+                const size_t rows = size_t(W) * Tn;
+                std::vector<float> z1(rows * kD), z2(rows * kD);
+                std::vector<double> ld1(rows), ld2(rows);
+                m.forward_rows(longb, z1.data(), ld1.data());
+                m.forward_rows(shortb, z2.data(), ld2.data());
+                CHECK(z1 == z2);
+                CHECK(ld1 == ld2);
+                const auto grads = [&](const BasicWindowBatch<float>& b, double& nll) {
+                    m.zero_grad();
+                    nll = m.nll(b, true);
+                    std::vector<float> gr;
+                    for (auto* q : m.parameters()) gr.insert(gr.end(), q->grad.begin(), q->grad.end());
+                    return gr;
+                };
+                double n1 = 0, n2 = 0;
+                const std::vector<float> g1 = grads(longb, n1), g2 = grads(shortb, n2);
+                CHECK(n1 == n2);
+                const bool same = g1 == g2;   // bitwise
+                CHECK(same);
+            }
+        }
+    }
+}
+
 TEST_CASE("ActNorm data init gives zero mean, unit variance at step 0", "[flow]") {
     auto m = BasicFlowModel<double>::create(cfg("compact", 2), 1).value();
     std::mt19937_64 g(2);

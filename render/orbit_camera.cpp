@@ -27,11 +27,9 @@ void OrbitCamera::pan(float dx_px, float dy_px, float viewport_height_px) {
     target += (-dx_px * right + dy_px * up) * m_per_px;
 }
 
-void OrbitCamera::follow(const glm::vec3& point, float dt_s, float tau_s, bool follow_height) {
-    const float a = tau_s <= 0.0f ? 1.0f : 1.0f - std::exp(-std::max(dt_s, 0.0f) / tau_s);
-    target.x += a * (point.x - target.x);
-    target.z += a * (point.z - target.z);
-    if (follow_height) target.y += a * (point.y - target.y);
+void OrbitCamera::center_on(const glm::vec3& point) {
+    target.x = point.x;
+    target.z = point.z;
 }
 
 glm::vec3 OrbitCamera::eye() const {

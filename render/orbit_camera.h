@@ -3,8 +3,8 @@
 // World frame: metres, Y up, right-handed (the internal frame of core/rig). The eye sits
 // at `distance` from `target`, rotated `yaw` degrees about +Y (0 = looking down -Z from
 // +Z) and `pitch` degrees above the horizon. Pitch is clamped short of the poles so the
-// view never flips. follow() eases the target towards a moving point (the character's
-// hips) so a walking clip stays framed without jitter.
+// view never flips. center_on() moves the target over a point (the viewports give it the
+// character's smoothed path, app/gui/display_motion.h), so a moving clip stays framed.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -37,9 +37,8 @@ struct OrbitCamera {
     // Drag in pixels moves the target in the view plane, scaled so the point under the
     // cursor follows the cursor (needs the viewport height in pixels).
     void pan(float dx_px, float dy_px, float viewport_height_px);
-    // Exponential ease towards `point` with time constant `tau_s` seconds (dt in seconds).
-    // Only x and z follow by default: the height stays put so a jump reads as a jump.
-    void follow(const glm::vec3& point, float dt_s, float tau_s = 0.25f, bool follow_height = false);
+    // The target's x and z to `point`'s: the height stays put, so a jump reads as a jump.
+    void center_on(const glm::vec3& point);
 
     glm::vec3 eye() const;
     CameraMatrices matrices(float aspect) const;

@@ -294,9 +294,9 @@ void Editor::take_drops(std::vector<std::string>& dropped) {
     dropped.clear();
 }
 
-void Editor::render_viewports(const Scene& scene, double dt) {
+void Editor::render_viewports(const Scene& scene) {
     for (size_t v = 0; v < views_.size(); ++v)
-        views_[v].render(scene, v < kNumSlots ? app_.slots[v].clip() : app_.result_clip(), frames_[v], app_.view, static_cast<float>(dt));
+        views_[v].render(scene, v < kNumSlots ? app_.slots[v].clip() : app_.result_clip(), frames_[v], app_.view);
 }
 
 void Editor::draw_window(int fb_w, int fb_h) {

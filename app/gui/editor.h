@@ -48,7 +48,7 @@ public:
     void draw_ui();
     void sync_cameras();
     void take_drops(std::vector<std::string>& dropped);
-    void render_viewports(const Scene& scene, double dt);
+    void render_viewports(const Scene& scene);
     void capture(int fb_width, int fb_height);
     void draw_window(int fb_width, int fb_height);
     void frame_done(std::chrono::steady_clock::time_point frame_start);

@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
             editor.draw_ui();
             editor.sync_cameras();
             editor.take_drops(g_dropped);
-            editor.render_viewports(*scene, dt);
+            editor.render_viewports(*scene);
             ImGui::Render();
 
             glfwGetFramebufferSize(window, &fb_w, &fb_h);

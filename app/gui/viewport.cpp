@@ -208,14 +208,14 @@ void Viewport::ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip,
     ImGui::End();
 }
 
-void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, const ViewSettings& view, float dt_s) {
+void Viewport::render(const Scene& scene, const LoadedClip* clip, int frame, const ViewSettings& view) {
     pending_ = Pending();
     if (!direct_ && target_.texture() == 0) return;
     const DisplayMotion* d = clip && clip->display.num_frames > 0 ? &clip->display : nullptr;
     const int f = d ? std::clamp(frame, 0, d->num_frames - 1) : 0;
     // The camera sits on the motion's centred follow path (display_motion.h): smooth in
     // playback, exact after a seek, a loop or a new clip, and never behind the character.
-    if (d && follow) camera.follow(d->follow_point(f), dt_s, 0.0f);
+    if (d && follow) camera.center_on(d->follow_point(f));
     if (direct_) {
         pending_ = Pending{&scene, d, f, view};
         return;

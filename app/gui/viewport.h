@@ -76,7 +76,7 @@ public:
     Viewport(std::string title, std::string placeholder) : title_(std::move(title)), placeholder_(std::move(placeholder)) {}
 
     void ui(const ImVec2& pos, const ImVec2& size, const LoadedClip* clip, int frame, const ViewSettings& view);
-    void render(const Scene& scene, const LoadedClip* clip, int frame, const ViewSettings& view, float dt_s);
+    void render(const Scene& scene, const LoadedClip* clip, int frame, const ViewSettings& view);
 
     // Puts the camera on the clip: target on the hips at `frame`, distance from its height,
     // looking at the character from the front-left.

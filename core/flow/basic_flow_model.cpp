@@ -101,6 +101,12 @@ struct BasicFlowModel<T>::Impl {
     }
 
     // ---------------------------------------------------------------------------------
+    // Frame t of window w as a context token's input row [x; c] (kCtxIn values).
+    static void context_frame(T* dst, const BasicWindowBatch<T>& b, int64_t w, int64_t t) {
+        std::memcpy(dst, b.poses + (w * b.frames + t) * kD, sizeof(T) * kD);
+        std::memcpy(dst + kD, b.controls + (w * b.frames + t) * kDC, sizeof(T) * kDC);
+    }
+
     // Packs rows [r0, r1) of the batch (window-major predicted frames) into c.
     Rows<T> pack(Chunk<T>& c, const BasicWindowBatch<T>& b, int64_t r0, int64_t r1) const {
         const int64_t tau = this->tau(), Tn = b.frames - tau, n = r1 - r0;
@@ -116,14 +122,9 @@ struct BasicFlowModel<T>::Impl {
             Chunk<T>::grow(c.ct, static_cast<size_t>(n * kDC));
             for (int64_t i = 0; i < n; ++i) {
                 const int64_t w = (r0 + i) / Tn, t = tau + (r0 + i) % Tn;
-                const T* xp = b.poses + (w * b.frames) * kD;
-                const T* cp = b.controls + (w * b.frames) * kDC;
                 T* dst = c.ctx.data() + i * tau * kCtxIn;
-                for (int64_t j = 0; j < tau; ++j) {
-                    std::memcpy(dst + j * kCtxIn, xp + (t - tau + j) * kD, sizeof(T) * kD);
-                    std::memcpy(dst + j * kCtxIn + kD, cp + (t - tau + j) * kDC, sizeof(T) * kDC);
-                }
-                std::memcpy(c.ct.data() + i * kDC, cp + t * kDC, sizeof(T) * kDC);
+                for (int64_t j = 0; j < tau; ++j) context_frame(dst + j * kCtxIn, b, w, t - tau + j);
+                std::memcpy(c.ct.data() + i * kDC, b.controls + (w * b.frames + t) * kDC, sizeof(T) * kDC);
             }
             r.ctx = c.ctx.data();
             r.ct = c.ct.data();
@@ -157,14 +158,9 @@ struct BasicFlowModel<T>::Impl {
             prev_w = w;
         }
         Chunk<T>::grow(c.ctx_frames, static_cast<size_t>(u * kCtxIn));
-        T* dst = c.ctx_frames.data();
         int64_t k = 0;
         prev_w = -1;
-        const auto put = [&](int64_t w, int64_t t) {   // frame t of window w as the next [x; c] row
-            std::memcpy(dst + k * kCtxIn, b.poses + (w * b.frames + t) * kD, sizeof(T) * kD);
-            std::memcpy(dst + k * kCtxIn + kD, b.controls + (w * b.frames + t) * kDC, sizeof(T) * kDC);
-            ++k;
-        };
+        const auto put = [&](int64_t w, int64_t t) { context_frame(c.ctx_frames.data() + kCtxIn * k++, b, w, t); };
         for (int64_t i = 0; i < n; ++i) {
             const int64_t w = (r0 + i) / Tn, t = tau + (r0 + i) % Tn;
             if (w != prev_w) {

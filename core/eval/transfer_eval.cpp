@@ -177,6 +177,17 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
     // one) and its encoding under that model.
     std::map<int, flow::FlowModel> adapted;
     std::map<int, style::StyleEncoding> encodings;
+    // Per clip, once: its style group under the model's metric (the group analogy's), as
+    // either side of a pair.
+    const bool use_groups = opt.style_metric && opt.style_metric->has_groups();
+    std::map<int, int> groups_of;
+    const auto group_of = [&](int i) -> Result<int> {
+        auto it = groups_of.find(i);
+        if (it != groups_of.end()) return it->second;
+        auto g = style::style_group_of(model, stats, *opt.style_metric, clips[static_cast<size_t>(i)].motion);
+        if (!g) return in_file(g.error(), clips[static_cast<size_t>(i)].path);
+        return groups_of.emplace(i, *g).first->second;
+    };
     std::vector<PairResult> out;
     out.reserve(pairs.size());
     for (size_t pi = 0; pi < pairs.size(); ++pi) {
@@ -216,10 +227,12 @@ Result<std::vector<PairResult>> evaluate_pairs(const flow::FlowModel& model, con
         r.pair = p;
         r.same_content = c.label.content == s.label.content;
         std::optional<style::AnalogyGroups> groups;
-        if (opt.style_metric && opt.style_metric->has_groups()) {
-            auto g = style::analogy_groups(model, stats, *opt.style_metric, c.motion, {&s.motion});
-            if (!g) return make_error(c.path + " and " + s.path + ": " + g.error().message);
-            groups = std::move(g).value();
+        if (use_groups) {
+            auto gc = group_of(p.content);
+            if (!gc) return gc.error();
+            auto gs = group_of(p.style);
+            if (!gs) return gs.error();
+            groups = style::AnalogyGroups{&c.motion, *gc, {*gs}, &opt.style_metric->group_priors};
         }
         const style::AnalogyGroups* groups_p = groups ? &*groups : nullptr;
         auto flow_m = flow_output(model, *synthesis_model, stats, enc_it->second, c, opt);

@@ -432,9 +432,9 @@ Result<std::vector<float>> apply_style_metric(const StyleMetric& metric, const s
 }
 
 Result<std::vector<int>> style_groups(const StyleMetric& metric, const std::vector<float>& codes, const std::vector<RootMotion>& roots) {
+    if (!metric.has_groups()) return make_error("style metric: it has no style groups (a metric of format version 4: refit it with `flowstyle-cli metric`)");
     auto space = apply_style_metric(metric, codes, roots);
     if (!space) return space.error();
-    if (!metric.has_groups()) return make_error("style metric: it has no style groups (a metric of format version 4: refit it with `flowstyle-cli metric`)");
     std::vector<int> out;
     for (size_t i = 0; i < roots.size(); ++i) {
         const float* p = &(*space)[i * static_cast<size_t>(metric.dims)];
@@ -451,25 +451,26 @@ Result<std::vector<int>> style_groups(const StyleMetric& metric, const std::vect
     return out;
 }
 
+Result<int> style_group_of(const flow::FlowModel& model, const Standardization& stats, const StyleMetric& metric, const CanonicalMotion& clip) {
+    auto code = embed_clip(model, stats, clip);
+    if (!code) return code.error();
+    auto g = style_groups(metric, *code, {root_motion(clip)});
+    if (!g) return g.error();
+    return g->front();
+}
+
 Result<AnalogyGroups> analogy_groups(const flow::FlowModel& model, const Standardization& stats, const StyleMetric& metric,
                                      const CanonicalMotion& content, const std::vector<const CanonicalMotion*>& styles) {
-    std::vector<float> codes;
-    std::vector<RootMotion> roots;
-    for (size_t i = 0; i <= styles.size(); ++i) {
-        const CanonicalMotion& clip = i == 0 ? content : *styles[i - 1];
-        auto code = embed_clip(model, stats, clip);
-        if (!code) return make_error("style groups, the " + (i == 0 ? std::string("content clip") : "style clip " + std::to_string(i)) + ": " +
-                                     code.error().message);
-        codes.insert(codes.end(), code->begin(), code->end());
-        roots.push_back(root_motion(clip));
-    }
-    auto g = style_groups(metric, codes, roots);
-    if (!g) return g.error();
     AnalogyGroups out;
     out.content = &content;
-    out.content_group = (*g)[0];
-    out.style_groups.assign(g->begin() + 1, g->end());
     out.priors = &metric.group_priors;
+    for (size_t i = 0; i <= styles.size(); ++i) {
+        auto g = style_group_of(model, stats, metric, i == 0 ? content : *styles[i - 1]);
+        if (!g) return make_error("style groups, the " + (i == 0 ? std::string("content clip") : "style clip " + std::to_string(i)) + ": " +
+                                  g.error().message);
+        if (i == 0) out.content_group = *g;
+        else out.style_groups.push_back(*g);
+    }
     return out;
 }
 

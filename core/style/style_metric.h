@@ -119,6 +119,10 @@ Result<std::vector<float>> apply_style_metric(const StyleMetric& metric, const s
 // metric has no groups (format version 4: refit with `flowstyle-cli metric`).
 Result<std::vector<int>> style_groups(const StyleMetric& metric, const std::vector<float>& codes, const std::vector<RootMotion>& roots);
 
+// One clip's style group: its code (embed_clip) through the model's metric (style_groups).
+// Fails as style_groups does, or when the clip is too short to embed.
+Result<int> style_group_of(const flow::FlowModel& model, const Standardization& stats, const StyleMetric& metric, const CanonicalMotion& clip);
+
 // The group analogy's inputs (core/style/posture_prior.h) for a transfer of the styles onto
 // content: their codes (embed_clip) through the model's metric. Fails when the metric has
 // no groups, or a clip is too short to embed (the message says which clip).

@@ -2,6 +2,8 @@
 
 #include "core/analysis/cluster_scores.h"
 #include "core/features/clip_statistics.h"
+#include "core/rig/canonical_skeleton.h"
+#include "rig/rig_test_util.h"
 
 #include <catch2/catch.hpp>
 
@@ -197,4 +199,50 @@ TEST_CASE("the style metric ties a style's runs to its walks by tempo where thei
     REQUIRE(metric);
     CHECK(metric->groups == 4);
     CHECK(one_group_per_style(*metric, held));
+}
+
+TEST_CASE("a transfer's style groups: each clip's group under the shipped model's metric", "[style_metric]") {
+    // analogy_groups is style_group_of per clip, content first, and both are style_groups of
+    // the clips' codes (embed_clip); the shipped metric puts an elderly walk and an elderly
+    // run in one group (step 7) and a normal walk in another.
+    auto loaded = fs::flow::load_model(std::string(FLOWSTYLE_SOURCE_DIR) + "/assets/models/flowstyle.fsm");
+    REQUIRE(loaded.ok());
+    REQUIRE(loaded->style_metric.has_groups());
+    std::vector<fs::CanonicalMotion> clips;
+    for (const char* name : {"dataset-2_walk_normal_001.bvh", "dataset-2_walk_elderly_001.bvh", "dataset-2_run_elderly_021.bvh"})
+        clips.push_back(rigtest::canonical(rigtest::load(rigtest::sample_clip(name))));
+    std::vector<float> codes;
+    std::vector<RootMotion> roots;
+    for (const auto& c : clips) {
+        auto code = fs::style::embed_clip(loaded->model, loaded->stats, c);
+        REQUIRE(code);
+        codes.insert(codes.end(), code->begin(), code->end());
+        roots.push_back(fs::style::root_motion(c));
+    }
+    auto want = fs::style::style_groups(loaded->style_metric, codes, roots);
+    REQUIRE(want);
+    for (size_t i = 0; i < clips.size(); ++i) {
+        auto g = fs::style::style_group_of(loaded->model, loaded->stats, loaded->style_metric, clips[i]);
+        REQUIRE(g);
+        CHECK(*g == (*want)[i]);
+    }
+    auto a = fs::style::analogy_groups(loaded->model, loaded->stats, loaded->style_metric, clips[0], {&clips[1], &clips[2]});
+    REQUIRE(a);
+    CHECK(a->content == &clips[0]);
+    CHECK(a->content_group == (*want)[0]);
+    CHECK(a->style_groups == std::vector<int>{(*want)[1], (*want)[2]});
+    CHECK(a->priors == &loaded->style_metric.group_priors);
+    CHECK((*want)[1] == (*want)[2]);
+    CHECK((*want)[0] != (*want)[1]);
+    // A clip too short to embed is named; a metric without groups is refused.
+    fs::CanonicalMotion cut = clips[1];
+    cut.num_frames = 3;
+    cut.positions.resize(static_cast<size_t>(3) * fs::kCanonicalJoints);
+    auto short_style = fs::style::analogy_groups(loaded->model, loaded->stats, loaded->style_metric, clips[0], {&cut});
+    REQUIRE_FALSE(short_style);
+    CHECK(short_style.error().message.find("style clip 1") != std::string::npos);
+    fs::flow::StyleMetric plain = loaded->style_metric;
+    plain.group_means.clear();
+    plain.group_priors.clear();
+    CHECK_FALSE(fs::style::style_group_of(loaded->model, loaded->stats, plain, clips[0]));
 }
